@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(rcubic
+  VERSION 0.1.0
+  DESCRIPTION "Riemannian cubics in SO(3): Lie quadratics, CVODE integration and the closed-form approximants of nearly geodesic cubics"
+  LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(RCUBIC_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
+option(RCUBIC_BUILD_EXAMPLES "Build the demo and the command-line tools" ${PROJECT_IS_TOP_LEVEL})
+option(RCUBIC_BUILD_BENCHMARKS "Build rcubic-bench (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(RCUBIC_WITH_CVODE "Provide rcubic::cvode (needs SUNDIALS CVODE 6.4)" ON)
+option(RCUBIC_WARNINGS_AS_ERRORS "Compile rcubic's own targets with -Werror" OFF)
+option(RCUBIC_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# --- rcubic::rcubic: header-only core (Eigen appears only in rcubic/eigen.hpp) -------------
+add_library(rcubic INTERFACE)
+add_library(rcubic::rcubic ALIAS rcubic)
+target_include_directories(rcubic INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(rcubic INTERFACE cxx_std_20)
+target_link_libraries(rcubic INTERFACE Eigen3::Eigen)
+
+# --- rcubic::cvode: the numerical integrator, the only part that needs SUNDIALS -----------
+if(RCUBIC_WITH_CVODE)
+  find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
+  add_library(rcubic_cvode INTERFACE)
+  add_library(rcubic::cvode ALIAS rcubic_cvode)
+  set_target_properties(rcubic_cvode PROPERTIES EXPORT_NAME cvode)
+  target_link_libraries(rcubic_cvode INTERFACE rcubic SUNDIALS::cvode SUNDIALS::nvecserial)
+  target_compile_definitions(rcubic_cvode INTERFACE RCUBIC_WITH_CVODE=1)
+endif()
+
+# Warning flags for rcubic's own executables (tests, examples, bench), never for consumers.
+add_library(rcubic_warnings INTERFACE)
+target_compile_options(rcubic_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${RCUBIC_WARNINGS_AS_ERRORS}>:-Werror>)
+
+if(RCUBIC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RCUBIC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(RCUBIC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# --- install and export (only for the top-level project) ------------------------------------
+if(RCUBIC_INSTALL)
+  set(RCUBIC_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/rcubic)
+  install(DIRECTORY include/rcubic DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS rcubic EXPORT rcubicTargets)
+  install(EXPORT rcubicTargets NAMESPACE rcubic:: DESTINATION ${RCUBIC_CMAKE_DIR})
+  if(RCUBIC_WITH_CVODE)
+    install(TARGETS rcubic_cvode EXPORT rcubicCvodeTargets)
+    install(EXPORT rcubicCvodeTargets NAMESPACE rcubic:: DESTINATION ${RCUBIC_CMAKE_DIR})
+  endif()
+  configure_package_config_file(cmake/rcubicConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfig.cmake
+    INSTALL_DESTINATION ${RCUBIC_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rcubicConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfigVersion.cmake
+          DESTINATION ${RCUBIC_CMAKE_DIR})
+endif()
