@@ -1,0 +1,126 @@
+// rcubic-eval: evaluate a Riemannian cubic in SO(3) from initial data, as CSV on stdout.
+//
+//   rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]
+//               [--x0 r11,r12,r13,r21,...,r33] --times LIST [--rtol R] [--atol A]
+//
+// On any bad input or failure: exit status 2, one line on stderr starting "rcubic-eval:",
+// nothing on stdout (the table is built in memory and printed only when complete).
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <rcubic/cvode.hpp>
+
+#include "cli_args.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]\n"
+    "                   [--x0 r11,r12,r13,r21,r22,r23,r31,r32,r33] --times LIST\n"
+    "                   [--rtol R] [--atol A]\n"
+    "\n"
+    "Evaluates the Riemannian cubic x(t) in SO(3) with x(t0) = x0 whose body angular velocity\n"
+    "V (x' = x hat(V)) has V(t0), V'(t0), V''(t0) as given, and prints CSV with the columns\n"
+    "t,V1,V2,V3,dV1,dV2,dV3,ddV1,ddV2,ddV3,x11,x12,x13,x21,x22,x23,x31,x32,x33 (x row-major),\n"
+    "one row per time, 17 significant digits.\n"
+    "\n"
+    "  --method numeric   SUNDIALS CVODE (Adams) on V''' = V'' x V and x' = x hat(V)\n"
+    "  --t0 T             initial time (default 0)\n"
+    "  --x0 ...           initial rotation, row-major (default identity); must be orthonormal\n"
+    "                     with determinant +1 to 1e-6\n"
+    "  --times LIST       t1,t2,... strictly increasing, or start:step:stop; all >= t0\n"
+    "  --rtol R, --atol A CVODE tolerances (defaults 1e-10 and 1e-14), > 0\n"
+    "\n"
+    "Exit status: 0 on success, 2 on bad input or solver failure (one line on stderr).\n";
+
+rcubic::Vec3<double> vec3(const std::vector<double>& v) {
+  return rcubic::Vec3<double>{v[0], v[1], v[2]};
+}
+
+const std::string& required(const std::map<std::string, std::string>& opts, const std::string& k) {
+  const auto it = opts.find(k);
+  if (it == opts.end()) throw rcubic::cli::usage_error("missing required option " + k);
+  return it->second;
+}
+
+void append_row(std::string& out, double t, const rcubic::Vec3<double>& V,
+                const rcubic::Vec3<double>& dV, const rcubic::Vec3<double>& ddV,
+                const rcubic::Mat3<double>& x) {
+  char buf[32];
+  auto put = [&](double v, bool first) {
+    if (!first) out += ',';
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    out += buf;
+  };
+  put(t, true);
+  for (const auto* v : {&V, &dV, &ddV}) {
+    for (std::size_t i = 0; i < 3; ++i)
+      put((*v)[i], false);
+  }
+  for (double xi : x.m)
+    put(xi, false);
+  out += '\n';
+}
+
+int run(int argc, const char* const* argv) {
+  const auto opts = rcubic::cli::parse_options(
+      argc, argv,
+      {"--method", "--V", "--dV", "--ddV", "--t0", "--x0", "--times", "--rtol", "--atol"});
+  if (opts.count("--help") != 0) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::string& method = required(opts, "--method");
+  if (method != "numeric") throw rcubic::cli::usage_error("unknown --method '" + method + "'");
+
+  const auto V = vec3(rcubic::cli::parse_list(required(opts, "--V"), "--V", 3));
+  const auto dV = vec3(rcubic::cli::parse_list(required(opts, "--dV"), "--dV", 3));
+  const auto ddV = vec3(rcubic::cli::parse_list(required(opts, "--ddV"), "--ddV", 3));
+  const double t0 = opts.count("--t0") ? rcubic::cli::parse_number(opts.at("--t0"), "--t0") : 0.0;
+  rcubic::SO3<double> x0;
+  if (opts.count("--x0") != 0) {
+    const auto x = rcubic::cli::parse_list(opts.at("--x0"), "--x0", 9);
+    rcubic::Mat3<double> m;
+    for (std::size_t i = 0; i < 9; ++i)
+      m.m[i] = x[i];
+    x0 = rcubic::SO3<double>::from_matrix(m);
+  }
+  const auto times = rcubic::cli::parse_times(required(opts, "--times"));
+  if (times.front() < t0) {
+    throw rcubic::cli::usage_error("--times: first time is before t0");
+  }
+  rcubic::CvodeOptions copts;
+  if (opts.count("--rtol") != 0)
+    copts.rtol = rcubic::cli::parse_number(opts.at("--rtol"), "--rtol");
+  if (opts.count("--atol") != 0)
+    copts.atol = rcubic::cli::parse_number(opts.at("--atol"), "--atol");
+  if (!(copts.rtol > 0)) throw rcubic::cli::usage_error("--rtol must be > 0");
+  if (!(copts.atol > 0)) throw rcubic::cli::usage_error("--atol must be > 0");
+
+  const rcubic::LieQuadratic<double> lq(t0, V, dV, ddV);
+  const auto sol = rcubic::solve_numeric(lq, x0, times, copts);
+
+  std::string out = "t,V1,V2,V3,dV1,dV2,dV3,ddV1,ddV2,ddV3,x11,x12,x13,x21,x22,x23,x31,x32,x33\n";
+  out.reserve(out.size() + sol.samples.size() * 19 * 25);
+  for (const auto& s : sol.samples)
+    append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
+  if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
+    throw rcubic::cli::usage_error("cannot write to stdout");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rcubic-eval: %s\n", rcubic::cli::one_line(e.what()).c_str());
+  } catch (...) {
+    std::fprintf(stderr, "rcubic-eval: unknown error\n");
+  }
+  return 2;
+}

@@ -1,0 +1,61 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Catch2's runner is compiled once and linked into every test executable.
+add_library(rcubic_test_main OBJECT main.cpp)
+target_link_libraries(rcubic_test_main PUBLIC Catch2::Catch2)
+target_compile_features(rcubic_test_main PUBLIC cxx_std_20)
+
+# rcubic_add_test(<name> SOURCES ... [CVODE])
+function(rcubic_add_test name)
+  cmake_parse_arguments(ARG "CVODE" "" "SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE rcubic_test_main rcubic::rcubic rcubic_warnings)
+  if(ARG_CVODE)
+    target_link_libraries(${name} PRIVATE rcubic::cvode)
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE RCUBIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS unit)
+endfunction()
+
+rcubic_add_test(test_cmath SOURCES test_cmath.cpp)
+rcubic_add_test(test_so3 SOURCES test_so3.cpp)
+rcubic_add_test(test_lie_quadratic SOURCES test_lie_quadratic.cpp)
+if(RCUBIC_WITH_CVODE)
+  rcubic_add_test(test_cvode SOURCES test_cvode.cpp CVODE)
+
+  # valgrind memcheck on one CVODE integration (and one failure path): no leaks, no errors.
+  add_executable(valgrind_cvode valgrind_cvode.cpp)
+  target_link_libraries(valgrind_cvode PRIVATE rcubic::cvode rcubic_warnings)
+  find_program(RCUBIC_VALGRIND valgrind)
+  if(RCUBIC_VALGRIND)
+    add_test(NAME valgrind_cvode_memcheck
+      COMMAND ${RCUBIC_VALGRIND} --tool=memcheck --leak-check=full --show-leak-kinds=all
+              --errors-for-leak-kinds=all --error-exitcode=3 $<TARGET_FILE:valgrind_cvode>)
+    set_tests_properties(valgrind_cvode_memcheck PROPERTIES LABELS valgrind)
+  else()
+    message(STATUS "rcubic: valgrind not found, the memcheck test is skipped")
+  endif()
+endif()
+
+# The command-line contract of rcubic-eval (exit status 2, one stderr line, nothing on stdout).
+if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
+  add_test(NAME rcubic_eval_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_eval.sh $<TARGET_FILE:rcubic-eval>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(rcubic_eval_cli PROPERTIES LABELS cli)
+endif()
+
+# Install the package into the build tree and build a tiny consumer against it with
+# find_package(rcubic CONFIG REQUIRED COMPONENTS cvode).
+if(RCUBIC_INSTALL AND RCUBIC_WITH_CVODE)
+  add_test(NAME consumer_find_package
+    COMMAND ${CMAKE_COMMAND}
+      -DRCUBIC_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(consumer_find_package PROPERTIES LABELS consumer TIMEOUT 600)
+endif()

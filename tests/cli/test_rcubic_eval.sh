@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# The command-line contract of rcubic-eval (see examples/rcubic_eval.cpp and the README):
+#  - success: CSV on stdout, matching the independent reference data, exit 0;
+#  - bad input: exit 2, exactly one stderr line starting "rcubic-eval:", nothing on stdout.
+# usage: test_rcubic_eval.sh <rcubic-eval> <tests/data dir>
+set -u
+tool=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+ex10=(--V 1,0.05,0 --dV 0,0,0.025 --ddV 0.0125,0.0125,0.0125)
+
+# --help
+if "$tool" --help >"$tmp/out" 2>"$tmp/err"; then
+  grep -q "usage: rcubic-eval" "$tmp/out" || fail "--help does not print usage"
+else
+  fail "--help exit status $?"
+fi
+
+# Success: Example 10 on the reference grid, compared with the scipy reference.
+if "$tool" --method numeric "${ex10[@]}" --times 0:0.25:10 --rtol 1e-12 --atol 1e-15 \
+  >"$tmp/out" 2>"$tmp/err"; then
+  [ -s "$tmp/err" ] && fail "success wrote to stderr: $(cat "$tmp/err")"
+  head -n 1 "$tmp/out" | grep -q '^t,V1,V2,V3,.*x11,x12,x13,x21,x22,x23,x31,x32,x33$' ||
+    fail "bad header: $(head -n 1 "$tmp/out")"
+  rows=$(($(wc -l <"$tmp/out") - 1))
+  [ "$rows" -eq 41 ] || fail "expected 41 rows, got $rows"
+  # 17 significant digits: x22 at t = 0.25 printed with at least 16 digits.
+  digits=$(awk -F, 'NR==3{v=$15; gsub(/[-.]/,"",v); sub(/e.*/,"",v); sub(/^0+/,"",v); print length(v)}' "$tmp/out")
+  [ "${digits:-0}" -ge 16 ] || fail "x22 printed with $digits digits"
+  worst=$(awk -F, 'NR==FNR { if ($1 ~ /^[0-9]/) for (i = 1; i <= 19; i++) ref[$1, i] = $i; next }
+    FNR > 1 { for (i = 2; i <= 19; i++) { d = $i - ref[$1 + 0, i]; if (d < 0) d = -d; if (d > w) w = d } }
+    END { printf "%.3g", w + 0 }' "$data/example10.csv" "$tmp/out")
+  awk -v w="$worst" 'BEGIN { exit !(w <= 1e-9) }' || fail "max deviation from reference $worst > 1e-9"
+  echo "Example 10 via rcubic-eval: max deviation from the scipy reference = $worst"
+else
+  fail "Example 10 run failed: $(cat "$tmp/err")"
+fi
+
+# x0 and t0 are honoured: a geodesic about e3 from a rotated start.
+if "$tool" --method numeric --V 0,0,1 --dV 0,0,0 --ddV 0,0,0 --t0 1 \
+  --x0 0,-1,0,1,0,0,0,0,1 --times 1,2 >"$tmp/out" 2>"$tmp/err"; then
+  # x(2) = Rz(pi/2) Rz(1): x11 = cos(pi/2 + 1) = -sin(1).
+  awk -F, 'NR==3 { d = $11 + sin(1); if (d < 0) d = -d; exit !(d < 1e-8) }' "$tmp/out" ||
+    fail "x0/t0 not honoured: $(sed -n 3p "$tmp/out")"
+else
+  fail "x0 run failed: $(cat "$tmp/err")"
+fi
+
+expect_usage_error() {
+  local label=$1
+  shift
+  "$tool" "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  [ "$rc" -eq 2 ] || fail "$label: exit status $rc, expected 2"
+  [ -s "$tmp/out" ] && fail "$label: wrote to stdout"
+  local lines
+  lines=$(wc -l <"$tmp/err")
+  [ "$lines" -eq 1 ] || fail "$label: $lines stderr lines"
+  grep -q '^rcubic-eval: ' "$tmp/err" || fail "$label: stderr does not start with 'rcubic-eval: '"
+}
+
+expect_usage_error "no arguments"
+expect_usage_error "missing method" "${ex10[@]}" --times 0,1
+expect_usage_error "unknown method" --method magic "${ex10[@]}" --times 0,1
+expect_usage_error "unknown option" --method numeric "${ex10[@]}" --times 0,1 --frobnicate 3
+expect_usage_error "missing --V" --method numeric --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "missing --times" --method numeric "${ex10[@]}"
+expect_usage_error "missing value" --method numeric "${ex10[@]}" --times
+expect_usage_error "repeated option" --method numeric "${ex10[@]}" --V 1,0,0 --times 0,1
+expect_usage_error "wrong count" --method numeric --V 1,0 --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "unparsable" --method numeric --V 1,x,0 --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "trailing junk" --method numeric --V 1,0,0abc --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "nan" --method numeric --V nan,0,0 --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "inf" --method numeric --V 1,0,0 --dV inf,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "overflow" --method numeric --V 1e999,0,0 --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "empty field" --method numeric --V 1,,0 --dV 0,0,0 --ddV 0,0,0 --times 0,1
+expect_usage_error "zero rtol" --method numeric "${ex10[@]}" --times 0,1 --rtol 0
+expect_usage_error "negative atol" --method numeric "${ex10[@]}" --times 0,1 --atol -1e-9
+expect_usage_error "non-rotation x0" --method numeric "${ex10[@]}" --times 0,1 --x0 1,0,0,0,1,0,0,0,-1
+expect_usage_error "scaled x0" --method numeric "${ex10[@]}" --times 0,1 --x0 2,0,0,0,2,0,0,0,2
+expect_usage_error "x0 count" --method numeric "${ex10[@]}" --times 0,1 --x0 1,0,0,0,1,0,0,0
+expect_usage_error "time before t0" --method numeric "${ex10[@]}" --t0 1 --times 0,2
+expect_usage_error "times not increasing" --method numeric "${ex10[@]}" --times 0,2,1
+expect_usage_error "times repeated" --method numeric "${ex10[@]}" --times 0,1,1
+expect_usage_error "range step 0" --method numeric "${ex10[@]}" --times 0:0:1
+expect_usage_error "range backwards" --method numeric "${ex10[@]}" --times 1:0.1:0
+expect_usage_error "range malformed" --method numeric "${ex10[@]}" --times 0:1
+expect_usage_error "range too long" --method numeric "${ex10[@]}" --times 0:1e-300:1
+expect_usage_error "solver failure" --method numeric --V 1e6,1e6,0 --dV 0,1e6,1e6 --ddV 1e6,0,1e6 --times 1
+expect_usage_error "stray argument" --method numeric "${ex10[@]}" --times 0,1 extra
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "rcubic-eval contract: all checks passed"
