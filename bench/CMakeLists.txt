@@ -1,0 +1,7 @@
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
+  message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
+  return()
+endif()
+add_executable(rcubic-bench bench_main.cpp)
+target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)

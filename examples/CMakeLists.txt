@@ -1,0 +1,48 @@
+if(NOT RCUBIC_WITH_CVODE)
+  message(STATUS "rcubic: examples need RCUBIC_WITH_CVODE=ON; skipped")
+  return()
+endif()
+
+add_executable(rcubic-eval rcubic_eval.cpp)
+target_link_libraries(rcubic-eval PRIVATE rcubic::cvode rcubic_warnings)
+
+add_executable(demo_example10 demo_example10.cpp)
+target_link_libraries(demo_example10 PRIVATE rcubic::cvode rcubic_warnings)
+
+if(RCUBIC_INSTALL)
+  install(TARGETS rcubic-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# `cmake --build --target run-demo` (the `demo` workflow preset): run the demo, then plot.
+set(RCUBIC_DEMO_DIR ${PROJECT_BINARY_DIR}/demo)
+find_program(RCUBIC_GNUPLOT gnuplot)
+set(_plot_cmd)
+if(RCUBIC_GNUPLOT)
+  set(_plot_cmd COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_example10_sphere.gp
+    ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/example10_sphere.png
+    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png")
+else()
+  set(_plot_cmd COMMAND ${CMAKE_COMMAND} -E echo "gnuplot not found: no PNG (run scripts/install-deps)")
+endif()
+add_custom_target(run-demo
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${RCUBIC_DEMO_DIR}
+  COMMAND demo_example10 ${RCUBIC_DEMO_DIR}
+  ${_plot_cmd}
+  DEPENDS demo_example10
+  USES_TERMINAL
+  VERBATIM
+  COMMENT "Example 10: second rows of x(t) and the sphere plot")
+
+# The README's C++ example is compiled and run as a test, so that it cannot rot.
+file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
+string(REGEX MATCH "```cpp\n([^`]*)```" _match "${_readme}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "README.md has no ```cpp example block")
+endif()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp CONTENT "${CMAKE_MATCH_1}" @ONLY)
+add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+target_link_libraries(readme_example PRIVATE rcubic::rcubic rcubic::cvode rcubic_warnings)
+if(RCUBIC_BUILD_TESTS)
+  add_test(NAME readme_example COMMAND readme_example)
+  set_tests_properties(readme_example PROPERTIES LABELS example PASS_REGULAR_EXPRESSION "t=5 ")
+endif()
