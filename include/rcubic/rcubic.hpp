@@ -1,0 +1,19 @@
+#pragma once
+/// @file rcubic.hpp
+/// Umbrella header: everything rcubic offers. The CVODE integrator is included when the
+/// translation unit links `rcubic::cvode` (which defines RCUBIC_WITH_CVODE).
+
+#include "error.hpp"
+#include "lie_quadratic.hpp"
+#include "mat3.hpp"
+#include "so3.hpp"
+#include "vec3.hpp"
+
+#if defined(RCUBIC_WITH_CVODE)
+#include "cvode.hpp"
+#endif
+
+namespace rcubic {
+/// Library version, as in the CMake package.
+inline constexpr const char* version = "0.1.0";
+}  // namespace rcubic
