@@ -9,6 +9,9 @@ target_link_libraries(rcubic-eval PRIVATE rcubic::cvode rcubic_warnings)
 add_executable(demo_example10 demo_example10.cpp)
 target_link_libraries(demo_example10 PRIVATE rcubic::cvode rcubic_warnings)
 
+add_executable(paper_figures paper_figures.cpp)
+target_link_libraries(paper_figures PRIVATE rcubic::cvode rcubic_warnings)
+
 if(RCUBIC_INSTALL)
   install(TARGETS rcubic-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
@@ -20,18 +23,22 @@ set(_plot_cmd)
 if(RCUBIC_GNUPLOT)
   set(_plot_cmd COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_example10_sphere.gp
     ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/example10_sphere.png
-    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png")
+    COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure1.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure1.png
+    COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure2.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure2.png
+    COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure3.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure3.png
+    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png and figure1-3.png")
 else()
   set(_plot_cmd COMMAND ${CMAKE_COMMAND} -E echo "gnuplot not found: no PNG (run scripts/install-deps)")
 endif()
 add_custom_target(run-demo
   COMMAND ${CMAKE_COMMAND} -E make_directory ${RCUBIC_DEMO_DIR}
   COMMAND demo_example10 ${RCUBIC_DEMO_DIR}
+  COMMAND paper_figures ${RCUBIC_DEMO_DIR}
   ${_plot_cmd}
-  DEPENDS demo_example10
+  DEPENDS demo_example10 paper_figures
   USES_TERMINAL
   VERBATIM
-  COMMENT "Example 10: second rows of x(t) and the sphere plot")
+  COMMENT "Example 10 demo and the paper's Figures 1-3")
 
 # The README's C++ example is compiled and run as a test, so that it cannot rot.
 file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)

@@ -2,6 +2,7 @@
 //
 //   rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]
 //               [--x0 r11,r12,r13,r21,...,r33] --times LIST [--rtol R] [--atol A]
+//   rcubic-eval --method approx [--order 1|2] [--D a,b,c] (same data options)
 //
 // On any bad input or failure: exit status 2, one line on stderr starting "rcubic-eval:",
 // nothing on stdout (the table is built in memory and printed only when complete).
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <rcubic/approx.hpp>
 #include <rcubic/cvode.hpp>
 
 #include "cli_args.hpp"
@@ -17,9 +19,10 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]\n"
+    "usage: rcubic-eval --method numeric|approx --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]\n"
     "                   [--x0 r11,r12,r13,r21,r22,r23,r31,r32,r33] --times LIST\n"
-    "                   [--rtol R] [--atol A]\n"
+    "                   [--rtol R] [--atol A]          (numeric)\n"
+    "                   [--order 1|2] [--D a,b,c]      (approx)\n"
     "\n"
     "Evaluates the Riemannian cubic x(t) in SO(3) with x(t0) = x0 whose body angular velocity\n"
     "V (x' = x hat(V)) has V(t0), V'(t0), V''(t0) as given, and prints CSV with the columns\n"
@@ -27,6 +30,11 @@ constexpr const char* kUsage =
     "one row per time, 17 significant digits.\n"
     "\n"
     "  --method numeric   SUNDIALS CVODE (Adams) on V''' = V'' x V and x' = x hat(V)\n"
+    "  --method approx    closed forms of Noakes' Theorems 2-4: V = V^order (Theorem 2 or 3)\n"
+    "                     with its derivatives, x = x^ (Theorem 4); accurate near t0 for a\n"
+    "                     nearly geodesic cubic (|V'|, |V''| small against |D|)\n"
+    "  --order 1|2        approximant order for --method approx (default 2)\n"
+    "  --D a,b,c          the nearby constant Lie quadratic (default V(t0)); |D| > 0\n"
     "  --t0 T             initial time (default 0)\n"
     "  --x0 ...           initial rotation, row-major (default identity); must be orthonormal\n"
     "                     with determinant +1 to 1e-6\n"
@@ -64,16 +72,49 @@ void append_row(std::string& out, double t, const rcubic::Vec3<double>& V,
   out += '\n';
 }
 
+rcubic::CvodeOptions cvode_options(const std::map<std::string, std::string>& opts) {
+  rcubic::CvodeOptions copts;
+  if (opts.count("--rtol") != 0) {
+    copts.rtol = rcubic::cli::parse_number(opts.at("--rtol"), "--rtol");
+  }
+  if (opts.count("--atol") != 0) {
+    copts.atol = rcubic::cli::parse_number(opts.at("--atol"), "--atol");
+  }
+  if (!(copts.rtol > 0)) throw rcubic::cli::usage_error("--rtol must be > 0");
+  if (!(copts.atol > 0)) throw rcubic::cli::usage_error("--atol must be > 0");
+  return copts;
+}
+
+int approx_order(const std::map<std::string, std::string>& opts) {
+  const auto it = opts.find("--order");
+  if (it == opts.end()) return 2;
+  if (it->second != "1" && it->second != "2") {
+    throw rcubic::cli::usage_error("--order must be 1 or 2, got '" + it->second + "'");
+  }
+  return it->second == "1" ? 1 : 2;
+}
+
 int run(int argc, const char* const* argv) {
-  const auto opts = rcubic::cli::parse_options(
-      argc, argv,
-      {"--method", "--V", "--dV", "--ddV", "--t0", "--x0", "--times", "--rtol", "--atol"});
+  const auto opts = rcubic::cli::parse_options(argc, argv,
+                                               {"--method", "--V", "--dV", "--ddV", "--t0", "--x0",
+                                                "--times", "--rtol", "--atol", "--order", "--D"});
   if (opts.count("--help") != 0) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   const std::string& method = required(opts, "--method");
-  if (method != "numeric") throw rcubic::cli::usage_error("unknown --method '" + method + "'");
+  if (method != "numeric" && method != "approx") {
+    throw rcubic::cli::usage_error("unknown --method '" + method + "'");
+  }
+  const auto only_for = [&](const char* option, const char* m) {
+    if (opts.count(option) != 0 && method != m) {
+      throw rcubic::cli::usage_error(std::string(option) + " is only valid with --method " + m);
+    }
+  };
+  only_for("--rtol", "numeric");
+  only_for("--atol", "numeric");
+  only_for("--order", "approx");
+  only_for("--D", "approx");
 
   const auto V = vec3(rcubic::cli::parse_list(required(opts, "--V"), "--V", 3));
   const auto dV = vec3(rcubic::cli::parse_list(required(opts, "--dV"), "--dV", 3));
@@ -91,21 +132,24 @@ int run(int argc, const char* const* argv) {
   if (times.front() < t0) {
     throw rcubic::cli::usage_error("--times: first time is before t0");
   }
-  rcubic::CvodeOptions copts;
-  if (opts.count("--rtol") != 0)
-    copts.rtol = rcubic::cli::parse_number(opts.at("--rtol"), "--rtol");
-  if (opts.count("--atol") != 0)
-    copts.atol = rcubic::cli::parse_number(opts.at("--atol"), "--atol");
-  if (!(copts.rtol > 0)) throw rcubic::cli::usage_error("--rtol must be > 0");
-  if (!(copts.atol > 0)) throw rcubic::cli::usage_error("--atol must be > 0");
-
   const rcubic::LieQuadratic<double> lq(t0, V, dV, ddV);
-  const auto sol = rcubic::solve_numeric(lq, x0, times, copts);
 
   std::string out = "t,V1,V2,V3,dV1,dV2,dV3,ddV1,ddV2,ddV3,x11,x12,x13,x21,x22,x23,x31,x32,x33\n";
-  out.reserve(out.size() + sol.samples.size() * 19 * 25);
-  for (const auto& s : sol.samples)
-    append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
+  out.reserve(out.size() + times.size() * 19 * 25);
+  if (method == "numeric") {
+    const auto sol = rcubic::solve_numeric(lq, x0, times, cvode_options(opts));
+    for (const auto& s : sol.samples)
+      append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
+  } else {
+    const int order = approx_order(opts);
+    const rcubic::Vec3<double> D =
+        opts.count("--D") != 0 ? vec3(rcubic::cli::parse_list(opts.at("--D"), "--D", 3)) : V;
+    const rcubic::NearlyGeodesic<double> approx(lq, x0, D);
+    for (double t : times) {
+      const auto v = order == 1 ? approx.V1_jet(t) : approx.V2_jet(t);
+      append_row(out, t, v[0], v[1], v[2], approx.x(t).matrix());
+    }
+  }
   if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
     throw rcubic::cli::usage_error("cannot write to stdout");
   }

@@ -22,8 +22,13 @@ endfunction()
 rcubic_add_test(test_cmath SOURCES test_cmath.cpp)
 rcubic_add_test(test_so3 SOURCES test_so3.cpp)
 rcubic_add_test(test_lie_quadratic SOURCES test_lie_quadratic.cpp)
+rcubic_add_test(test_phi_functions SOURCES test_phi_functions.cpp)
+rcubic_add_test(test_approx SOURCES test_approx.cpp)
+rcubic_add_test(test_approx_constexpr SOURCES test_approx_constexpr.cpp)
 if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_cvode SOURCES test_cvode.cpp CVODE)
+  rcubic_add_test(test_theorem4 SOURCES test_theorem4.cpp CVODE)
+  rcubic_add_test(test_convergence SOURCES test_convergence.cpp CVODE)
 
   # valgrind memcheck on one CVODE integration (and one failure path): no leaks, no errors.
   add_executable(valgrind_cvode valgrind_cvode.cpp)

@@ -50,6 +50,22 @@ else
   fail "x0 run failed: $(cat "$tmp/err")"
 fi
 
+# --method approx on Example 10 (D = e1): V^2 and x^ against the reference within the accuracy
+# Theorems 3 and 4 give there (NOTES.md: ||x - x^||_F ~ 3e-3 at t = 1).
+if "$tool" --method approx "${ex10[@]}" --D 1,0,0 --times 0:0.25:1 >"$tmp/out" 2>"$tmp/err"; then
+  head -n 1 "$tmp/out" | grep -q '^t,V1,V2,V3,.*x33$' || fail "approx: bad header"
+  read -r wv wx < <(awk -F, 'NR==FNR { if ($1 ~ /^[0-9]/) for (i = 1; i <= 19; i++) ref[$1, i] = $i; next }
+    FNR > 1 { for (i = 2; i <= 19; i++) { d = $i - ref[$1 + 0, i]; if (d < 0) d = -d;
+      if (i <= 4 && d > wv) wv = d; if (i >= 11 && d > wx) wx = d } }
+    END { printf "%.3g %.3g\n", wv + 0, wx + 0 }' "$data/example10.csv" "$tmp/out")
+  awk -v a="$wv" -v b="$wx" 'BEGIN { exit !(a <= 1e-5 && b <= 5e-3) }' ||
+    fail "approx: max |V - ref| = $wv, max |x - ref| = $wx"
+  echo "Example 10 via --method approx on [0, 1]: max |V^2 - V| = $wv, max |x^ - x| = $wx"
+else
+  fail "approx run failed: $(cat "$tmp/err")"
+fi
+"$tool" --method approx --order 1 "${ex10[@]}" --times 0,1 >/dev/null 2>&1 || fail "approx --order 1 failed"
+
 expect_usage_error() {
   local label=$1
   shift
@@ -91,6 +107,18 @@ expect_usage_error "range backwards" --method numeric "${ex10[@]}" --times 1:0.1
 expect_usage_error "range malformed" --method numeric "${ex10[@]}" --times 0:1
 expect_usage_error "range too long" --method numeric "${ex10[@]}" --times 0:1e-300:1
 expect_usage_error "solver failure" --method numeric --V 1e6,1e6,0 --dV 0,1e6,1e6 --ddV 1e6,0,1e6 --times 1
+expect_usage_error "approx d = 0" --method approx "${ex10[@]}" --D 0,0,0 --times 0,1
+expect_usage_error "approx default D = V = 0" --method approx --V 0,0,0 --dV 0,0,1 --ddV 1,0,0 --times 0,1
+expect_usage_error "approx D not finite" --method approx "${ex10[@]}" --D 1,nan,0 --times 0,1
+expect_usage_error "approx D count" --method approx "${ex10[@]}" --D 1,0 --times 0,1
+expect_usage_error "approx order 3" --method approx --order 3 "${ex10[@]}" --times 0,1
+expect_usage_error "approx order 0" --method approx --order 0 "${ex10[@]}" --times 0,1
+expect_usage_error "approx order 1.5" --method approx --order 1.5 "${ex10[@]}" --times 0,1
+expect_usage_error "approx beta = 0" --method approx --V 1,0.05,0 --dV 0,0,0.025 --ddV 0.0125,0,0 --D 1,0,0 --times 0,1
+expect_usage_error "approx with --rtol" --method approx "${ex10[@]}" --times 0,1 --rtol 1e-9
+expect_usage_error "numeric with --order" --method numeric "${ex10[@]}" --times 0,1 --order 2
+expect_usage_error "numeric with --D" --method numeric "${ex10[@]}" --times 0,1 --D 1,0,0
+expect_usage_error "approx overflow" --method approx "${ex10[@]}" --times 0,1e100
 expect_usage_error "stray argument" --method numeric "${ex10[@]}" --times 0,1 extra
 
 if [ "$failures" -ne 0 ]; then

@@ -1,0 +1,496 @@
+#pragma once
+/// @file approx.hpp
+/// Closed-form approximants of nearly geodesic Riemannian cubics (Theorems 2, 3 and 4).
+///
+/// A Riemannian cubic x with Lie quadratic V near the constant D is written
+/// V = D + Y1 + Y2/2 + ..., where (with delta absorbed into the data, NOTES.md)
+///   Y1 solves the linearised eq. (5) with D fixed:  Y1''' + D x Y1'' = 0,
+///      with the initial data Y1(t0) = V(t0) - D, Y1'(t0) = V'(t0), Y1''(t0) = V''(t0);
+///   Y2 solves  Y2''' + D x Y2'' = 2 Y1'' x Y1  with zero initial data (eq. 4, n = 2).
+/// V^1 = D + Y1 (Theorem 2), V^2 = V^1 + Y2/2 (Theorem 3), and x^ (Theorem 4) is Lemma 1 with
+/// the frame of V^2'' and the first-order phase phi^.
+///
+/// Representation (docs/approximants.md). With F0 = D/d and F0-perp identified with C through
+/// F1, F2, the perpendicular parts are complex, ad(F0) is i and e~ is E = e^{-iu}, u = d tau,
+/// tau = t - t0. Every term is a polynomial times Phi_k(tau) = tau^k phi_k(-iu), k <= 5
+/// (detail/phi_functions.hpp): the paper's L0, L1, M0, M1, M_B (eqs. 11-15) are such
+/// combinations with their 1/d^k prefactors cancelled, e.g. M0 = i Phi_3, M1 = i Phi_4, and the
+/// term the paper leaves unevaluated is
+///   2 d^2 i~ I^2(I(q) e~)(B) = -2 i y2 (Q Phi_2 - 2 Q' Phi_3 + 3 Q'' Phi_4 - 4 Q''' Phi_5),
+/// with Q = I(q). Evaluated this way nothing divides by d, so the approximants stay accurate as
+/// u -> 0 and for d from 1e-6 to 1e3.
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "detail/complex.hpp"
+#include "detail/phi_functions.hpp"
+#include "error.hpp"
+#include "frame.hpp"
+#include "lie_quadratic.hpp"
+#include "so3.hpp"
+
+namespace rcubic {
+
+/// A value with its first derivatives: d[k] is the k-th derivative, k = 0..N-1.
+template <class S, int N = 4>
+struct Vec3Jet {
+  std::array<Vec3<S>, N> d{};
+  constexpr const Vec3<S>& operator[](int k) const noexcept {
+    return d[static_cast<std::size_t>(k)];
+  }
+};
+
+/// Estimates returned by NearlyGeodesic::error_estimate.
+template <class S>
+struct ApproximationError {
+  /// |V^2(t) - V^1(t)| = |Y2(t)| / 2: the leading term of |V(t) - V^1(t)| (O(delta^2)), and an
+  /// upper estimate of |V(t) - V^2(t)| (which is O(delta^3)).
+  S velocity{};
+  /// Estimate of ||x(t) - x^(t)||_F, the attitude error of Theorem 4 (O(delta^2)): the
+  /// linearised error sqrt(2) |int_{t0}^{t} x^(s) (V^2(s) - Omega^(s)) ds|, with Omega^ the
+  /// angular velocity of x^, by composite Gauss-Legendre quadrature.
+  S attitude{};
+};
+
+template <class S>
+class NearlyGeodesic {
+ public:
+  using Scalar = S;
+  using C = detail::Complex<S>;
+
+  /// The approximants of the cubic with initial data `data` at t0 and x(t0) = x0, about the
+  /// constant Lie quadratic D.
+  /// @throws rcubic::invalid_argument if D is not finite.
+  /// @throws rcubic::degenerate_input if d = |D| = 0, or d is so small that the parameters of
+  ///         Theorem 2 (B = -Y''(t0)_perp / d^2) overflow.
+  constexpr NearlyGeodesic(const LieQuadratic<S>& data, const SO3<S>& x0, const Vec3<S>& D)
+      : t0_(data.t0()), x0_(x0), D_(D) {
+    if (!isfinite(D)) throw invalid_argument("NearlyGeodesic: D is not finite");
+    d_ = norm(D);
+    if (!(d_ > S(0))) {
+      throw degenerate_input("NearlyGeodesic: d = |D| = 0; Theorem 2 needs a nonzero D");
+    }
+    F0_ = D / d_;
+    // Complete F0 with the coordinate axis least aligned with it: F0 x F1 = F2, F2 x F0 = F1.
+    std::size_t least = 0;
+    if (detail::abs(F0_[1]) < detail::abs(F0_[least])) least = 1;
+    if (detail::abs(F0_[2]) < detail::abs(F0_[least])) least = 2;
+    Vec3<S> axis{};
+    axis[least] = S(1);
+    const Vec3<S> f1 = axis - dot(axis, F0_) * F0_;
+    F1_ = f1 / norm(f1);
+    F2_ = cross(F0_, F1_);
+
+    const Vec3<S> Y0 = data.V0() - D;
+    c0_ = dot(Y0, F0_);
+    c1_ = dot(data.dV0(), F0_);
+    c2_ = dot(data.ddV0(), F0_) / S(2);
+    y0_ = perp(Y0);
+    y1_ = perp(data.dV0());
+    y2_ = perp(data.ddV0());
+    y2_norm2_ = detail::norm2(y2_);
+    sqrt_c_ = norm(data.ddV0());
+
+    // Theorem 2's own parameters, for users; evaluation does not divide by d (see above).
+    b_ = (S(-1) / (d_ * d_)) * y2_;
+    a0_ = y0_ - b_;
+    a1_ = y1_ + d_ * detail::times_i(b_);
+    if (!(detail::isfinite(b_.re) && detail::isfinite(b_.im) && detail::isfinite(a1_.re) &&
+          detail::isfinite(a1_.im))) {
+      throw degenerate_input(
+          "NearlyGeodesic: d = |D| = " + std::to_string(static_cast<double>(d_)) +
+          " is too small: B = -Y''(t0)_perp / d^2 overflows");
+    }
+
+    geodesic_ = is_parallel(data.V0(), data.dV0()) && is_parallel(data.V0(), data.ddV0()) &&
+                is_parallel(data.dV0(), data.ddV0());
+    V0_ = data.V0();
+    dV0_ = data.dV0();
+    ddV0_ = data.ddV0();
+    beta_zero_ = !(y2_norm2_ > S(0));
+    if (!geodesic_ && !beta_zero_) {
+      phi_scale_ = sqrt_c_ / (d_ * y2_norm2_);
+      phi_k_ = detail::times_i(detail::conj(y1_) * y2_);
+      const auto f0 = try_frame_at(S(0), detail::phi_table(S(0), d_));
+      if (f0) {
+        x_offset_ = x0_ * SO3<S>::from_orthonormal_unchecked(f0->matrix.transpose());
+        frame_at_t0_ = true;
+      }
+    }
+  }
+
+  /// As above with the default D = V(t0): the geodesic tangent to the cubic at t0. Then
+  /// Y1(t0) = 0, so the perturbation is made of V'(t0) and V''(t0) alone, which are exactly
+  /// the quantities that are small for a nearly geodesic cubic (Definition 1).
+  /// @throws rcubic::degenerate_input if V(t0) = 0.
+  constexpr NearlyGeodesic(const LieQuadratic<S>& data, const SO3<S>& x0)
+      : NearlyGeodesic(data, x0, data.V0()) {}
+
+  // --- Theorem 2 parameters -----------------------------------------------------------------
+  [[nodiscard]] constexpr S t0() const noexcept { return t0_; }
+  [[nodiscard]] constexpr const Vec3<S>& D() const noexcept { return D_; }
+  [[nodiscard]] constexpr S d() const noexcept { return d_; }
+  [[nodiscard]] constexpr const Vec3<S>& F0() const noexcept { return F0_; }
+  [[nodiscard]] constexpr const Vec3<S>& F1() const noexcept { return F1_; }
+  [[nodiscard]] constexpr const Vec3<S>& F2() const noexcept { return F2_; }
+  [[nodiscard]] constexpr S c0() const noexcept { return c0_; }
+  [[nodiscard]] constexpr S c1() const noexcept { return c1_; }
+  [[nodiscard]] constexpr S c2() const noexcept { return c2_; }
+  [[nodiscard]] constexpr Vec3<S> A0() const noexcept { return lift(a0_); }
+  [[nodiscard]] constexpr Vec3<S> A1() const noexcept { return lift(a1_); }
+  [[nodiscard]] constexpr Vec3<S> B() const noexcept { return lift(b_); }
+  /// beta = |B| (Theorem 4: B = beta (cos gamma, sin gamma) in the basis F1, F2).
+  [[nodiscard]] constexpr S beta() const noexcept { return detail::sqrt(detail::norm2(b_)); }
+  /// gamma in [0, 2 pi). @throws rcubic::degenerate_input if beta = 0.
+  [[nodiscard]] constexpr S gamma() const {
+    require_beta("gamma");
+    S g = detail::atan2(b_.im, b_.re);
+    return g < S(0) ? g + S(2) * detail::pi<S> : g;
+  }
+  /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0.
+  [[nodiscard]] constexpr S rho() const {
+    require_beta("rho");
+    return S(-2) * c2_ / (d_ * d_ * beta());
+  }
+  /// True when V, V', V'' at t0 are parallel (a cubically reparameterised geodesic, NOTES.md);
+  /// x(t) is then exact.
+  [[nodiscard]] constexpr bool is_reparameterised_geodesic() const noexcept { return geodesic_; }
+
+  // --- Theorems 2 and 3 ----------------------------------------------------------------------
+  /// V^1(t) (Theorem 2). @throws rcubic::invalid_argument for non-finite t or overflow.
+  [[nodiscard]] constexpr Vec3<S> V1(S t) const { return V1_jet(t)[0]; }
+  /// V^2(t) (Theorem 3). @throws rcubic::invalid_argument for non-finite t or overflow.
+  [[nodiscard]] constexpr Vec3<S> V2(S t) const { return V2_jet(t)[0]; }
+
+  /// V^1 and its derivatives of order 1..3 at t.
+  [[nodiscard]] constexpr Vec3Jet<S> V1_jet(S t) const {
+    const S tau = checked_tau(t, "V1_jet");
+    const auto phi = detail::phi_table(tau, d_);
+    Vec3Jet<S> j;
+    for (int k = 0; k < 4; ++k)
+      j.d[k] = (k == 0 ? D_ : Vec3<S>{}) + y1(k, tau, phi);
+    return finite_or_throw(j, t);
+  }
+
+  /// V^2 and its derivatives of order 1..3 at t (entirely closed form, eqs. 8-15).
+  [[nodiscard]] constexpr Vec3Jet<S> V2_jet(S t) const {
+    const S tau = checked_tau(t, "V2_jet");
+    const auto phi = detail::phi_table(tau, d_);
+    Vec3Jet<S> j;
+    for (int k = 0; k < 4; ++k) {
+      j.d[k] = (k == 0 ? D_ : Vec3<S>{}) + y1(k, tau, phi) + S(0.5) * y2(k, tau, phi);
+    }
+    return finite_or_throw(j, t);
+  }
+
+  /// The perturbation terms themselves: Y1 and Y2 with derivatives of order 0..4.
+  [[nodiscard]] constexpr Vec3Jet<S, 5> Y1_jet(S t) const {
+    const S tau = checked_tau(t, "Y1_jet");
+    const auto phi = detail::phi_table(tau, d_);
+    Vec3Jet<S, 5> j;
+    for (int k = 0; k < 5; ++k)
+      j.d[k] = y1(k, tau, phi);
+    return j;
+  }
+  [[nodiscard]] constexpr Vec3Jet<S, 5> Y2_jet(S t) const {
+    const S tau = checked_tau(t, "Y2_jet");
+    const auto phi = detail::phi_table(tau, d_);
+    Vec3Jet<S, 5> j;
+    for (int k = 0; k < 5; ++k)
+      j.d[k] = y2(k, tau, phi);
+    return j;
+  }
+
+  // --- Theorem 4 -----------------------------------------------------------------------------
+  /// phi^(t) of Theorem 4, in the stable form
+  ///   phi^ = sqrt(c) / (d |y2|^2) (-|y2|^2 Im Phi_2 + Re(i conj(y1) y2 Phi_1)),
+  /// equal to the printed delta (rho^2 + 1)^{1/2} (tau beta + (a11 (cos(gamma - u) - cos gamma)
+  /// + a12 (sin(gamma - u) - sin gamma)) / d^2) (docs/approximants.md).
+  /// @throws rcubic::degenerate_input if beta = 0 (Theorem 4 divides by beta).
+  [[nodiscard]] constexpr S phi(S t) const {
+    require_beta("phi");
+    const S tau = checked_tau(t, "phi");
+    return phase(detail::phi_table(tau, d_), 2);
+  }
+
+  /// x^(t) of Theorem 4: x^(t) = x(t0) y^(t0)^T y^(t), y^ = R_{phi^} S(V^2'', V^2''').
+  /// For a cubically reparameterised geodesic it returns the exact
+  /// x(t0) exp(tau V(t0) + tau^2 V'(t0)/2 + tau^3 V''(t0)/6).
+  /// @throws rcubic::invalid_argument for non-finite t or overflow.
+  /// @throws rcubic::degenerate_input if beta = 0 and the data is not a reparameterised
+  ///         geodesic (Theorem 4 divides by beta).
+  /// @throws rcubic::undefined_frame if V^2'' and V^2''' are parallel at t or at t0.
+  [[nodiscard]] constexpr SO3<S> x(S t) const {
+    const S tau = checked_tau(t, "x");
+    if (geodesic_) return geodesic_x(tau);
+    require_beta("x");
+    require_frame_at_t0();
+    const auto phi = detail::phi_table(tau, d_);
+    const Frame<S> f = frame_or_throw(tau, phi, t);
+    return rotate(f, phi);
+  }
+
+  /// x^(t), or std::nullopt where x(t) would throw.
+  [[nodiscard]] constexpr std::optional<SO3<S>> try_x(S t) const noexcept {
+    if (!detail::isfinite(t)) return std::nullopt;
+    const S tau = t - t0_;
+    if (geodesic_) return geodesic_x(tau);
+    if (beta_zero_ || !frame_at_t0_) return std::nullopt;
+    const auto phi = detail::phi_table(tau, d_);
+    const auto f = try_frame_at(tau, phi);
+    if (!f) return std::nullopt;
+    const SO3<S> r = rotate(*f, phi);
+    if (!isfinite(r.matrix())) return std::nullopt;
+    return r;
+  }
+
+  /// The body angular velocity x^^{-1} x^' of x^ (consistent with x(t), but only O(delta^2)
+  /// accurate; V2(t) is the O(delta^3) approximant of the angular velocity).
+  /// @throws as x(t).
+  [[nodiscard]] constexpr Vec3<S> x_angular_velocity(S t) const {
+    const S tau = checked_tau(t, "x_angular_velocity");
+    if (geodesic_) return V0_ + tau * dV0_ + (tau * tau / S(2)) * ddV0_;
+    require_beta("x_angular_velocity");
+    require_frame_at_t0();
+    const auto phi = detail::phi_table(tau, d_);
+    const Frame<S> f = frame_or_throw(tau, phi, t);
+    const Vec3<S> X3 = y1(4, tau, phi) + S(0.5) * y2(4, tau, phi);
+    const Vec3<S> w = frame_angular_velocity(f, X3, phase(phi, 1));
+    if (!isfinite(w)) throw_overflow(t);
+    return w;
+  }
+
+  /// Error indicators at t (see ApproximationError). The attitude estimate costs about
+  /// 5 (1 + |t - t0| max(d, |V(t0)|)) evaluations of x^ and its angular velocity.
+  /// @throws as x(t).
+  [[nodiscard]] ApproximationError<S> error_estimate(S t) const {
+    ApproximationError<S> e;
+    e.velocity = norm(Y2_jet(t)[0]) / S(2);
+    if (geodesic_) return e;  // x(t) is exact
+    const S tau = t - t0_;
+    S omega = d_ > norm(V0_) ? d_ : norm(V0_);
+    const S span = detail::abs(tau) * omega;
+    const S max_panels = S(100000);
+    const int panels = static_cast<int>(span < max_panels ? span : max_panels) + 1;
+    const S h = tau / S(panels);
+    // 5-point Gauss-Legendre nodes and weights on [-1, 1].
+    constexpr std::array<long double, 5> nodes{
+        -0.906179845938663992797626878299392965L, -0.538469310105683091036314420700208805L, 0.0L,
+        0.538469310105683091036314420700208805L, 0.906179845938663992797626878299392965L};
+    constexpr std::array<long double, 5> weights{
+        0.236926885056189087514264040719917363L, 0.478628670499366468041291514835638192L,
+        0.568888888888888888888888888888888889L, 0.478628670499366468041291514835638192L,
+        0.236926885056189087514264040719917363L};
+    Vec3<S> zeta{};
+    for (int p = 0; p < panels; ++p) {
+      const S mid = t0_ + (S(p) + S(0.5)) * h;
+      for (std::size_t q = 0; q < 5; ++q) {
+        const S s = mid + S(0.5) * h * static_cast<S>(nodes[q]);
+        const Vec3<S> dv = V2(s) - x_angular_velocity(s);
+        zeta += (S(0.5) * h * static_cast<S>(weights[q])) * (x(s) * dv);
+      }
+    }
+    e.attitude = detail::sqrt(S(2)) * norm(zeta);
+    return e;
+  }
+
+ private:
+  /// Parallel to within rounding (a zero vector is parallel to everything).
+  static constexpr bool is_parallel(const Vec3<S>& a, const Vec3<S>& b) noexcept {
+    const S tol = S(16) * std::numeric_limits<S>::epsilon();
+    return norm(cross(a, b)) <= tol * norm(a) * norm(b);
+  }
+
+  constexpr C perp(const Vec3<S>& v) const noexcept { return C{dot(v, F1_), dot(v, F2_)}; }
+  constexpr Vec3<S> lift(C z) const noexcept { return z.re * F1_ + z.im * F2_; }
+
+  constexpr S checked_tau(S t, const char* what) const {
+    if (!detail::isfinite(t)) throw_non_finite_t(what, t);
+    return t - t0_;
+  }
+  [[noreturn]] static void throw_non_finite_t(const char* what, S t) {
+    throw invalid_argument(std::string("NearlyGeodesic::") + what + ": " +
+                           detail::describe("t", t) + " is not finite");
+  }
+  [[noreturn]] void throw_overflow(S t) const {
+    throw invalid_argument("NearlyGeodesic: " + detail::describe("t", t) +
+                           " is too far from t0 = " + std::to_string(static_cast<double>(t0_)) +
+                           ": the approximant overflows");
+  }
+  template <int N>
+  constexpr Vec3Jet<S, N> finite_or_throw(const Vec3Jet<S, N>& j, S t) const {
+    for (const auto& v : j.d) {
+      if (!isfinite(v)) throw_overflow(t);
+    }
+    return j;
+  }
+  constexpr void require_beta(const char* what) const {
+    if (beta_zero_) throw_beta_zero(what);
+  }
+  [[noreturn]] static void throw_beta_zero(const char* what) {
+    throw degenerate_input(std::string("NearlyGeodesic::") + what +
+                           ": beta = |B| = 0 (V''(t0) is parallel to D), Theorem 4 divides by "
+                           "beta; the data is not a reparameterised geodesic either");
+  }
+  constexpr void require_frame_at_t0() const {
+    if (!frame_at_t0_) {
+      throw undefined_frame(
+          "NearlyGeodesic: the frame S(V^2''(t0), V^2'''(t0)) of Theorem 4 is undefined");
+    }
+  }
+
+  /// Y1^{(k)}(tau) (Theorem 2): F0 part q^{(k)}, perpendicular part z^{(k)} with
+  /// z = y0 + tau y1 + Phi_2 y2, z' = y1 + Phi_1 y2, z'' = E y2, z''' = -i d E y2, ...
+  constexpr Vec3<S> y1(int k, S tau, const detail::PhiTable<S>& phi) const noexcept {
+    S f{};
+    C z{};
+    const C Ey2 = phi.P[0] * y2_;
+    switch (k) {
+      case 0:
+        f = c0_ + tau * (c1_ + tau * c2_);
+        z = y0_ + tau * y1_ + phi.P[2] * y2_;
+        break;
+      case 1:
+        f = c1_ + S(2) * c2_ * tau;
+        z = y1_ + phi.P[1] * y2_;
+        break;
+      case 2:
+        f = S(2) * c2_;
+        z = Ey2;
+        break;
+      case 3:
+        z = (-d_) * detail::times_i(Ey2);
+        break;
+      default:
+        z = (-d_ * d_) * Ey2;
+        break;
+    }
+    return f * F0_ + lift(z);
+  }
+
+  /// Y2^{(k)}(tau) (Theorem 3, eqs. 8-15 in Phi form; docs/approximants.md):
+  ///   f2^{(3-m)} = 2 Im(conj(y2) [(y0 + tau y1) conj(Phi_m) - m y1 conj(Phi_{m+1})])
+  ///              - 2 |y2|^2 (tau Im Phi_{m+1} - (m+1) Im Phi_{m+2}),          m = 0..3,
+  ///   v2^{(2-m)} = 4 c2 i (y0 Phi_{m+1} + y1 Phi_{m+2} + y2 (tau Phi_{m+2} - (m+2) Phi_{m+3}))
+  ///              - 2 i y2 sum_k (-1)^k binom(m+k-1, k) Q^{(k)} Phi_{m+k},      m = 0..2,
+  /// and v2''' = R_perp - i d v2'', v2'''' = R_perp' - i d v2''' from the ODE, with
+  /// R = 2 Y1'' x Y1, R_perp = 4 c2 i z - 2 q i E y2, R_F0 = 2 Im(conj(E y2) z).
+  constexpr Vec3<S> y2(int k, S tau, const detail::PhiTable<S>& phi) const noexcept {
+    const auto& P = phi.P;
+    const S q = c0_ + tau * (c1_ + tau * c2_);
+    const S dq = c1_ + S(2) * c2_ * tau;
+    const std::array<S, 4> Q{tau * (c0_ + tau * (c1_ / S(2) + tau * c2_ / S(3))), q, dq,
+                             S(2) * c2_};
+    const C Ey2 = P[0] * y2_;
+    const C z = y0_ + tau * y1_ + P[2] * y2_;
+    const C conj_Ey2 = detail::conj(Ey2);
+    const C y0_tau_y1 = y0_ + tau * y1_;
+
+    auto f2 = [&](int m) {  // f2^{(3-m)}
+      const C a = y0_tau_y1 * detail::conj(P[m]) - S(m) * (y1_ * detail::conj(P[m + 1]));
+      return S(2) * (detail::conj(y2_) * a).im -
+             S(2) * y2_norm2_ * (tau * P[m + 1].im - S(m + 1) * P[m + 2].im);
+    };
+    auto v2 = [&](int m) {  // v2^{(2-m)}
+      const C poly = y0_ * P[m + 1] + y1_ * P[m + 2] + y2_ * (tau * P[m + 2] - S(m + 2) * P[m + 3]);
+      C sum{};
+      S sign = S(1);
+      for (int kk = 0; kk <= 3; ++kk) {
+        const S binom = m == 0 ? (kk == 0 ? S(1) : S(0)) : (m == 1 ? S(1) : S(kk + 1));
+        sum = sum + (sign * binom * Q[static_cast<std::size_t>(kk)]) * P[m + kk];
+        sign = -sign;
+      }
+      return S(4) * c2_ * detail::times_i(poly) - S(2) * detail::times_i(y2_ * sum);
+    };
+    const C R_perp = S(4) * c2_ * detail::times_i(z) - S(2) * q * detail::times_i(Ey2);
+
+    S f{};
+    C v{};
+    switch (k) {
+      case 0:
+        f = f2(3);
+        v = v2(2);
+        break;
+      case 1:
+        f = f2(2);
+        v = v2(1);
+        break;
+      case 2:
+        f = f2(1);
+        v = v2(0);
+        break;
+      case 3:
+        f = S(2) * (conj_Ey2 * z).im;
+        v = R_perp - d_ * detail::times_i(v2(0));
+        break;
+      default: {
+        const C dz = y1_ + P[1] * y2_;
+        // f2'''' = 2 Im(conj((E y2)') z + conj(E y2) z'), (E y2)' = -i d E y2
+        f = S(2) * (detail::conj((-d_) * detail::times_i(Ey2)) * z + conj_Ey2 * dz).im;
+        const C dR_perp = S(4) * c2_ * detail::times_i(dz) - S(2) * dq * detail::times_i(Ey2) -
+                          S(2) * q * d_ * Ey2;
+        const C v3 = R_perp - d_ * detail::times_i(v2(0));
+        v = dR_perp - d_ * detail::times_i(v3);
+        break;
+      }
+    }
+    return f * F0_ + lift(v);
+  }
+
+  /// phi^ (order = 2) or phi^' (order = 1) from the table (see phi()).
+  constexpr S phase(const detail::PhiTable<S>& phi, int order) const noexcept {
+    const C& Pk = phi.P[static_cast<std::size_t>(order)];
+    const C& Pk1 = phi.P[static_cast<std::size_t>(order - 1)];
+    return phi_scale_ * (-y2_norm2_ * Pk.im + (phi_k_ * Pk1).re);
+  }
+
+  constexpr std::optional<Frame<S>> try_frame_at(S tau,
+                                                 const detail::PhiTable<S>& phi) const noexcept {
+    const Vec3<S> X1 = y1(2, tau, phi) + S(0.5) * y2(2, tau, phi);
+    const Vec3<S> X2 = y1(3, tau, phi) + S(0.5) * y2(3, tau, phi);
+    return try_frame(X1, X2);
+  }
+
+  constexpr Frame<S> frame_or_throw(S tau, const detail::PhiTable<S>& phi, S t) const {
+    const auto f = try_frame_at(tau, phi);
+    if (!f) {
+      throw undefined_frame(
+          "NearlyGeodesic::x: the frame S(V^2'', V^2''') of Theorem 4 is "
+          "undefined at " +
+          detail::describe("t", t) + " (V^2'' and V^2''' are parallel)");
+    }
+    return *f;
+  }
+
+  constexpr SO3<S> rotate(const Frame<S>& f, const detail::PhiTable<S>& phi) const noexcept {
+    const S ph = phase(phi, 2);
+    S s{}, c{};
+    detail::sincos(ph, s, c);
+    const Mat3<S> y = rotation_R(c, s) * f.matrix;
+    return x_offset_ * SO3<S>::from_orthonormal_unchecked(y);
+  }
+
+  constexpr SO3<S> geodesic_x(S tau) const noexcept {
+    return x0_ *
+           SO3<S>::exp(tau * V0_ + (tau * tau / S(2)) * dV0_ + (tau * tau * tau / S(6)) * ddV0_);
+  }
+
+  S t0_{};
+  SO3<S> x0_;
+  Vec3<S> D_, F0_, F1_, F2_;
+  S d_{}, c0_{}, c1_{}, c2_{};
+  C y0_{}, y1_{}, y2_{};  // perpendicular parts of Y(t0), Y'(t0), Y''(t0)
+  C a0_{}, a1_{}, b_{};   // Theorem 2's A0, A1, B in the basis F1, F2
+  S y2_norm2_{}, sqrt_c_{};
+  Vec3<S> V0_, dV0_, ddV0_;
+  bool geodesic_ = false;
+  bool beta_zero_ = false;
+  bool frame_at_t0_ = false;
+  S phi_scale_{};    // sqrt(c) / (d |y2|^2)
+  C phi_k_{};        // i conj(y1) y2
+  SO3<S> x_offset_;  // x(t0) y^(t0)^T
+};
+
+}  // namespace rcubic
