@@ -3,7 +3,9 @@
 /// Umbrella header: everything rcubic offers. The CVODE integrator is included when the
 /// translation unit links `rcubic::cvode` (which defines RCUBIC_WITH_CVODE).
 
+#include "approx.hpp"
 #include "error.hpp"
+#include "frame.hpp"
 #include "lie_quadratic.hpp"
 #include "mat3.hpp"
 #include "so3.hpp"
