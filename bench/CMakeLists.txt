@@ -3,5 +3,33 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
   message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
   return()
 endif()
-add_executable(rcubic-bench bench_main.cpp)
+add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
+target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(RCUBIC_BUILD_TESTS)
+  # Smoke test: every benchmark runs once, briefly (not a timing test).
+  add_test(NAME rcubic_bench_smoke
+    COMMAND rcubic-bench --benchmark_min_time=0.001 --benchmark_filter=.
+            --benchmark_format=console)
+  set_tests_properties(rcubic_bench_smoke PROPERTIES LABELS bench TIMEOUT 600)
+endif()
+
+# `cmake --workflow --preset bench`: run every benchmark (3 repetitions, medians), keep the
+# JSON, and draw the work-precision diagram with bench/work_precision.py and gnuplot.
+find_package(Python3 COMPONENTS Interpreter)
+find_program(RCUBIC_GNUPLOT_BENCH gnuplot)
+set(_bench_json ${CMAKE_CURRENT_BINARY_DIR}/bench.json)
+set(_wp_cmd)
+if(Python3_Interpreter_FOUND AND RCUBIC_GNUPLOT_BENCH)
+  set(_wp_cmd COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/work_precision.py
+    ${_bench_json} ${CMAKE_CURRENT_BINARY_DIR}/work_precision)
+endif()
+add_custom_target(run-bench
+  COMMAND rcubic-bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+          --benchmark_out=${_bench_json} --benchmark_out_format=json
+  ${_wp_cmd}
+  DEPENDS rcubic-bench
+  USES_TERMINAL
+  VERBATIM
+  COMMENT "rcubic-bench: all benchmarks, medians of 3 repetitions")

@@ -62,10 +62,10 @@ TEST_CASE("Lemma 1 with the exact V reproduces the integrated x", "[theorem4][le
     const V3 C = dset.lq.C();
     const auto y_at = [&](const rcubic::CubicSample& s, double phi) {
       const auto f = rcubic::frame(s.ddV, s.dddV);
-      return rcubic::rotation_R(std::cos(phi), std::sin(phi)) * f.matrix;
+      return rcubic::rotation_R(std::cos(phi), std::sin(phi)) * f.matrix();
     };
     const auto f0 = rcubic::frame(dset.lq.ddV0(), dset.lq.dddV0());
-    const Mat3<double> offset = dset.x0.matrix() * f0.matrix.transpose();
+    const Mat3<double> offset = dset.x0.matrix() * f0.matrix().transpose();
     double phi = 0, worst = 0;
     for (int p = 0; p < panels; ++p) {
       for (int q = 0; q < 3; ++q) {
@@ -84,7 +84,9 @@ TEST_CASE("Lemma 1 with the exact V reproduces the integrated x", "[theorem4][le
 TEST_CASE("x^ starts at x(t0), is a rotation, and matches NOTES.md on Example 10", "[theorem4]") {
   const SO3<double> x0 = SO3<double>::exp(V3{0.2, 0.5, -0.3});
   const NearlyGeodesic<double> ng(kExample10, x0, V3{1, 0, 0});
-  CHECK(frobenius_distance(ng.x(0.0).matrix(), x0.matrix()) <= 1e-15);
+  // x^(t0) = x0 y^(t0)^T y^(t0): two 3x3 products of orthonormal matrices, each entry within
+  // about 3 eps, so the Frobenius distance is within 2 * 3 * 3 eps = 18 eps.
+  CHECK(frobenius_distance(ng.x(0.0).matrix(), x0.matrix()) <= 18 * 2.22e-16);
   CHECK(ng.phi(0.0) == 0.0);
   for (double t : {0.5, 3.0, 9.0}) {
     CHECK(SO3<double>::orthonormality_error(ng.x(t).matrix()) <= 1e-14);
@@ -146,7 +148,7 @@ TEST_CASE("the frame of Definition 3 is undefined for parallel vectors", "[theor
   CHECK_THROWS_AS(rcubic::frame(V3{1, 0, 0}, V3{0, 0, 0}), rcubic::undefined_frame);
   CHECK_FALSE(rcubic::try_frame(V3{1, 2, 3}, V3{2, 4, 6 + 1e-12}).has_value());
   const auto f = rcubic::frame(V3{0, 0, 2}, V3{3, 0, 1});
-  CHECK(f.matrix == Mat3<double>::identity());  // W3 = e3, W1 = e1, W2 = e2
+  CHECK(f.matrix() == Mat3<double>::identity());  // W3 = e3, W1 = e1, W2 = e2
   CHECK(f.n == 3.0);
   CHECK(f.x1_norm == 2.0);
 }

@@ -113,9 +113,11 @@ class NearlyGeodesic {
     if (!geodesic_ && !beta_zero_) {
       phi_scale_ = sqrt_c_ / (d_ * y2_norm2_);
       phi_k_ = detail::times_i(detail::conj(y1_) * y2_);
-      const auto f0 = try_frame_at(S(0), detail::phi_table(S(0), d_));
+      const auto P0 = detail::phi_table(S(0), d_);
+      const auto acc0 = accelerations<false>(S(0), P0);
+      const auto f0 = try_frame(acc0.X1, acc0.X2);
       if (f0) {
-        x_offset_ = x0_ * SO3<S>::from_orthonormal_unchecked(f0->matrix.transpose());
+        x_offset_ = x0_ * SO3<S>::from_orthonormal_unchecked(f0->matrix().transpose());
         frame_at_t0_ = true;
       }
     }
@@ -160,47 +162,39 @@ class NearlyGeodesic {
 
   // --- Theorems 2 and 3 ----------------------------------------------------------------------
   /// V^1(t) (Theorem 2). @throws rcubic::invalid_argument for non-finite t or overflow.
-  [[nodiscard]] constexpr Vec3<S> V1(S t) const { return V1_jet(t)[0]; }
+  [[nodiscard]] constexpr Vec3<S> V1(S t) const {
+    return finite_or_throw(jet<1, 1>(t, "V1"), t)[0];
+  }
   /// V^2(t) (Theorem 3). @throws rcubic::invalid_argument for non-finite t or overflow.
-  [[nodiscard]] constexpr Vec3<S> V2(S t) const { return V2_jet(t)[0]; }
+  [[nodiscard]] constexpr Vec3<S> V2(S t) const {
+    return finite_or_throw(jet<2, 1>(t, "V2"), t)[0];
+  }
 
   /// V^1 and its derivatives of order 1..3 at t.
   [[nodiscard]] constexpr Vec3Jet<S> V1_jet(S t) const {
-    const S tau = checked_tau(t, "V1_jet");
-    const auto phi = detail::phi_table(tau, d_);
-    Vec3Jet<S> j;
-    for (int k = 0; k < 4; ++k)
-      j.d[k] = (k == 0 ? D_ : Vec3<S>{}) + y1(k, tau, phi);
-    return finite_or_throw(j, t);
+    return finite_or_throw(jet<1, 4>(t, "V1_jet"), t);
   }
 
   /// V^2 and its derivatives of order 1..3 at t (entirely closed form, eqs. 8-15).
   [[nodiscard]] constexpr Vec3Jet<S> V2_jet(S t) const {
-    const S tau = checked_tau(t, "V2_jet");
-    const auto phi = detail::phi_table(tau, d_);
-    Vec3Jet<S> j;
-    for (int k = 0; k < 4; ++k) {
-      j.d[k] = (k == 0 ? D_ : Vec3<S>{}) + y1(k, tau, phi) + S(0.5) * y2(k, tau, phi);
-    }
-    return finite_or_throw(j, t);
+    return finite_or_throw(jet<2, 4>(t, "V2_jet"), t);
   }
 
   /// The perturbation terms themselves: Y1 and Y2 with derivatives of order 0..4.
   [[nodiscard]] constexpr Vec3Jet<S, 5> Y1_jet(S t) const {
     const S tau = checked_tau(t, "Y1_jet");
-    const auto phi = detail::phi_table(tau, d_);
-    Vec3Jet<S, 5> j;
-    for (int k = 0; k < 5; ++k)
-      j.d[k] = y1(k, tau, phi);
-    return j;
+    const auto P = detail::phi_table(tau, d_);
+    const Terms w = terms(tau, P);
+    return Vec3Jet<S, 5>{
+        {lift(y1<0>(w)), lift(y1<1>(w)), lift(y1<2>(w)), lift(y1<3>(w)), lift(y1<4>(w))}};
   }
   [[nodiscard]] constexpr Vec3Jet<S, 5> Y2_jet(S t) const {
     const S tau = checked_tau(t, "Y2_jet");
-    const auto phi = detail::phi_table(tau, d_);
-    Vec3Jet<S, 5> j;
-    for (int k = 0; k < 5; ++k)
-      j.d[k] = y2(k, tau, phi);
-    return j;
+    const auto P = detail::phi_table(tau, d_);
+    const Terms w = terms(tau, P);
+    const Accelerations a = y2_accelerations<true>(w, P);
+    return Vec3Jet<S, 5>{
+        {lift(y2_low<0>(w, P)), lift(y2_low<1>(w, P)), lift(a.a2), lift(a.a3), lift(a.a4)}};
   }
 
   // --- Theorem 4 -----------------------------------------------------------------------------
@@ -227,9 +221,11 @@ class NearlyGeodesic {
     if (geodesic_) return geodesic_x(tau);
     require_beta("x");
     require_frame_at_t0();
-    const auto phi = detail::phi_table(tau, d_);
-    const Frame<S> f = frame_or_throw(tau, phi, t);
-    return rotate(f, phi);
+    const auto P = detail::phi_table(tau, d_);
+    const Frame<S> f = frame_or_throw(accelerations<false>(tau, P), t);
+    const SO3<S> r = rotate(f, P);
+    if (!isfinite(r.matrix())) throw_overflow(t);
+    return r;
   }
 
   /// x^(t), or std::nullopt where x(t) would throw.
@@ -238,10 +234,11 @@ class NearlyGeodesic {
     const S tau = t - t0_;
     if (geodesic_) return geodesic_x(tau);
     if (beta_zero_ || !frame_at_t0_) return std::nullopt;
-    const auto phi = detail::phi_table(tau, d_);
-    const auto f = try_frame_at(tau, phi);
+    const auto P = detail::phi_table(tau, d_);
+    const auto acc = accelerations<false>(tau, P);
+    const auto f = try_frame(acc.X1, acc.X2);
     if (!f) return std::nullopt;
-    const SO3<S> r = rotate(*f, phi);
+    const SO3<S> r = rotate(*f, P);
     if (!isfinite(r.matrix())) return std::nullopt;
     return r;
   }
@@ -254,10 +251,10 @@ class NearlyGeodesic {
     if (geodesic_) return V0_ + tau * dV0_ + (tau * tau / S(2)) * ddV0_;
     require_beta("x_angular_velocity");
     require_frame_at_t0();
-    const auto phi = detail::phi_table(tau, d_);
-    const Frame<S> f = frame_or_throw(tau, phi, t);
-    const Vec3<S> X3 = y1(4, tau, phi) + S(0.5) * y2(4, tau, phi);
-    const Vec3<S> w = frame_angular_velocity(f, X3, phase(phi, 1));
+    const auto P = detail::phi_table(tau, d_);
+    const auto acc = accelerations<true>(tau, P);
+    const Frame<S> f = frame_or_throw(acc, t);
+    const Vec3<S> w = frame_angular_velocity(f, acc.X3, phase(P, 1));
     if (!isfinite(w)) throw_overflow(t);
     return w;
   }
@@ -320,7 +317,7 @@ class NearlyGeodesic {
                            ": the approximant overflows");
   }
   template <int N>
-  constexpr Vec3Jet<S, N> finite_or_throw(const Vec3Jet<S, N>& j, S t) const {
+  constexpr const Vec3Jet<S, N>& finite_or_throw(const Vec3Jet<S, N>& j, S t) const {
     for (const auto& v : j.d) {
       if (!isfinite(v)) throw_overflow(t);
     }
@@ -341,102 +338,148 @@ class NearlyGeodesic {
     }
   }
 
-  /// Y1^{(k)}(tau) (Theorem 2): F0 part q^{(k)}, perpendicular part z^{(k)} with
-  /// z = y0 + tau y1 + Phi_2 y2, z' = y1 + Phi_1 y2, z'' = E y2, z''' = -i d E y2, ...
-  constexpr Vec3<S> y1(int k, S tau, const detail::PhiTable<S>& phi) const noexcept {
-    S f{};
-    C z{};
-    const C Ey2 = phi.P[0] * y2_;
-    switch (k) {
-      case 0:
-        f = c0_ + tau * (c1_ + tau * c2_);
-        z = y0_ + tau * y1_ + phi.P[2] * y2_;
-        break;
-      case 1:
-        f = c1_ + S(2) * c2_ * tau;
-        z = y1_ + phi.P[1] * y2_;
-        break;
-      case 2:
-        f = S(2) * c2_;
-        z = Ey2;
-        break;
-      case 3:
-        z = (-d_) * detail::times_i(Ey2);
-        break;
-      default:
-        z = (-d_ * d_) * Ey2;
-        break;
-    }
-    return f * F0_ + lift(z);
+  /// What every evaluation at tau shares, computed once per t.
+  struct Terms {
+    S tau{}, q{}, dq{};
+    std::array<S, 4> Q{};  ///< Q = I(q) and its derivatives Q' = q, Q'', Q'''
+    C Ey2{};               ///< E y2, the perpendicular part of Y1''
+    C z{}, dz{};           ///< the perpendicular parts of Y1 and Y1'
+  };
+
+  constexpr Terms terms(S tau, const detail::PhiTable<S>& P) const noexcept {
+    Terms w;
+    w.tau = tau;
+    w.q = c0_ + tau * (c1_ + tau * c2_);
+    w.dq = c1_ + S(2) * c2_ * tau;
+    w.Q = {tau * (c0_ + tau * (c1_ / S(2) + tau * c2_ / S(3))), w.q, w.dq, S(2) * c2_};
+    w.Ey2 = P.P[0] * y2_;
+    w.z = y0_ + tau * y1_ + P.P[2] * y2_;
+    w.dz = y1_ + P.P[1] * y2_;
+    return w;
   }
 
-  /// Y2^{(k)}(tau) (Theorem 3, eqs. 8-15 in Phi form; docs/approximants.md):
-  ///   f2^{(3-m)} = 2 Im(conj(y2) [(y0 + tau y1) conj(Phi_m) - m y1 conj(Phi_{m+1})])
-  ///              - 2 |y2|^2 (tau Im Phi_{m+1} - (m+1) Im Phi_{m+2}),          m = 0..3,
-  ///   v2^{(2-m)} = 4 c2 i (y0 Phi_{m+1} + y1 Phi_{m+2} + y2 (tau Phi_{m+2} - (m+2) Phi_{m+3}))
-  ///              - 2 i y2 sum_k (-1)^k binom(m+k-1, k) Q^{(k)} Phi_{m+k},      m = 0..2,
-  /// and v2''' = R_perp - i d v2'', v2'''' = R_perp' - i d v2''' from the ODE, with
-  /// R = 2 Y1'' x Y1, R_perp = 4 c2 i z - 2 q i E y2, R_F0 = 2 Im(conj(E y2) z).
-  constexpr Vec3<S> y2(int k, S tau, const detail::PhiTable<S>& phi) const noexcept {
-    const auto& P = phi.P;
-    const S q = c0_ + tau * (c1_ + tau * c2_);
-    const S dq = c1_ + S(2) * c2_ * tau;
-    const std::array<S, 4> Q{tau * (c0_ + tau * (c1_ / S(2) + tau * c2_ / S(3))), q, dq,
-                             S(2) * c2_};
-    const C Ey2 = P[0] * y2_;
-    const C z = y0_ + tau * y1_ + P[2] * y2_;
-    const C conj_Ey2 = detail::conj(Ey2);
-    const C y0_tau_y1 = y0_ + tau * y1_;
-
-    auto f2 = [&](int m) {  // f2^{(3-m)}
-      const C a = y0_tau_y1 * detail::conj(P[m]) - S(m) * (y1_ * detail::conj(P[m + 1]));
-      return S(2) * (detail::conj(y2_) * a).im -
-             S(2) * y2_norm2_ * (tau * P[m + 1].im - S(m + 1) * P[m + 2].im);
-    };
-    auto v2 = [&](int m) {  // v2^{(2-m)}
-      const C poly = y0_ * P[m + 1] + y1_ * P[m + 2] + y2_ * (tau * P[m + 2] - S(m + 2) * P[m + 3]);
-      C sum{};
-      S sign = S(1);
-      for (int kk = 0; kk <= 3; ++kk) {
-        const S binom = m == 0 ? (kk == 0 ? S(1) : S(0)) : (m == 1 ? S(1) : S(kk + 1));
-        sum = sum + (sign * binom * Q[static_cast<std::size_t>(kk)]) * P[m + kk];
-        sign = -sign;
-      }
-      return S(4) * c2_ * detail::times_i(poly) - S(2) * detail::times_i(y2_ * sum);
-    };
-    const C R_perp = S(4) * c2_ * detail::times_i(z) - S(2) * q * detail::times_i(Ey2);
-
+  /// A vector as f F0 + v, v in F0-perp (complex): sums are formed in this split form and
+  /// lifted to E^3 once.
+  struct Split {
     S f{};
     C v{};
-    switch (k) {
-      case 0:
-        f = f2(3);
-        v = v2(2);
-        break;
-      case 1:
-        f = f2(2);
-        v = v2(1);
-        break;
-      case 2:
-        f = f2(1);
-        v = v2(0);
-        break;
-      case 3:
-        f = S(2) * (conj_Ey2 * z).im;
-        v = R_perp - d_ * detail::times_i(v2(0));
-        break;
-      default: {
-        const C dz = y1_ + P[1] * y2_;
-        // f2'''' = 2 Im(conj((E y2)') z + conj(E y2) z'), (E y2)' = -i d E y2
-        f = S(2) * (detail::conj((-d_) * detail::times_i(Ey2)) * z + conj_Ey2 * dz).im;
-        const C dR_perp = S(4) * c2_ * detail::times_i(dz) - S(2) * dq * detail::times_i(Ey2) -
-                          S(2) * q * d_ * Ey2;
-        const C v3 = R_perp - d_ * detail::times_i(v2(0));
-        v = dR_perp - d_ * detail::times_i(v3);
-        break;
+    friend constexpr Split operator+(Split a, Split b) noexcept { return {a.f + b.f, a.v + b.v}; }
+    friend constexpr Split operator*(S s, Split a) noexcept { return {s * a.f, s * a.v}; }
+  };
+  constexpr Vec3<S> lift(const Split& a) const noexcept { return a.f * F0_ + lift(a.v); }
+
+  /// Y1^{(K)} (Theorem 2): F0 part q^{(K)}, perpendicular part z^{(K)} with
+  /// z = y0 + tau y1 + Phi_2 y2, z' = y1 + Phi_1 y2, z'' = E y2, z''' = -i d E y2, ...
+  template <int K>
+  constexpr Split y1(const Terms& w) const noexcept {
+    static_assert(K >= 0 && K <= 4);
+    if constexpr (K == 0) return {w.q, w.z};
+    if constexpr (K == 1) return {w.dq, w.dz};
+    if constexpr (K == 2) return {S(2) * c2_, w.Ey2};
+    if constexpr (K == 3) return {S(0), (-d_) * detail::times_i(w.Ey2)};
+    if constexpr (K == 4) return {S(0), (-d_ * d_) * w.Ey2};
+  }
+
+  /// f2^{(3-m)}, m = 0..3 (Theorem 3, eq. 8 in Phi form; docs/approximants.md):
+  ///   2 Im(conj(y2) [(y0 + tau y1) conj(Phi_m) - m y1 conj(Phi_{m+1})])
+  ///   - 2 |y2|^2 (tau Im Phi_{m+1} - (m+1) Im Phi_{m+2}).
+  constexpr S f2(int m, const Terms& w, const detail::PhiTable<S>& P) const noexcept {
+    const auto um = static_cast<std::size_t>(m);
+    const C a =
+        (y0_ + w.tau * y1_) * detail::conj(P.P[um]) - S(m) * (y1_ * detail::conj(P.P[um + 1]));
+    return S(2) * (detail::conj(y2_) * a).im -
+           S(2) * y2_norm2_ * (w.tau * P.P[um + 1].im - S(m + 1) * P.P[um + 2].im);
+  }
+
+  /// v2^{(2-m)}, m = 0..2 (Theorem 3, eq. 9 in Phi form):
+  ///   4 c2 i (y0 Phi_{m+1} + y1 Phi_{m+2} + y2 (tau Phi_{m+2} - (m+2) Phi_{m+3}))
+  ///   - 2 i y2 sum_k (-1)^k binom(m+k-1, k) Q^{(k)} Phi_{m+k}.
+  constexpr C v2(int m, const Terms& w, const detail::PhiTable<S>& P) const noexcept {
+    const auto um = static_cast<std::size_t>(m);
+    const auto& Ph = P.P;
+    const C poly =
+        y0_ * Ph[um + 1] + y1_ * Ph[um + 2] + y2_ * (w.tau * Ph[um + 2] - S(m + 2) * Ph[um + 3]);
+    C sum = w.Q[0] * Ph[um];
+    if (m > 0) {  // binom(m+k-1, k): 1 for m = 1, k + 1 for m = 2 (0 for m = 0 and k > 0)
+      const S b1 = m == 1 ? S(1) : S(2), b2 = m == 1 ? S(1) : S(3), b3 = m == 1 ? S(1) : S(4);
+      sum = sum - (b1 * w.Q[1]) * Ph[um + 1] + (b2 * w.Q[2]) * Ph[um + 2] -
+            (b3 * w.Q[3]) * Ph[um + 3];
+    }
+    return S(4) * c2_ * detail::times_i(poly) - S(2) * detail::times_i(y2_ * sum);
+  }
+
+  /// Y2 and Y2' (K = 0, 1).
+  template <int K>
+  constexpr Split y2_low(const Terms& w, const detail::PhiTable<S>& P) const noexcept {
+    static_assert(K == 0 || K == 1);
+    return {f2(3 - K, w, P), v2(2 - K, w, P)};
+  }
+
+  /// Orders 2, 3 and (if Fourth) 4 of a perturbation term, or of V^2.
+  struct Accelerations {
+    Split a2, a3, a4;
+  };
+
+  /// Y2'' (closed form), Y2''' and Y2'''' (from the ODE Y2''' = -D x Y2'' + R with
+  /// R = 2 Y1'' x Y1: R_F0 = 2 Im(conj(E y2) z), R_perp = 4 c2 i z - 2 q i E y2), sharing v2''.
+  template <bool Fourth>
+  constexpr Accelerations y2_accelerations(const Terms& w,
+                                           const detail::PhiTable<S>& P) const noexcept {
+    Accelerations a;
+    const C v2pp = v2(0, w, P);
+    const C conj_Ey2 = detail::conj(w.Ey2);
+    const C R_perp = S(4) * c2_ * detail::times_i(w.z) - S(2) * w.q * detail::times_i(w.Ey2);
+    const C v2ppp = R_perp - d_ * detail::times_i(v2pp);
+    a.a2 = {f2(1, w, P), v2pp};
+    a.a3 = {S(2) * (conj_Ey2 * w.z).im, v2ppp};
+    if constexpr (Fourth) {
+      // f2'''' = 2 Im(conj((E y2)') z + conj(E y2) z'), (E y2)' = -i d E y2
+      const S f4 = S(2) * (detail::conj((-d_) * detail::times_i(w.Ey2)) * w.z + conj_Ey2 * w.dz).im;
+      const C dR_perp = S(4) * c2_ * detail::times_i(w.dz) - S(2) * w.dq * detail::times_i(w.Ey2) -
+                        S(2) * w.q * d_ * w.Ey2;
+      a.a4 = {f4, dR_perp - d_ * detail::times_i(v2ppp)};
+    }
+    return a;
+  }
+
+  /// V^2'', V^2''' (and V^2'''' if Fourth) at tau: the X1, X2 (X3) of Theorem 4.
+  struct FrameInputs {
+    Vec3<S> X1, X2, X3;
+  };
+  template <bool Fourth>
+  constexpr FrameInputs accelerations(S tau, const detail::PhiTable<S>& P) const noexcept {
+    const Terms w = terms(tau, P);
+    const Accelerations a = y2_accelerations<Fourth>(w, P);
+    FrameInputs x;
+    x.X1 = lift(y1<2>(w) + S(0.5) * a.a2);
+    x.X2 = lift(y1<3>(w) + S(0.5) * a.a3);
+    if constexpr (Fourth) x.X3 = lift(y1<4>(w) + S(0.5) * a.a4);
+    return x;
+  }
+
+  /// V^Order (Order 1 or 2) with its first N - 1 derivatives, N <= 4.
+  template <int Order, int N>
+  constexpr Vec3Jet<S> jet(S t, const char* what) const {
+    static_assert((Order == 1 || Order == 2) && N >= 1 && N <= 4);
+    const S tau = checked_tau(t, what);
+    const auto P = detail::phi_table(tau, d_);
+    const Terms w = terms(tau, P);
+    Vec3Jet<S> j;
+    if constexpr (Order == 1) {
+      j.d[0] = D_ + lift(y1<0>(w));
+      if constexpr (N > 1) j.d[1] = lift(y1<1>(w));
+      if constexpr (N > 2) j.d[2] = lift(y1<2>(w));
+      if constexpr (N > 3) j.d[3] = lift(y1<3>(w));
+    } else {
+      j.d[0] = D_ + lift(y1<0>(w) + S(0.5) * y2_low<0>(w, P));
+      if constexpr (N > 1) j.d[1] = lift(y1<1>(w) + S(0.5) * y2_low<1>(w, P));
+      if constexpr (N > 2) {
+        const Accelerations a = y2_accelerations<false>(w, P);
+        j.d[2] = lift(y1<2>(w) + S(0.5) * a.a2);
+        if constexpr (N > 3) j.d[3] = lift(y1<3>(w) + S(0.5) * a.a3);
       }
     }
-    return f * F0_ + lift(v);
+    return j;
   }
 
   /// phi^ (order = 2) or phi^' (order = 1) from the table (see phi()).
@@ -446,15 +489,8 @@ class NearlyGeodesic {
     return phi_scale_ * (-y2_norm2_ * Pk.im + (phi_k_ * Pk1).re);
   }
 
-  constexpr std::optional<Frame<S>> try_frame_at(S tau,
-                                                 const detail::PhiTable<S>& phi) const noexcept {
-    const Vec3<S> X1 = y1(2, tau, phi) + S(0.5) * y2(2, tau, phi);
-    const Vec3<S> X2 = y1(3, tau, phi) + S(0.5) * y2(3, tau, phi);
-    return try_frame(X1, X2);
-  }
-
-  constexpr Frame<S> frame_or_throw(S tau, const detail::PhiTable<S>& phi, S t) const {
-    const auto f = try_frame_at(tau, phi);
+  constexpr Frame<S> frame_or_throw(const FrameInputs& acc, S t) const {
+    const auto f = try_frame(acc.X1, acc.X2);
     if (!f) {
       throw undefined_frame(
           "NearlyGeodesic::x: the frame S(V^2'', V^2''') of Theorem 4 is "
@@ -468,8 +504,7 @@ class NearlyGeodesic {
     const S ph = phase(phi, 2);
     S s{}, c{};
     detail::sincos(ph, s, c);
-    const Mat3<S> y = rotation_R(c, s) * f.matrix;
-    return x_offset_ * SO3<S>::from_orthonormal_unchecked(y);
+    return x_offset_ * SO3<S>::from_orthonormal_unchecked(rotated_frame(c, s, f));
   }
 
   constexpr SO3<S> geodesic_x(S tau) const noexcept {

@@ -27,10 +27,12 @@ constexpr Mat3<S> rotation_R(S cos_r, S sin_r) noexcept {
 /// derivative needs.
 template <class S>
 struct Frame {
-  Mat3<S> matrix;      ///< rows W1, W2, W3
-  Vec3<S> W1, W2, W3;  ///< the rows
+  Vec3<S> W1, W2, W3;  ///< the rows of S(X1, X2)
   S x1_norm{};         ///< |X1|
   S n{};               ///< |X2 - <X2, W3> W3|, the part of X2 orthogonal to X1
+
+  /// S(X1, X2) itself, with rows W1, W2, W3.
+  [[nodiscard]] constexpr Mat3<S> matrix() const noexcept { return Mat3<S>::from_rows(W1, W2, W3); }
 };
 
 /// Relative size below which X2's part orthogonal to X1 is treated as zero: the direction W1
@@ -45,19 +47,20 @@ constexpr S frame_tolerance() noexcept {
 template <class S>
 constexpr std::optional<Frame<S>> try_frame(const Vec3<S>& X1, const Vec3<S>& X2) noexcept {
   const S n1 = norm(X1);
-  const S n2 = norm(X2);
-  if (!(n1 > S(0)) || !(n2 > S(0)) || !detail::isfinite(n1) || !detail::isfinite(n2)) {
+  const S n2sq = squared_norm(X2);
+  if (!(n1 > S(0)) || !(n2sq > S(0)) || !detail::isfinite(n1) || !detail::isfinite(n2sq)) {
     return std::nullopt;
   }
   Frame<S> f;
   f.x1_norm = n1;
-  f.W3 = X1 / n1;
+  f.W3 = (S(1) / n1) * X1;
   const Vec3<S> N = X2 - dot(X2, f.W3) * f.W3;
-  f.n = norm(N);
-  if (!(f.n > frame_tolerance<S>() * n2)) return std::nullopt;
-  f.W1 = N / f.n;
+  const S nsq = squared_norm(N);
+  const S tol = frame_tolerance<S>();
+  if (!(nsq > tol * tol * n2sq)) return std::nullopt;
+  f.n = detail::sqrt(nsq);
+  f.W1 = (S(1) / f.n) * N;
   f.W2 = cross(f.W3, f.W1);
-  f.matrix = Mat3<S>::from_rows(f.W1, f.W2, f.W3);
   return f;
 }
 
@@ -73,6 +76,13 @@ constexpr Frame<S> frame(const Vec3<S>& X1, const Vec3<S>& X2) {
         ", |X2| = " + std::to_string(static_cast<double>(norm(X2))) + ")");
   }
   return *f;
+}
+
+/// R_r S for the frame f, with c = cos r and s = sin r (Definition 2 times Definition 3): only
+/// the first two rows mix.
+template <class S>
+constexpr Mat3<S> rotated_frame(S c, S s, const Frame<S>& f) noexcept {
+  return Mat3<S>::from_rows(c * f.W1 + s * f.W2, c * f.W2 - s * f.W1, f.W3);
 }
 
 /// Body angular velocity y^{-1} y' of y(t) = R_{phi(t)} S(W(t), W'(t)), where f = S(W, W')

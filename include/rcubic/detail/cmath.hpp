@@ -8,11 +8,14 @@
 /// time as an extension, but clang++ does not, hence this layer.
 ///
 /// Accuracy when constant-evaluated: a few ulps of double for |x| up to about 1e6 (sin, cos),
-/// which is what the `static_assert` tests need. Run-time accuracy is glibc's.
+/// which is what the `static_assert` tests need. At run time sqrt, sin, cos and atan2 are
+/// glibc's, except `sincos` for double, which is fast_sincos (about 1 ulp).
 
 #include <cmath>
 #include <limits>
 #include <type_traits>
+
+#include "fast_sincos.hpp"
 
 namespace rcubic::detail {
 
@@ -147,7 +150,8 @@ constexpr S cos(S x) noexcept {
   return std::cos(x);
 }
 
-/// Both sin(x) and cos(x); one call site so the compiler can fuse them into one sincos.
+/// Both sin(x) and cos(x). For double at run time this is fast_sincos (about 1 ulp, see
+/// fast_sincos.hpp); float and long double call std::sin and std::cos.
 template <class S>
 constexpr void sincos(S x, S& s, S& c) noexcept {
   if (std::is_constant_evaluated()) {
@@ -157,8 +161,12 @@ constexpr void sincos(S x, S& s, S& c) noexcept {
     c = static_cast<S>(cl);
     return;
   }
-  s = std::sin(x);
-  c = std::cos(x);
+  if constexpr (std::is_same_v<S, double>) {
+    fast_sincos(x, s, c);
+  } else {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
 }
 
 template <class S>

@@ -15,6 +15,7 @@
 /// Taylor series and the recurrence runs downward (error factor about |u|/(k+1) per step).
 
 #include <array>
+#include <cstddef>
 #include <limits>
 
 #include "cmath.hpp"
@@ -50,6 +51,48 @@ constexpr int phi_series_terms() noexcept {
   return j + 1;
 }
 
+/// Taylor coefficients of phi_5(z) = sum_j z^j / (j+5)!, split by parity of j and computed at
+/// compile time: even[m] = 1/(2m+5)!, odd[m] = 1/(2m+6)!.
+template <class S>
+struct PhiSeriesCoefficients {
+  static constexpr int n_even = (phi_series_terms<S>() + 2) / 2;
+  static constexpr int n_odd = (phi_series_terms<S>() + 1) / 2;
+  std::array<S, n_even> even{};
+  std::array<S, n_odd> odd{};
+};
+
+template <class S>
+constexpr PhiSeriesCoefficients<S> make_phi_series_coefficients() noexcept {
+  PhiSeriesCoefficients<S> c;
+  long double f = 1.0L / 120.0L;  // 1/5!
+  for (int j = 0; j < 2 * (c.n_even + c.n_odd); ++j) {
+    if (j % 2 == 0 && j / 2 < c.n_even) c.even[static_cast<std::size_t>(j / 2)] = static_cast<S>(f);
+    if (j % 2 == 1 && j / 2 < c.n_odd) c.odd[static_cast<std::size_t>(j / 2)] = static_cast<S>(f);
+    f /= static_cast<long double>(j + 6);
+  }
+  return c;
+}
+
+template <class S>
+inline constexpr PhiSeriesCoefficients<S> kPhiSeriesCoefficients =
+    make_phi_series_coefficients<S>();
+
+/// c[0] + c[1] w + ... + c[N-1] w^{N-1} as P0(w^2) + w P1(w^2): two independent Horner chains
+/// of half the length, which halves the latency of the dependent multiply-adds.
+template <class S, std::size_t N>
+constexpr S polynomial(const std::array<S, N>& c, S w) noexcept {
+  const S w2 = w * w;
+  constexpr std::size_t last_even = (N - 1) / 2 * 2, last_odd = N >= 2 ? (N - 2) / 2 * 2 + 1 : 0;
+  S even = c[last_even];
+  for (std::size_t j = last_even; j >= 2; j -= 2)
+    even = even * w2 + c[j - 2];
+  if constexpr (N < 2) return even;
+  S odd = c[last_odd];
+  for (std::size_t j = last_odd; j >= 3; j -= 2)
+    odd = odd * w2 + c[j - 2];
+  return even + w * odd;
+}
+
 /// The table Phi_0..Phi_5 at tau for frequency d (any signs; u = d tau).
 template <class S>
 constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
@@ -63,10 +106,12 @@ constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
   t.sin_u = S(2) * sh * ch;
   t.P[0] = Complex<S>{t.cos_u, -t.sin_u};  // e^{-iu}
   // tau^k / k!
+  constexpr std::array<S, kPhiMax + 1> inv{S(1),        S(1),        S(1) / S(2),
+                                           S(1) / S(3), S(1) / S(4), S(1) / S(5)};
   std::array<S, kPhiMax + 1> pow_fact{};
   pow_fact[0] = S(1);
   for (int k = 1; k <= kPhiMax; ++k)
-    pow_fact[k] = pow_fact[k - 1] * tau / S(k);
+    pow_fact[k] = pow_fact[k - 1] * tau * inv[k];
 
   if (abs(u) >= kPhiSeriesSwitch<S>) {
     // Phi_{k+1} = i (Phi_k - tau^k / k!) / d
@@ -79,25 +124,17 @@ constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
     return t;
   }
   // phi_5(-iu) = sum_j (-iu)^j / (j+5)!: the even j give the real part, the odd j the
-  // imaginary part; both are polynomials in w = u^2, summed by Horner from the small end.
-  constexpr int n = phi_series_terms<S>();
-  const S w = u * u;
-  S re = 0, im = 0;
-  for (int j = n + (n % 2); j >= 0; j -= 2) {
-    // coefficient of (-iu)^j / (j+5)! with j even: (-1)^{j/2} u^j / (j+5)!
-    S c = S(1);
-    for (int m = 1; m <= j + kPhiMax; ++m)
-      c /= S(m);
-    re = re * (-w) + c;
-  }
-  for (int j = n + 1 - (n % 2); j >= 1; j -= 2) {
-    S c = S(1);
-    for (int m = 1; m <= j + kPhiMax; ++m)
-      c /= S(m);
-    im = im * (-w) + c;  // (-iu)^j for odd j = -i (-1)^{(j-1)/2} u^j
-  }
-  im = -u * im;
-  t.P[kPhiMax] = pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};  // tau^5 phi_5
+  // imaginary part; both are polynomials in w = -u^2, summed by Horner.
+  constexpr const auto& c = kPhiSeriesCoefficients<S>;
+  const S w = -(u * u);
+  S re = c.even[c.n_even - 1], im = c.odd[c.n_odd - 1];
+  for (int j = c.n_even - 2; j >= 0; --j)
+    re = re * w + c.even[j];
+  for (int j = c.n_odd - 2; j >= 0; --j)
+    im = im * w + c.odd[j];
+  im = -u * im;  // (-iu)^{2m+1} = -i u (-u^2)^m
+  t.P[kPhiMax] =
+      pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};  // tau^5 phi_5 = 5! (tau^5/5!) phi_5
   // Phi_k = tau^k / k! - i d Phi_{k+1}, downward to k = 1; Phi_0 stays the exact e^{-iu}.
   for (int k = kPhiMax - 1; k >= 1; --k) {
     t.P[k] = Complex<S>{pow_fact[k], S(0)} - d * times_i(t.P[k + 1]);
