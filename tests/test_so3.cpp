@@ -7,6 +7,7 @@
 #include <rcubic/eigen.hpp>
 #include <rcubic/so3.hpp>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
 
 #include "support/random.hpp"
 
@@ -95,6 +96,37 @@ TEMPLATE_TEST_CASE("exp and log on both sides of the small-angle switch", "[so3]
   CHECK(SO3<TestType>::exp(Vec3<TestType>{}).log() == Vec3<TestType>{});
   const Vec3<TestType> tiny{std::numeric_limits<TestType>::denorm_min(), 0, 0};
   CHECK(rcubic::isfinite(SO3<TestType>::exp(tiny).log()));
+}
+
+TEMPLATE_TEST_CASE(
+    "exp_minus_identity is accurate relative to |omega|, on both sides of the switch",
+    "[so3][series]", float, double, long double) {
+  using S = TestType;
+  // Independent reference: the power series sum_{k>=1} W^k / k! in long double, which has no
+  // cancellation against I (unlike exp(W) - I), so it is relatively accurate for tiny theta.
+  const auto reference = [](const Vec3<S>& w) {
+    const Mat3<long double> h = rcubic::hat(Vec3<long double>::cast(w));
+    Mat3<long double> term = h, sum = h;
+    for (int k = 2; k < 40; ++k) {
+      term = (1.0L / k) * (term * h);
+      sum += term;
+    }
+    return sum;
+  };
+  const S s = SO3<S>::small_angle();
+  const Vec3<S> axis = Vec3<S>{2, -1, 2} / S(3);
+  std::vector<Vec3<S>> cases;
+  for (S f : {S(1e-6), S(0.5), S(0.999), S(1.001), S(2), S(20)})
+    cases.push_back((f * s) * axis);
+  rcubic::test::Random rng(14);
+  for (int i = 0; i < 100; ++i)
+    cases.push_back(rng.vec_with_norm<S>(1e-5, 3.1));
+  for (const auto& w : cases) {
+    const S theta = rcubic::norm(w);
+    INFO("theta = " << static_cast<double>(theta));
+    const Mat3<long double> got = Mat3<long double>::cast(SO3<S>::exp_minus_identity(w));
+    CHECK(static_cast<S>(max_abs_diff(got, reference(w))) <= 8 * eps<S>() * theta);
+  }
 }
 
 TEMPLATE_TEST_CASE("log on both sides of the near-pi switch and at pi", "[so3][series]", float,

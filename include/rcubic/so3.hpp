@@ -91,20 +91,21 @@ class SO3 {
 
   /// The group exponential exp(hat(omega)): rotation by |omega| about omega (Rodrigues).
   static constexpr SO3 exp(const Vec3<S>& omega) noexcept {
-    const S theta2 = squared_norm(omega);
-    const S theta = detail::sqrt(theta2);
-    S a = 0, b = 0;  // R = I + a W + b W^2 with a = sin(theta)/theta, b = (1 - cos theta)/theta^2
-    if (theta < small_angle()) {
-      a = S(1) - theta2 / S(6);
-      b = S(1) / S(2) - theta2 / S(24);
-    } else {
-      S sh = 0, ch = 0;
-      detail::sincos(theta / S(2), sh, ch);
-      a = S(2) * sh * ch / theta;
-      b = S(2) * sh * sh / theta2;  // 2 sin^2(theta/2) avoids the cancellation in 1 - cos
-    }
+    S a = 0, b = 0;
+    rodrigues_coefficients(omega, a, b);
     const Mat3<S> w = hat(omega);
     return SO3(Mat3<S>::identity() + a * w + b * (w * w));
+  }
+
+  /// exp(hat(omega)) - I, without forming the identity: its entries are O(|omega|) with
+  /// relative accuracy of a few ulps, so that x + x * exp_minus_identity(omega) updates a
+  /// rotation x by a small increment without the rounding of I + (small) in every step (the
+  /// geometric integrator composes 1e4+ such increments, rcubic/geometric.hpp).
+  static constexpr Mat3<S> exp_minus_identity(const Vec3<S>& omega) noexcept {
+    S a = 0, b = 0;
+    rodrigues_coefficients(omega, a, b);
+    const Mat3<S> w = hat(omega);
+    return a * w + b * (w * w);
   }
 
   /// The principal logarithm: omega with |omega| in [0, pi] and exp(omega) = *this.
@@ -193,6 +194,21 @@ class SO3 {
 
  private:
   constexpr explicit SO3(const Mat3<S>& m) noexcept : m_(m) {}
+
+  /// exp(hat(omega)) = I + a W + b W^2 with a = sin(theta)/theta, b = (1 - cos theta)/theta^2.
+  static constexpr void rodrigues_coefficients(const Vec3<S>& omega, S& a, S& b) noexcept {
+    const S theta2 = squared_norm(omega);
+    const S theta = detail::sqrt(theta2);
+    if (theta < small_angle()) {
+      a = S(1) - theta2 / S(6);
+      b = S(1) / S(2) - theta2 / S(24);
+    } else {
+      S sh = 0, ch = 0;
+      detail::sincos(theta / S(2), sh, ch);
+      a = S(2) * sh * ch / theta;
+      b = S(2) * sh * sh / theta2;  // 2 sin^2(theta/2) avoids the cancellation in 1 - cos
+    }
+  }
   Mat3<S> m_;
 };
 
