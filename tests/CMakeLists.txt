@@ -22,6 +22,12 @@ endfunction()
 rcubic_add_test(test_cmath SOURCES test_cmath.cpp)
 rcubic_add_test(test_so3 SOURCES test_so3.cpp)
 rcubic_add_test(test_lie_quadratic SOURCES test_lie_quadratic.cpp)
+# The geometric integrator needs no SUNDIALS; with rcubic::cvode it is also compared to CVODE.
+if(RCUBIC_WITH_CVODE)
+  rcubic_add_test(test_geometric SOURCES test_geometric.cpp CVODE)
+else()
+  rcubic_add_test(test_geometric SOURCES test_geometric.cpp)
+endif()
 if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_cvode SOURCES test_cvode.cpp CVODE)
 

@@ -80,6 +80,48 @@ class solver_error : public error {
   double t_reached_;
 };
 
+/// Why the geometric integrator (rcubic/geometric.hpp) stopped short of an output time.
+enum class IntegrationFailure {
+  non_finite_state,     ///< V, V', V'' or x became inf or NaN (data too large for the scalar)
+  too_many_steps,       ///< more than `max_steps` steps between two consecutive output times
+  step_size_underflow,  ///< the adaptive step fell below 16 eps |t|: tolerance unattainable
+};
+
+/// The geometric integrator failed. Carries the reason and the last time reached.
+class integration_error : public error {
+ public:
+  integration_error(IntegrationFailure failure, double t_reached, const std::string& detail)
+      : error(make_message(failure, t_reached, detail)), failure_(failure), t_reached_(t_reached) {}
+
+  [[nodiscard]] IntegrationFailure failure() const noexcept { return failure_; }
+  /// The last time the integrator reached with a finite state.
+  [[nodiscard]] double t_reached() const noexcept { return t_reached_; }
+
+  static const char* failure_name(IntegrationFailure f) noexcept {
+    switch (f) {
+      case IntegrationFailure::non_finite_state:
+        return "non-finite state";
+      case IntegrationFailure::too_many_steps:
+        return "too many steps";
+      case IntegrationFailure::step_size_underflow:
+        return "step size underflow";
+    }
+    return "unknown failure";
+  }
+
+ private:
+  static std::string make_message(IntegrationFailure f, double t, const std::string& detail) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "geometric integrator failed (" << failure_name(f) << ") at t = " << t;
+    if (!detail.empty()) os << ": " << detail;
+    return os.str();
+  }
+
+  IntegrationFailure failure_;
+  double t_reached_;
+};
+
 namespace detail {
 
 /// Formats "name = value" with full precision, for error messages.

@@ -1,9 +1,11 @@
 #pragma once
 /// @file rcubic.hpp
-/// Umbrella header: everything rcubic offers. The CVODE integrator is included when the
-/// translation unit links `rcubic::cvode` (which defines RCUBIC_WITH_CVODE).
+/// Umbrella header: everything rcubic offers. The geometric integrator needs nothing but the
+/// core; the CVODE integrator is included when the translation unit links `rcubic::cvode`
+/// (which defines RCUBIC_WITH_CVODE).
 
 #include "error.hpp"
+#include "geometric.hpp"
 #include "lie_quadratic.hpp"
 #include "mat3.hpp"
 #include "so3.hpp"

@@ -1,0 +1,387 @@
+#pragma once
+/// @file geometric.hpp
+/// Numerical Riemannian cubics without SUNDIALS: a geometric (Lie-group) integrator for the
+/// Lie quadratic V''' = V'' x V (eq. 3) together with x' = x hat(V) (left trivialisation).
+///
+/// Method: Runge-Kutta-Munthe-Kaas of order 4 (classical RK4 tableau, dexp^{-1} correction for
+/// the SO(3) part; see detail/rkmk4.hpp). It was chosen over fourth-order Magnus with Gauss
+/// points because V is not known in advance: it is itself the solution of eq. (3), and RK4's
+/// stages produce V exactly at the nodes RKMK4 needs (0, h/2, h/2, h), whereas Magnus would need
+/// V at the Gauss points c = 1/2 -+ sqrt(3)/6, i.e. a second integrator or an interpolant of
+/// matching order for V. The vector part (V, V', V'') uses the same RK4 stages.
+///
+/// x is advanced only by right multiplication with rotations, x <- x exp(Omega), so it stays on
+/// SO(3) to rounding and is never projected. The update is formed as x + x (exp(Omega) - I)
+/// (SO3::exp_minus_identity): forming I + (small) and multiplying would commit the same
+/// rounding error in nearly every step (Omega hardly changes from step to step), and the drift
+/// ||x^T x - I||_F would grow linearly (about 2000 eps after 1e4 float steps); this way it grows
+/// like a random walk, about 50 eps after 1e4 steps in every precision. Templated on the scalar
+/// S (float, double, long double); the stepping loops allocate nothing.
+///
+/// Two drivers, both hitting every output time exactly (no interpolation):
+///  - `solve_geometric_fixed`: a given number of steps per unit time;
+///  - `solve_geometric_adaptive`: step-size control on an embedded third-order estimate.
+/// Both are pure functions of their arguments: safe to call from several threads at once.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "detail/rkmk4.hpp"
+#include "error.hpp"
+#include "lie_quadratic.hpp"
+#include "so3.hpp"
+
+namespace rcubic {
+
+/// The solution at one output time.
+template <class S>
+struct GeometricSample {
+  S t = 0;
+  Vec3<S> V, dV, ddV, dddV;  ///< V''' = V'' x V (eq. 3)
+  SO3<S> x;                  ///< on SO(3) to rounding, never projected
+};
+
+struct GeometricStats {
+  long steps = 0;           ///< accepted steps
+  long rejected_steps = 0;  ///< steps rejected by the error test (adaptive driver only)
+  long rhs_evals = 0;       ///< evaluations of f(V, V', V'') = (V', V'', V'' x V)
+};
+
+template <class S>
+struct GeometricSolution {
+  std::vector<GeometricSample<S>> samples;  ///< one per output time, in the same order
+  GeometricStats stats;
+};
+
+/// Options of `solve_geometric_fixed`.
+template <class S>
+struct FixedStepOptions {
+  /// N > 0, finite. The interval between two consecutive output times (t0 before the first),
+  /// of length L, is cut into ceil(N L) >= 1 equal steps: h <= 1/N (up to the rounding of the
+  /// times), and every output time is the end of a step.
+  S steps_per_unit = S(100);
+  /// Most steps in one such interval, > 0 (checked for every interval before integrating).
+  long max_steps = 10'000'000;
+};
+
+/// Options of `solve_geometric_adaptive`. The tolerances bound the estimated LOCAL error of
+/// every step (as in CVODE): a step is accepted when
+///   |e_i| <= atol + rtol * max(|y_i(t)|, |y_i(t + h)|)  for each of the 9 components of
+///            (V, V', V''), and
+///   |e_Omega| <= atol + rtol                            for the rotation, where |e_Omega| is
+///            the estimated error of the step's rotation angle in rad (x has entries of size
+///            1, so rtol acts as a relative tolerance on it).
+/// The global error is typically a small multiple of the tolerance over intervals of order 1
+/// to 10 (tests/test_geometric.cpp measures it); tolerances near the rounding level of S
+/// cannot be met globally.
+template <class S>
+struct AdaptiveOptions {
+  /// Relative tolerance, finite and >= epsilon of S.
+  S rtol = std::max(S(1e-10), S(1000) * std::numeric_limits<S>::epsilon());
+  /// Absolute tolerance, finite and > 0.
+  S atol = std::max(S(1e-14), std::numeric_limits<S>::epsilon());
+  /// Most step attempts (accepted and rejected) between two consecutive output times, > 0.
+  long max_steps = 100000;
+  /// First trial step, finite and >= 0; 0 chooses it from the data (Hairer, Norsett, Wanner,
+  /// Solving ODEs I, sec. II.4). Raised to 32 eps max(|t0|, |t1|) if smaller.
+  S initial_step = 0;
+};
+
+namespace detail {
+
+template <class S>
+void validate_output_times(const char* who, S t0, std::span<const S> times) {
+  if (times.empty()) throw invalid_argument(std::string(who) + ": no output times given");
+  S prev = t0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const S t = times[i];
+    const std::string name = "times[" + std::to_string(i) + "]";
+    if (!detail::isfinite(t)) {
+      throw invalid_argument(std::string(who) + ": non-finite " + describe(name.c_str(), t));
+    }
+    if (t < t0) {
+      throw invalid_argument(std::string(who) + ": " + describe(name.c_str(), t) + " is before " +
+                             describe("t0", t0));
+    }
+    if (i > 0 && !(t > prev)) {
+      throw invalid_argument(std::string(who) + ": times are not strictly increasing at " +
+                             describe(name.c_str(), t));
+    }
+    prev = t;
+  }
+}
+
+template <class S>
+bool isfinite(const Jet<S>& y) noexcept {
+  return rcubic::isfinite(y.V) && rcubic::isfinite(y.dV) && rcubic::isfinite(y.ddV);
+}
+
+template <class S>
+GeometricSample<S> make_geometric_sample(S t, const Jet<S>& y, const Mat3<S>& x) noexcept {
+  return GeometricSample<S>{t,
+                            y.V,
+                            y.dV,
+                            y.ddV,
+                            LieQuadratic<S>::third_derivative(y.V, y.ddV),
+                            SO3<S>::from_orthonormal_unchecked(x)};
+}
+
+/// x <- x exp(omega), as x + x (exp(omega) - I) (see the file comment).
+template <class S>
+void rotate_right(Mat3<S>& x, const Vec3<S>& omega) noexcept {
+  x += x * SO3<S>::exp_minus_identity(omega);
+}
+
+/// The number of equal steps for the interval [a, b] at `per_unit` steps per unit time:
+/// ceil(per_unit (b - a)), at least 1, up to the rounding of the times. Grids like 0:0.1:25 put
+/// an error of a few ulps of |b| into b - a, so 4 eps max(|a|, |b|) + 16 eps (b - a) is taken
+/// off first; otherwise an interval meant to be 1/N long would get two steps.
+template <class S>
+long fixed_step_count(S a, S b, S per_unit, long max_steps) {
+  constexpr S eps = std::numeric_limits<S>::epsilon();
+  const S length = b - a;
+  const S raw = length * per_unit;
+  // 2^62 keeps the conversion to long defined whatever max_steps is.
+  if (!(raw <= std::min(static_cast<S>(max_steps), S(4.6e18)))) {
+    throw integration_error(IntegrationFailure::too_many_steps, static_cast<double>(a),
+                            describe("interval length", length) + " needs " +
+                                describe("steps", raw) + " > " +
+                                describe("FixedStepOptions::max_steps", max_steps));
+  }
+  const S slack =
+      per_unit * (S(4) * eps * std::max(detail::abs(a), detail::abs(b)) + S(16) * eps * length);
+  const S n = std::ceil(raw - slack);
+  return n < S(1) ? 1L : static_cast<long>(n);
+}
+
+/// The scaled max-norm of the embedded error estimate (see AdaptiveOptions).
+template <class S>
+S scaled_error(const Jet<S>& y0, const Rkmk4Step<S>& st, S rtol, S atol) noexcept {
+  S err = norm(st.omega_err) / (atol + rtol);
+  const Vec3<S>* from[3] = {&y0.V, &y0.dV, &y0.ddV};
+  const Vec3<S>* to[3] = {&st.y.V, &st.y.dV, &st.y.ddV};
+  const Vec3<S>* e[3] = {&st.y_error.V, &st.y_error.dV, &st.y_error.ddV};
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      const S a = detail::abs((*from[k])[i]), b = detail::abs((*to[k])[i]);
+      const S ei = detail::abs((*e[k])[i]) / (atol + rtol * (a > b ? a : b));
+      if (ei > err || ei != ei) err = ei;  // keeps a NaN once seen
+    }
+  }
+  return err;
+}
+
+/// A first trial step from the data (Hairer, Norsett, Wanner I, sec. II.4), with max-norms so
+/// that no square can overflow. The rotation counts as a component of size 1 moving at |V|.
+template <class S>
+S initial_step(const Jet<S>& y0, const Jet<S>& f0, S rtol, S atol) noexcept {
+  const S rot_scale = atol + rtol;
+  const auto scaled = [rtol, atol](const Jet<S>& v, const Jet<S>& ref) {
+    S m = 0;
+    for (const auto& [a, r] :
+         {std::pair{&v.V, &ref.V}, std::pair{&v.dV, &ref.dV}, std::pair{&v.ddV, &ref.ddV}}) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        const S s = detail::abs((*a)[i]) / (atol + rtol * detail::abs((*r)[i]));
+        if (s > m) m = s;
+      }
+    }
+    return m;
+  };
+  const S d0 = std::max(scaled(y0, y0), S(1) / rot_scale);
+  const S d1 = std::max(scaled(f0, y0), norm(y0.V) / rot_scale);
+  const S h0 = (d0 < S(1e-5) || d1 < S(1e-5)) ? S(1e-6) : S(0.01) * d0 / d1;
+  const Jet<S> f1 = cubic_rhs(axpy(y0, h0, f0));
+  const Jet<S> df{f1.V - f0.V, f1.dV - f0.dV, f1.ddV - f0.ddV};
+  // |x''| = |x (hat(V)^2 + hat(V'))| <= |V|^2 + |V'|.
+  const S d2 = std::max(scaled(df, y0) / h0, (squared_norm(y0.V) + norm(y0.dV)) / rot_scale);
+  const S dmax = std::max(d1, d2);
+  const S h1 =
+      dmax <= S(1e-15) ? std::max(S(1e-6), h0 * S(1e-3)) : std::pow(S(0.01) / dmax, S(1) / S(5));
+  return std::min(S(100) * h0, h1);
+}
+
+[[noreturn]] inline void throw_non_finite_state(double t) {
+  throw integration_error(IntegrationFailure::non_finite_state, t,
+                          "V, V', V'' or x is no longer finite (data too large for the scalar "
+                          "type?)");
+}
+
+}  // namespace detail
+
+/// Integrates from (t0 = lq.t0(), x0) with a fixed number of RKMK4 steps per unit time and
+/// returns V, V', V'', V''' and x at every time in `times` (finite, >= t0, strictly
+/// increasing; a time equal to t0 returns the initial data). Four evaluations of eq. (3) per
+/// step; global error O(h^4).
+/// @throws rcubic::invalid_argument for bad `times` or options (the message names them).
+/// @throws rcubic::integration_error with `too_many_steps` (before integrating) if an interval
+///         needs more than `options.max_steps` steps, or `non_finite_state` if the solution
+///         overflows.
+template <class S>
+GeometricSolution<S> solve_geometric_fixed(
+    const LieQuadratic<S>& lq, const SO3<S>& x0, std::type_identity_t<std::span<const S>> times,
+    const FixedStepOptions<std::type_identity_t<S>>& options = {}) {
+  const char* who = "solve_geometric_fixed";
+  if (!(options.steps_per_unit > S(0)) || !detail::isfinite(options.steps_per_unit)) {
+    throw invalid_argument(
+        std::string(who) + ": " +
+        detail::describe("FixedStepOptions::steps_per_unit (must be > 0)", options.steps_per_unit));
+  }
+  if (options.max_steps <= 0) {
+    throw invalid_argument(
+        std::string(who) + ": " +
+        detail::describe("FixedStepOptions::max_steps (must be > 0)", options.max_steps));
+  }
+  detail::validate_output_times(who, lq.t0(), times);
+  S from = lq.t0();
+  for (const S tout : times) {  // every step count is checked before any work is done
+    if (tout > from) {
+      (void)detail::fixed_step_count(from, tout, options.steps_per_unit, options.max_steps);
+    }
+    from = tout;
+  }
+
+  GeometricSolution<S> out;
+  out.samples.reserve(times.size());
+  detail::Jet<S> y{lq.V0(), lq.dV0(), lq.ddV0()};
+  Mat3<S> x = x0.matrix();
+  S t = lq.t0();
+  for (const S tout : times) {
+    if (tout > t) {
+      const long m = detail::fixed_step_count(t, tout, options.steps_per_unit, options.max_steps);
+      const S start = t;
+      const S h_nominal = (tout - start) / static_cast<S>(m);
+      for (long j = 1; j <= m; ++j) {
+        const S t_next = j == m ? tout : start + static_cast<S>(j) * h_nominal;
+        const auto st = detail::rkmk4_step<false>(y, detail::cubic_rhs(y), t_next - t);
+        if (!detail::isfinite(st.y) || !isfinite(st.omega)) {
+          detail::throw_non_finite_state(static_cast<double>(t));
+        }
+        y = st.y;
+        detail::rotate_right(x, st.omega);
+        t = t_next;
+      }
+      out.stats.steps += m;
+      out.stats.rhs_evals += 4 * m;
+    }
+    out.samples.push_back(detail::make_geometric_sample(tout, y, x));
+  }
+  return out;
+}
+
+/// Integrates like `solve_geometric_fixed`, but chooses each step from the embedded error
+/// estimate so that the local error meets `options.rtol` and `options.atol` (see
+/// AdaptiveOptions for their exact meaning). Steps are shortened to end exactly at every
+/// output time. Four evaluations of eq. (3) per attempted step (the last stage is reused).
+/// @throws rcubic::invalid_argument for bad `times` or options (the message names them).
+/// @throws rcubic::integration_error with `too_many_steps` (more than `options.max_steps`
+///         attempts between two output times), `step_size_underflow` (the step the tolerance
+///         needs is below 16 eps |t|), or `non_finite_state`; `t_reached()` is the last time
+///         reached.
+template <class S>
+GeometricSolution<S> solve_geometric_adaptive(
+    const LieQuadratic<S>& lq, const SO3<S>& x0, std::type_identity_t<std::span<const S>> times,
+    const AdaptiveOptions<std::type_identity_t<S>>& options = {}) {
+  const char* who = "solve_geometric_adaptive";
+  constexpr S eps = std::numeric_limits<S>::epsilon();
+  const auto bad = [who](const char* what, auto value) {
+    throw invalid_argument(std::string(who) + ": " + detail::describe(what, value));
+  };
+  if (!(options.rtol >= eps) || !detail::isfinite(options.rtol)) {
+    bad("AdaptiveOptions::rtol (must be finite and >= epsilon of the scalar type)", options.rtol);
+  }
+  if (!(options.atol > S(0)) || !detail::isfinite(options.atol)) {
+    bad("AdaptiveOptions::atol (must be finite and > 0)", options.atol);
+  }
+  if (options.max_steps <= 0) bad("AdaptiveOptions::max_steps (must be > 0)", options.max_steps);
+  if (!(options.initial_step >= S(0)) || !detail::isfinite(options.initial_step)) {
+    bad("AdaptiveOptions::initial_step (must be finite and >= 0)", options.initial_step);
+  }
+  detail::validate_output_times(who, lq.t0(), times);
+
+  // Hairer's controller for an embedded pair of orders 4(3): h_new = h * 0.9 err^(-1/4),
+  // clamped to [0.2, 5] (no growth right after a rejection).
+  const S safety = S(0.9), shrink_limit = S(0.2), grow_limit = S(5);
+  const auto factor = [&](S err, S limit) {
+    if (!(err > S(0))) return limit;
+    return std::min(limit, std::max(shrink_limit, safety * std::pow(err, S(-1) / S(4))));
+  };
+
+  GeometricSolution<S> out;
+  out.samples.reserve(times.size());
+  detail::Jet<S> y{lq.V0(), lq.dV0(), lq.ddV0()};
+  Mat3<S> x = x0.matrix();
+  S t = lq.t0();
+  detail::Jet<S> k1 = detail::cubic_rhs(y);
+  out.stats.rhs_evals = 1;
+  if (!detail::isfinite(k1)) detail::throw_non_finite_state(static_cast<double>(t));
+  // Below this a step no longer moves t by many ulps (and t + h would misstate the step).
+  const auto min_step = [&](S tout) {
+    return S(16) * eps * std::max(detail::abs(t), detail::abs(tout));
+  };
+  S h = options.initial_step;
+  bool first = true, rejected_last = false;
+
+  for (const S tout : times) {
+    long attempts = 0;
+    while (t < tout) {
+      if (first) {
+        if (h == S(0)) {
+          h = detail::initial_step(y, k1, options.rtol, options.atol);
+          out.stats.rhs_evals += 1;
+        }
+        h = std::max(h, S(2) * min_step(tout));
+        first = false;
+      }
+      if (++attempts > options.max_steps) {
+        throw integration_error(IntegrationFailure::too_many_steps, static_cast<double>(t),
+                                detail::describe("AdaptiveOptions::max_steps", options.max_steps) +
+                                    " attempts before " + detail::describe("t", tout));
+      }
+      // Shorten the step to land on tout; split a remainder shorter than two steps in two
+      // halves rather than leave a sliver. hs is the step the time grid really takes.
+      const S remaining = tout - t;
+      const bool lands = h >= remaining;
+      const S t_new = lands ? tout : t + (S(2) * h > remaining ? remaining / S(2) : h);
+      const S hs = t_new - t;
+
+      const auto st = detail::rkmk4_step<true>(y, k1, hs);
+      out.stats.rhs_evals += 4;
+      const S err = detail::scaled_error(y, st, options.rtol, options.atol);
+      if (!detail::isfinite(st.y) || !isfinite(st.omega) || !detail::isfinite(st.f_end) ||
+          !detail::isfinite(err)) {
+        detail::throw_non_finite_state(static_cast<double>(t));
+      }
+      if (err <= S(1)) {
+        y = st.y;
+        k1 = st.f_end;
+        detail::rotate_right(x, st.omega);
+        t = t_new;
+        ++out.stats.steps;
+        // A step shortened for an output time says nothing against the longer proposal.
+        h = std::max(hs * factor(err, rejected_last ? S(1) : grow_limit), hs < h ? h : S(0));
+        rejected_last = false;
+      } else {
+        ++out.stats.rejected_steps;
+        h = hs * factor(err, S(1));
+        rejected_last = true;
+        if (!(h > min_step(tout))) {
+          throw integration_error(IntegrationFailure::step_size_underflow, static_cast<double>(t),
+                                  detail::describe("step", h) + " needed for " +
+                                      detail::describe("rtol", options.rtol) + ", " +
+                                      detail::describe("atol", options.atol));
+        }
+      }
+    }
+    out.samples.push_back(detail::make_geometric_sample(tout, y, x));
+  }
+  return out;
+}
+
+}  // namespace rcubic
