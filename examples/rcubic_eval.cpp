@@ -2,15 +2,20 @@
 //
 //   rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]
 //               [--x0 r11,r12,r13,r21,...,r33] --times LIST [--rtol R] [--atol A]
+//   rcubic-eval --method geometric ... [--steps N]
 //
 // On any bad input or failure: exit status 2, one line on stderr starting "rcubic-eval:",
 // nothing on stdout (the table is built in memory and printed only when complete).
+#include <charconv>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <rcubic/cvode.hpp>
+#include <rcubic/geometric.hpp>
 
 #include "cli_args.hpp"
 
@@ -20,6 +25,7 @@ constexpr const char* kUsage =
     "usage: rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]\n"
     "                   [--x0 r11,r12,r13,r21,r22,r23,r31,r32,r33] --times LIST\n"
     "                   [--rtol R] [--atol A]\n"
+    "       rcubic-eval --method geometric (same options) [--steps N] instead of --rtol/--atol\n"
     "\n"
     "Evaluates the Riemannian cubic x(t) in SO(3) with x(t0) = x0 whose body angular velocity\n"
     "V (x' = x hat(V)) has V(t0), V'(t0), V''(t0) as given, and prints CSV with the columns\n"
@@ -27,11 +33,16 @@ constexpr const char* kUsage =
     "one row per time, 17 significant digits.\n"
     "\n"
     "  --method numeric   SUNDIALS CVODE (Adams) on V''' = V'' x V and x' = x hat(V)\n"
+    "  --method geometric Runge-Kutta-Munthe-Kaas of order 4 on the same equations, with fixed\n"
+    "                     steps; x stays on SO(3) to rounding (error ~1e-10 on the paper's\n"
+    "                     Examples 9 and 10 at the default N)\n"
+    "  --steps N          geometric only: steps per unit time, a positive integer (default 100;\n"
+    "                     each interval between output times gets ceil(N length) equal steps)\n"
     "  --t0 T             initial time (default 0)\n"
     "  --x0 ...           initial rotation, row-major (default identity); must be orthonormal\n"
     "                     with determinant +1 to 1e-6\n"
     "  --times LIST       t1,t2,... strictly increasing, or start:step:stop; all >= t0\n"
-    "  --rtol R, --atol A CVODE tolerances (defaults 1e-10 and 1e-14), > 0\n"
+    "  --rtol R, --atol A numeric only: CVODE tolerances (defaults 1e-10 and 1e-14), > 0\n"
     "\n"
     "Exit status: 0 on success, 2 on bad input or solver failure (one line on stderr).\n";
 
@@ -64,16 +75,56 @@ void append_row(std::string& out, double t, const rcubic::Vec3<double>& V,
   out += '\n';
 }
 
+/// --steps: a positive integer in decimal digits (no sign, no exponent, no fraction).
+long parse_steps(const std::string& text) {
+  long n = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || n <= 0) {
+    throw rcubic::cli::usage_error("--steps: expected a positive integer, got '" + text + "'");
+  }
+  return n;
+}
+
+template <class Samples>
+void write_table(const Samples& samples) {
+  std::string out = "t,V1,V2,V3,dV1,dV2,dV3,ddV1,ddV2,ddV3,x11,x12,x13,x21,x22,x23,x31,x32,x33\n";
+  out.reserve(out.size() + samples.size() * 19 * 25);
+  for (const auto& s : samples)
+    append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
+  if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
+    throw rcubic::cli::usage_error("cannot write to stdout");
+  }
+}
+
+/// --method geometric: rcubic::solve_geometric_fixed with --steps N per unit time.
+int run_geometric(const std::map<std::string, std::string>& opts,
+                  const rcubic::LieQuadratic<double>& lq, const rcubic::SO3<double>& x0,
+                  const std::vector<double>& times) {
+  for (const char* k : {"--rtol", "--atol"}) {
+    if (opts.count(k) != 0) {
+      throw rcubic::cli::usage_error(std::string(k) + " applies only to --method numeric");
+    }
+  }
+  rcubic::FixedStepOptions<double> options;
+  if (opts.count("--steps") != 0) {
+    options.steps_per_unit = static_cast<double>(parse_steps(opts.at("--steps")));
+  }
+  write_table(rcubic::solve_geometric_fixed(lq, x0, times, options).samples);
+  return 0;
+}
+
 int run(int argc, const char* const* argv) {
-  const auto opts = rcubic::cli::parse_options(
-      argc, argv,
-      {"--method", "--V", "--dV", "--ddV", "--t0", "--x0", "--times", "--rtol", "--atol"});
+  const auto opts = rcubic::cli::parse_options(argc, argv,
+                                               {"--method", "--V", "--dV", "--ddV", "--t0", "--x0",
+                                                "--times", "--rtol", "--atol", "--steps"});
   if (opts.count("--help") != 0) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   const std::string& method = required(opts, "--method");
-  if (method != "numeric") throw rcubic::cli::usage_error("unknown --method '" + method + "'");
+  if (method != "numeric" && method != "geometric") {
+    throw rcubic::cli::usage_error("unknown --method '" + method + "'");
+  }
 
   const auto V = vec3(rcubic::cli::parse_list(required(opts, "--V"), "--V", 3));
   const auto dV = vec3(rcubic::cli::parse_list(required(opts, "--dV"), "--dV", 3));
@@ -90,6 +141,12 @@ int run(int argc, const char* const* argv) {
   const auto times = rcubic::cli::parse_times(required(opts, "--times"));
   if (times.front() < t0) {
     throw rcubic::cli::usage_error("--times: first time is before t0");
+  }
+  if (method == "geometric") {
+    return run_geometric(opts, rcubic::LieQuadratic<double>(t0, V, dV, ddV), x0, times);
+  }
+  if (opts.count("--steps") != 0) {
+    throw rcubic::cli::usage_error("--steps applies only to --method geometric");
   }
   rcubic::CvodeOptions copts;
   if (opts.count("--rtol") != 0)

@@ -40,6 +40,32 @@ else
   fail "Example 10 run failed: $(cat "$tmp/err")"
 fi
 
+# --method geometric (RKMK4, fixed steps) against the same references. Measured deviations:
+# 1.0e-10 (Example 10, default N = 100) and 1.1e-11 (Example 9, N = 200). The Example 9
+# tolerance 1e-10 also checks that --steps is honoured: at the default N = 100 it is 1.8e-10.
+ex9=(--V 1.005,0.006,-0.01 --dV -0.005,-0.00449,0 --ddV 0.001,-0.005,0.005)
+geometric_vs_reference() {  # label, reference file, tolerance, rcubic-eval arguments...
+  local label=$1 ref=$2 tol=$3
+  shift 3
+  if "$tool" --method geometric "$@" >"$tmp/out" 2>"$tmp/err"; then
+    [ -s "$tmp/err" ] && fail "$label: success wrote to stderr: $(cat "$tmp/err")"
+    head -n 1 "$tmp/out" | grep -q '^t,V1,V2,V3,.*x31,x32,x33$' || fail "$label: bad header"
+    local rows worst
+    rows=$(($(wc -l <"$tmp/out") - 1))
+    [ "$rows" -eq "$(grep -c '^[0-9]' "$data/$ref")" ] || fail "$label: $rows rows"
+    worst=$(awk -F, 'NR==FNR { if ($1 ~ /^[0-9]/) for (i = 1; i <= 19; i++) ref[$1, i] = $i; next }
+      FNR > 1 { for (i = 2; i <= 19; i++) { d = $i - ref[$1 + 0, i]; if (d < 0) d = -d; if (d > w) w = d } }
+      END { printf "%.3g", w + 0 }' "$data/$ref" "$tmp/out")
+    awk -v w="$worst" -v t="$tol" 'BEGIN { exit !(w <= t) }' ||
+      fail "$label: max deviation from reference $worst > $tol"
+    echo "$label via rcubic-eval --method geometric: max deviation from the scipy reference = $worst"
+  else
+    fail "$label geometric run failed: $(cat "$tmp/err")"
+  fi
+}
+geometric_vs_reference "Example 10 (default --steps)" example10.csv 1e-9 "${ex10[@]}" --times 0:0.25:10
+geometric_vs_reference "Example 9 (--steps 200)" example9.csv 1e-10 "${ex9[@]}" --times 0:0.5:25 --steps 200
+
 # x0 and t0 are honoured: a geodesic about e3 from a rotated start.
 if "$tool" --method numeric --V 0,0,1 --dV 0,0,0 --ddV 0,0,0 --t0 1 \
   --x0 0,-1,0,1,0,0,0,0,1 --times 1,2 >"$tmp/out" 2>"$tmp/err"; then
@@ -48,6 +74,15 @@ if "$tool" --method numeric --V 0,0,1 --dV 0,0,0 --ddV 0,0,0 --t0 1 \
     fail "x0/t0 not honoured: $(sed -n 3p "$tmp/out")"
 else
   fail "x0 run failed: $(cat "$tmp/err")"
+fi
+
+# ... also by --method geometric (exact for a geodesic up to rounding).
+if "$tool" --method geometric --V 0,0,1 --dV 0,0,0 --ddV 0,0,0 --t0 1 \
+  --x0 0,-1,0,1,0,0,0,0,1 --times 1,2 --steps 3 >"$tmp/out" 2>"$tmp/err"; then
+  awk -F, 'NR==3 { d = $11 + sin(1); if (d < 0) d = -d; exit !(d < 1e-14) }' "$tmp/out" ||
+    fail "geometric: x0/t0 not honoured: $(sed -n 3p "$tmp/out")"
+else
+  fail "geometric x0 run failed: $(cat "$tmp/err")"
 fi
 
 expect_usage_error() {
@@ -92,6 +127,15 @@ expect_usage_error "range malformed" --method numeric "${ex10[@]}" --times 0:1
 expect_usage_error "range too long" --method numeric "${ex10[@]}" --times 0:1e-300:1
 expect_usage_error "solver failure" --method numeric --V 1e6,1e6,0 --dV 0,1e6,1e6 --ddV 1e6,0,1e6 --times 1
 expect_usage_error "stray argument" --method numeric "${ex10[@]}" --times 0,1 extra
+for bad in 0 -5 2.5 abc 1e3 +3 '' ' 7' 99999999999999999999999; do
+  expect_usage_error "--steps '$bad'" --method geometric "${ex10[@]}" --times 0,1 --steps "$bad"
+done
+expect_usage_error "--steps with numeric" --method numeric "${ex10[@]}" --times 0,1 --steps 10
+expect_usage_error "--rtol with geometric" --method geometric "${ex10[@]}" --times 0,1 --rtol 1e-8
+expect_usage_error "--atol with geometric" --method geometric "${ex10[@]}" --times 0,1 --atol 1e-8
+expect_usage_error "geometric too many steps" --method geometric "${ex10[@]}" --times 0,100 --steps 1000000000
+expect_usage_error "geometric time before t0" --method geometric "${ex10[@]}" --t0 1 --times 0,2
+expect_usage_error "geometric overflow" --method geometric --V 1e150,1e150,0 --dV 0,1e150,1e150 --ddV 1e150,0,1e150 --times 1
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"
