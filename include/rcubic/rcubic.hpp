@@ -4,7 +4,9 @@
 /// core; the CVODE integrator is included when the translation unit links `rcubic::cvode`
 /// (which defines RCUBIC_WITH_CVODE).
 
+#include "approx.hpp"
 #include "error.hpp"
+#include "frame.hpp"
 #include "geometric.hpp"
 #include "lie_quadratic.hpp"
 #include "mat3.hpp"
