@@ -3,26 +3,32 @@
 //   rcubic-eval --method numeric --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]
 //               [--x0 r11,r12,r13,r21,...,r33] --times LIST [--rtol R] [--atol A]
 //   rcubic-eval --method approx [--order 1|2] [--D a,b,c] (same data options)
+//   rcubic-eval --method geometric [--steps N] (same data options)
 //
 // On any bad input or failure: exit status 2, one line on stderr starting "rcubic-eval:",
 // nothing on stdout (the table is built in memory and printed only when complete).
+#include <charconv>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <rcubic/approx.hpp>
 #include <rcubic/cvode.hpp>
+#include <rcubic/geometric.hpp>
 
 #include "cli_args.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: rcubic-eval --method numeric|approx --V a,b,c --dV a,b,c --ddV a,b,c [--t0 T]\n"
-    "                   [--x0 r11,r12,r13,r21,r22,r23,r31,r32,r33] --times LIST\n"
+    "usage: rcubic-eval --method numeric|approx|geometric --V a,b,c --dV a,b,c --ddV a,b,c\n"
+    "                   [--t0 T] [--x0 r11,r12,r13,r21,r22,r23,r31,r32,r33] --times LIST\n"
     "                   [--rtol R] [--atol A]          (numeric)\n"
     "                   [--order 1|2] [--D a,b,c]      (approx)\n"
+    "                   [--steps N]                    (geometric)\n"
     "\n"
     "Evaluates the Riemannian cubic x(t) in SO(3) with x(t0) = x0 whose body angular velocity\n"
     "V (x' = x hat(V)) has V(t0), V'(t0), V''(t0) as given, and prints CSV with the columns\n"
@@ -35,6 +41,11 @@ constexpr const char* kUsage =
     "                     nearly geodesic cubic (|V'|, |V''| small against |D|)\n"
     "  --order 1|2        approximant order for --method approx (default 2)\n"
     "  --D a,b,c          the nearby constant Lie quadratic (default V(t0)); |D| > 0\n"
+    "  --method geometric Runge-Kutta-Munthe-Kaas of order 4 on V''' = V'' x V and\n"
+    "                     x' = x hat(V), fixed steps; x stays on SO(3) to rounding (error\n"
+    "                     ~1e-10 on the paper's Examples 9 and 10 at the default N)\n"
+    "  --steps N          geometric: steps per unit time, a positive integer (default 100;\n"
+    "                     each interval between output times gets ceil(N length) equal steps)\n"
     "  --t0 T             initial time (default 0)\n"
     "  --x0 ...           initial rotation, row-major (default identity); must be orthonormal\n"
     "                     with determinant +1 to 1e-6\n"
@@ -94,16 +105,27 @@ int approx_order(const std::map<std::string, std::string>& opts) {
   return it->second == "1" ? 1 : 2;
 }
 
+/// --steps: a positive integer in decimal digits (no sign, no exponent, no fraction).
+long parse_steps(const std::string& text) {
+  long n = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || n <= 0) {
+    throw rcubic::cli::usage_error("--steps: expected a positive integer, got '" + text + "'");
+  }
+  return n;
+}
+
 int run(int argc, const char* const* argv) {
-  const auto opts = rcubic::cli::parse_options(argc, argv,
-                                               {"--method", "--V", "--dV", "--ddV", "--t0", "--x0",
-                                                "--times", "--rtol", "--atol", "--order", "--D"});
+  const auto opts =
+      rcubic::cli::parse_options(argc, argv,
+                                 {"--method", "--V", "--dV", "--ddV", "--t0", "--x0", "--times",
+                                  "--rtol", "--atol", "--order", "--D", "--steps"});
   if (opts.count("--help") != 0) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   const std::string& method = required(opts, "--method");
-  if (method != "numeric" && method != "approx") {
+  if (method != "numeric" && method != "approx" && method != "geometric") {
     throw rcubic::cli::usage_error("unknown --method '" + method + "'");
   }
   const auto only_for = [&](const char* option, const char* m) {
@@ -115,6 +137,7 @@ int run(int argc, const char* const* argv) {
   only_for("--atol", "numeric");
   only_for("--order", "approx");
   only_for("--D", "approx");
+  only_for("--steps", "geometric");
 
   const auto V = vec3(rcubic::cli::parse_list(required(opts, "--V"), "--V", 3));
   const auto dV = vec3(rcubic::cli::parse_list(required(opts, "--dV"), "--dV", 3));
@@ -139,6 +162,13 @@ int run(int argc, const char* const* argv) {
   if (method == "numeric") {
     const auto sol = rcubic::solve_numeric(lq, x0, times, cvode_options(opts));
     for (const auto& s : sol.samples)
+      append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
+  } else if (method == "geometric") {
+    rcubic::FixedStepOptions<double> options;
+    if (opts.count("--steps") != 0) {
+      options.steps_per_unit = static_cast<double>(parse_steps(opts.at("--steps")));
+    }
+    for (const auto& s : rcubic::solve_geometric_fixed(lq, x0, times, options).samples)
       append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
   } else {
     const int order = approx_order(opts);
