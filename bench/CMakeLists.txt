@@ -3,16 +3,24 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
   message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
   return()
 endif()
-add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp)
+add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp bench_geometric.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The batch evaluators are meant for -O3 -march=native (vectorised across t): a separate
+# binary, so that these flags cannot leak into rcubic-bench's -O2 code through inline functions.
+add_executable(rcubic-bench-batch bench_batch.cpp)
+target_link_libraries(rcubic-bench-batch PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
+target_include_directories(rcubic-bench-batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(rcubic-bench-batch PRIVATE -O3 -march=native -fno-math-errno)
 
 if(RCUBIC_BUILD_TESTS)
   # Smoke test: every benchmark runs once, briefly (not a timing test).
   add_test(NAME rcubic_bench_smoke
     COMMAND rcubic-bench --benchmark_min_time=0.001 --benchmark_filter=.
             --benchmark_format=console)
-  set_tests_properties(rcubic_bench_smoke PROPERTIES LABELS bench TIMEOUT 600)
+  add_test(NAME rcubic_bench_batch_smoke COMMAND rcubic-bench-batch --benchmark_min_time=0.001)
+  set_tests_properties(rcubic_bench_smoke rcubic_bench_batch_smoke PROPERTIES LABELS bench TIMEOUT 600)
 endif()
 
 # `cmake --workflow --preset bench`: run every benchmark (3 repetitions, medians), keep the
@@ -28,8 +36,10 @@ endif()
 add_custom_target(run-bench
   COMMAND rcubic-bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
           --benchmark_out=${_bench_json} --benchmark_out_format=json
+  COMMAND rcubic-bench-batch --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+          --benchmark_out=${CMAKE_CURRENT_BINARY_DIR}/bench_batch.json --benchmark_out_format=json
   ${_wp_cmd}
-  DEPENDS rcubic-bench
+  DEPENDS rcubic-bench rcubic-bench-batch
   USES_TERMINAL
   VERBATIM
   COMMENT "rcubic-bench: all benchmarks, medians of 3 repetitions")

@@ -50,19 +50,24 @@ void run(benchmark::State& state, Eval eval, Error error) {
 void BM_V1(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.V1(t); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) { return rcubic::norm(ng.V1(t) - s.V); });
+      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+        return rcubic::norm(ng.V1(t) - s.V);
+      });
 }
 void BM_V2(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.V2(t); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) { return rcubic::norm(ng.V2(t) - s.V); });
+      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+        return rcubic::norm(ng.V2(t) - s.V);
+      });
 }
 void BM_V2_jet(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.V2_jet(t); },
       [](const auto& ng, double t, const rcubic::CubicSample& s) {
         const auto j = ng.V2_jet(t);
-        return std::max({rcubic::norm(j[0] - s.V), rcubic::norm(j[1] - s.dV), rcubic::norm(j[2] - s.ddV)});
+        return std::max(
+            {rcubic::norm(j[0] - s.V), rcubic::norm(j[1] - s.dV), rcubic::norm(j[2] - s.ddV)});
       });
 }
 void BM_xhat(benchmark::State& state) {

@@ -22,7 +22,8 @@ struct Case {
 /// Example 10 (delta = 0.05), and an oblique case with t0 != 0, x0 != I, D off the axes.
 inline const std::vector<Case>& cases() {
   static const std::vector<Case> c{
-      {"example10", LieQuadratic<double>(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125}),
+      {"example10",
+       LieQuadratic<double>(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125}),
        SO3<double>(), V3{1, 0, 0}},
       {"oblique",
        LieQuadratic<double>(0.7, 1.7 * V3{0.3, -0.8, 0.5} + 0.05 * V3{0.3, 0.5, -0.2},
@@ -40,7 +41,8 @@ inline constexpr double kLongSpan = 10.0;
 
 inline std::vector<double> grid(double t0, double span, int n) {
   std::vector<double> t(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) t[static_cast<std::size_t>(i)] = t0 + span * (i + 1) / n;
+  for (int i = 0; i < n; ++i)
+    t[static_cast<std::size_t>(i)] = t0 + span * (i + 1) / n;
   return t;
 }
 

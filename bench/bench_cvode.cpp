@@ -64,19 +64,22 @@ void BM_cvode_amortised(benchmark::State& state) {
   double shift = 0;
   for (auto _ : state) {
     shift = shift > 0.05 ? 0 : shift + 1e-4;  // move the grid a little every iteration
-    for (double& t : times) t += 1e-6;
+    for (double& t : times)
+      t += 1e-6;
     auto sol = solver.solve(c.data, c.x0, times);
     benchmark::DoNotOptimize(sol.samples.back().x);
   }
   times = rcubic::bench::grid(c.data.t0(), rcubic::bench::kLongSpan, n);
-  report_errors(state, solver.solve(c.data, c.x0, times).samples, rcubic::bench::reference(c, times));
+  report_errors(state, solver.solve(c.data, c.x0, times).samples,
+                rcubic::bench::reference(c, times));
   state.SetItemsProcessed(state.iterations() * n);
 }
 
 void single_args(benchmark::internal::Benchmark* b) {
   for (int c = 0; c < 2; ++c) {
     for (int bdf = 0; bdf < 2; ++bdf) {
-      for (int r : {6, 8, 10, 12}) b->Args({c, r, bdf});
+      for (int r : {6, 8, 10, 12})
+        b->Args({c, r, bdf});
     }
   }
 }
@@ -84,13 +87,16 @@ void amortised_args(benchmark::internal::Benchmark* b) {
   for (int c = 0; c < 2; ++c) {
     for (int bdf = 0; bdf < 2; ++bdf) {
       for (int r : {6, 8, 10, 12}) {
-        for (int n : {100, 1000}) b->Args({c, r, bdf, n});
+        for (int n : {100, 1000})
+          b->Args({c, r, bdf, n});
       }
     }
   }
 }
 
 BENCHMARK(BM_cvode_single_time)->Apply(single_args)->ArgNames({"case", "rtol_exp", "bdf"});
-BENCHMARK(BM_cvode_amortised)->Apply(amortised_args)->ArgNames({"case", "rtol_exp", "bdf", "outputs"});
+BENCHMARK(BM_cvode_amortised)
+    ->Apply(amortised_args)
+    ->ArgNames({"case", "rtol_exp", "bdf", "outputs"});
 
 }  // namespace

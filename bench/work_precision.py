@@ -56,14 +56,16 @@ def classify(b):
         method = "BDF" if m.group(2) == "1" else "Adams"
         curve = f"CVODE {method}, {m.group(3)} outputs per solve"
         return [("x", curve, case, b["max_error_x"]), ("V", curve, case, b["max_error_V"])]
-    m = re.match(r"BM_geometric_fixed/case:\d+/steps:(\d+)", name)
+    m = re.match(r"BM_geometric_fixed/case:\d+/steps:(\d+)/outputs:(\d+)", name)
     if m:
-        curve = "RKMK4 fixed step, one output per solve"
+        per = "one output per solve" if m.group(2) == "1" else f"{m.group(2)} outputs per solve"
+        curve = f"RKMK4 fixed step, {per}"
         return [("x", curve, case, b["max_error_x"]), ("V", curve, case, b["max_error_V"])]
-    m = re.match(r"BM_hybrid/case:\d+/tol_exp:(\d+)", name)
+    m = re.match(r"BM_hybrid/case:\d+/tol_exp:(\d+)/outputs:(\d+)", name)
     if m:
-        curve = "hybrid (x^ where trusted, else RKMK4)"
-        return [("x", curve, case, b["max_error_x"])]
+        per = "one output per solve" if m.group(2) == "1" else f"{m.group(2)} outputs per solve"
+        curve = f"hybrid, {per}"
+        return [("x", curve, case, b["max_error_x"]), ("V", curve, case, b["max_error_V"])]
     return None
 
 

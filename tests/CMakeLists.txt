@@ -25,6 +25,10 @@ rcubic_add_test(test_lie_quadratic SOURCES test_lie_quadratic.cpp)
 rcubic_add_test(test_phi_functions SOURCES test_phi_functions.cpp)
 rcubic_add_test(test_approx SOURCES test_approx.cpp)
 rcubic_add_test(test_approx_constexpr SOURCES test_approx_constexpr.cpp)
+rcubic_add_test(test_approx_batch SOURCES test_approx_batch.cpp)
+# The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them).
+rcubic_add_test(test_approx_batch_native SOURCES test_approx_batch.cpp)
+target_compile_options(test_approx_batch_native PRIVATE -O3 -march=native -fno-math-errno)
 # The geometric integrator needs no SUNDIALS; with rcubic::cvode it is also compared to CVODE.
 if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_geometric SOURCES test_geometric.cpp CVODE)
@@ -35,6 +39,7 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_cvode SOURCES test_cvode.cpp CVODE)
   rcubic_add_test(test_theorem4 SOURCES test_theorem4.cpp CVODE)
   rcubic_add_test(test_convergence SOURCES test_convergence.cpp CVODE)
+  rcubic_add_test(test_hybrid SOURCES test_hybrid.cpp CVODE)
 
   # valgrind memcheck on one CVODE integration (and one failure path): no leaks, no errors.
   add_executable(valgrind_cvode valgrind_cvode.cpp)

@@ -20,9 +20,12 @@
 /// with Q = I(q). Evaluated this way nothing divides by d, so the approximants stay accurate as
 /// u -> 0 and for d from 1e-6 to 1e3.
 
+#include <algorithm>
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
+#include <type_traits>
 
 #include "detail/complex.hpp"
 #include "detail/phi_functions.hpp"
@@ -32,6 +35,16 @@
 #include "so3.hpp"
 
 namespace rcubic {
+
+template <class S>
+class NearlyGeodesic;
+
+namespace detail {
+template <class S>
+struct NearlyGeodesicBatch;
+/// Times evaluated together by the batch kernels (8 doubles: one AVX-512 register).
+inline constexpr std::size_t kLanes = 8;
+}  // namespace detail
 
 /// A value with its first derivatives: d[k] is the k-th derivative, k = 0..N-1.
 template <class S, int N = 4>
@@ -267,33 +280,154 @@ class NearlyGeodesic {
     e.velocity = norm(Y2_jet(t)[0]) / S(2);
     if (geodesic_) return e;  // x(t) is exact
     const S tau = t - t0_;
-    S omega = d_ > norm(V0_) ? d_ : norm(V0_);
-    const S span = detail::abs(tau) * omega;
+    const S span = detail::abs(tau) * rotation_rate();
     const S max_panels = S(100000);
     const int panels = static_cast<int>(span < max_panels ? span : max_panels) + 1;
     const S h = tau / S(panels);
-    // 5-point Gauss-Legendre nodes and weights on [-1, 1].
-    constexpr std::array<long double, 5> nodes{
-        -0.906179845938663992797626878299392965L, -0.538469310105683091036314420700208805L, 0.0L,
-        0.538469310105683091036314420700208805L, 0.906179845938663992797626878299392965L};
-    constexpr std::array<long double, 5> weights{
-        0.236926885056189087514264040719917363L, 0.478628670499366468041291514835638192L,
-        0.568888888888888888888888888888888889L, 0.478628670499366468041291514835638192L,
-        0.236926885056189087514264040719917363L};
     Vec3<S> zeta{};
-    for (int p = 0; p < panels; ++p) {
-      const S mid = t0_ + (S(p) + S(0.5)) * h;
-      for (std::size_t q = 0; q < 5; ++q) {
-        const S s = mid + S(0.5) * h * static_cast<S>(nodes[q]);
-        const Vec3<S> dv = V2(s) - x_angular_velocity(s);
-        zeta += (S(0.5) * h * static_cast<S>(weights[q])) * (x(s) * dv);
-      }
-    }
+    for (int p = 0; p < panels; ++p)
+      zeta += panel_integral(t0_ + S(p) * h, h, t);
     e.attitude = detail::sqrt(S(2)) * norm(zeta);
     return e;
   }
 
+  /// The largest tau in [0, max_span] (up to one quadrature panel, about a quarter radian of
+  /// rotation) such that both error indicators stay below `tol` on [t0, t0 + tau]: where x^
+  /// and V^2 can be trusted to `tol`. One pass of the quadrature of error_estimate, so it costs
+  /// about 20 evaluations of x^ per radian of rotation. Returns 0 when even the first panel
+  /// fails, and max_span for an exact (reparameterised geodesic) x^ whose velocity indicator
+  /// stays below tol.
+  /// @throws rcubic::invalid_argument unless tol > 0 and max_span >= 0 are finite.
+  /// @throws as x(t).
+  [[nodiscard]] S trusted_horizon(S tol, S max_span) const {
+    if (!(tol > S(0)) || !detail::isfinite(tol)) {
+      throw invalid_argument("NearlyGeodesic::trusted_horizon: " + detail::describe("tol", tol));
+    }
+    if (!(max_span >= S(0)) || !detail::isfinite(max_span)) {
+      throw invalid_argument("NearlyGeodesic::trusted_horizon: " +
+                             detail::describe("max_span", max_span));
+    }
+    const S h = S(1) / (S(4) * rotation_rate());
+    Vec3<S> zeta{};
+    S tau = S(0);
+    while (tau < max_span) {
+      const S step = max_span - tau < h ? max_span - tau : h;
+      const S t_end = t0_ + tau + step;
+      if (norm(Y2_jet(t_end)[0]) / S(2) > tol) break;
+      if (!geodesic_) {
+        zeta += panel_integral(t0_ + tau, step, t_end);
+        if (detail::sqrt(S(2)) * norm(zeta) > tol) break;
+      }
+      tau += step;
+    }
+    return tau;
+  }
+
+  // --- batch evaluation ------------------------------------------------------------------------
+  /// V^2 at every t of `t` into `out` (same length), vectorised across t for double
+  /// (detail/approx_batch.hpp); the results equal V2(t) to rounding.
+  /// @throws as V2(t) for the first bad t; rcubic::invalid_argument if the lengths differ.
+  void V2_batch(std::span<const S> t, std::span<Vec3<S>> out) const {
+    require_same_length(t.size(), out.size(), "V2_batch");
+    if constexpr (std::is_same_v<S, double>) {
+      for (std::size_t b = 0; b < t.size(); b += detail::kLanes) {
+        const std::size_t n = std::min(detail::kLanes, t.size() - b);
+        std::array<S, detail::kLanes> tau{};
+        for (std::size_t l = 0; l < detail::kLanes; ++l)
+          tau[l] = t[b + (l < n ? l : n - 1)] - t0_;
+        std::array<std::array<S, detail::kLanes>, 3> v{};
+        for (std::size_t l = 0; l < detail::kLanes; ++l) {
+          const Vec3<S> r = detail::NearlyGeodesicBatch<S>::v2_lane(*this, tau[l]);
+          v[0][l] = r[0];
+          v[1][l] = r[1];
+          v[2][l] = r[2];
+        }
+        for (std::size_t l = 0; l < n; ++l) {
+          const Vec3<S> r{v[0][l], v[1][l], v[2][l]};
+          const bool in_range = detail::abs(S(0.5) * d_ * tau[l]) < detail::kFastSincosLimit;
+          out[b + l] = isfinite(r) && in_range ? r : V2(t[b + l]);
+        }
+      }
+    } else {
+      for (std::size_t i = 0; i < t.size(); ++i)
+        out[i] = V2(t[i]);
+    }
+  }
+
+  /// x^ at every t of `t` into `out` (same length), vectorised across t for double; the
+  /// results equal x(t) to rounding. @throws as x(t) for the first bad t;
+  /// rcubic::invalid_argument if the lengths differ.
+  void x_batch(std::span<const S> t, std::span<SO3<S>> out) const {
+    require_same_length(t.size(), out.size(), "x_batch");
+    if constexpr (std::is_same_v<S, double>) {
+      if (geodesic_ || beta_zero_ || !frame_at_t0_) {
+        for (std::size_t i = 0; i < t.size(); ++i)
+          out[i] = x(t[i]);
+        return;
+      }
+      for (std::size_t b = 0; b < t.size(); b += detail::kLanes) {
+        const std::size_t n = std::min(detail::kLanes, t.size() - b);
+        std::array<S, detail::kLanes> tau{};
+        for (std::size_t l = 0; l < detail::kLanes; ++l)
+          tau[l] = t[b + (l < n ? l : n - 1)] - t0_;
+        // Stage 1 and stage 2 are separate lane loops (each vectorises; one fused loop does not).
+        std::array<std::array<S, detail::kLanes>, 3> x1{}, x2{};
+        std::array<S, detail::kLanes> ph{};
+        for (std::size_t l = 0; l < detail::kLanes; ++l) {
+          Vec3<S> X1, X2;
+          detail::NearlyGeodesicBatch<S>::x_stage1(*this, tau[l], X1, X2, ph[l]);
+          x1[0][l] = X1[0];
+          x1[1][l] = X1[1];
+          x1[2][l] = X1[2];
+          x2[0][l] = X2[0];
+          x2[1][l] = X2[1];
+          x2[2][l] = X2[2];
+        }
+        std::array<std::array<S, detail::kLanes>, 9> m{};
+        std::array<S, detail::kLanes> ok{};  // 1 or 0: a double keeps the loop in one type
+        for (std::size_t l = 0; l < detail::kLanes; ++l) {
+          std::array<S, 9> r{};
+          bool lane_ok = false;
+          detail::NearlyGeodesicBatch<S>::x_stage2(*this, Vec3<S>{x1[0][l], x1[1][l], x1[2][l]},
+                                                   Vec3<S>{x2[0][l], x2[1][l], x2[2][l]}, ph[l], r,
+                                                   lane_ok);
+          m[0][l] = r[0];  // written out so that the lane loop stays a single loop
+          m[1][l] = r[1];
+          m[2][l] = r[2];
+          m[3][l] = r[3];
+          m[4][l] = r[4];
+          m[5][l] = r[5];
+          m[6][l] = r[6];
+          m[7][l] = r[7];
+          m[8][l] = r[8];
+          ok[l] = lane_ok ? S(1) : S(0);
+        }
+        for (std::size_t l = 0; l < n; ++l) {
+          Mat3<S> r;
+          for (std::size_t j = 0; j < 9; ++j)
+            r.m[j] = m[j][l];
+          const bool in_range = detail::abs(S(0.5) * d_ * tau[l]) < detail::kFastSincosLimit;
+          out[b + l] = ok[l] != S(0) && in_range && isfinite(r)
+                           ? SO3<S>::from_orthonormal_unchecked(r)
+                           : x(t[b + l]);
+        }
+      }
+    } else {
+      for (std::size_t i = 0; i < t.size(); ++i)
+        out[i] = x(t[i]);
+    }
+  }
+
  private:
+  friend struct detail::NearlyGeodesicBatch<S>;
+
+  static void require_same_length(std::size_t a, std::size_t b, const char* what) {
+    if (a != b) {
+      throw invalid_argument(std::string("NearlyGeodesic::") + what + ": " + std::to_string(a) +
+                             " times but room for " + std::to_string(b) + " results");
+    }
+  }
+
   /// Parallel to within rounding (a zero vector is parallel to everything).
   static constexpr bool is_parallel(const Vec3<S>& a, const Vec3<S>& b) noexcept {
     const S tol = S(16) * std::numeric_limits<S>::epsilon();
@@ -500,6 +634,45 @@ class NearlyGeodesic {
     return *f;
   }
 
+  /// Rate that sets the quadrature panels of the error indicators: one panel per radian of
+  /// rotation of either the Phi functions (d) or the attitude (|V(t0)|).
+  constexpr S rotation_rate() const noexcept {
+    const S v = norm(V0_);
+    const S r = d_ > v ? d_ : v;
+    return r > S(1e-300) ? r : S(1);
+  }
+
+  /// int over [a, a + h] of x^(s) (V^2(s) - Omega^(s)) ds by 5-point Gauss-Legendre, with
+  /// x^, its angular velocity Omega^ and V^2 sharing one Phi table per node (the integrand of
+  /// the attitude indicator, see ApproximationError). `t_report` names the time in errors.
+  constexpr Vec3<S> panel_integral(S a, S h, S t_report) const {
+    constexpr std::array<long double, 5> nodes{
+        -0.906179845938663992797626878299392965L, -0.538469310105683091036314420700208805L, 0.0L,
+        0.538469310105683091036314420700208805L, 0.906179845938663992797626878299392965L};
+    constexpr std::array<long double, 5> weights{
+        0.236926885056189087514264040719917363L, 0.478628670499366468041291514835638192L,
+        0.568888888888888888888888888888888889L, 0.478628670499366468041291514835638192L,
+        0.236926885056189087514264040719917363L};
+    require_beta("error_estimate");
+    require_frame_at_t0();
+    Vec3<S> sum{};
+    for (std::size_t q = 0; q < 5; ++q) {
+      const S tau = a - t0_ + S(0.5) * h * (S(1) + static_cast<S>(nodes[q]));
+      const auto P = detail::phi_table(tau, d_);
+      const Terms w = terms(tau, P);
+      const Accelerations acc = y2_accelerations<true>(w, P);
+      FrameInputs in;
+      in.X1 = lift(y1<2>(w) + S(0.5) * acc.a2);
+      in.X2 = lift(y1<3>(w) + S(0.5) * acc.a3);
+      in.X3 = lift(y1<4>(w) + S(0.5) * acc.a4);
+      const Frame<S> f = frame_or_throw(in, t_report);
+      const Vec3<S> omega = frame_angular_velocity(f, in.X3, phase(P, 1));
+      const Vec3<S> v2 = D_ + lift(y1<0>(w) + S(0.5) * y2_low<0>(w, P));
+      sum += (S(0.5) * h * static_cast<S>(weights[q])) * (rotate(f, P) * (v2 - omega));
+    }
+    return sum;
+  }
+
   constexpr SO3<S> rotate(const Frame<S>& f, const detail::PhiTable<S>& phi) const noexcept {
     const S ph = phase(phi, 2);
     S s{}, c{};
@@ -529,3 +702,5 @@ class NearlyGeodesic {
 };
 
 }  // namespace rcubic
+
+#include "detail/approx_batch.hpp"  // the batch kernels (need the complete class)

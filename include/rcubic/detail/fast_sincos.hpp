@@ -17,13 +17,9 @@ namespace rcubic::detail {
 /// Beyond this |x| the three-part reduction is no longer exact; std:: takes over.
 inline constexpr double kFastSincosLimit = 1.0e5;
 
-/// sin and cos of x (double). Not constexpr (see cmath.hpp for the constant-evaluated path).
-inline void fast_sincos(double x, double& s, double& c) noexcept {
-  if (!(std::abs(x) < kFastSincosLimit)) {
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
+/// The kernel of fast_sincos without the range check: valid for |x| < kFastSincosLimit, and
+/// branch-free, so loops over it vectorise (the batch evaluators use it).
+inline void sincos_kernel(double x, double& s, double& c) noexcept {
   constexpr double two_over_pi = 6.36619772367581382433e-01;
   constexpr double pio2_1 = 1.57079632673412561417e+00;  // first 33 bits of pi/2
   constexpr double pio2_2 = 6.07710050630396597660e-11;  // next 33 bits
@@ -32,7 +28,7 @@ inline void fast_sincos(double x, double& s, double& c) noexcept {
   // where std::nearbyint is a library call without SSE4.1.
   constexpr double round_magic = 6755399441055744.0;
   const double k = (x * two_over_pi + round_magic) - round_magic;
-  // r = rh + rl as a double-double: t is exact; Fast2Sum recovers the rounding of t - k pio2_2.
+  // r = r + rl as a double-double: t is exact; Fast2Sum recovers the rounding of t - k pio2_2.
   const double t = x - k * pio2_1;
   const double w2 = k * pio2_2;
   const double r = t - w2;
@@ -54,13 +50,28 @@ inline void fast_sincos(double x, double& s, double& c) noexcept {
   const double hz = 0.5 * z;
   const double w = 1.0 - hz;
   const double cos_r = w + ((((1.0 - w) - hz) + z * pc) - r * rl);
-  // Quadrant q = k mod 4: (s, c) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin
-  // r)
-  const long q = static_cast<long>(k) & 3;
-  const double a = (q & 1) ? cos_r : sin_r;
-  const double b = (q & 1) ? sin_r : cos_r;
-  s = (q & 2) ? -a : a;
-  c = ((q + 1) & 2) ? -b : b;
+  // Quadrant q = k mod 4 from k's bits, as exact arithmetic blends (no branches, no selects,
+  // so that loops over the kernel vectorise): floor(k/2) = round((k - 1/2)/2) for integer k.
+  // (s, c) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r).
+  const double half = ((k - 0.5) * 0.5 + round_magic) - round_magic;        // floor(k/2)
+  const double quarter = ((half - 0.5) * 0.5 + round_magic) - round_magic;  // floor(k/4)
+  const double odd = k - 2.0 * half;                                        // q & 1, 0 or 1
+  const double second = half - 2.0 * quarter;                               // (q >> 1) & 1
+  const double a = odd * cos_r + (1.0 - odd) * sin_r;
+  const double b = (1.0 - odd) * cos_r + odd * sin_r;
+  const double flip_c = odd + second - 2.0 * odd * second;  // odd xor second
+  s = (1.0 - 2.0 * second) * a;
+  c = (1.0 - 2.0 * flip_c) * b;
+}
+
+/// sin and cos of x (double). Not constexpr (see cmath.hpp for the constant-evaluated path).
+inline void fast_sincos(double x, double& s, double& c) noexcept {
+  if (!(std::abs(x) < kFastSincosLimit)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  sincos_kernel(x, s, c);
 }
 
 }  // namespace rcubic::detail

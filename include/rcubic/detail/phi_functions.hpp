@@ -84,10 +84,12 @@ constexpr S polynomial(const std::array<S, N>& c, S w) noexcept {
   const S w2 = w * w;
   constexpr std::size_t last_even = (N - 1) / 2 * 2, last_odd = N >= 2 ? (N - 2) / 2 * 2 + 1 : 0;
   S even = c[last_even];
+#pragma GCC unroll 16  // straight-line code, so that the batch lane loops vectorise
   for (std::size_t j = last_even; j >= 2; j -= 2)
     even = even * w2 + c[j - 2];
   if constexpr (N < 2) return even;
   S odd = c[last_odd];
+#pragma GCC unroll 16  // straight-line code, so that the batch lane loops vectorise
   for (std::size_t j = last_odd; j >= 3; j -= 2)
     odd = odd * w2 + c[j - 2];
   return even + w * odd;

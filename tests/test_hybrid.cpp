@@ -1,0 +1,98 @@
+// The hybrid evaluator honours its stated tolerance (against CVODE at rtol 1e-12), on Example 9
+// over [0, 25] and on the Example 10 delta ladder, and does use the closed forms.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <rcubic/cvode.hpp>
+#include <rcubic/hybrid.hpp>
+#include <vector>
+
+using rcubic::LieQuadratic;
+using rcubic::SO3;
+using V3 = rcubic::Vec3<double>;
+
+namespace {
+
+struct Worst {
+  double x = 0, V = 0;
+};
+
+Worst compare(const LieQuadratic<double>& lq, const SO3<double>& x0, const std::vector<double>& times,
+              const rcubic::HybridSolution<double>& got) {
+  rcubic::CvodeOptions o;
+  o.rtol = 1e-12;
+  o.atol = 1e-15;
+  const auto ref = rcubic::solve_numeric(lq, x0, times, o);
+  Worst w;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    w.x = std::max(w.x, rcubic::frobenius_norm(got.samples[i].x.matrix() - ref.samples[i].x.matrix()));
+    w.V = std::max(w.V, rcubic::norm(got.samples[i].V - ref.samples[i].V));
+  }
+  return w;
+}
+
+std::vector<double> grid(double a, double b, int n) {
+  std::vector<double> t;
+  for (int i = 0; i <= n; ++i) t.push_back(a + (b - a) * i / n);
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("hybrid: Example 9 over [0, 25] within the stated tolerance", "[hybrid]") {
+  const LieQuadratic<double> ex9(0.0, V3{1.005, 0.006, -0.01}, V3{-0.005, -0.00449, 0},
+                                 V3{0.001, -0.005, 0.005});
+  const auto times = grid(0, 25, 250);
+  for (double tol : {1e-4, 1e-6, 1e-8}) {
+    rcubic::HybridOptions<double> opt;
+    opt.tol = tol;
+    const auto sol = rcubic::solve_hybrid(ex9, SO3<double>(), times, opt);
+    const Worst w = compare(ex9, SO3<double>(), times, sol);
+    INFO("tol " << tol << ": max attitude error " << w.x << ", max velocity error " << w.V
+                << "; closed-form answers " << sol.stats.closed_form_answers << ", integrator answers "
+                << sol.stats.integrator_answers << ", steps " << sol.stats.integrator_steps);
+    CHECK(w.x <= tol);
+    CHECK(w.V <= tol);
+    CHECK(sol.stats.closed_form_answers > 0);
+  }
+}
+
+TEST_CASE("hybrid: the Example 10 delta ladder within the stated tolerance", "[hybrid]") {
+  const auto times = grid(0, 10, 200);
+  for (double delta : {0.1, 0.05, 0.025, 0.0125, 0.00625}) {
+    const LieQuadratic<double> lq(0.0, V3{1, delta, 0}, V3{0, 0, delta / 2},
+                                  V3{delta / 4, delta / 4, delta / 4});
+    const SO3<double> x0 = SO3<double>::exp(V3{0.3, -0.2, 0.5});
+    for (double tol : {1e-5, 1e-7}) {
+      rcubic::HybridOptions<double> opt;
+      opt.tol = tol;
+      const auto sol = rcubic::solve_hybrid(lq, x0, times, opt);
+      const Worst w = compare(lq, x0, times, sol);
+      INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity " << w.V
+                    << "; closed-form answers " << sol.stats.closed_form_answers);
+      CHECK(w.x <= tol);
+      CHECK(w.V <= tol);
+    }
+  }
+}
+
+TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
+  const LieQuadratic<double> lq(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125});
+  const std::vector<double> t{0.5, 1.0};
+  rcubic::HybridOptions<double> bad;
+  bad.tol = 0;
+  CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
+  bad.tol = 1e-20;  // below 1000 eps
+  CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
+  bad = {};
+  bad.max_window = -1;
+  CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
+  CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), std::vector<double>{1.0, 0.5}),
+                  rcubic::invalid_argument);
+  // beta = 0 (degenerate closed form): the integrator answers everything, still accurately.
+  const LieQuadratic<double> nb(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0, 0});
+  const auto sol = rcubic::solve_hybrid(nb, SO3<double>(), grid(0, 2, 10));
+  CHECK(sol.stats.integrator_answers > 0);
+  const Worst w = compare(nb, SO3<double>(), grid(0, 2, 10), sol);
+  CHECK(w.x <= 1e-6);
+}
