@@ -8,6 +8,7 @@
 #include "error.hpp"
 #include "frame.hpp"
 #include "geometric.hpp"
+#include "hybrid.hpp"
 #include "lie_quadratic.hpp"
 #include "mat3.hpp"
 #include "so3.hpp"
