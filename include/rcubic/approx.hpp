@@ -176,11 +176,11 @@ class NearlyGeodesic {
   // --- Theorems 2 and 3 ----------------------------------------------------------------------
   /// V^1(t) (Theorem 2). @throws rcubic::invalid_argument for non-finite t or overflow.
   [[nodiscard]] constexpr Vec3<S> V1(S t) const {
-    return finite_or_throw(jet<1, 1>(t, "V1"), t)[0];
+    return finite_or_throw(jet<1, 1>(t, "V1"), t, 1)[0];
   }
   /// V^2(t) (Theorem 3). @throws rcubic::invalid_argument for non-finite t or overflow.
   [[nodiscard]] constexpr Vec3<S> V2(S t) const {
-    return finite_or_throw(jet<2, 1>(t, "V2"), t)[0];
+    return finite_or_throw(jet<2, 1>(t, "V2"), t, 1)[0];
   }
 
   /// V^1 and its derivatives of order 1..3 at t.
@@ -237,7 +237,7 @@ class NearlyGeodesic {
     const auto P = detail::phi_table(tau, d_);
     const Frame<S> f = frame_or_throw(accelerations<false>(tau, P), t);
     const SO3<S> r = rotate(f, P);
-    if (!isfinite(r.matrix())) throw_overflow(t);
+    if (!finite_rotation(r)) throw_overflow(t);
     return r;
   }
 
@@ -252,7 +252,7 @@ class NearlyGeodesic {
     const auto f = try_frame(acc.X1, acc.X2);
     if (!f) return std::nullopt;
     const SO3<S> r = rotate(*f, P);
-    if (!isfinite(r.matrix())) return std::nullopt;
+    if (!finite_rotation(r)) return std::nullopt;
     return r;
   }
 
@@ -450,10 +450,11 @@ class NearlyGeodesic {
                            " is too far from t0 = " + std::to_string(static_cast<double>(t0_)) +
                            ": the approximant overflows");
   }
+  /// j, after checking its first `used` entries (the others are not computed).
   template <int N>
-  constexpr const Vec3Jet<S, N>& finite_or_throw(const Vec3Jet<S, N>& j, S t) const {
-    for (const auto& v : j.d) {
-      if (!isfinite(v)) throw_overflow(t);
+  constexpr const Vec3Jet<S, N>& finite_or_throw(const Vec3Jet<S, N>& j, S t, int used = N) const {
+    for (int k = 0; k < used; ++k) {
+      if (!isfinite(j[k])) throw_overflow(t);
     }
     return j;
   }
@@ -671,6 +672,15 @@ class NearlyGeodesic {
       sum += (S(0.5) * h * static_cast<S>(weights[q])) * (rotate(f, P) * (v2 - omega));
     }
     return sum;
+  }
+
+  /// All nine entries finite. They are bounded by 1 when finite, so their sum is finite exactly
+  /// when every entry is (one test instead of nine).
+  static constexpr bool finite_rotation(const SO3<S>& r) noexcept {
+    S sum = 0;
+    for (S v : r.matrix().m)
+      sum += v;
+    return detail::isfinite(sum);
   }
 
   constexpr SO3<S> rotate(const Frame<S>& f, const detail::PhiTable<S>& phi) const noexcept {

@@ -11,7 +11,8 @@ namespace rcubic {
 
 template <class S>
 struct Mat3 {
-  /// Row-major entries: m[3 * row + col].
+  /// Row-major entries: m[3 * row + col]. (The loops below carry `#pragma GCC unroll`: GCC -O2
+  /// keeps short fixed-trip loops as loops, which callgrind showed in the closed forms' hot path.)
   std::array<S, 9> m{};
 
   constexpr S& operator()(std::size_t r, std::size_t c) noexcept { return m[3 * r + c]; }
@@ -48,16 +49,19 @@ struct Mat3 {
   }
 
   constexpr Mat3& operator+=(const Mat3& o) noexcept {
+#pragma GCC unroll 9
     for (std::size_t i = 0; i < 9; ++i)
       m[i] += o.m[i];
     return *this;
   }
   constexpr Mat3& operator-=(const Mat3& o) noexcept {
+#pragma GCC unroll 9
     for (std::size_t i = 0; i < 9; ++i)
       m[i] -= o.m[i];
     return *this;
   }
   constexpr Mat3& operator*=(S s) noexcept {
+#pragma GCC unroll 9
     for (auto& x : m)
       x *= s;
     return *this;
@@ -68,6 +72,7 @@ struct Mat3 {
   template <class T>
   static constexpr Mat3 cast(const Mat3<T>& a) noexcept {
     Mat3 r;
+#pragma GCC unroll 9
     for (std::size_t i = 0; i < 9; ++i)
       r.m[i] = static_cast<S>(a.m[i]);
     return r;
@@ -90,7 +95,9 @@ constexpr Mat3<S> operator*(S s, Mat3<S> a) noexcept {
 template <class S>
 constexpr Mat3<S> operator*(const Mat3<S>& a, const Mat3<S>& b) noexcept {
   Mat3<S> r;
+#pragma GCC unroll 9
   for (std::size_t i = 0; i < 3; ++i) {
+#pragma GCC unroll 9
     for (std::size_t j = 0; j < 3; ++j) {
       r(i, j) = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
     }
@@ -107,6 +114,7 @@ constexpr Vec3<S> operator*(const Mat3<S>& a, const Vec3<S>& v) noexcept {
 template <class S>
 constexpr S frobenius_norm(const Mat3<S>& a) noexcept {
   S s = 0;
+#pragma GCC unroll 9
   for (S x : a.m)
     s += x * x;
   return detail::sqrt(s);
@@ -114,6 +122,7 @@ constexpr S frobenius_norm(const Mat3<S>& a) noexcept {
 
 template <class S>
 constexpr bool isfinite(const Mat3<S>& a) noexcept {
+#pragma GCC unroll 9
   for (S x : a.m) {
     if (!detail::isfinite(x)) return false;
   }

@@ -27,19 +27,24 @@ struct Vec3 {
   static constexpr Vec3 unit_y() noexcept { return Vec3{S(0), S(1), S(0)}; }
   static constexpr Vec3 unit_z() noexcept { return Vec3{S(0), S(0), S(1)}; }
 
+  // Written out rather than looped: GCC -O2 keeps 3-trip loops as loops (measured with
+  // callgrind in the closed forms' hot path).
   constexpr Vec3& operator+=(const Vec3& o) noexcept {
-    for (std::size_t i = 0; i < 3; ++i)
-      c[i] += o.c[i];
+    c[0] += o.c[0];
+    c[1] += o.c[1];
+    c[2] += o.c[2];
     return *this;
   }
   constexpr Vec3& operator-=(const Vec3& o) noexcept {
-    for (std::size_t i = 0; i < 3; ++i)
-      c[i] -= o.c[i];
+    c[0] -= o.c[0];
+    c[1] -= o.c[1];
+    c[2] -= o.c[2];
     return *this;
   }
   constexpr Vec3& operator*=(S s) noexcept {
-    for (auto& ci : c)
-      ci *= s;
+    c[0] *= s;
+    c[1] *= s;
+    c[2] *= s;
     return *this;
   }
 

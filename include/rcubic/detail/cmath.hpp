@@ -24,10 +24,14 @@ constexpr S abs(S x) noexcept {
   return x < S(0) ? -x : x;
 }
 
-/// True for finite x; usable in constant expressions (no NaN arithmetic).
+/// True for finite x; usable in constant expressions (no NaN arithmetic there), std::isfinite
+/// (a mask and a compare) at run time.
 template <class S>
 constexpr bool isfinite(S x) noexcept {
-  return x == x && x <= std::numeric_limits<S>::max() && x >= -std::numeric_limits<S>::max();
+  if (std::is_constant_evaluated()) {
+    return x == x && x <= std::numeric_limits<S>::max() && x >= -std::numeric_limits<S>::max();
+  }
+  return std::isfinite(x);
 }
 
 namespace ce {  // constant-evaluation kernels, long double throughout

@@ -19,7 +19,7 @@ inline constexpr double kFastSincosLimit = 1.0e5;
 
 /// The kernel of fast_sincos without the range check: valid for |x| < kFastSincosLimit, and
 /// branch-free, so loops over it vectorise (the batch evaluators use it).
-inline void sincos_kernel(double x, double& s, double& c) noexcept {
+[[gnu::always_inline]] inline void sincos_kernel(double x, double& s, double& c) noexcept {
   constexpr double two_over_pi = 6.36619772367581382433e-01;
   constexpr double pio2_1 = 1.57079632673412561417e+00;  // first 33 bits of pi/2
   constexpr double pio2_2 = 6.07710050630396597660e-11;  // next 33 bits
@@ -65,7 +65,7 @@ inline void sincos_kernel(double x, double& s, double& c) noexcept {
 }
 
 /// sin and cos of x (double). Not constexpr (see cmath.hpp for the constant-evaluated path).
-inline void fast_sincos(double x, double& s, double& c) noexcept {
+[[gnu::always_inline]] inline void fast_sincos(double x, double& s, double& c) noexcept {
   if (!(std::abs(x) < kFastSincosLimit)) {
     s = std::sin(x);
     c = std::cos(x);

@@ -97,7 +97,7 @@ constexpr S polynomial(const std::array<S, N>& c, S w) noexcept {
 
 /// The table Phi_0..Phi_5 at tau for frequency d (any signs; u = d tau).
 template <class S>
-constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
+[[gnu::always_inline]] constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
   PhiTable<S> t;
   const S u = d * tau;
   // One sincos of u/2 gives e^{-iu} and Phi_1 = tau phi_1(-iu) = e^{-iu/2} 2 sin(u/2) / d
@@ -119,6 +119,7 @@ constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
     // Phi_{k+1} = i (Phi_k - tau^k / k!) / d
     const S inv_d = S(1) / d;
     t.P[1] = (S(2) * sh * inv_d) * Complex<S>{ch, -sh};
+#pragma GCC unroll 8
     for (int k = 1; k < kPhiMax; ++k) {
       const Complex<S> diff = t.P[k] - Complex<S>{pow_fact[k], S(0)};
       t.P[k + 1] = inv_d * times_i(diff);
@@ -126,18 +127,15 @@ constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
     return t;
   }
   // phi_5(-iu) = sum_j (-iu)^j / (j+5)!: the even j give the real part, the odd j the
-  // imaginary part; both are polynomials in w = -u^2, summed by Horner.
+  // imaginary part; both are polynomials in w = -u^2 (two Horner chains each, see polynomial).
   constexpr const auto& c = kPhiSeriesCoefficients<S>;
   const S w = -(u * u);
-  S re = c.even[c.n_even - 1], im = c.odd[c.n_odd - 1];
-  for (int j = c.n_even - 2; j >= 0; --j)
-    re = re * w + c.even[j];
-  for (int j = c.n_odd - 2; j >= 0; --j)
-    im = im * w + c.odd[j];
-  im = -u * im;  // (-iu)^{2m+1} = -i u (-u^2)^m
+  const S re = polynomial(c.even, w);
+  const S im = -u * polynomial(c.odd, w);  // (-iu)^{2m+1} = -i u (-u^2)^m
   t.P[kPhiMax] =
       pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};  // tau^5 phi_5 = 5! (tau^5/5!) phi_5
   // Phi_k = tau^k / k! - i d Phi_{k+1}, downward to k = 1; Phi_0 stays the exact e^{-iu}.
+#pragma GCC unroll 8
   for (int k = kPhiMax - 1; k >= 1; --k) {
     t.P[k] = Complex<S>{pow_fact[k], S(0)} - d * times_i(t.P[k + 1]);
   }
