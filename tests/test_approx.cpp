@@ -327,3 +327,40 @@ TEMPLATE_TEST_CASE("float, double and long double agree to their precision", "[a
     (void)VS{};
   }
 }
+
+TEST_CASE("long double: Y1 and Y2 solve their ODEs to long-double rounding",
+          "[approx][ode][types]") {
+  // The same independent Taylor solver, against NearlyGeodesic<long double>: the bound is the
+  // long-double version of the double test's 64 eps (1 + u).
+  using L = long double;
+  const L eps = std::numeric_limits<L>::epsilon();
+  for (const Case& c : cases()) {
+    const LieQuadratic<L> lq(c.t0, VL::cast(c.V), VL::cast(c.dV), VL::cast(c.ddV));
+    const NearlyGeodesic<L> ng(lq, SO3<L>(), VL::cast(c.D));
+    const rcubic::test::PerturbationTaylor ref(to_l(c.D), to_l(c.V - c.D), to_l(c.dV), to_l(c.ddV));
+    for (double tau_d : c.taus) {
+      const L tau = tau_d;
+      const auto y1 = ng.Y1_jet(static_cast<L>(c.t0) + tau);
+      const auto y2 = ng.Y2_jet(static_cast<L>(c.t0) + tau);
+      // tau as the solver sees it: (t0 + tau) - t0 in long double
+      const L tau_seen = (static_cast<L>(c.t0) + tau) - static_cast<L>(c.t0);
+      const auto rs = ref.at(tau_seen);
+      // plus the reference's own rounding, which grows with its number of Taylor steps
+      // (d h <= 1/4, h <= 1/4): 40000 steps at d = 1e-6, tau = 1e4.
+      const L steps = std::ceil(tau_seen / std::min(0.25L, 0.25L / ng.d()));
+      const L noise = 256 * eps * (1 + ng.d() * std::abs(tau_seen)) + 4 * eps * steps;
+      for (int k = 0; k < 4; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        const L s1 = std::max(rcubic::norm(rs.Y1[uk]), 1e-300L),
+                s2 = std::max(rcubic::norm(rs.Y2[uk]), 1e-300L);
+        const L e1 = rcubic::norm(y1[k] - rs.Y1[uk]) / s1,
+                e2 = rcubic::norm(y2[k] - rs.Y2[uk]) / s2;
+        INFO(c.name << " tau = " << tau_d << " order " << k << ": " << static_cast<double>(e1)
+                    << ", " << static_cast<double>(e2) << " (bound " << static_cast<double>(noise)
+                    << ")");
+        CHECK(e1 <= noise);
+        CHECK(e2 <= noise);
+      }
+    }
+  }
+}

@@ -123,6 +123,12 @@ class NearlyGeodesic {
     dV0_ = data.dV0();
     ddV0_ = data.ddV0();
     beta_zero_ = !(y2_norm2_ > S(0));
+    beta_ = detail::sqrt(detail::norm2(b_));
+    if (!beta_zero_) {
+      const S g = detail::atan2(b_.im, b_.re);
+      gamma_ = g < S(0) ? g + S(2) * detail::pi<S> : g;
+      rho_ = S(-2) * c2_ / (d_ * d_ * beta_);
+    }
     if (!geodesic_ && !beta_zero_) {
       phi_scale_ = sqrt_c_ / (d_ * y2_norm2_);
       phi_k_ = detail::times_i(detail::conj(y1_) * y2_);
@@ -157,17 +163,16 @@ class NearlyGeodesic {
   [[nodiscard]] constexpr Vec3<S> A1() const noexcept { return lift(a1_); }
   [[nodiscard]] constexpr Vec3<S> B() const noexcept { return lift(b_); }
   /// beta = |B| (Theorem 4: B = beta (cos gamma, sin gamma) in the basis F1, F2).
-  [[nodiscard]] constexpr S beta() const noexcept { return detail::sqrt(detail::norm2(b_)); }
+  [[nodiscard]] constexpr S beta() const noexcept { return beta_; }
   /// gamma in [0, 2 pi). @throws rcubic::degenerate_input if beta = 0.
   [[nodiscard]] constexpr S gamma() const {
     require_beta("gamma");
-    S g = detail::atan2(b_.im, b_.re);
-    return g < S(0) ? g + S(2) * detail::pi<S> : g;
+    return gamma_;
   }
   /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0.
   [[nodiscard]] constexpr S rho() const {
     require_beta("rho");
-    return S(-2) * c2_ / (d_ * d_ * beta());
+    return rho_;
   }
   /// True when V, V', V'' at t0 are parallel (a cubically reparameterised geodesic, NOTES.md);
   /// x(t) is then exact.
@@ -702,6 +707,7 @@ class NearlyGeodesic {
   C y0_{}, y1_{}, y2_{};  // perpendicular parts of Y(t0), Y'(t0), Y''(t0)
   C a0_{}, a1_{}, b_{};   // Theorem 2's A0, A1, B in the basis F1, F2
   S y2_norm2_{}, sqrt_c_{};
+  S beta_{}, gamma_{}, rho_{};  // Theorem 4's B = beta (cos gamma, sin gamma), rho
   Vec3<S> V0_, dV0_, ddV0_;
   bool geodesic_ = false;
   bool beta_zero_ = false;
