@@ -164,7 +164,10 @@ struct NearlyGeodesicBatch {
     const Vec3<S> W2 = cross(W3, W1);
     S s = 0, c = 0;
     sincos_kernel(ph, s, c);
-    ok = (nsq > tol * tol * squared_norm(X2)) & (n1 > S(0)) & (std::abs(ph) < kFastSincosLimit);
+    // products of 0/1 doubles, not && (control flow) or & on bools (clang warns)
+    ok =
+        S(nsq > tol * tol * squared_norm(X2)) * S(n1 > S(0)) * S(std::abs(ph) < kFastSincosLimit) !=
+        S(0);
     const Vec3<S> r1 = c * W1 + s * W2;
     const Vec3<S> r2 = c * W2 - s * W1;
     // x(t0) y^(t0)^T times R_phi S, written out: loops here would stop the lane loop from
