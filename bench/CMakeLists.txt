@@ -3,7 +3,7 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
   message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
   return()
 endif()
-add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp bench_geometric.cpp)
+add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_floor.cpp bench_cvode.cpp bench_geometric.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -43,3 +43,18 @@ add_custom_target(run-bench
   USES_TERMINAL
   VERBATIM
   COMMENT "rcubic-bench: all benchmarks, medians of 3 repetitions")
+
+# `cmake --build --preset bench --target op-count`: executed instructions and flops per x^ and
+# V^2 evaluation (callgrind + objdump), the operation count docs/benchmarks.md states.
+add_executable(rcubic-op-count op_count/op_count.cpp)
+target_link_libraries(rcubic-op-count PRIVATE rcubic::rcubic rcubic_warnings)
+find_program(RCUBIC_VALGRIND_BENCH valgrind)
+if(Python3_Interpreter_FOUND AND RCUBIC_VALGRIND_BENCH)
+  add_custom_target(op-count
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/op_count/op_count.py
+            $<TARGET_FILE:rcubic-op-count>
+    DEPENDS rcubic-op-count
+    USES_TERMINAL
+    VERBATIM
+    COMMENT "flops and instructions per closed-form evaluation (callgrind)")
+endif()
