@@ -100,6 +100,8 @@ class NearlyGeodesic {
     c0_ = dot(Y0, F0_);
     c1_ = dot(data.dV0(), F0_);
     c2_ = dot(data.ddV0(), F0_) / S(2);
+    c1_half_ = c1_ / S(2);
+    c2_third_ = c2_ / S(3);
     y0_ = perp(Y0);
     y1_ = perp(data.dV0());
     y2_ = perp(data.ddV0());
@@ -491,7 +493,7 @@ class NearlyGeodesic {
     w.tau = tau;
     w.q = c0_ + tau * (c1_ + tau * c2_);
     w.dq = c1_ + S(2) * c2_ * tau;
-    w.Q = {tau * (c0_ + tau * (c1_ / S(2) + tau * c2_ / S(3))), w.q, w.dq, S(2) * c2_};
+    w.Q = {tau * (c0_ + tau * (c1_half_ + tau * c2_third_)), w.q, w.dq, S(2) * c2_};
     w.Ey2 = P.P[0] * y2_;
     w.z = y0_ + tau * y1_ + P.P[2] * y2_;
     w.dz = y1_ + P.P[1] * y2_;
@@ -704,8 +706,9 @@ class NearlyGeodesic {
   SO3<S> x0_;
   Vec3<S> D_, F0_, F1_, F2_;
   S d_{}, c0_{}, c1_{}, c2_{};
-  C y0_{}, y1_{}, y2_{};  // perpendicular parts of Y(t0), Y'(t0), Y''(t0)
-  C a0_{}, a1_{}, b_{};   // Theorem 2's A0, A1, B in the basis F1, F2
+  S c1_half_{}, c2_third_{};  // c1 / 2, c2 / 3: Q = I(q) without a division per t
+  C y0_{}, y1_{}, y2_{};      // perpendicular parts of Y(t0), Y'(t0), Y''(t0)
+  C a0_{}, a1_{}, b_{};       // Theorem 2's A0, A1, B in the basis F1, F2
   S y2_norm2_{}, sqrt_c_{};
   S beta_{}, gamma_{}, rho_{};  // Theorem 4's B = beta (cos gamma, sin gamma), rho
   Vec3<S> V0_, dV0_, ddV0_;

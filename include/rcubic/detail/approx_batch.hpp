@@ -102,7 +102,7 @@ struct NearlyGeodesicBatch {
     };
     const S q = g.c0_ + tau * (g.c1_ + tau * g.c2_);
     const S dq = g.c1_ + S(2) * g.c2_ * tau;
-    const S Q0 = tau * (g.c0_ + tau * (g.c1_ / S(2) + tau * g.c2_ / S(3)));
+    const S Q0 = tau * (g.c0_ + tau * (g.c1_half_ + tau * g.c2_third_));
     const C y0ty1 = g.y0_ + tau * g.y1_;
     const C z = y0ty1 + P(2) * g.y2_;
     // f2 = f2^{(3-3)}, v2 = v2^{(2-2)} (approx.hpp, f2 and v2 with m = 3 and m = 2)
@@ -127,7 +127,7 @@ struct NearlyGeodesicBatch {
     phi_lane<3>(tau, g.d_, re, im);
     const C P0{re[0], im[0]}, P1{re[1], im[1]}, P2{re[2], im[2]}, P3{re[3], im[3]};
     const S q = g.c0_ + tau * (g.c1_ + tau * g.c2_);
-    const S Q0 = tau * (g.c0_ + tau * (g.c1_ / S(2) + tau * g.c2_ / S(3)));
+    const S Q0 = tau * (g.c0_ + tau * (g.c1_half_ + tau * g.c2_third_));
     const C Ey2 = P0 * g.y2_;
     const C y0ty1 = g.y0_ + tau * g.y1_;
     const C z = y0ty1 + P2 * g.y2_;

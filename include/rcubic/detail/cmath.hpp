@@ -155,9 +155,10 @@ constexpr S cos(S x) noexcept {
 }
 
 /// Both sin(x) and cos(x). For double at run time this is fast_sincos (about 1 ulp, see
-/// fast_sincos.hpp); float and long double call std::sin and std::cos.
+/// fast_sincos.hpp); float and long double call std::sin and std::cos. Always inlined: as a
+/// call, s and c go through memory on the closed forms' critical path.
 template <class S>
-constexpr void sincos(S x, S& s, S& c) noexcept {
+[[gnu::always_inline]] constexpr void sincos(S x, S& s, S& c) noexcept {
   if (std::is_constant_evaluated()) {
     long double sl = 0.0L, cl = 0.0L;
     ce::sincos(static_cast<long double>(x), sl, cl);
