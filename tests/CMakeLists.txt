@@ -40,6 +40,8 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_theorem4 SOURCES test_theorem4.cpp CVODE)
   rcubic_add_test(test_convergence SOURCES test_convergence.cpp CVODE)
   rcubic_add_test(test_hybrid SOURCES test_hybrid.cpp CVODE)
+  rcubic_add_test(test_segment_flow SOURCES test_segment_flow.cpp CVODE)
+  rcubic_add_test(test_spline SOURCES test_spline.cpp CVODE)
 
   # valgrind memcheck on one CVODE integration (and one failure path): no leaks, no errors.
   add_executable(valgrind_cvode valgrind_cvode.cpp)

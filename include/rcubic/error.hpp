@@ -122,6 +122,24 @@ class integration_error : public error {
   double t_reached_;
 };
 
+/// An iterative method (the Newton iteration of a spline or Hermite segment) stopped without
+/// reaching its tolerance. Carries the iterations taken and the best residual reached; no
+/// partial result is returned.
+class convergence_error : public error {
+ public:
+  convergence_error(const std::string& what, int iterations, double residual)
+      : error(what), iterations_(iterations), residual_(residual) {}
+
+  /// Newton iterations taken before giving up.
+  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  /// The smallest residual reached (max-norm of the scaled residual, see spline.hpp).
+  [[nodiscard]] double residual() const noexcept { return residual_; }
+
+ private:
+  int iterations_;
+  double residual_;
+};
+
 namespace detail {
 
 /// Formats "name = value" with full precision, for error messages.

@@ -1,0 +1,452 @@
+#pragma once
+/// @file detail/shooting.hpp
+/// Multiple shooting for Riemannian cubic splines: the residual of the 9n conditions, the
+/// warm start, the block-structured Newton step and the damped Newton iteration.
+///
+/// Unknowns: z_k = (V_k, V'_k, V''_k) at knots k = 0..n-1, the data of the cubic on
+/// [t_k, t_{k+1}] with x(t_k) = R_k. Conditions (docs/architecture.md, "Splines"):
+///   rotation     rho_k = log(R_{k+1}^T x_k(t_{k+1})) = 0                      3n
+///   continuity   V, V' of segment k at t_{k+1} = V_{k+1}, V'_{k+1}, k < n-1     6(n-1)
+///   ends         natural V' = 0, or clamped V = w, at t_0 and at t_n            3 + 3
+/// Residuals are scaled to radians: velocity conditions by a knot's time scale h, V'
+/// conditions by h^2, so that one tolerance fits every time unit.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "../error.hpp"
+#include "../so3.hpp"
+#include "segment_flow.hpp"
+
+namespace rcubic::detail {
+
+/// V, V', V'' at a knot (the start of a segment).
+struct KnotData {
+  Vec3<double> V, dV, ddV;
+};
+
+/// An end condition: natural (V' = 0) or clamped (V = w).
+struct EndSpec {
+  bool clamped = false;
+  Vec3<double> w{};
+};
+
+struct ShootingProblem {
+  std::vector<double> t;       ///< n + 1 strictly increasing knot times
+  std::vector<SO3<double>> R;  ///< n + 1 keyframes
+  std::vector<Quat> q;         ///< quaternions of R (segment start attitudes)
+  std::vector<double> h;       ///< n interval lengths
+  std::vector<double> hbar;    ///< n + 1 knot time scales: mean of the adjacent intervals
+  EndSpec start, end;
+
+  ShootingProblem(std::vector<double> times, std::vector<SO3<double>> keys, EndSpec s, EndSpec e)
+      : t(std::move(times)), R(std::move(keys)), start(s), end(e) {
+    const std::size_t n = t.size() - 1;
+    h.resize(n);
+    hbar.resize(n + 1);
+    q.reserve(n + 1);
+    for (const auto& r : R)
+      q.push_back(quat_of(r));
+    for (std::size_t k = 0; k < n; ++k)
+      h[k] = t[k + 1] - t[k];
+    hbar[0] = h[0];
+    hbar[n] = h[n - 1];
+    for (std::size_t j = 1; j < n; ++j)
+      hbar[j] = 0.5 * (h[j - 1] + h[j]);
+  }
+  [[nodiscard]] std::size_t segments() const noexcept { return h.size(); }
+};
+
+/// One integration of every segment from given knot data, with the scaled residual.
+struct Shot {
+  std::vector<SegmentEnd> ends;
+  std::vector<Vec3<double>> rho;  ///< rotation residuals log(R_{k+1}^T x_k(t_{k+1}))
+  bool linearised = false;        ///< the system received every segment's Jacobian here
+  double max_residual = std::numeric_limits<double>::infinity();
+  double merit = std::numeric_limits<double>::infinity();  ///< sum of squares
+  bool ok = false;
+};
+
+/// Integrates every segment from z and fills the residual. With `system`, each segment's
+/// Jacobian is handed to system->linearise(pb, z, out, k, J) as soon as the segment is done
+/// (so no Jacobian is stored); with `dense`, every step is appended to it (the final pass).
+/// ok = false if a segment could not be integrated (a diverging trial point).
+template <class System>
+void shoot(const ShootingProblem& pb, std::span<const KnotData> z, Shot& out, System* system,
+           StepStore* dense = nullptr) {
+  const std::size_t n = pb.segments();
+  out.ends.resize(n);
+  out.rho.resize(n);
+  out.linearised = false;
+  out.ok = false;
+  out.max_residual = out.merit = std::numeric_limits<double>::infinity();
+  double worst = 0, sum = 0;
+  auto add = [&](const Vec3<double>& r) {
+    worst = std::max(worst, max_abs(r));
+    sum += squared_norm(r);
+  };
+  add(pb.start.clamped ? (z[0].V - pb.start.w) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
+  bool linearised = system != nullptr;
+  SegmentJacobian J;
+  for (std::size_t k = 0; k < n; ++k) {
+    SegmentEnd& e = out.ends[k];
+    if (!integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
+                           system != nullptr ? &J : nullptr)) {
+      return;
+    }
+    out.rho[k] = (pb.R[k + 1].inverse() * rotation_of(e.q)).log();
+    if (system != nullptr && linearised) linearised = system->linearise(pb, z, out, k, J);
+    add(out.rho[k]);
+    if (k + 1 < n) {
+      const double s = pb.hbar[k + 1];
+      add((e.V - z[k + 1].V) * s);
+      add((e.dV - z[k + 1].dV) * (s * s));
+    }
+  }
+  const double hn = pb.h[n - 1];
+  const SegmentEnd& last = out.ends[n - 1];
+  add(pb.end.clamped ? (last.V - pb.end.w) * hn : last.dV * (hn * hn));
+  out.max_residual = worst;
+  out.merit = sum;
+  out.ok = std::isfinite(sum);
+  out.linearised = linearised && out.ok;
+}
+
+using Mat3e = Eigen::Matrix3d;
+using Vec3e = Eigen::Vector3d;
+using Vec6e = Eigen::Matrix<double, 6, 1>;
+using Mat6e = Eigen::Matrix<double, 6, 6>;
+using Mat63e = Eigen::Matrix<double, 6, 3>;
+
+inline Vec3e to_e(const Vec3<double>& v) {
+  return Vec3e(v[0], v[1], v[2]);
+}
+inline Vec3<double> from_e(const Vec3e& v) {
+  return Vec3<double>{v(0), v(1), v(2)};
+}
+
+/// J_r^{-1}(phi): log(exp(phi) exp(eta)) = phi + J_r^{-1}(phi) eta + O(|eta|^2), i.e.
+/// I + hat(phi)/2 + c hat(phi)^2 with c = (1 - (theta/2) cot(theta/2)) / theta^2, |phi| <= pi.
+inline Mat3e inverse_right_jacobian(const Vec3<double>& phi) {
+  const double th2 = squared_norm(phi), th = std::sqrt(th2);
+  double c = 0;
+  if (th < 1e-3) {
+    c = 1.0 / 12 + th2 * (1.0 / 720 + th2 / 30240);
+  } else {
+    const double half = 0.5 * th;
+    c = (1 - half * std::cos(half) / std::sin(half)) / th2;
+  }
+  Mat3e W;
+  W << 0, -phi[2], phi[1], phi[2], 0, -phi[0], -phi[1], phi[0], 0;
+  return Mat3e::Identity() + 0.5 * W + c * (W * W);
+}
+
+/// The Newton step of the spline system, by static condensation (docs/architecture.md).
+///
+/// Segment k's linearised rotation and velocity conditions, 6 equations in
+/// dz_k = (dV_k, dw_k), dw_k = (dV'_k, dV''_k), and dV_{k+1}:
+///   H^V dV_k + H^w dw_k = (-rho_k, dV_{k+1} - (V_k(t_{k+1}) - V_{k+1}))
+/// with H = [J_r^{-1}(rho_k) d(eta)/dz; dV(t_{k+1})/dz]. H^w (6 x 6, the Hermite problem's own
+/// Jacobian) is factorised once per segment, in variables scaled to radians
+/// (dV' h^2, dV'' h^3), so
+///   dw_k = a_k + F_k dV_k + G_k dV_{k+1}                                       (condense)
+/// and the end acceleration varies as alpha_k + S_k dV_k + T_k dV_{k+1}. The V'-continuity
+/// at interior knots and the end conditions are then a block tridiagonal system in the knot
+/// velocities dV_0..dV_n (3 x 3 blocks), solved by block LU without pivoting across blocks:
+/// in the flat limit it is the classical cubic spline system, diagonally dominant by a factor
+/// of 2, and the rotations between knots perturb that by O(angle). Each diagonal block is
+/// factorised with partial pivoting and its condition checked. Work and memory are O(n).
+class NewtonSystem {
+ public:
+  /// Condenses segment k with its Jacobian G (rows eta, V, V' at t_{k+1}; columns V, V',
+  /// V'' at t_k), called by shoot() right after the segment is integrated.
+  /// @return false if the segment's 6 x 6 block is singular (reciprocal condition < 1e-14).
+  bool linearise(const ShootingProblem& pb, std::span<const KnotData> z, const Shot& shot,
+                 std::size_t k, const SegmentJacobian& G) {
+    if (seg_.size() != pb.segments()) seg_.resize(pb.segments());
+    return condense(pb, z, shot, k, G, seg_[k]);
+  }
+
+  /// The Newton step dz at the shot that was linearised last.
+  /// @return false if a block is singular (reciprocal condition below 1e-14).
+  bool direction(const ShootingProblem& pb, std::span<const KnotData> z, const Shot& shot,
+                 std::vector<KnotData>& dz) {
+    const std::size_t n = pb.segments();
+    rows_.resize(n + 1);
+    // Block rows j = 0..n: L_j dV_{j-1} + D_j dV_j + U_j dV_{j+1} = b_j (rows scaled by the
+    // knot's time scale so that blocks are O(1) whatever the time unit).
+    for (std::size_t j = 0; j <= n; ++j) {
+      Row& r = rows_[j];
+      r.L.setZero();
+      r.U.setZero();
+      if (j == 0) {
+        if (pb.start.clamped) {
+          r.D.setIdentity();
+          r.b = to_e(pb.start.w - z[0].V);
+        } else {  // V'_0 + dV'_0 = 0
+          r.D = seg_[0].F.topRows<3>();
+          r.U = seg_[0].G.topRows<3>();
+          r.b = -to_e(z[0].dV) - seg_[0].a.head<3>();
+        }
+      } else if (j == n) {
+        const Seg& s = seg_[n - 1];
+        if (pb.end.clamped) {
+          r.D.setIdentity();
+          r.b = to_e(pb.end.w - shot.ends[n - 1].V);
+        } else {  // V'(t_n) + dV'(t_n) = 0
+          r.L = s.S;
+          r.D = s.T;
+          r.b = -to_e(shot.ends[n - 1].dV) - s.alpha;
+        }
+      } else {  // V'(t_j^-) + its variation = V'_j + dV'_j
+        const Seg& l = seg_[j - 1];
+        const Seg& c = seg_[j];
+        r.L = l.S;
+        r.D = l.T - c.F.topRows<3>();
+        r.U = -c.G.topRows<3>();
+        r.b = to_e(z[j].dV - shot.ends[j - 1].dV) + c.a.head<3>() - l.alpha;
+      }
+      const bool clamped_row = (j == 0 && pb.start.clamped) || (j == n && pb.end.clamped);
+      if (!clamped_row) {
+        const double s = pb.hbar[j];
+        r.L *= s;
+        r.D *= s;
+        r.U *= s;
+        r.b *= s;
+      }
+    }
+    // Block LU: D'_j = D_j - L_j D'_{j-1}^{-1} U_{j-1}, then back substitution.
+    for (std::size_t j = 0; j <= n; ++j) {
+      Row& r = rows_[j];
+      if (j > 0) {
+        const Row& p = rows_[j - 1];
+        r.D -= r.L * p.X;
+        r.b -= r.L * p.y;
+      }
+      r.lu.compute(r.D);
+      if (!(r.lu.rcond() > 1e-14)) return false;
+      r.X = r.lu.solve(r.U);
+      r.y = r.lu.solve(r.b);
+    }
+    dV_.resize(n + 1);
+    dV_[n] = rows_[n].y;
+    for (std::size_t j = n; j-- > 0;)
+      dV_[j] = rows_[j].y - rows_[j].X * dV_[j + 1];
+    dz.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec6e dw = seg_[k].a + seg_[k].F * dV_[k] + seg_[k].G * dV_[k + 1];
+      dz[k] = KnotData{from_e(dV_[k]), from_e(dw.head<3>()), from_e(dw.tail<3>())};
+      if (!(isfinite(dz[k].V) && isfinite(dz[k].dV) && isfinite(dz[k].ddV))) return false;
+    }
+    return true;
+  }
+
+ private:
+  struct Seg {
+    Vec6e a;
+    Mat63e F, G;
+    Vec3e alpha;
+    Mat3e S, T;
+  };
+  struct Row {
+    Mat3e L, D, U, X;
+    Vec3e b, y;
+    Eigen::PartialPivLU<Mat3e> lu;
+  };
+
+  static bool condense(const ShootingProblem& pb, std::span<const KnotData> z, const Shot& shot,
+                       std::size_t k, const SegmentJacobian& G, Seg& out) {
+    const std::size_t n = pb.segments();
+    const double h = pb.h[k];
+    Eigen::Matrix<double, 6, 9> H;
+    H.topRows<3>() = inverse_right_jacobian(shot.rho[k]) * G.topRows<3>();
+    H.bottomRows<3>() = G.middleRows<3>(3);
+    // Scaled: rows (rho, h dV(t_{k+1})), columns (h^2 dV', h^3 dV'').
+    Vec6e row_scale, col_scale;
+    row_scale << 1, 1, 1, h, h, h;
+    col_scale << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
+        1 / (h * h * h);
+    const Mat6e Hw = row_scale.asDiagonal() * H.rightCols<6>() * col_scale.asDiagonal();
+    const Eigen::PartialPivLU<Mat6e> lu(Hw);
+    if (!(lu.rcond() > 1e-14)) return false;
+    Vec6e rhs;
+    const Vec3<double> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<double>{};
+    rhs << -to_e(shot.rho[k]), -to_e(d);
+    Mat63e E = Mat63e::Zero();
+    E.bottomRows<3>().setIdentity();
+    out.a = col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * rhs);
+    out.F = -(col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * H.leftCols<3>()));
+    out.G = col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * E);
+    const auto GAV = G.block<3, 3>(6, 0);
+    const auto GAw = G.block<3, 6>(6, 3);
+    out.alpha = GAw * out.a;
+    out.S = GAV + GAw * out.F;
+    out.T = GAw * out.G;
+    return true;
+  }
+
+  std::vector<Seg> seg_;
+  std::vector<Row> rows_;
+  std::vector<Vec3e> dV_;
+};
+
+/// The warm start: the C^2 cubic spline of the flat (Euclidean) limit, in each knot's body
+/// coordinates. theta_k = log(R_k^T R_{k+1}) (the principal logarithm, angle in [0, pi]) is
+/// the chord, and in the flat limit the knot velocities v_j solve the classical tridiagonal
+/// system (2/h_{j-1}) v_{j-1} + 4 (1/h_{j-1} + 1/h_j) v_j + (2/h_j) v_{j+1}
+/// = 6 theta_{j-1}/h_{j-1}^2 + 6 theta_j/h_j^2, with (4 v_0 + 2 v_1)/h_0 = 6 theta_0/h_0^2
+/// (natural) or v_0 = w0 (clamped), and the mirror image at t_n. Each segment's V', V'' are
+/// then those of the flat Hermite cubic: V' = (6 theta/h - 4 v_k - 2 v_{k+1})/h,
+/// V'' = (-12 theta/h + 6 v_k + 6 v_{k+1})/h^2. This is exact for keyframes on one geodesic
+/// traversed at constant speed (body velocity is constant along a geodesic, so the body
+/// coordinates of consecutive knots agree there) and first-order accurate in the angle
+/// otherwise.
+inline std::vector<KnotData> flat_warm_start(const ShootingProblem& pb) {
+  const std::size_t n = pb.segments();
+  std::vector<Vec3<double>> theta(n);
+  for (std::size_t k = 0; k < n; ++k)
+    theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
+  // Tridiagonal a_j v_{j-1} + b_j v_j + c_j v_{j+1} = r_j, Thomas algorithm (diagonally
+  // dominant, no pivoting needed).
+  std::vector<double> a(n + 1, 0), b(n + 1, 0), c(n + 1, 0);
+  std::vector<Vec3<double>> r(n + 1);
+  if (pb.start.clamped) {
+    b[0] = 1;
+    r[0] = pb.start.w;
+  } else {
+    b[0] = 4 / pb.h[0];
+    c[0] = 2 / pb.h[0];
+    r[0] = (6 / (pb.h[0] * pb.h[0])) * theta[0];
+  }
+  for (std::size_t j = 1; j < n; ++j) {
+    const double hl = pb.h[j - 1], hr = pb.h[j];
+    a[j] = 2 / hl;
+    b[j] = 4 * (1 / hl + 1 / hr);
+    c[j] = 2 / hr;
+    r[j] = (6 / (hl * hl)) * theta[j - 1] + (6 / (hr * hr)) * theta[j];
+  }
+  if (pb.end.clamped) {
+    b[n] = 1;
+    r[n] = pb.end.w;
+  } else {
+    const double hl = pb.h[n - 1];
+    a[n] = 2 / hl;
+    b[n] = 4 / hl;
+    r[n] = (6 / (hl * hl)) * theta[n - 1];
+  }
+  for (std::size_t j = 1; j <= n; ++j) {
+    const double m = a[j] / b[j - 1];
+    b[j] -= m * c[j - 1];
+    r[j] -= m * r[j - 1];
+  }
+  std::vector<Vec3<double>> v(n + 1);
+  v[n] = r[n] / b[n];
+  for (std::size_t j = n; j-- > 0;)
+    v[j] = (r[j] - c[j] * v[j + 1]) / b[j];
+  std::vector<KnotData> z(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double h = pb.h[k];
+    z[k].V = v[k];
+    z[k].dV = (6 / h * theta[k] - 4.0 * v[k] - 2.0 * v[k + 1]) / h;
+    z[k].ddV = (-12 / h * theta[k] + 6.0 * v[k] + 6.0 * v[k + 1]) / (h * h);
+  }
+  return z;
+}
+
+struct NewtonOptions {
+  double tolerance = 1e-10;
+  int max_iterations = 50;
+};
+
+/// Damped Newton on the shooting residual: full steps when they reduce the sum of squares
+/// of the scaled residual enough (Armijo, c = 1e-4), halving otherwise. `system` is
+/// linearised during a shot (linearise(), see shoot) and gives the Newton step (direction()).
+/// The full-step trial is integrated with the linearisation (it is almost always accepted,
+/// and its linearisation is the next iteration's), except when quadratic convergence
+/// predicts it to be the last (r_next ~ r^3 / r_prev^2 below a tenth of the tolerance): then
+/// it is integrated storing its steps, the dense output. Shorter trials are integrated
+/// plainly. If the last accepted integration did not store its steps, one more pass at the
+/// solution does. Storing steps only then, with the size known, and condensing each
+/// segment's Jacobian as soon as it is computed keeps the iteration's memory small: on this
+/// machine a fresh page costs about 12 us, and a 1000-keyframe spline touched 5 MB of them.
+/// @return the number of Newton steps taken; `residual` receives the final max-norm of the
+///         scaled residual.
+/// @throws rcubic::convergence_error if the tolerance is not reached within max_iterations,
+///         the line search fails (the residual stagnates, e.g. below what double precision can
+///         resolve), the Newton system is singular, or the start cannot be integrated.
+template <class System>
+int damped_newton(const char* who, const ShootingProblem& pb, std::vector<KnotData>& z,
+                  const NewtonOptions& opt, StepStore& dense, System& system, double& residual) {
+  Shot cur, trial;
+  System* none = nullptr;
+  shoot(pb, z, cur, &system);
+  if (!cur.ok) {
+    throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
+                            cur.max_residual);
+  }
+  std::vector<KnotData> dz, zt(z.size());
+  int it = 0;
+  double previous = 0;      // the residual before the last step
+  bool have_dense = false;  // `dense` holds the integration at z
+  auto fail = [&](const std::string& why) {
+    std::ostringstream os;
+    os.precision(3);
+    os << who << ": Newton's method stopped after " << it << " iterations with residual "
+       << cur.max_residual << " > tolerance " << opt.tolerance << ": " << why;
+    throw convergence_error(os.str(), it, cur.max_residual);
+  };
+  auto reserve_dense = [&](const Shot& like) {
+    std::size_t steps = 0, coefs = 0;
+    for (const SegmentEnd& e : like.ends) {
+      steps += e.steps;
+      coefs += e.coefs;
+    }
+    dense.clear();
+    dense.reserve(steps + steps / 8 + 4, coefs + coefs / 8 + 64);
+  };
+  while (!(cur.max_residual <= opt.tolerance)) {
+    if (it >= opt.max_iterations) fail("iteration limit reached");
+    if (!cur.linearised) shoot(pb, z, cur, &system);
+    if (!cur.linearised || !system.direction(pb, z, cur, dz)) {
+      fail("the Newton system is singular");
+    }
+    const double r = cur.max_residual;
+    const bool last_expected = it > 0 && previous > 0 && r < previous &&
+                               r * r * r <= 0.1 * opt.tolerance * previous * previous;
+    double lambda = 1;
+    bool accepted = false;
+    for (int tries = 0; tries < 40 && !accepted; ++tries, lambda *= 0.5) {
+      for (std::size_t k = 0; k < z.size(); ++k) {
+        zt[k] = KnotData{z[k].V + lambda * dz[k].V, z[k].dV + lambda * dz[k].dV,
+                         z[k].ddV + lambda * dz[k].ddV};
+      }
+      const bool store = tries == 0 && last_expected;
+      if (store) reserve_dense(cur);
+      shoot(pb, zt, trial, tries == 0 && !last_expected ? &system : none, store ? &dense : nullptr);
+      have_dense = store;
+      accepted = trial.ok && trial.merit <= (1 - 1e-4 * lambda) * cur.merit;
+    }
+    if (!accepted) fail("the line search found no decrease (the residual has stagnated)");
+    z.swap(zt);
+    std::swap(cur, trial);
+    previous = r;
+    ++it;
+  }
+  if (!have_dense) {
+    reserve_dense(cur);
+    shoot(pb, z, trial, none, &dense);  // the same integration as cur's, repeated
+  }
+  residual = cur.max_residual;
+  return it;
+}
+
+}  // namespace rcubic::detail

@@ -1,0 +1,318 @@
+#pragma once
+/// @file spline.hpp
+/// Riemannian cubic splines in SO(3) (the paper's Example 3): the C^2 curve through keyframes
+/// (t_i, R_i), i = 0..n, that is critical for J = int |V'|^2 dt, and the Hermite segment (one
+/// cubic with x and V given at both ends).
+///
+/// A spline is a track sum of Riemannian cubics, one per interval, with x, V and V' continuous
+/// at the knots (V'' jumps there), and at each end either natural (V' = 0) or clamped (V
+/// given). rcubic finds it by multiple shooting: Newton's method on the 9n unknowns V, V',
+/// V'' at the knots t_0..t_{n-1}, with the Jacobian from the variational equation (eq. 4,
+/// n = 1), a block-structured linear solve whose cost is linear in n, and a damped line search
+/// (detail/shooting.hpp); each segment is integrated by a Taylor series method
+/// (detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
+///
+/// Precision is double. Objects are immutable after construction: evaluation is const and
+/// touches no mutable state, so a spline may be shared read-only between threads.
+///
+/// Branch choice. Keyframes are rotations, so q and -q (quaternions) are the same keyframe.
+/// Between consecutive keyframes the spline follows the branch of the warm start, which uses
+/// the principal logarithm of R_i^T R_{i+1}: the relative rotation by the angle in [0, pi].
+/// A relative rotation near pi is ambiguous (the two ways round are almost equally short);
+/// rcubic takes the principal one, and at exactly pi the axis whose largest-magnitude
+/// component is positive (`SO3::log`). Newton's method then converges to the spline nearest
+/// that start, so two inputs whose relative rotation crosses pi give splines that turn
+/// opposite ways (tests/test_spline.cpp, "near pi").
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "detail/piecewise_cubic.hpp"
+#include "detail/segment_flow.hpp"
+#include "detail/shooting.hpp"
+#include "error.hpp"
+#include "lie_quadratic.hpp"
+#include "so3.hpp"
+#include "vec3.hpp"
+
+namespace rcubic {
+
+/// A keyframe: the attitude x(t) = R required at time t.
+struct Keyframe {
+  double t = 0;
+  SO3<double> R;
+};
+
+/// Keyframes from times and scalar-first quaternions (w, x, y, z). q and -q give the same
+/// keyframe. Each quaternion must have norm within 1e-6 of 1 (SO3::default_tolerance) and is
+/// normalised.
+/// @throws rcubic::invalid_argument if the sizes differ.
+/// @throws rcubic::not_a_rotation naming the keyframe if a quaternion is not unit or finite.
+inline std::vector<Keyframe> keyframes_from_quaternions(
+    std::span<const double> times, std::span<const std::array<double, 4>> quaternions) {
+  if (times.size() != quaternions.size()) {
+    throw invalid_argument("keyframes_from_quaternions: " + std::to_string(times.size()) +
+                           " times but " + std::to_string(quaternions.size()) + " quaternions");
+  }
+  std::vector<Keyframe> keys;
+  keys.reserve(times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const auto& q = quaternions[i];
+    try {
+      keys.push_back(Keyframe{times[i], SO3<double>::from_quaternion(q[0], q[1], q[2], q[3])});
+    } catch (const not_a_rotation& e) {
+      throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  return keys;
+}
+
+/// What a spline does at one end.
+struct EndCondition {
+  enum class Kind { natural, clamped };
+  Kind kind = Kind::natural;
+  Vec3<double> V{};  ///< the body angular velocity, for clamped ends
+
+  /// V' = 0 there (the criticality condition of a free end, Example 3).
+  static EndCondition natural() noexcept { return EndCondition{}; }
+  /// V = `velocity` there (body angular velocity, rad per time unit).
+  static EndCondition clamped(const Vec3<double>& velocity) noexcept {
+    return EndCondition{Kind::clamped, velocity};
+  }
+};
+
+struct SplineOptions {
+  /// Newton stops when every scaled residual is at most this (> 0): the rotation mismatches
+  /// log(R_{i+1}^T x(t_{i+1}^-)) in radians, the velocity mismatches (continuity, clamped
+  /// ends) times the knot's time scale h, and the acceleration mismatches (continuity,
+  /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
+  /// interior knot.
+  double tolerance = 1e-10;
+  /// Newton iterations allowed (>= 1).
+  int max_iterations = 50;
+};
+
+/// The spline (or Hermite segment) at one time.
+struct SplineSample {
+  double t = 0;
+  SO3<double> x;     ///< attitude
+  Vec3<double> V;    ///< body angular velocity, x' = x hat(V)
+  Vec3<double> dV;   ///< V', the body angular acceleration (covariant acceleration x V')
+  Vec3<double> ddV;  ///< V''; it jumps at knots (the segment that starts at t is used)
+};
+
+namespace detail {
+
+inline void validate_options(const char* who, const SplineOptions& o) {
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) {
+    throw invalid_argument(
+        std::string(who) + ": " +
+        describe("SplineOptions::tolerance (must be finite and > 0)", o.tolerance));
+  }
+  if (o.max_iterations < 1) {
+    throw invalid_argument(
+        std::string(who) + ": " +
+        describe("SplineOptions::max_iterations (must be >= 1)", o.max_iterations));
+  }
+}
+
+inline void require_finite_vec(const char* who, const char* name, const Vec3<double>& v) {
+  if (!isfinite(v)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << who << ": " << name << " = (" << v[0] << ", " << v[1] << ", " << v[2]
+       << ") is not finite";
+    throw invalid_argument(os.str());
+  }
+}
+
+inline SplineSample make_sample(double t, const FlowPoint& p) {
+  return SplineSample{t, rotation_of(p.q), p.V, p.dV, p.ddV};
+}
+
+}  // namespace detail
+
+/// The Riemannian cubic on [t0, t1] with x(t0) = x0, V(t0) = V0, x(t1) = x1, V(t1) = V1.
+///
+/// Found by Newton's method on the 6 unknowns V'(t0), V''(t0) with the 6 x 6 Jacobian from
+/// the variational equation, from the flat Hermite cubic as the start. The relative rotation
+/// x0^T x1 is reached along the branch of its principal logarithm (see the file comment).
+/// Immutable after construction; safe to share read-only between threads.
+class HermiteSegment {
+ public:
+  /// @throws rcubic::invalid_argument for non-finite input or t1 <= t0, or bad options.
+  /// @throws rcubic::convergence_error if Newton's method does not reach the tolerance.
+  HermiteSegment(double t0, const SO3<double>& x0, const Vec3<double>& V0, double t1,
+                 const SO3<double>& x1, const Vec3<double>& V1, const SplineOptions& options = {})
+      : t0_(t0), t1_(t1) {
+    constexpr const char* who = "HermiteSegment";
+    detail::validate_options(who, options);
+    if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << who << ": need finite t0 < t1, got t0 = " << t0 << ", t1 = " << t1;
+      throw invalid_argument(os.str());
+    }
+    detail::require_finite_vec(who, "V0", V0);
+    detail::require_finite_vec(who, "V1", V1);
+    const detail::ShootingProblem pb({t0, t1}, {x0, x1}, detail::EndSpec{true, V0},
+                                     detail::EndSpec{true, V1});
+    std::vector<detail::KnotData> z = detail::flat_warm_start(pb);
+    detail::StepStore dense;
+    System system{t1 - t0, V1, detail::SegmentJacobian::Zero()};
+    iterations_ = detail::damped_newton(who, pb, z, {options.tolerance, options.max_iterations},
+                                        dense, system, residual_);
+    data_ = z[0];
+    cubic_ = detail::PiecewiseCubic(std::move(dense), t0, t1);
+  }
+
+  /// The cubic at t in [t0, t1]. @throws rcubic::invalid_argument outside [t0, t1].
+  [[nodiscard]] SplineSample evaluate(double t) const {
+    return detail::make_sample(t, cubic_.evaluate(t, "HermiteSegment::evaluate"));
+  }
+  /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
+  [[nodiscard]] LieQuadratic<double> initial_data() const {
+    return LieQuadratic<double>(t0_, data_.V, data_.dV, data_.ddV);
+  }
+  [[nodiscard]] double t0() const noexcept { return t0_; }
+  [[nodiscard]] double t1() const noexcept { return t1_; }
+  /// J = int_{t0}^{t1} |V'|^2 dt.
+  [[nodiscard]] double energy() const noexcept { return cubic_.energy(); }
+  /// Newton iterations taken (0 if the warm start already met the tolerance).
+  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
+  [[nodiscard]] double residual() const noexcept { return residual_; }
+
+ private:
+  /// The 6 x 6 Newton system in (V'(t0), V''(t0)) with V(t0) fixed.
+  struct System {
+    double h;
+    Vec3<double> V1;
+    detail::SegmentJacobian G;
+
+    bool linearise(const detail::ShootingProblem&, std::span<const detail::KnotData>,
+                   const detail::Shot&, std::size_t, const detail::SegmentJacobian& J) {
+      G = J;
+      return true;
+    }
+    /// Rows (rho, h (V(t1) - V1)) and unknowns (h^2 dV', h^3 dV''): both in radians.
+    bool direction(const detail::ShootingProblem&, std::span<const detail::KnotData>,
+                   const detail::Shot& s, std::vector<detail::KnotData>& dz) const {
+      detail::Vec6e col;
+      col << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
+          1 / (h * h * h);
+      detail::Mat6e Hw;
+      Hw.topRows<3>() = detail::inverse_right_jacobian(s.rho[0]) * G.block<3, 6>(0, 3);
+      Hw.bottomRows<3>() = h * G.block<3, 6>(3, 3);
+      const Eigen::PartialPivLU<detail::Mat6e> lu(Hw * col.asDiagonal());
+      if (!(lu.rcond() > 1e-14)) return false;
+      detail::Vec6e r;
+      r << detail::to_e(s.rho[0]), detail::to_e((s.ends[0].V - V1) * h);
+      const detail::Vec6e dw = col.asDiagonal() * lu.solve(-r);
+      dz.assign(1, detail::KnotData{Vec3<double>{}, detail::from_e(dw.head<3>()),
+                                    detail::from_e(dw.tail<3>())});
+      return isfinite(dz[0].dV) && isfinite(dz[0].ddV);
+    }
+  };
+
+  double t0_, t1_;
+  detail::KnotData data_;
+  detail::PiecewiseCubic cubic_;
+  double residual_ = 0;
+  int iterations_ = 0;
+};
+
+/// The Riemannian cubic spline through keyframes with the given end conditions.
+///
+/// Immutable after construction; safe to share read-only between threads.
+class CubicSpline {
+ public:
+  /// @throws rcubic::invalid_argument for fewer than 2 keyframes, non-finite or not strictly
+  ///         increasing times, a non-finite clamped velocity, or bad options.
+  /// @throws rcubic::convergence_error if Newton's method does not reach the tolerance.
+  CubicSpline(std::span<const Keyframe> keys, const EndCondition& start, const EndCondition& end,
+              const SplineOptions& options = {}) {
+    constexpr const char* who = "CubicSpline";
+    detail::validate_options(who, options);
+    if (keys.size() < 2) {
+      throw invalid_argument(std::string(who) + ": need at least 2 keyframes, got " +
+                             std::to_string(keys.size()));
+    }
+    std::vector<double> t;
+    std::vector<SO3<double>> R;
+    t.reserve(keys.size());
+    R.reserve(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const double ti = keys[i].t;
+      if (!std::isfinite(ti)) {
+        throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) + ": " +
+                               detail::describe("t", ti) + " is not finite");
+      }
+      if (i > 0 && !(ti > t.back())) {
+        std::ostringstream os;
+        os.precision(17);
+        os << who << ": keyframe times must be strictly increasing: t[" << i << "] = " << ti
+           << " <= t[" << i - 1 << "] = " << t.back();
+        throw invalid_argument(os.str());
+      }
+      t.push_back(ti);
+      R.push_back(keys[i].R);
+    }
+    const bool c0 = start.kind == EndCondition::Kind::clamped;
+    const bool c1 = end.kind == EndCondition::Kind::clamped;
+    if (c0) detail::require_finite_vec(who, "clamped start velocity", start.V);
+    if (c1) detail::require_finite_vec(who, "clamped end velocity", end.V);
+    const detail::ShootingProblem pb(std::move(t), std::move(R), detail::EndSpec{c0, start.V},
+                                     detail::EndSpec{c1, end.V});
+    std::vector<detail::KnotData> z = detail::flat_warm_start(pb);
+    detail::StepStore dense;
+    detail::NewtonSystem system;
+    iterations_ = detail::damped_newton(who, pb, z, {options.tolerance, options.max_iterations},
+                                        dense, system, residual_);
+    times_ = pb.t;
+    keys_ = pb.R;
+    knots_ = std::move(z);
+    cubic_ = detail::PiecewiseCubic(std::move(dense), times_.front(), times_.back());
+  }
+
+  /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
+  /// (at t_n, of the last segment). @throws rcubic::invalid_argument outside [t_0, t_n].
+  [[nodiscard]] SplineSample evaluate(double t) const {
+    return detail::make_sample(t, cubic_.evaluate(t, "CubicSpline::evaluate"));
+  }
+
+  /// Number of segments n (keyframes - 1).
+  [[nodiscard]] std::size_t segments() const noexcept { return knots_.size(); }
+  /// Knot times t_0..t_n.
+  [[nodiscard]] std::span<const double> times() const noexcept { return times_; }
+  /// Keyframe i (i <= n).
+  [[nodiscard]] const SO3<double>& keyframe(std::size_t i) const { return keys_.at(i); }
+  /// The data (t_i, V, V', V'') of segment i at its start, i < n: the Riemannian cubic on
+  /// [t_i, t_{i+1}] is the one with these initial data and x(t_i) = keyframe(i).
+  [[nodiscard]] LieQuadratic<double> segment_data(std::size_t i) const {
+    const auto& k = knots_.at(i);
+    return LieQuadratic<double>(times_[i], k.V, k.dV, k.ddV);
+  }
+  /// J = int_{t_0}^{t_n} |V'|^2 dt.
+  [[nodiscard]] double energy() const noexcept { return cubic_.energy(); }
+  /// Newton iterations taken (0 if the warm start already met the tolerance).
+  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
+  [[nodiscard]] double residual() const noexcept { return residual_; }
+
+ private:
+  std::vector<double> times_;
+  std::vector<SO3<double>> keys_;
+  std::vector<detail::KnotData> knots_;
+  detail::PiecewiseCubic cubic_;
+  double residual_ = 0;
+  int iterations_ = 0;
+};
+
+}  // namespace rcubic

@@ -1,0 +1,746 @@
+// Riemannian cubic splines and Hermite segments (rcubic/spline.hpp) against independent
+// values: the keyframes, CVODE integrations of the returned knot data, the scipy reference
+// solution of Example 10, exact special cases, the first variation of J, and the C^2
+// rotation-vector baseline as a non-critical interpolant.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <rcubic/cvode.hpp>
+#include <rcubic/spline.hpp>
+#include <thread>
+#include <vector>
+
+#include "../bench/rotvec_spline_baseline.hpp"
+#include "support/random.hpp"
+#include "support/reference_data.hpp"
+
+using rcubic::CubicSpline;
+using rcubic::EndCondition;
+using rcubic::HermiteSegment;
+using rcubic::Keyframe;
+using rcubic::LieQuadratic;
+using rcubic::SO3;
+using V3 = rcubic::Vec3<double>;
+
+namespace {
+
+/// Keyframes at t = t0 + i h along a random walk: R_{i+1} = R_i exp(step u_i), u_i uniform
+/// on the sphere.
+std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed, double h = 1.0,
+                                  double t0 = 0.0) {
+  rcubic::test::Random rng(seed);
+  std::vector<Keyframe> keys;
+  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
+  for (int i = 0; i <= n; ++i) {
+    keys.push_back(Keyframe{t0 + i * h, R});
+    R = R * SO3<double>::exp(rng.vec_with_norm(step, step));
+  }
+  return keys;
+}
+
+rcubic::CvodeOptions tight() {
+  rcubic::CvodeOptions o;
+  o.rtol = 1e-13;
+  o.atol = 1e-16;
+  o.max_steps = 1000000;
+  return o;
+}
+
+double dist(const SO3<double>& a, const SO3<double>& b) {
+  return rcubic::frobenius_norm(a.matrix() - b.matrix());
+}
+
+/// CVODE from segment i's knot data over [t_i, t_{i+1}] at `m` interior points and the end.
+rcubic::CvodeSolution cvode_segment(const CubicSpline& s, std::size_t i, int m) {
+  const LieQuadratic<double> lq = s.segment_data(i);
+  const double a = s.times()[i], b = s.times()[i + 1];
+  std::vector<double> times;
+  for (int j = 1; j <= m; ++j)
+    times.push_back(a + (b - a) * j / (m + 1));
+  times.push_back(b);
+  return rcubic::solve_numeric(lq, s.keyframe(i), times, tight());
+}
+
+/// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n, independent of the library).
+struct Gauss {
+  std::vector<double> x, w;
+  explicit Gauss(int n) {
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int k = 2; k <= n; ++k) {
+          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x.push_back(z);
+      w.push_back(2 / ((1 - z * z) * dp * dp));
+    }
+  }
+};
+
+// --- The perturbation x_eps = x exp(eps hat(w)) and its J, with forward-mode derivatives ---
+struct D {  // a number with its time derivative
+  double v = 0, d = 0;
+};
+D operator+(D a, D b) {
+  return {a.v + b.v, a.d + b.d};
+}
+D operator-(D a, D b) {
+  return {a.v - b.v, a.d - b.d};
+}
+D operator*(D a, D b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d};
+}
+D operator*(double s, D a) {
+  return {s * a.v, s * a.d};
+}
+using DV = std::array<D, 3>;
+DV operator+(const DV& a, const DV& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+DV operator-(const DV& a, const DV& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+DV operator*(D s, const DV& a) {
+  return {s * a[0], s * a[1], s * a[2]};
+}
+DV crossD(const DV& a, const DV& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+D dotD(const DV& a, const DV& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+DV make(const V3& v, const V3& d) {
+  return {D{v[0], d[0]}, D{v[1], d[1]}, D{v[2], d[2]}};
+}
+/// sum_m (-1)^m x^m / (2m + k)!, for the Rodrigues coefficients as functions of theta^2.
+D coef(D x, int k) {
+  D sum{0, 0}, p{1, 0};
+  double f = 1;
+  for (int i = 2; i <= k; ++i)
+    f *= i;
+  for (int m = 0; m < 10; ++m) {
+    sum = sum + ((m % 2 ? -1.0 : 1.0) / f) * p;
+    p = p * x;
+    f *= (2 * m + k + 1) * (2 * m + k + 2);
+  }
+  return sum;
+}
+
+/// w, w', w'' of a perturbation at t.
+struct Wave {
+  V3 w, dw, ddw;
+};
+
+/// V_eps' at t for x_eps = x exp(eps hat(w)):
+/// V_eps = exp(-eps hat(w)) V + J_r(eps w) eps w', differentiated in t by dual numbers.
+V3 perturbed_acceleration(const V3& V, const V3& dV, const Wave& p, double eps) {
+  const DV u = make(eps * p.w, eps * p.dw), du = make(eps * p.dw, eps * p.ddw);
+  const D x = dotD(u, u);
+  const D a = coef(x, 1), b = coef(x, 2), c = coef(x, 3);  // sin/th, (1-cos)/th^2, (th-sin)/th^3
+  const DV Vd = make(V, dV);
+  const DV uV = crossD(u, Vd);
+  const DV RtV = Vd - a * uV + b * crossD(u, uV);  // exp(-hat(u)) V
+  const DV udu = crossD(u, du);
+  const DV Jdu = du - b * udu + c * crossD(u, udu);  // J_r(u) u'
+  const DV Ve = RtV + Jdu;
+  return V3{Ve[0].d, Ve[1].d, Ve[2].d};
+}
+
+/// J(eps) = int |V_eps'|^2 for an interpolant given by `sample(t) -> (V, V')`, with 20-point
+/// Gauss-Legendre on each segment, where everything is smooth.
+template <class Sample, class Perturbation>
+double perturbed_energy(const std::vector<Keyframe>& keys, Sample sample, Perturbation pert,
+                        double eps) {
+  static const Gauss g(20);
+  double J = 0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    const double a = keys[k].t, h = keys[k + 1].t - a;
+    for (std::size_t i = 0; i < g.x.size(); ++i) {
+      const double t = a + 0.5 * h * (1 + g.x[i]);
+      const auto [V, dV] = sample(t);
+      J += 0.5 * h * g.w[i] * rcubic::squared_norm(perturbed_acceleration(V, dV, pert(k, t), eps));
+    }
+  }
+  return J;
+}
+
+/// The first variation 2 int <V', w'' + V x w'> (derived in docs/architecture.md, "Splines").
+template <class Sample, class Perturbation>
+double first_variation(const std::vector<Keyframe>& keys, Sample sample, Perturbation pert) {
+  static const Gauss g(20);
+  double dJ = 0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    const double a = keys[k].t, h = keys[k + 1].t - a;
+    for (std::size_t i = 0; i < g.x.size(); ++i) {
+      const double t = a + 0.5 * h * (1 + g.x[i]);
+      const auto [V, dV] = sample(t);
+      const Wave p = pert(k, t);
+      dJ += 0.5 * h * g.w[i] * 2 * rcubic::dot(dV, p.ddw + rcubic::cross(V, p.dw));
+    }
+  }
+  return dJ;
+}
+
+}  // namespace
+
+TEST_CASE("splines interpolate and are C^2 and meet their end conditions (CVODE on the knot data)",
+          "[spline][cvode]") {
+  struct Case {
+    const char* name;
+    EndCondition start, end;
+  };
+  const V3 w0{0.3, -0.2, 0.4}, w1{-0.5, 0.1, 0.2};
+  const std::vector<Case> cases{
+      {"natural", EndCondition::natural(), EndCondition::natural()},
+      {"clamped", EndCondition::clamped(w0), EndCondition::clamped(w1)},
+      {"natural-clamped", EndCondition::natural(), EndCondition::clamped(w1)},
+      {"clamped-natural", EndCondition::clamped(w0), EndCondition::natural()}};
+  for (double step : {0.1, 0.5, 1.0}) {
+    for (const Case& c : cases) {
+      const auto keys = random_walk(12, step, 1000 + static_cast<std::uint32_t>(step * 10));
+      const CubicSpline s(keys, c.start, c.end);
+      double interp = 0, jump = 0, eval = 0;
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        interp = std::max(interp, dist(s.evaluate(keys[i].t).x, keys[i].R));
+      for (std::size_t i = 0; i < s.segments(); ++i) {
+        const auto sol = cvode_segment(s, i, 5);
+        const auto& e = sol.samples.back();
+        interp = std::max(interp, dist(e.x, keys[i + 1].R));
+        if (i + 1 < s.segments()) {  // V, V' at t_{i+1}^- (CVODE) against segment i + 1's data
+          const auto next = s.segment_data(i + 1);
+          jump = std::max({jump, rcubic::norm(e.V - next.V0()), rcubic::norm(e.dV - next.dV0())});
+        }
+        for (std::size_t j = 0; j + 1 < sol.samples.size(); ++j) {
+          const auto& r = sol.samples[j];
+          const auto p = s.evaluate(r.t);
+          eval = std::max({eval, dist(p.x, r.x), rcubic::norm(p.V - r.V), rcubic::norm(p.dV - r.dV),
+                           rcubic::norm(p.ddV - r.ddV)});
+        }
+      }
+      const auto first = s.evaluate(keys.front().t), last = s.evaluate(keys.back().t);
+      const auto end_cvode = cvode_segment(s, s.segments() - 1, 0).samples.back();
+      const double start_err = c.start.kind == EndCondition::Kind::natural
+                                   ? rcubic::norm(first.dV)
+                                   : rcubic::norm(first.V - w0);
+      const double end_err =
+          c.end.kind == EndCondition::Kind::natural
+              ? std::max(rcubic::norm(last.dV), rcubic::norm(end_cvode.dV))
+              : std::max(rcubic::norm(last.V - w1), rcubic::norm(end_cvode.V - w1));
+      INFO(c.name << ", " << step << " rad steps: " << s.iterations() << " iterations, residual "
+                  << s.residual() << "; keyframe error " << interp << ", V/V' jump " << jump
+                  << ", evaluate vs CVODE " << eval << ", ends " << start_err << ", " << end_err);
+      CHECK(s.residual() <= 1e-10);
+      CHECK(s.iterations() >= 1);
+      CHECK(interp <= 1e-10);
+      CHECK(jump <= 1e-9);
+      CHECK(eval <= 1e-9);
+      CHECK(start_err <= 1e-9);
+      CHECK(end_err <= 1e-9);
+    }
+  }
+}
+
+TEST_CASE("each segment satisfies the Lie quadratic equation inside", "[spline]") {
+  const auto keys = random_walk(8, 0.8, 77);
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::clamped(V3{0.2, 0.1, -0.3}));
+  double worst_C = 0, worst_fd = 0, worst_c = 0;
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const double a = s.times()[i], b = s.times()[i + 1];
+    const LieQuadratic<double> lq = s.segment_data(i);
+    const V3 C = lq.C();  // eq. (2): V'' - V' x V is constant on a segment
+    for (int j = 1; j < 20; ++j) {
+      const double t = a + (b - a) * j / 20;
+      const auto p = s.evaluate(t);
+      worst_C = std::max(worst_C, rcubic::norm(p.ddV - rcubic::cross(p.dV, p.V) - C));
+      worst_c = std::max(worst_c, std::abs(rcubic::squared_norm(p.ddV) - lq.c()));
+      // eq. (3) by a central difference of V'': V''' = V'' x V.
+      const double d = 1e-4;
+      const V3 dddV = (s.evaluate(t + d).ddV - s.evaluate(t - d).ddV) / (2 * d);
+      worst_fd = std::max(worst_fd, rcubic::norm(dddV - rcubic::cross(p.ddV, p.V)));
+    }
+  }
+  INFO("max |V'' - V' x V - C| = " << worst_C << ", max ||V''|^2 - c| = " << worst_c
+                                   << ", max |V'''(central difference) - V'' x V| = " << worst_fd);
+  CHECK(worst_C <= 1e-10);
+  CHECK(worst_c <= 1e-10);
+  CHECK(worst_fd <= 1e-7);  // the difference quotient's own error is ~ d^2 |V^(5)| / 6
+}
+
+TEST_CASE("the spline is a critical point of J but the rotation-vector baseline is not",
+          "[spline][critical]") {
+  const auto keys = random_walk(8, 0.5, 4242);
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
+  auto spline_sample = [&](double t) {
+    const auto p = s.evaluate(t);
+    return std::pair<V3, V3>{p.V, p.dV};
+  };
+  auto base_sample = [&](double t) {
+    const auto p = base.evaluate(t);
+    return std::pair<V3, V3>{p.V, p.dV};
+  };
+  rcubic::test::Random rng(9);
+  std::vector<V3> amp;
+  for (std::size_t k = 0; k < keys.size(); ++k)
+    amp.push_back(rng.vec(1.0));
+  const double h = 1.0;
+  // Interior: w = c_k sin^3(pi s / h) on segment k; w, w', w'' vanish at every knot, so
+  // x_eps interpolates the keyframes, is C^2, and keeps clamped velocities too.
+  auto interior = [&](std::size_t k, double t) {
+    const double u = M_PI * (t - keys[k].t) / h, sn = std::sin(u), cs = std::cos(u);
+    const double f = M_PI / h;
+    return Wave{amp[k] * (sn * sn * sn), amp[k] * (3 * sn * sn * cs * f),
+                amp[k] * ((6 * sn * cs * cs - 3 * sn * sn * sn) * f * f)};
+  };
+  // Free ends: w = c (s/h)(1 - s/h)^3 on the first segment, its mirror on the last: w = 0 at
+  // every knot but w' != 0 at t_0 and t_n, which a natural end allows.
+  const std::size_t n = keys.size() - 1;
+  auto ends = [&](std::size_t k, double t) {
+    if (k != 0 && k != n - 1) return Wave{};
+    const bool first = k == 0;
+    const double u = first ? (t - keys[0].t) / h : (keys[n].t - t) / h;  // 0 at the free end
+    const double sg = first ? 1.0 : -1.0;                                // du/dt
+    const double g = u * std::pow(1 - u, 3);
+    const double dg = std::pow(1 - u, 3) - 3 * u * std::pow(1 - u, 2);
+    const double ddg = -6 * std::pow(1 - u, 2) + 6 * u * (1 - u);
+    const V3 c = first ? amp[0] : amp[n];
+    return Wave{c * g, c * (dg * sg / h), c * (ddg / (h * h))};
+  };
+  const double eps = 1e-4;
+  auto measure = [&](auto sample, auto pert, double& dJ, double& d2J, double& fv) {
+    const double Jp = perturbed_energy(keys, sample, pert, eps);
+    const double Jm = perturbed_energy(keys, sample, pert, -eps);
+    const double J0 = perturbed_energy(keys, sample, pert, 0.0);
+    dJ = (Jp - Jm) / (2 * eps);
+    d2J = (Jp + Jm - 2 * J0) / (eps * eps);
+    fv = first_variation(keys, sample, pert);
+    return J0;
+  };
+  double dJs = 0, d2Js = 0, fvs = 0, dJb = 0, d2Jb = 0, fvb = 0;
+  const double Js = measure(spline_sample, interior, dJs, d2Js, fvs);
+  const double Jb = measure(base_sample, interior, dJb, d2Jb, fvb);
+  double dJe = 0, d2Je = 0, fve = 0, dJbe = 0, d2Jbe = 0, fvbe = 0;
+  measure(spline_sample, ends, dJe, d2Je, fve);
+  measure(base_sample, ends, dJbe, d2Jbe, fvbe);
+  INFO("J: spline " << Js << " (energy() " << s.energy() << "), baseline " << Jb);
+  INFO("interior: spline dJ/deps " << dJs << " (first variation " << fvs << "), d2J " << d2Js
+                                   << "; baseline dJ/deps " << dJb << " (" << fvb << "), d2J "
+                                   << d2Jb);
+  INFO("free ends: spline dJ/deps " << dJe << " (" << fve << "), d2J " << d2Je
+                                    << "; baseline dJ/deps " << dJbe << " (" << fvbe << ")");
+  // J is the spline's own energy, computed independently here.
+  CHECK(std::abs(Js - s.energy()) <= 1e-12 * Js);
+  // Critical: the first variation, made scale-free by Cauchy-Schwarz
+  // (|dJ| <= 2 sqrt(J) sqrt(int |dV'|^2) and d2J ~ 2 int |dV'|^2), is zero up to the Newton
+  // residual (1e-10) and the quadrature's rounding (J ~ 6, eps = 1e-4: 1e-11 in dJ, 1e-13
+  // relative). J is not decreased to second order (d2J > 0) in either family.
+  auto relative = [](double dJ, double J, double d2J) { return std::abs(dJ) / std::sqrt(J * d2J); };
+  constexpr double kCritical = 1e-8;
+  CHECK(relative(dJs, Js, d2Js) <= kCritical);
+  CHECK(relative(fvs, Js, d2Js) <= kCritical);
+  CHECK(d2Js > 0);
+  CHECK(relative(dJe, Js, d2Je) <= kCritical);
+  CHECK(relative(fve, Js, d2Je) <= kCritical);
+  CHECK(d2Je > 0);
+  // The same check fails for the baseline, by orders of magnitude: it is C^2 and interpolates,
+  // but J decreases to first order along -w, so it is not a critical point.
+  CHECK(relative(dJb, Jb, d2Jb) > 1000 * kCritical);
+  CHECK(relative(fvb, Jb, d2Jb) > 1000 * kCritical);
+  CHECK(relative(dJbe, Jb, d2Jbe) > 1000 * kCritical);
+  CHECK(Jb > Js);
+}
+
+TEST_CASE("a 2-keyframe clamped spline is the Hermite segment and CVODE confirms both",
+          "[spline][hermite][cvode]") {
+  rcubic::test::Random rng(31);
+  for (int trial = 0; trial < 4; ++trial) {
+    const double t0 = rng.uniform(-1, 1), t1 = t0 + rng.uniform(0.3, 2.0);
+    const SO3<double> x0 = SO3<double>::exp(rng.vec(2.0));
+    const SO3<double> x1 = x0 * SO3<double>::exp(rng.vec_with_norm(0.3, 1.5));
+    const V3 V0 = rng.vec(1.0), V1 = rng.vec(1.0);
+    const HermiteSegment hseg(t0, x0, V0, t1, x1, V1);
+    const std::vector<Keyframe> keys{{t0, x0}, {t1, x1}};
+    const CubicSpline s(keys, EndCondition::clamped(V0), EndCondition::clamped(V1));
+    const LieQuadratic<double> a = hseg.initial_data(), b = s.segment_data(0);
+    const double data_diff =
+        std::max({rcubic::norm(a.V0() - b.V0()), rcubic::norm(a.dV0() - b.dV0()),
+                  rcubic::norm(a.ddV0() - b.ddV0())});
+    double eval_diff = 0;
+    for (int j = 0; j <= 10; ++j) {
+      const double t = j == 10 ? t1 : t0 + (t1 - t0) * j / 10;  // t0 + (t1 - t0) may pass t1
+      const auto p = hseg.evaluate(t), q = s.evaluate(t);
+      eval_diff =
+          std::max({eval_diff, dist(p.x, q.x), rcubic::norm(p.V - q.V), rcubic::norm(p.dV - q.dV)});
+    }
+    const double tt[1] = {t1};
+    const auto e = rcubic::solve_numeric(a, x0, tt, tight()).samples.back();
+    INFO("trial " << trial << ": Hermite " << hseg.iterations() << " iterations (residual "
+                  << hseg.residual() << "), spline " << s.iterations() << "; knot data differ by "
+                  << data_diff << ", evaluations by " << eval_diff << "; CVODE end |x - x1| "
+                  << dist(e.x, x1) << ", |V - V1| " << rcubic::norm(e.V - V1));
+    CHECK(data_diff <= 1e-9);
+    CHECK(eval_diff <= 1e-10);
+    CHECK(rcubic::norm(a.V0() - V0) == 0.0);
+    CHECK(dist(e.x, x1) <= 1e-10);
+    CHECK(rcubic::norm(e.V - V1) <= 1e-9);
+    CHECK(std::abs(hseg.energy() - s.energy()) <= 1e-10 * (1 + s.energy()));
+  }
+}
+
+TEST_CASE("a spline through samples of one Riemannian cubic is that cubic (scipy reference)",
+          "[spline][reference]") {
+  // Example 10 integrated by scipy (tests/data/README.md), keyframes at t = 0, 1, ..., 10 and
+  // the cubic's own V at both ends: the clamped spline must be the cubic itself.
+  const auto ref = rcubic::test::read_reference("example10.csv");
+  std::vector<Keyframe> keys;
+  for (const auto& r : ref) {
+    if (std::abs(r.t - std::round(r.t)) < 1e-12) {
+      keys.push_back(Keyframe{r.t, SO3<double>::from_matrix(r.x)});
+    }
+  }
+  REQUIRE(keys.size() == 11);
+  const CubicSpline s(keys, EndCondition::clamped(ref.front().V),
+                      EndCondition::clamped(ref.back().V));
+  double wx = 0, wv = 0, wa = 0, wj = 0;
+  for (const auto& r : ref) {
+    const auto p = s.evaluate(r.t);
+    wx = std::max(wx, rcubic::frobenius_norm(p.x.matrix() - r.x));
+    wv = std::max(wv, rcubic::norm(p.V - r.V));
+    wa = std::max(wa, rcubic::norm(p.dV - r.dV));
+    wj = std::max(wj, rcubic::norm(p.ddV - r.ddV));
+  }
+  INFO(s.iterations() << " iterations, residual " << s.residual() << "; max |x - ref| " << wx
+                      << ", |V - ref| " << wv << ", |V' - ref| " << wa << ", |V'' - ref| " << wj);
+  CHECK(wx <= 1e-9);
+  CHECK(wv <= 1e-9);
+  CHECK(wa <= 1e-9);
+  CHECK(wj <= 1e-9);  // one cubic: V'' does not jump at the knots either
+}
+
+TEST_CASE("exact cases: a geodesic and a cubically reparameterised geodesic", "[spline][exact]") {
+  const V3 D{0.48, -0.6, 0.64};  // unit
+  const SO3<double> x0 = SO3<double>::exp(V3{0.3, 0.2, -1.0});
+  SECTION("uniform samples of a geodesic: the natural spline is the geodesic, J = 0") {
+    std::vector<Keyframe> keys;
+    for (int i = 0; i <= 6; ++i)
+      keys.push_back(Keyframe{0.5 * i, x0 * SO3<double>::exp((0.7 * 0.5 * i) * D)});
+    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+    double worst = 0;
+    for (int j = 0; j <= 60; ++j) {
+      const double t = 3.0 * j / 60;
+      const auto p = s.evaluate(t);
+      worst = std::max({worst, dist(p.x, x0 * SO3<double>::exp((0.7 * t) * D)),
+                        rcubic::norm(p.V - 0.7 * D), rcubic::norm(p.dV)});
+    }
+    INFO("max error " << worst << ", J = " << s.energy() << ", iterations " << s.iterations());
+    CHECK(worst <= 1e-12);
+    CHECK(s.energy() <= 1e-20);
+  }
+  SECTION("x = x0 exp(Q(t) D), Q cubic: clamped with Q'(t_0) D and Q'(t_n) D, J = int Q''^2") {
+    auto Q = [](double t) { return 0.3 * t + 0.2 * t * t - 0.05 * t * t * t; };
+    auto dQ = [](double t) { return 0.3 + 0.4 * t - 0.15 * t * t; };
+    auto ddQ = [](double t) { return 0.4 - 0.3 * t; };
+    std::vector<Keyframe> keys;
+    for (int i = 0; i <= 5; ++i)
+      keys.push_back(Keyframe{0.8 * i, x0 * SO3<double>::exp(Q(0.8 * i) * D)});
+    const CubicSpline s(keys, EndCondition::clamped(dQ(0) * D), EndCondition::clamped(dQ(4) * D));
+    double worst = 0;
+    for (int j = 0; j <= 40; ++j) {
+      const double t = 4.0 * j / 40;
+      const auto p = s.evaluate(t);
+      worst = std::max({worst, dist(p.x, x0 * SO3<double>::exp(Q(t) * D)),
+                        rcubic::norm(p.V - dQ(t) * D), rcubic::norm(p.dV - ddQ(t) * D),
+                        rcubic::norm(p.ddV - (-0.3) * D)});
+    }
+    // int_0^4 (0.4 - 0.3 t)^2 dt = [-(0.4 - 0.3 t)^3 / 0.9]_0^4
+    const double J = (std::pow(0.4, 3) - std::pow(0.4 - 1.2, 3)) / 0.9;
+    INFO("max error " << worst << ", J = " << s.energy() << " (exact " << J << ")");
+    CHECK(worst <= 1e-10);
+    CHECK(std::abs(s.energy() - J) <= 1e-12 * J);
+  }
+}
+
+TEST_CASE("J agrees with a quadrature of CVODE's V' from the knot data", "[spline][energy]") {
+  const auto keys = random_walk(6, 0.7, 5);
+  const CubicSpline s(keys, EndCondition::clamped(V3{0.1, 0.2, 0.3}), EndCondition::natural());
+  const Gauss g(16);
+  double J = 0;
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const double a = s.times()[i], h = s.times()[i + 1] - a;
+    std::vector<double> times;
+    for (double x : g.x)
+      times.push_back(a + 0.5 * h * (1 + x));
+    std::sort(times.begin(), times.end());
+    const auto sol = rcubic::solve_numeric(s.segment_data(i), s.keyframe(i), times, tight());
+    std::vector<double> w = g.w;  // the nodes are symmetric, so sorting keeps the weights
+    for (std::size_t j = 0; j < times.size(); ++j)
+      J += 0.5 * h * w[j] * rcubic::squared_norm(sol.samples[j].dV);
+  }
+  INFO("energy() = " << s.energy() << ", quadrature of CVODE's V' = " << J);
+  CHECK(std::abs(s.energy() - J) <= 1e-10 * J);
+}
+
+TEST_CASE("keyframe hygiene: q and -q and hemisphere crossings and unit tolerance",
+          "[spline][keys]") {
+  const std::vector<double> t{0, 1, 2, 3, 4, 5};
+  std::vector<std::array<double, 4>> q, flipped;
+  rcubic::test::Random rng(3);
+  SO3<double> R;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const auto qi = R.quaternion();
+    q.push_back(qi);
+    const double sg = i % 2 ? -1.0 : 1.0;
+    flipped.push_back({sg * qi[0], sg * qi[1], sg * qi[2], sg * qi[3]});
+    R = R * SO3<double>::exp(rng.vec_with_norm(0.6, 0.6));
+  }
+  SECTION("q and -q give the same spline") {
+    const auto k1 = rcubic::keyframes_from_quaternions(t, q);
+    const auto k2 = rcubic::keyframes_from_quaternions(t, flipped);
+    const CubicSpline a(k1, EndCondition::natural(), EndCondition::natural());
+    const CubicSpline b(k2, EndCondition::natural(), EndCondition::natural());
+    double diff = 0;
+    for (int j = 0; j <= 50; ++j) {
+      const auto p = a.evaluate(5.0 * j / 50), r = b.evaluate(5.0 * j / 50);
+      diff = std::max({diff, dist(p.x, r.x), rcubic::norm(p.V - r.V)});
+    }
+    CHECK(diff == 0.0);
+  }
+  SECTION("a uniform turn through pi and beyond: quaternion signs alternate, the spline does not") {
+    // x(t) = exp(0.9 t e3): keyframe quaternions (cos 0.45 t, 0, 0, sin 0.45 t) cross w = 0 at
+    // t = pi / 0.9; given in the w >= 0 hemisphere they jump sign there.
+    std::vector<double> tt;
+    std::vector<std::array<double, 4>> qq;
+    for (int i = 0; i <= 8; ++i) {
+      const double a = 0.45 * i;
+      const double sg = std::cos(a) < 0 ? -1.0 : 1.0;
+      tt.push_back(i);
+      qq.push_back({sg * std::cos(a), 0, 0, sg * std::sin(a)});
+    }
+    const CubicSpline s(rcubic::keyframes_from_quaternions(tt, qq), EndCondition::natural(),
+                        EndCondition::natural());
+    double worst = 0;
+    for (int j = 0; j <= 80; ++j) {
+      const double ti = 8.0 * j / 80;
+      worst = std::max(worst, rcubic::norm(s.evaluate(ti).V - V3{0, 0, 0.9}));
+    }
+    CHECK(worst <= 1e-12);
+  }
+  SECTION("quaternions within 1e-6 of unit are accepted, beyond are rejected naming the key") {
+    auto scaled = q;
+    for (double& c : scaled[2])
+      c *= 1 + 5e-7;
+    CHECK_NOTHROW(rcubic::keyframes_from_quaternions(t, scaled));
+    for (double& c : scaled[2])
+      c *= 1 + 2e-6;
+    try {
+      (void)rcubic::keyframes_from_quaternions(t, scaled);
+      FAIL("no exception");
+    } catch (const rcubic::not_a_rotation& e) {
+      CHECK_THAT(e.what(), Catch::Contains("keyframe 2"));
+    }
+    scaled[2] = {std::nan(""), 0, 0, 1};
+    CHECK_THROWS_AS(rcubic::keyframes_from_quaternions(t, scaled), rcubic::not_a_rotation);
+    CHECK_THROWS_AS(rcubic::keyframes_from_quaternions(std::vector<double>{0, 1}, q),
+                    rcubic::invalid_argument);
+  }
+}
+
+TEST_CASE("a segment at or near pi takes the principal branch", "[spline][keys][pi]") {
+  // Two keyframes, natural ends: the spline is the geodesic x0 exp(t log(x0^T x1) / h), whose
+  // direction is the branch taken.
+  const SO3<double> x0 = SO3<double>::exp(V3{0.2, -0.4, 0.1});
+  auto spline_velocity = [&](const V3& rotation) {
+    const std::vector<Keyframe> keys{{0, x0}, {2, x0 * SO3<double>::exp(rotation)}};
+    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+    return s.evaluate(1.0).V;
+  };
+  const V3 e3{0, 0, 1};
+  // pi - 1e-3 about +e3 and about -e3: the shorter way round each time, opposite directions.
+  const V3 a = spline_velocity((M_PI - 1e-3) * e3), b = spline_velocity(-(M_PI - 1e-3) * e3);
+  CHECK(rcubic::norm(a - ((M_PI - 1e-3) / 2) * e3) <= 1e-12);
+  CHECK(rcubic::norm(b + ((M_PI - 1e-3) / 2) * e3) <= 1e-12);
+  // pi + 1e-3 about +e3 is pi - 1e-3 about -e3: the spline turns the other way.
+  const V3 c = spline_velocity((M_PI + 1e-3) * e3);
+  CHECK(rcubic::norm(c + ((M_PI - 1e-3) / 2) * e3) <= 1e-9);
+  // Exactly pi. exp(pi n) is not exactly a half turn in double (sin(pi) = 1.2e-16 leaves a
+  // skew part along n), so the half turn is built from quaternions with w = 0, whose matrix
+  // 2 n n^T - I is exactly symmetric, and the first keyframe is the identity so that
+  // R_0^T R_1 is that matrix. Then SO3::log's tie rule decides: the axis whose
+  // largest-magnitude component (here the third) is positive, for q and for -q alike.
+  const std::vector<double> tt{0, 2};
+  for (double sg : {1.0, -1.0}) {
+    const std::vector<std::array<double, 4>> qs{{1, 0, 0, 0}, {0, 0, sg * 0.6, -sg * 0.8}};
+    const auto keys = rcubic::keyframes_from_quaternions(tt, qs);
+    const V3 vee = rcubic::vee(keys[1].R.matrix());
+    REQUIRE(rcubic::norm(vee) == 0.0);  // exactly a half turn: the tie rule applies
+    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+    const V3 d = s.evaluate(1.0).V;
+    INFO("sign " << sg << ": V = (" << d[0] << ", " << d[1] << ", " << d[2] << ")");
+    CHECK(rcubic::norm(d - (M_PI / 2) * V3{0.0, -0.6, 0.8}) <= 1e-12);
+  }
+  // Within 1e-12 rad of pi on the rounded side: still the shorter way, about +n.
+  const V3 n{0.0, 0.6, -0.8};
+  const V3 e = spline_velocity(M_PI * n);
+  CHECK(rcubic::norm(e - (M_PI / 2) * n) <= 1e-9);
+}
+
+TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear messages",
+          "[spline][errors]") {
+  const auto keys = random_walk(5, 0.5, 8);
+  const auto nat = EndCondition::natural();
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const rcubic::error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  CHECK_THROWS_AS(CubicSpline(std::vector<Keyframe>{keys[0]}, nat, nat), rcubic::invalid_argument);
+  CHECK_THAT(message([&] { CubicSpline(std::vector<Keyframe>{}, nat, nat); }),
+             Catch::Contains("at least 2 keyframes, got 0"));
+  auto repeated = keys;
+  repeated[3].t = repeated[2].t;
+  CHECK_THAT(message([&] { CubicSpline(repeated, nat, nat); }),
+             Catch::Contains("strictly increasing: t[3] = 2 <= t[2] = 2"));
+  auto backwards = keys;
+  backwards[4].t = 1.5;
+  CHECK_THROWS_AS(CubicSpline(backwards, nat, nat), rcubic::invalid_argument);
+  auto nan_time = keys;
+  nan_time[1].t = std::nan("");
+  CHECK_THAT(message([&] { CubicSpline(nan_time, nat, nat); }), Catch::Contains("keyframe 1"));
+  const V3 bad{1, std::numeric_limits<double>::infinity(), 0};
+  CHECK_THAT(message([&] { CubicSpline(keys, EndCondition::clamped(bad), nat); }),
+             Catch::Contains("clamped start velocity"));
+  rcubic::SplineOptions o;
+  o.tolerance = 0;
+  CHECK_THAT(message([&] { CubicSpline(keys, nat, nat, o); }), Catch::Contains("tolerance"));
+  o.tolerance = std::nan("");
+  CHECK_THROWS_AS(CubicSpline(keys, nat, nat, o), rcubic::invalid_argument);
+  o = {};
+  o.max_iterations = 0;
+  CHECK_THROWS_AS(CubicSpline(keys, nat, nat, o), rcubic::invalid_argument);
+  CHECK_THROWS_AS(HermiteSegment(1, SO3<double>(), V3{}, 1, SO3<double>(), V3{}),
+                  rcubic::invalid_argument);
+  // Non-convergence: one iteration cannot reach 1e-10 from the warm start of 1 rad steps, and
+  // no iteration count reaches a tolerance below what double precision resolves.
+  const auto hard = random_walk(10, 1.0, 8);
+  rcubic::SplineOptions one;
+  one.max_iterations = 1;
+  try {
+    CubicSpline(hard, nat, nat, one);
+    FAIL("no exception");
+  } catch (const rcubic::convergence_error& e) {
+    CHECK(e.iterations() == 1);
+    CHECK(e.residual() > 1e-10);
+    CHECK_THAT(e.what(), Catch::Contains("iteration limit"));
+  }
+  rcubic::SplineOptions tiny;
+  tiny.tolerance = 1e-300;
+  try {
+    CubicSpline(hard, nat, nat, tiny);
+    FAIL("no exception");
+  } catch (const rcubic::convergence_error& e) {
+    CHECK(e.residual() > 1e-300);
+    CHECK(e.residual() < 1e-12);  // it got as far as double precision allows
+  }
+  // Evaluation outside [t_0, t_n] is not extrapolated.
+  const CubicSpline s(keys, nat, nat);
+  CHECK_THROWS_AS(s.evaluate(-1e-9), rcubic::invalid_argument);
+  CHECK_THROWS_AS(s.evaluate(5.0 + 1e-9), rcubic::invalid_argument);
+  CHECK_THAT(message([&] { (void)s.evaluate(std::nan("")); }), Catch::Contains("outside"));
+  CHECK_NOTHROW(s.evaluate(0.0));
+  CHECK_NOTHROW(s.evaluate(5.0));
+}
+
+TEST_CASE("time units do not matter: milliseconds give the same curve", "[spline][scaling]") {
+  const auto keys = random_walk(10, 0.6, 12);
+  auto ms = keys;
+  for (auto& k : ms)
+    k.t *= 1e-3;
+  const V3 w0{0.2, 0.0, -0.1};
+  const CubicSpline s(keys, EndCondition::clamped(w0), EndCondition::natural());
+  const CubicSpline m(ms, EndCondition::clamped(1e3 * w0), EndCondition::natural());
+  double dx = 0, dv = 0;
+  for (int j = 0; j <= 100; ++j) {
+    const double t = 10.0 * j / 100;
+    const auto p = s.evaluate(t), q = m.evaluate(1e-3 * t);
+    dx = std::max(dx, dist(p.x, q.x));
+    dv = std::max({dv, rcubic::norm(p.V - 1e-3 * q.V), rcubic::norm(p.dV - 1e-6 * q.dV)});
+  }
+  INFO("iterations " << s.iterations() << " and " << m.iterations() << "; max |x - x_ms| " << dx
+                     << ", scaled V, V' " << dv);
+  CHECK(dx <= 1e-10);
+  CHECK(dv <= 1e-10);
+  // t -> 1e-3 t: V' -> 1e6 V', dt -> 1e-3 dt, so J = int |V'|^2 dt -> 1e9 J.
+  CHECK(std::abs(s.energy() - 1e-9 * m.energy()) <= 1e-10 * s.energy());
+}
+
+TEST_CASE("a spline can be evaluated from several threads at once", "[spline][threads]") {
+  const auto keys = random_walk(30, 0.5, 21);
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  std::vector<double> times;
+  for (int j = 0; j <= 3000; ++j)
+    times.push_back(30.0 * j / 3000);
+  std::vector<V3> serial;
+  for (double t : times)
+    serial.push_back(s.evaluate(t).V);
+  std::vector<std::vector<V3>> out(4);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    threads.emplace_back([&, k] {
+      for (double t : times)
+        out[k].push_back(s.evaluate(t).V);
+    });
+  }
+  for (auto& th : threads)
+    th.join();
+  for (const auto& o : out)
+    CHECK(o == serial);
+}
+
+TEST_CASE("1 rad random walks of 60 keyframes converge and the baseline is C^2",
+          "[spline][large]") {
+  const auto keys = random_walk(60, 1.0, 99);
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  CHECK(s.residual() <= 1e-10);
+  CHECK(s.iterations() <= 8);
+  // The baseline is checked against its own definition: it interpolates, V and V' are
+  // continuous at knots, natural ends, V = x^{-1} x' and V' = dV/dt (central differences).
+  const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
+  double interp = 0, jump = 0, fd = 0;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    interp = std::max(interp, dist(base.evaluate(keys[i].t).x, keys[i].R));
+  const double d = 1e-6;
+  for (std::size_t i = 1; i + 1 < keys.size(); ++i) {
+    const auto l = base.evaluate(keys[i].t - d), r = base.evaluate(keys[i].t + d);
+    jump = std::max({jump, rcubic::norm(l.V - r.V), rcubic::norm(l.dV - r.dV)});
+  }
+  for (int j = 1; j < 600; ++j) {
+    const double t = 0.1 * j + 0.037;
+    const auto p = base.evaluate(t), pp = base.evaluate(t + d), pm = base.evaluate(t - d);
+    const V3 V = (pm.x.inverse() * pp.x).log() / (2 * d);
+    fd = std::max({fd, rcubic::norm(V - p.V), rcubic::norm((pp.V - pm.V) / (2 * d) - p.dV)});
+  }
+  const double ends =
+      std::max(rcubic::norm(base.evaluate(0).dV), rcubic::norm(base.evaluate(60).dV));
+  INFO("spline: " << s.iterations() << " iterations, residual " << s.residual()
+                  << "; baseline: interpolation " << interp << ", jumps " << jump
+                  << ", central differences " << fd << ", end V' " << ends);
+  CHECK(interp <= 1e-12);
+  CHECK(jump <= 1e-4);  // 2 d |V''|: V'' jumps, V and V' do not
+  CHECK(fd <= 1e-6);
+  CHECK(ends <= 1e-12);
+}
