@@ -6,6 +6,9 @@ endif()
 add_executable(rcubic-eval rcubic_eval.cpp)
 target_link_libraries(rcubic-eval PRIVATE rcubic::cvode rcubic_warnings)
 
+add_executable(rcubic-spline rcubic_spline.cpp)
+target_link_libraries(rcubic-spline PRIVATE rcubic::rcubic rcubic_warnings)
+
 add_executable(demo_example10 demo_example10.cpp)
 target_link_libraries(demo_example10 PRIVATE rcubic::cvode rcubic_warnings)
 
@@ -13,7 +16,7 @@ add_executable(paper_figures paper_figures.cpp)
 target_link_libraries(paper_figures PRIVATE rcubic::cvode rcubic_warnings)
 
 if(RCUBIC_INSTALL)
-  install(TARGETS rcubic-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS rcubic-eval rcubic-spline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 # `cmake --build --target run-demo` (the `demo` workflow preset): run the demo, then plot.

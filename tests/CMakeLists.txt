@@ -64,6 +64,12 @@ if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
             ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(rcubic_eval_cli PROPERTIES LABELS cli)
 endif()
+# The command-line contract of rcubic-spline (examples/ is built only with CVODE).
+if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
+  add_test(NAME rcubic_spline_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline.sh $<TARGET_FILE:rcubic-spline>)
+  set_tests_properties(rcubic_spline_cli PROPERTIES LABELS cli)
+endif()
 
 # Install the package into the build tree and build a tiny consumer against it with
 # find_package(rcubic CONFIG REQUIRED COMPONENTS cvode).
