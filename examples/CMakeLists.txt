@@ -12,6 +12,9 @@ target_link_libraries(rcubic-spline PRIVATE rcubic::rcubic rcubic_warnings)
 add_executable(demo_example10 demo_example10.cpp)
 target_link_libraries(demo_example10 PRIVATE rcubic::cvode rcubic_warnings)
 
+add_executable(spline_tumbling spline_tumbling.cpp)
+target_link_libraries(spline_tumbling PRIVATE rcubic::rcubic rcubic_warnings)
+
 add_executable(paper_figures paper_figures.cpp)
 target_link_libraries(paper_figures PRIVATE rcubic::cvode rcubic_warnings)
 
@@ -29,7 +32,8 @@ if(RCUBIC_GNUPLOT)
     COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure1.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure1.png
     COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure2.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure2.png
     COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure3.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure3.png
-    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png and figure1-3.png")
+    COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_spline_tumbling.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/spline_tumbling.png
+    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png, figure1-3.png and spline_tumbling.png")
 else()
   set(_plot_cmd COMMAND ${CMAKE_COMMAND} -E echo "gnuplot not found: no PNG (run scripts/install-deps)")
 endif()
@@ -37,11 +41,12 @@ add_custom_target(run-demo
   COMMAND ${CMAKE_COMMAND} -E make_directory ${RCUBIC_DEMO_DIR}
   COMMAND demo_example10 ${RCUBIC_DEMO_DIR}
   COMMAND paper_figures ${RCUBIC_DEMO_DIR}
+  COMMAND spline_tumbling ${RCUBIC_DEMO_DIR}
   ${_plot_cmd}
-  DEPENDS demo_example10 paper_figures
+  DEPENDS demo_example10 paper_figures spline_tumbling
   USES_TERMINAL
   VERBATIM
-  COMMENT "Example 10 demo and the paper's Figures 1-3")
+  COMMENT "Example 10 demo, the paper's Figures 1-3 and the tumbling-body spline")
 
 # The README's C++ example is compiled and run as a test, so that it cannot rot.
 file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
