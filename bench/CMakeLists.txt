@@ -3,7 +3,8 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
   message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
   return()
 endif()
-add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp bench_geometric.cpp)
+add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp bench_geometric.cpp
+  bench_spline.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

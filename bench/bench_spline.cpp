@@ -1,0 +1,121 @@
+// Riemannian cubic splines (issue 5): build time for n = 10, 100, 1000 keyframes on random
+// walks with 0.1, 0.5 and 1 rad steps (natural ends, unit time steps), cost per evaluation,
+// and, as counters, the Newton iterations, final residual, J, and the ratios of J and of the
+// peak |V'| of the C^2 rotation-vector baseline (bench/rotvec_spline_baseline.hpp, scipy's
+// RotationSpline construction with natural ends) to those of the true spline.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <rcubic/spline.hpp>
+
+#include "rotvec_spline_baseline.hpp"
+
+namespace {
+
+using V3 = rcubic::Vec3<double>;
+using rcubic::SO3;
+
+constexpr double kSteps[] = {0.1, 0.5, 1.0};
+
+/// Keyframes at t = 0, 1, ..., n: R_{i+1} = R_i exp(step u_i), u_i uniform on the sphere.
+std::vector<rcubic::Keyframe> random_walk(int n, double step, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto unit = [&] {
+    const V3 v{g(rng), g(rng), g(rng)};
+    return v / rcubic::norm(v);
+  };
+  std::vector<rcubic::Keyframe> keys;
+  SO3<double> R = SO3<double>::exp(2.0 * unit());
+  for (int i = 0; i <= n; ++i) {
+    keys.push_back({static_cast<double>(i), R});
+    R = R * SO3<double>::exp(step * unit());
+  }
+  return keys;
+}
+
+std::vector<rcubic::Keyframe> keys_for(const benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double step = kSteps[state.range(1)];
+  return random_walk(n, step, 1000 + static_cast<std::uint64_t>(n) * 10 + state.range(1));
+}
+
+/// Peak |V'| sampled at 32 points per segment, knots included.
+template <class Spline>
+double peak_acceleration(const Spline& s, const std::vector<rcubic::Keyframe>& keys) {
+  double peak = 0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    for (int j = 0; j < 32; ++j) {
+      const double t = keys[k].t + (keys[k + 1].t - keys[k].t) * j / 32.0;
+      peak = std::max(peak, rcubic::norm(s.evaluate(t).dV));
+    }
+  }
+  return std::max(peak, rcubic::norm(s.evaluate(keys.back().t).dV));
+}
+
+/// args: n (segments), step index (0.1, 0.5, 1 rad)
+void BM_spline_build(benchmark::State& state) {
+  const auto keys = keys_for(state);
+  const auto nat = rcubic::EndCondition::natural();
+  for (auto _ : state) {
+    const rcubic::CubicSpline s(keys, nat, nat);
+    benchmark::DoNotOptimize(s.energy());
+  }
+  const rcubic::CubicSpline s(keys, nat, nat);
+  const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
+  state.counters["iterations"] = s.iterations();
+  state.counters["residual"] = s.residual();
+  state.counters["J"] = s.energy();
+  state.counters["J_ratio_baseline"] = base.energy() / s.energy();
+  state.counters["peak_dV_ratio_baseline"] =
+      peak_acceleration(base, keys) / peak_acceleration(s, keys);
+  state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
+}
+
+/// The baseline's own construction time, for scale.
+void BM_rotvec_baseline_build(benchmark::State& state) {
+  const auto keys = keys_for(state);
+  for (auto _ : state) {
+    const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
+    benchmark::DoNotOptimize(&base);
+  }
+  state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
+}
+
+/// One evaluate(t) (x, V, V', V'') at pseudo-random t, cycling through 1024 of them.
+void BM_spline_evaluate(benchmark::State& state) {
+  const auto keys = keys_for(state);
+  const auto nat = rcubic::EndCondition::natural();
+  const rcubic::CubicSpline s(keys, nat, nat);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(keys.front().t, keys.back().t);
+  std::vector<double> times(1024);
+  for (double& t : times)
+    t = u(rng);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto p = s.evaluate(times[i]);
+    benchmark::DoNotOptimize(p);
+    i = (i + 1) & 1023;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
+}
+
+void spline_args(benchmark::internal::Benchmark* b) {
+  for (int n : {10, 100, 1000}) {
+    for (int step = 0; step < 3; ++step)
+      b->Args({n, step});
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_spline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_spline_evaluate)->Apply(spline_args);
