@@ -207,7 +207,9 @@ TEST_CASE("the variational Jacobian matches central differences of the flow",
     }
     size = J.cwiseAbs().maxCoeff();
     INFO("h = " << h << ": max |J - central difference| = " << worst << ", max |J| = " << size);
-    // Central differences with d = 1e-6 are accurate to about 1e-9 relative.
-    CHECK(worst <= 1e-7 * size);
+    // Central differences with d = 1e-6 are accurate to about 1e-9 relative; the Jacobian is
+    // summed to kJacobianTolerance (measured: 1.5e-6 relative at h = 1, 2.8e-6 at h = 2.5). A
+    // wrong term in eq. (4) or in eta' would be an O(1) error.
+    CHECK(worst <= 10 * rcubic::detail::kJacobianTolerance * size);
   }
 }

@@ -76,12 +76,14 @@ inline constexpr int kTaylorMinOrder = 4;
 /// segment with |V|, |V'|, |V''| ~ 1 (tests/test_segment_flow.cpp, against CVODE).
 inline constexpr double kTaylorTolerance = 1e-14;
 /// The variational equation is summed only to the order at which the same error measure is
-/// below this: the Jacobian is then accurate to about 2e-8 relative (tested against central
-/// differences). Newton's method needs no more: it stays quadratically convergent until the
-/// residual is about 1e-8 of where it started and then gains 8 digits per iteration, so the
-/// iteration counts are those of the full-order Jacobian (measured on the random walks of
-/// docs/benchmarks_spline.md) at a third of its cost.
-inline constexpr double kJacobianTolerance = 1e-8;
+/// below this: the Jacobian is then accurate to about 3e-6 relative on unit segments (tested
+/// against central differences). Newton's method needs no more: with a Jacobian error e the
+/// residual goes from r to about e r + C r^2, so from the warm start (r ~ 1e-2) it still
+/// reaches 1e-10 in the same 2, 3, 4 iterations (0.1, 0.5, 1 rad random walks, n = 10, 100,
+/// 1000; bench/bench_spline.cpp) as with 1e-8, at 24 % fewer instructions (callgrind, n = 100,
+/// 0.5 rad: 69.0e6 against 90.7e6); 1e-5 saved 9 % more but left residuals near 5e-11, and
+/// 1e-4 took an extra iteration.
+inline constexpr double kJacobianTolerance = 1e-6;
 /// A segment needing more steps than this (a diverging Newton trial) counts as failed.
 inline constexpr int kMaxStepsPerSegment = 2000;
 
