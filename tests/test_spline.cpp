@@ -318,6 +318,14 @@ TEST_CASE("the spline is a critical point of J but the rotation-vector baseline 
     const V3 c = first ? amp[0] : amp[n];
     return Wave{c * g, c * (dg * sg / h), c * (ddg / (h * h))};
   };
+  // Across knots: w = c sin(pi (t - t_0) / h), smooth on [t_0, t_n], zero at every knot but
+  // with w' != 0 there, so it probes the knot terms <V', w'> (continuity of V') as well.
+  const V3 c_knots = rng.vec(1.0);
+  auto across = [&](std::size_t, double t) {
+    const double f = M_PI / h, u = f * (t - keys[0].t);
+    return Wave{c_knots * std::sin(u), c_knots * (f * std::cos(u)),
+                c_knots * (-f * f * std::sin(u))};
+  };
   const double eps = 1e-4;
   auto measure = [&](auto sample, auto pert, double& dJ, double& d2J, double& fv) {
     const double Jp = perturbed_energy(keys, sample, pert, eps);
@@ -334,12 +342,17 @@ TEST_CASE("the spline is a critical point of J but the rotation-vector baseline 
   double dJe = 0, d2Je = 0, fve = 0, dJbe = 0, d2Jbe = 0, fvbe = 0;
   measure(spline_sample, ends, dJe, d2Je, fve);
   measure(base_sample, ends, dJbe, d2Jbe, fvbe);
+  double dJk = 0, d2Jk = 0, fvk = 0, dJbk = 0, d2Jbk = 0, fvbk = 0;
+  measure(spline_sample, across, dJk, d2Jk, fvk);
+  measure(base_sample, across, dJbk, d2Jbk, fvbk);
   INFO("J: spline " << Js << " (energy() " << s.energy() << "), baseline " << Jb);
   INFO("interior: spline dJ/deps " << dJs << " (first variation " << fvs << "), d2J " << d2Js
                                    << "; baseline dJ/deps " << dJb << " (" << fvb << "), d2J "
                                    << d2Jb);
   INFO("free ends: spline dJ/deps " << dJe << " (" << fve << "), d2J " << d2Je
                                     << "; baseline dJ/deps " << dJbe << " (" << fvbe << ")");
+  INFO("across knots: spline dJ/deps " << dJk << " (" << fvk << "), d2J " << d2Jk
+                                       << "; baseline dJ/deps " << dJbk << " (" << fvbk << ")");
   // J is the spline's own energy, computed independently here.
   CHECK(std::abs(Js - s.energy()) <= 1e-12 * Js);
   // Critical: the first variation, made scale-free by Cauchy-Schwarz
@@ -354,11 +367,15 @@ TEST_CASE("the spline is a critical point of J but the rotation-vector baseline 
   CHECK(relative(dJe, Js, d2Je) <= kCritical);
   CHECK(relative(fve, Js, d2Je) <= kCritical);
   CHECK(d2Je > 0);
+  CHECK(relative(dJk, Js, d2Jk) <= kCritical);
+  CHECK(relative(fvk, Js, d2Jk) <= kCritical);
+  CHECK(d2Jk > 0);
   // The same check fails for the baseline, by orders of magnitude: it is C^2 and interpolates,
   // but J decreases to first order along -w, so it is not a critical point.
   CHECK(relative(dJb, Jb, d2Jb) > 1000 * kCritical);
   CHECK(relative(fvb, Jb, d2Jb) > 1000 * kCritical);
   CHECK(relative(dJbe, Jb, d2Jbe) > 1000 * kCritical);
+  CHECK(relative(dJbk, Jb, d2Jbk) > 1000 * kCritical);
   CHECK(Jb > Js);
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 /// @file rcubic.hpp
-/// Umbrella header: everything rcubic offers. The geometric integrator needs nothing but the
-/// core; the CVODE integrator is included when the translation unit links `rcubic::cvode`
-/// (which defines RCUBIC_WITH_CVODE).
+/// Umbrella header: everything rcubic offers. The geometric integrator and the splines need
+/// nothing but the core; the CVODE integrator is included when the translation unit links
+/// `rcubic::cvode` (which defines RCUBIC_WITH_CVODE).
 
 #include "approx.hpp"
 #include "error.hpp"
@@ -12,6 +12,7 @@
 #include "lie_quadratic.hpp"
 #include "mat3.hpp"
 #include "so3.hpp"
+#include "spline.hpp"
 #include "vec3.hpp"
 
 #if defined(RCUBIC_WITH_CVODE)
