@@ -68,7 +68,7 @@ void BM_spline_build(benchmark::State& state) {
   }
   const rcubic::CubicSpline s(keys, nat, nat);
   const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
-  state.counters["iterations"] = s.iterations();
+  state.counters["newton_iterations"] = s.iterations();  // "iterations" is Benchmark's own
   state.counters["residual"] = s.residual();
   state.counters["J"] = s.energy();
   state.counters["J_ratio_baseline"] = base.energy() / s.energy();
