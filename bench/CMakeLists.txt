@@ -3,10 +3,11 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
   message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
   return()
 endif()
-add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp bench_geometric.cpp
-  bench_spline.cpp)
+add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_cvode.cpp bench_geometric.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Riemannian cubic splines (issue 5) and the rotation-vector baseline.
+target_sources(rcubic-bench PRIVATE bench_spline.cpp)
 
 # The batch evaluators are meant for -O3 -march=native (vectorised across t): a separate
 # binary, so that these flags cannot leak into rcubic-bench's -O2 code through inline functions.
