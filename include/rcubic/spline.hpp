@@ -12,8 +12,11 @@
 /// (detail/shooting.hpp); each segment is integrated by a Taylor series method
 /// (detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
-/// Precision is double. Objects are immutable after construction: evaluation is const and
-/// touches no mutable state, so a spline may be shared read-only between threads.
+/// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
+/// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;
+/// quaternions are scalar-first (w, x, y, z). Precision is double. Objects are immutable
+/// after construction: evaluation is const and touches no mutable state, so a spline may be
+/// shared read-only between threads.
 ///
 /// Branch choice. Keyframes are rotations, so q and -q (quaternions) are the same keyframe.
 /// Between consecutive keyframes the spline follows the branch of the warm start, which uses
