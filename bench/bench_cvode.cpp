@@ -75,8 +75,12 @@ void BM_cvode_amortised(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// The issue's rtol 1e-6 ... 1e-12, and 1e-3, 1e-4 (Adams) so that the "CVODE at the accuracy
+// x^ reaches" ratio compares with a CVODE run that is not far more accurate than x^.
 void single_args(benchmark::internal::Benchmark* b) {
   for (int c = 0; c < 2; ++c) {
+    b->Args({c, 3, 0});
+    b->Args({c, 4, 0});
     for (int bdf = 0; bdf < 2; ++bdf) {
       for (int r : {6, 8, 10, 12})
         b->Args({c, r, bdf});

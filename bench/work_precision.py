@@ -90,13 +90,13 @@ def main():
         plots[panel].append((fn, f"{curve} [{case}]"))
 
     gp = [
-        'set terminal pngcairo size 1500,650 enhanced font "DejaVu Sans,10"',
+        'set terminal pngcairo size 1600,1150 enhanced font "DejaVu Sans,10"',
         f'set output "{out}.png"',
         "set logscale xy",
         "set format x '10^{%L}'",
         "set format y '10^{%L}'",
         "set grid",
-        "set key outside bottom center maxrows 6 font ',8'",
+        "set key outside bottom center vertical maxcols 2 font ',8' samplen 2",
         "set ylabel 'cost per evaluation (ns, median)'",
         "set multiplot layout 1,2",
     ]
