@@ -34,6 +34,12 @@ class SO3 {
     return loose > eps64 ? loose : eps64;
   }
 
+  /// Largest tolerance the checked constructors accept. Within 0.1 of SO(3) the projection
+  /// (Newton-Schulz, see project()) converges quadratically and reaches rounding level in its
+  /// 6 steps; a larger tolerance would let through matrices it cannot make orthonormal, and for
+  /// quaternions a tolerance >= 1 would accept q = 0.
+  static constexpr S max_tolerance() noexcept { return S(0.1); }
+
   /// Below this angle exp and log use their Taylor series: the truncation error
   /// theta^4/120 of sin(theta)/theta = 1 - theta^2/6 + ... is below eps/2 there.
   static constexpr S small_angle() noexcept {
@@ -47,7 +53,9 @@ class SO3 {
   /// Checked construction from a matrix.
   /// @throws rcubic::not_a_rotation if `r` has a non-finite entry, if ||r^T r - I||_F > tol,
   ///         or if det r <= 0. An accepted matrix is projected onto SO(3) (polar factor).
+  /// @throws rcubic::invalid_argument unless 0 <= tol <= max_tolerance().
   static constexpr SO3 from_matrix(const Mat3<S>& r, S tol = default_tolerance()) {
+    require_tolerance("SO3::from_matrix", tol);
     if (!isfinite(r)) throw not_a_rotation("SO3::from_matrix: matrix has a non-finite entry");
     const S drift = orthonormality_error(r);
     if (!(drift <= tol)) {
@@ -69,7 +77,9 @@ class SO3 {
 
   /// Checked construction from a scalar-first quaternion (w, x, y, z). q and -q give the same
   /// rotation. @throws rcubic::not_a_rotation if an entry is non-finite or | |q| - 1 | > tol.
+  /// @throws rcubic::invalid_argument unless 0 <= tol <= max_tolerance().
   static constexpr SO3 from_quaternion(S w, S x, S y, S z, S tol = default_tolerance()) {
+    require_tolerance("SO3::from_quaternion", tol);
     if (!(detail::isfinite(w) && detail::isfinite(x) && detail::isfinite(y) &&
           detail::isfinite(z))) {
       throw not_a_rotation("SO3::from_quaternion: quaternion has a non-finite entry");
@@ -194,6 +204,14 @@ class SO3 {
 
  private:
   constexpr explicit SO3(const Mat3<S>& m) noexcept : m_(m) {}
+
+  static constexpr void require_tolerance(const char* who, S tol) {
+    if (!(tol >= S(0) && tol <= max_tolerance())) throw_bad_tolerance(who, tol);
+  }
+  [[noreturn]] static void throw_bad_tolerance(const char* who, S tol) {
+    throw invalid_argument(std::string(who) + ": " + detail::describe("tol", tol) +
+                           " is outside [0, max_tolerance() = 0.1]");
+  }
 
   /// exp(hat(omega)) = I + a W + b W^2 with a = sin(theta)/theta, b = (1 - cos theta)/theta^2.
   static constexpr void rodrigues_coefficients(const Vec3<S>& omega, S& a, S& b) noexcept {
