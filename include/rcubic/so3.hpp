@@ -100,7 +100,10 @@ class SO3 {
   }
 
   /// The group exponential exp(hat(omega)): rotation by |omega| about omega (Rodrigues).
+  /// Defined for every finite omega; beyond |omega| = sqrt(max of S) (1.3e154 in double) the
+  /// angle is known to far less than one turn, but the result is still a rotation.
   static constexpr SO3 exp(const Vec3<S>& omega) noexcept {
+    if (squares_overflow(omega)) return SO3(Mat3<S>::identity() + huge_exp_minus_identity(omega));
     S a = 0, b = 0;
     rodrigues_coefficients(omega, a, b);
     const Mat3<S> w = hat(omega);
@@ -112,6 +115,7 @@ class SO3 {
   /// rotation x by a small increment without the rounding of I + (small) in every step (the
   /// geometric integrator composes 1e4+ such increments, rcubic/geometric.hpp).
   static constexpr Mat3<S> exp_minus_identity(const Vec3<S>& omega) noexcept {
+    if (squares_overflow(omega)) return huge_exp_minus_identity(omega);
     S a = 0, b = 0;
     rodrigues_coefficients(omega, a, b);
     const Mat3<S> w = hat(omega);
@@ -211,6 +215,27 @@ class SO3 {
   [[noreturn]] static void throw_bad_tolerance(const char* who, S tol) {
     throw invalid_argument(std::string(who) + ": " + detail::describe("tol", tol) +
                            " is outside [0, max_tolerance() = 0.1]");
+  }
+
+  /// True when |omega|^2 overflows although omega is finite: a W + b W^2 would form
+  /// inf * 0 (fuzz_geometric found exp returning NaN there).
+  static constexpr bool squares_overflow(const Vec3<S>& omega) noexcept {
+    return !detail::isfinite(squared_norm(omega)) && isfinite(omega);
+  }
+
+  /// exp(hat(omega)) - I = sin(theta) K + 2 sin^2(theta/2) K^2 with the unit axis K = hat(n),
+  /// for omega whose square overflows (theta from the scaled norm; if even that overflows, any
+  /// angle is as accurate as another and theta = max |omega_i| is used).
+  static Mat3<S> huge_exp_minus_identity(const Vec3<S>& omega) noexcept {
+    const S m = max_abs(omega);
+    const Vec3<S> u = (S(1) / m) * omega;
+    const S r = norm(u);
+    S theta = m * r;
+    if (!detail::isfinite(theta)) theta = m;
+    const Mat3<S> k = hat((S(1) / r) * u);
+    S sh = 0, ch = 0;
+    detail::sincos(theta / S(2), sh, ch);
+    return (S(2) * sh * ch) * k + (S(2) * sh * sh) * (k * k);
   }
 
   /// exp(hat(omega)) = I + a W + b W^2 with a = sin(theta)/theta, b = (1 - cos theta)/theta^2.
