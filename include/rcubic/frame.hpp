@@ -54,7 +54,10 @@ constexpr std::optional<Frame<S>> try_frame(const Vec3<S>& X1, const Vec3<S>& X2
   Frame<S> f;
   f.x1_norm = n1;
   f.W3 = (S(1) / n1) * X1;
-  const Vec3<S> N = X2 - dot(X2, f.W3) * f.W3;
+  // Two Gram-Schmidt passes ("twice is enough"): one leaves an error of eps |X2| in N, i.e.
+  // <W1, W3> ~ eps |X2| / |N|, up to sqrt(eps) at the acceptance threshold below.
+  Vec3<S> N = X2 - dot(X2, f.W3) * f.W3;
+  N = N - dot(N, f.W3) * f.W3;
   const S nsq = squared_norm(N);
   const S tol = frame_tolerance<S>();
   if (!(nsq > tol * tol * n2sq)) return std::nullopt;
