@@ -181,20 +181,23 @@ class NearlyGeodesic {
   }
 
   /// The perturbation terms themselves: Y1 and Y2 with derivatives of order 0..4.
+  /// @throws rcubic::invalid_argument for non-finite t or overflow.
   [[nodiscard]] constexpr Vec3Jet<S, 5> Y1_jet(S t) const {
     const S tau = checked_tau(t, "Y1_jet");
     const auto P = detail::phi_table(tau, d_);
     const Terms w = terms(tau, P);
-    return Vec3Jet<S, 5>{
-        {lift(y1<0>(w)), lift(y1<1>(w)), lift(y1<2>(w)), lift(y1<3>(w)), lift(y1<4>(w))}};
+    return finite_or_throw(Vec3Jet<S, 5>{{lift(y1<0>(w)), lift(y1<1>(w)), lift(y1<2>(w)),
+                                          lift(y1<3>(w)), lift(y1<4>(w))}},
+                           t);
   }
   [[nodiscard]] constexpr Vec3Jet<S, 5> Y2_jet(S t) const {
     const S tau = checked_tau(t, "Y2_jet");
     const auto P = detail::phi_table(tau, d_);
     const Terms w = terms(tau, P);
     const Accelerations a = y2_accelerations<true>(w, P);
-    return Vec3Jet<S, 5>{
-        {lift(y2_low<0>(w, P)), lift(y2_low<1>(w, P)), lift(a.a2), lift(a.a3), lift(a.a4)}};
+    return finite_or_throw(Vec3Jet<S, 5>{{lift(y2_low<0>(w, P)), lift(y2_low<1>(w, P)), lift(a.a2),
+                                          lift(a.a3), lift(a.a4)}},
+                           t);
   }
 
   // --- Theorem 4 -----------------------------------------------------------------------------
