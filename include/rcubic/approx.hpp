@@ -97,8 +97,9 @@ class NearlyGeodesic {
     b_ = (S(-1) / (d_ * d_)) * y2_;
     a0_ = y0_ - b_;
     a1_ = y1_ + d_ * detail::times_i(b_);
+    // |B|^2 too: beta(), rho() and Theorem 4 square B (a finite B = 1e160 gave beta() = inf).
     if (!(detail::isfinite(b_.re) && detail::isfinite(b_.im) && detail::isfinite(a1_.re) &&
-          detail::isfinite(a1_.im))) {
+          detail::isfinite(a1_.im) && detail::isfinite(detail::norm2(b_)))) {
       throw degenerate_input(
           "NearlyGeodesic: d = |D| = " + std::to_string(static_cast<double>(d_)) +
           " is too small: B = -Y''(t0)_perp / d^2 overflows");
