@@ -91,6 +91,10 @@ class NearlyGeodesic {
     y1_ = perp(data.dV0());
     y2_ = perp(data.ddV0());
     y2_norm2_ = detail::norm2(y2_);
+    // A perpendicular part whose square underflows (|y2| < 1.5e-154 in double) cannot enter
+    // Theorem 4, which divides by |y2|^2: it is taken as 0, so that beta() = |B| is 0 exactly
+    // when Theorem 4 reports beta = 0.
+    if (!(y2_norm2_ > S(0))) y2_ = C{};
     sqrt_c_ = norm(data.ddV0());
 
     // Theorem 2's own parameters, for users; evaluation does not divide by d (see above).
