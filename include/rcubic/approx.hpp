@@ -154,7 +154,9 @@ class NearlyGeodesic {
   [[nodiscard]] constexpr S gamma() const {
     require_beta("gamma");
     S g = detail::atan2(b_.im, b_.re);
-    return g < S(0) ? g + S(2) * detail::pi<S> : g;
+    if (g < S(0)) g += S(2) * detail::pi<S>;
+    // A tiny negative atan2 plus 2 pi rounds to 2 pi, which is the same angle as 0.
+    return g < S(2) * detail::pi<S> ? g : S(0);
   }
   /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0.
   [[nodiscard]] constexpr S rho() const {
