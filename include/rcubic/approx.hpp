@@ -213,10 +213,13 @@ class NearlyGeodesic {
   /// equal to the printed delta (rho^2 + 1)^{1/2} (tau beta + (a11 (cos(gamma - u) - cos gamma)
   /// + a12 (sin(gamma - u) - sin gamma)) / d^2) (docs/approximants.md).
   /// @throws rcubic::degenerate_input if beta = 0 (Theorem 4 divides by beta).
+  /// @throws rcubic::invalid_argument for non-finite t or overflow.
   [[nodiscard]] constexpr S phi(S t) const {
     require_beta("phi");
     const S tau = checked_tau(t, "phi");
-    return phase(detail::phi_table(tau, d_), 2);
+    const S p = phase(detail::phi_table(tau, d_), 2);
+    if (!detail::isfinite(p)) throw_overflow(t);
+    return p;
   }
 
   /// x^(t) of Theorem 4: x^(t) = x(t0) y^(t0)^T y^(t), y^ = R_{phi^} S(V^2'', V^2''').
@@ -322,9 +325,10 @@ class NearlyGeodesic {
                            detail::describe("t", t) + " is not finite");
   }
   [[noreturn]] void throw_overflow(S t) const {
-    throw invalid_argument("NearlyGeodesic: " + detail::describe("t", t) +
-                           " is too far from t0 = " + std::to_string(static_cast<double>(t0_)) +
-                           ": the approximant overflows");
+    throw invalid_argument("NearlyGeodesic: the approximant overflows at " +
+                           detail::describe("t", t) +
+                           " (t0 = " + std::to_string(static_cast<double>(t0_)) +
+                           "): |t - t0| or the data is too large for the scalar type");
   }
   template <int N>
   constexpr const Vec3Jet<S, N>& finite_or_throw(const Vec3Jet<S, N>& j, S t) const {
