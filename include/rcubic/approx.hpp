@@ -158,10 +158,15 @@ class NearlyGeodesic {
     // A tiny negative atan2 plus 2 pi rounds to 2 pi, which is the same angle as 0.
     return g < S(2) * detail::pi<S> ? g : S(0);
   }
-  /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0.
+  /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0, or so small
+  /// against c2 that rho is not representable in S.
   [[nodiscard]] constexpr S rho() const {
     require_beta("rho");
-    return S(-2) * c2_ / (d_ * d_ * beta());
+    const S r = S(-2) * c2_ / (d_ * d_ * beta());
+    if (!detail::isfinite(r)) {
+      throw degenerate_input("NearlyGeodesic::rho: -2 c2 / (d^2 beta) overflows (beta too small)");
+    }
+    return r;
   }
   /// True when V, V', V'' at t0 are parallel (a cubically reparameterised geodesic, NOTES.md);
   /// x(t) is then exact.
