@@ -236,7 +236,11 @@ class NearlyGeodesic {
   /// @throws rcubic::undefined_frame if V^2'' and V^2''' are parallel at t or at t0.
   [[nodiscard]] constexpr SO3<S> x(S t) const {
     const S tau = checked_tau(t, "x");
-    if (geodesic_) return geodesic_x(tau);
+    if (geodesic_) {
+      const SO3<S> g = geodesic_x(tau);
+      if (!isfinite(g.matrix())) throw_overflow(t);
+      return g;
+    }
     require_beta("x");
     require_frame_at_t0();
     const auto P = detail::phi_table(tau, d_);
@@ -250,7 +254,11 @@ class NearlyGeodesic {
   [[nodiscard]] constexpr std::optional<SO3<S>> try_x(S t) const noexcept {
     if (!detail::isfinite(t)) return std::nullopt;
     const S tau = t - t0_;
-    if (geodesic_) return geodesic_x(tau);
+    if (geodesic_) {
+      const SO3<S> g = geodesic_x(tau);
+      if (!isfinite(g.matrix())) return std::nullopt;
+      return g;
+    }
     if (beta_zero_ || !frame_at_t0_) return std::nullopt;
     const auto P = detail::phi_table(tau, d_);
     const auto acc = accelerations<false>(tau, P);
@@ -266,7 +274,11 @@ class NearlyGeodesic {
   /// @throws as x(t).
   [[nodiscard]] constexpr Vec3<S> x_angular_velocity(S t) const {
     const S tau = checked_tau(t, "x_angular_velocity");
-    if (geodesic_) return V0_ + tau * dV0_ + (tau * tau / S(2)) * ddV0_;
+    if (geodesic_) {
+      const Vec3<S> w = V0_ + tau * dV0_ + (tau * tau / S(2)) * ddV0_;
+      if (!isfinite(w)) throw_overflow(t);
+      return w;
+    }
     require_beta("x_angular_velocity");
     require_frame_at_t0();
     const auto P = detail::phi_table(tau, d_);
