@@ -9,6 +9,7 @@
 /// which agrees with the printed one when |X1| = 1 and is in SO(3) for all X1, X2 that are
 /// linearly independent.
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -46,23 +47,34 @@ constexpr S frame_tolerance() noexcept {
 /// finite.
 template <class S>
 constexpr std::optional<Frame<S>> try_frame(const Vec3<S>& X1, const Vec3<S>& X2) noexcept {
-  const S n1 = norm(X1);
-  const S n2sq = squared_norm(X2);
-  if (!(n1 > S(0)) || !(n2sq > S(0)) || !detail::isfinite(n1) || !detail::isfinite(n2sq)) {
+  // S(X1, X2) depends only on the directions of X1 and X2. Outside [lo, hi] (max-norm) their
+  // squares would underflow or overflow (|X2| = 1e-161 gave ||S^T S - I||_F = 0.03), so they
+  // are scaled to max-norm 1 first; inside, nothing changes.
+  constexpr S eps = std::numeric_limits<S>::epsilon();
+  constexpr S lo = detail::sqrt(std::numeric_limits<S>::min()) / eps;
+  constexpr S hi = detail::sqrt(std::numeric_limits<S>::max()) * eps;
+  const S m1 = max_abs(X1), m2 = max_abs(X2);
+  if (!(m1 > S(0)) || !(m2 > S(0)) || !detail::isfinite(m1) || !detail::isfinite(m2)) {
     return std::nullopt;
   }
+  const bool scale1 = !(m1 > lo && m1 < hi), scale2 = !(m2 > lo && m2 < hi);
+  const Vec3<S> U1 = scale1 ? X1 / m1 : X1, U2 = scale2 ? X2 / m2 : X2;
+  const S n1 = norm(U1);
+  const S n2sq = squared_norm(U2);
   Frame<S> f;
-  f.x1_norm = n1;
-  f.W3 = (S(1) / n1) * X1;
+  f.x1_norm = scale1 ? m1 * n1 : n1;
+  f.W3 = (S(1) / n1) * U1;
   // Two Gram-Schmidt passes ("twice is enough"): one leaves an error of eps |X2| in N, i.e.
   // <W1, W3> ~ eps |X2| / |N|, up to sqrt(eps) at the acceptance threshold below.
-  Vec3<S> N = X2 - dot(X2, f.W3) * f.W3;
+  Vec3<S> N = U2 - dot(U2, f.W3) * f.W3;
   N = N - dot(N, f.W3) * f.W3;
   const S nsq = squared_norm(N);
   const S tol = frame_tolerance<S>();
   if (!(nsq > tol * tol * n2sq)) return std::nullopt;
-  f.n = detail::sqrt(nsq);
-  f.W1 = (S(1) / f.n) * N;
+  const S n = detail::sqrt(nsq);
+  f.n = scale2 ? m2 * n : n;
+  if (!detail::isfinite(f.x1_norm) || !detail::isfinite(f.n)) return std::nullopt;
+  f.W1 = (S(1) / n) * N;
   f.W2 = cross(f.W3, f.W1);
   return f;
 }
