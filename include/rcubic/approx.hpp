@@ -62,12 +62,22 @@ class NearlyGeodesic {
 
   /// The approximants of the cubic with initial data `data` at t0 and x(t0) = x0, about the
   /// constant Lie quadratic D.
-  /// @throws rcubic::invalid_argument if D is not finite.
+  /// @throws rcubic::invalid_argument if D is not finite, or if the square of |V(t0)|,
+  ///         |V'(t0)|, |V''(t0)|, |D| or |V(t0) - D| overflows S.
   /// @throws rcubic::degenerate_input if d = |D| = 0, or d is so small that the parameters of
   ///         Theorem 2 (B = -Y''(t0)_perp / d^2) overflow.
   constexpr NearlyGeodesic(const LieQuadratic<S>& data, const SO3<S>& x0, const Vec3<S>& D)
       : t0_(data.t0()), x0_(x0), D_(D) {
     if (!isfinite(D)) throw invalid_argument("NearlyGeodesic: D is not finite");
+    // Every constant below squares the data (|y2|^2, sqrt(c), the frame at t0); data whose
+    // squares overflow S (|v| > 1.3e154 in double) is rejected, as CvodeSolver does.
+    if (!(detail::isfinite(squared_norm(data.V0())) && detail::isfinite(squared_norm(data.dV0())) &&
+          detail::isfinite(squared_norm(data.ddV0())) && detail::isfinite(squared_norm(D)) &&
+          detail::isfinite(squared_norm(data.V0() - D)))) {
+      throw invalid_argument(
+          "NearlyGeodesic: |V(t0)|^2, |V'(t0)|^2, |V''(t0)|^2, |D|^2 or |V(t0) - D|^2 overflows: "
+          "the data is too large for the scalar type");
+    }
     d_ = norm(D);
     if (!(d_ > S(0))) {
       throw degenerate_input("NearlyGeodesic: d = |D| = 0; Theorem 2 needs a nonzero D");
