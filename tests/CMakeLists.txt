@@ -25,6 +25,8 @@ rcubic_add_test(test_lie_quadratic SOURCES test_lie_quadratic.cpp)
 rcubic_add_test(test_phi_functions SOURCES test_phi_functions.cpp)
 rcubic_add_test(test_approx SOURCES test_approx.cpp)
 rcubic_add_test(test_approx_constexpr SOURCES test_approx_constexpr.cpp)
+# Regression tests of the fuzzing / sanitizer / static-analysis findings (issue 6).
+add_subdirectory(regression)
 # The geometric integrator needs no SUNDIALS; with rcubic::cvode it is also compared to CVODE.
 if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_geometric SOURCES test_geometric.cpp CVODE)
