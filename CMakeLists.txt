@@ -13,6 +13,7 @@ option(RCUBIC_BUILD_BENCHMARKS "Build rcubic-bench (needs Google Benchmark)" ${P
 option(RCUBIC_WITH_CVODE "Provide rcubic::cvode (needs SUNDIALS CVODE 6.4)" ON)
 option(RCUBIC_WARNINGS_AS_ERRORS "Compile rcubic's own targets with -Werror" OFF)
 option(RCUBIC_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
+option(RCUBIC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang++ only)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -46,6 +47,10 @@ if(RCUBIC_BUILD_TESTS)
 endif()
 if(RCUBIC_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(RCUBIC_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 if(RCUBIC_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Writes the seed corpora of tests/fuzz/ (corpus/<target>/seed-*). Run from anywhere:
+   python3 tests/fuzz/make_seeds.py
+The byte layouts follow ByteReader in fuzz_input.hpp and each target's LLVMFuzzerTestOneInput.
+Inputs found by fuzzing are kept next to the seeds as corpus/<target>/regression-* (never
+regenerated here)."""
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def raw(x):  # ByteReader::any_double, tag 0: raw IEEE bits
+    return bytes([0]) + struct.pack('<d', x)
+
+
+def special(i):  # tag 1: specials[i] (0, -0, 1, -1, inf, -inf, nan, max, lowest, ...)
+    return bytes([1 + 4 * i])
+
+
+def vec(v):
+    return b''.join(raw(x) for x in v)
+
+
+def write(target, name, data):
+    d = os.path.join(HERE, 'corpus', target)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, 'seed-' + name), 'wb') as f:
+        f.write(data)
+
+
+# --- fuzz_so3: mode byte, then 9 (matrix) or 4 (quaternion) doubles, then the tolerance ----
+ident = [1, 0, 0, 0, 1, 0, 0, 0, 1]
+write('fuzz_so3', 'identity', bytes([0]) + vec(ident) + bytes([0]))
+write('fuzz_so3', 'reflection', bytes([0]) + vec([1, 0, 0, 0, 1, 0, 0, 0, -1]) + bytes([0]))
+write('fuzz_so3', 'rz90-custom-tol', bytes([0]) + vec([0, -1, 0, 1, 0, 0, 0, 0, 1]) +
+      bytes([1]) + raw(1e-3))
+write('fuzz_so3', 'nan-entry', bytes([0]) + vec(ident[:4]) + special(6) + vec(ident[5:]) +
+      bytes([0]))
+# mode 2: exp(w) of three finite doubles, then 9 perturbations scaled by 1e-7
+write('fuzz_so3', 'near-rotation', bytes([2]) + vec([0.3, -1.2, 2.9]) +
+      vec([1, -2, 3, 0.5, 0, 0, 0, 4, -1]) + bytes([0]))
+write('fuzz_so3', 'near-pi', bytes([2]) + vec([3.14159265, 0, 0]) + vec([0.1] * 9) + bytes([0]))
+write('fuzz_so3', 'quaternion', bytes([1]) + vec([0.5, 0.5, 0.5, 0.5]) + bytes([0]))
+write('fuzz_so3', 'quaternion-negative-w', bytes([1]) + vec([-0.6, 0, 0.8, 0]) + bytes([0]))
+write('fuzz_so3', 'quaternion-zero-custom-tol', bytes([1]) + vec([0, 0, 0, 0]) + bytes([1]) +
+      raw(2.0))
+
+# --- fuzz_approx: mode, t0, V, V', V'', [D], x0 (2 finite doubles), then (how, t) pairs ----
+ex9 = ([1.005, 0.006, -0.01], [-0.005, -0.00449, 0.0], [0.001, -0.005, 0.005])
+ex10 = ([1, 0.05, 0], [0, 0, 0.025], [0.0125, 0.0125, 0.0125])
+
+
+def approx(t0, data, D=None, times=(1.0, 4.0, 6.0)):
+    b = bytes([1 if D is not None else 0]) + raw(t0) + b''.join(vec(v) for v in data)
+    if D is not None:
+        b += vec(D)
+    b += vec([0.0, 0.0])
+    for t in times:
+        b += bytes([1]) + raw(t)  # offsets from t0
+    return b
+
+
+write('fuzz_approx', 'example9', approx(0.0, ex9, times=(0.5, 5.0, 25.0)))
+write('fuzz_approx', 'example10', approx(0.0, ex10))
+write('fuzz_approx', 'example10-D', approx(2.0, ex10, D=[1, 0, 0], times=(-1.0, 3.0, 1e4)))
+write('fuzz_approx', 'beta-zero', approx(0.0, ([1, 0, 0], [0, 0.1, 0], [0.2, 0, 0])))
+write('fuzz_approx', 'geodesic', approx(0.0, ([0, 0, 1], [0, 0, 0.1], [0, 0, 0.01])))
+write('fuzz_approx', 'tiny-d', approx(0.0, ex10, D=[1e-170, 0, 0]))
+write('fuzz_approx', 'huge-t', approx(0.0, ex10, times=(1e15, 1e300, -1e300)))
+
+# --- fuzz_geometric: mode, t0, V, V', V'', x0 (2 doubles), n, (how, v) pairs, options ------
+
+
+def geometric(mode, data, offsets, options=b''):
+    b = bytes([mode]) + raw(0.0) + b''.join(vec(v) for v in data) + vec([0.1, 0.2])
+    b += bytes([len(offsets) - 1])
+    for dt in offsets:
+        b += bytes([1]) + raw(dt)
+    return b + options
+
+
+u16 = lambda n: struct.pack('<H', n)
+write('fuzz_geometric', 'fixed-example10', geometric(0, ex10, [1, 1, 2], u16(1100)))
+write('fuzz_geometric', 'fixed-steps', geometric(2, ex9, [0.5, 4.5], raw(50.0) + u16(600)))
+write('fuzz_geometric', 'adaptive-example9', geometric(1, ex9, [1, 4, 5], u16(1100)))
+write('fuzz_geometric', 'adaptive-tols',
+      geometric(1 | 2 | 4 | 8, ex10, [2, 3], raw(1e-8) + raw(1e-12) + raw(0.01) + u16(1100)))
+write('fuzz_geometric', 'huge-data', geometric(0, ([1e150, 0, 0], [0, 1e150, 0], [0, 0, 1]),
+                                               [1.0], u16(1100)))
+
+# --- fuzz_rcubic_eval: the arguments, NUL-separated ------------------------------------------
+EX10 = ['--V', '1,0.05,0', '--dV', '0,0,0.025', '--ddV', '0.0125,0.0125,0.0125']
+EX9 = ['--V', '1.005,0.006,-0.01', '--dV', '-0.005,-0.00449,0', '--ddV', '0.001,-0.005,0.005']
+cli = {
+    'numeric': ['--method', 'numeric'] + EX10 + ['--times', '0:0.5:10'],
+    'numeric-tols': ['--method', 'numeric'] + EX9 + ['--times', '0,1,5', '--rtol', '1e-12',
+                                                     '--atol', '1e-15'],
+    'numeric-x0': ['--method', 'numeric', '--V', '0,0,1', '--dV', '0,0,0', '--ddV', '0,0,0',
+                   '--t0', '1', '--x0', '0,-1,0,1,0,0,0,0,1', '--times', '1,2'],
+    'approx': ['--method', 'approx'] + EX10 + ['--times', '0,1,4,6'],
+    'approx-order1-D': ['--method', 'approx', '--order', '1', '--D=1,0,0'] + EX10 +
+                       ['--times=0:0.25:3'],
+    'approx-d-zero': ['--method', 'approx', '--V', '0,0,0', '--dV', '0,0,1', '--ddV', '1,0,0',
+                      '--times', '1'],
+    'geometric': ['--method', 'geometric'] + EX9 + ['--steps', '50', '--times', '0:1:5'],
+    'help': ['--help'],
+    'bad-number': ['--method', 'numeric', '--V', '1,nan,0', '--dV', '0,0,0', '--ddV', '0,0,0',
+                   '--times', '1'],
+}
+for name, args in cli.items():
+    write('fuzz_rcubic_eval', name, '\0'.join(args).encode())
