@@ -43,40 +43,81 @@ constexpr S frame_tolerance() noexcept {
   return detail::sqrt(std::numeric_limits<S>::epsilon());
 }
 
-/// S(X1, X2), or std::nullopt when X1 and X2 are (numerically) linearly dependent or not
-/// finite.
+namespace detail {
+
+/// Squares of max-norms inside [frame_min_square, frame_max_square] neither underflow nor
+/// overflow in try_frame (with a factor 1/eps^2 of margin for the products it forms).
 template <class S>
-constexpr std::optional<Frame<S>> try_frame(const Vec3<S>& X1, const Vec3<S>& X2) noexcept {
-  // S(X1, X2) depends only on the directions of X1 and X2. Outside [lo, hi] (max-norm) their
-  // squares would underflow or overflow (|X2| = 1e-161 gave ||S^T S - I||_F = 0.03), so they
-  // are scaled to max-norm 1 first; inside, nothing changes.
+constexpr S frame_min_square() noexcept {
   constexpr S eps = std::numeric_limits<S>::epsilon();
-  constexpr S lo = detail::sqrt(std::numeric_limits<S>::min()) / eps;
-  constexpr S hi = detail::sqrt(std::numeric_limits<S>::max()) * eps;
+  return std::numeric_limits<S>::min() / (eps * eps);
+}
+template <class S>
+constexpr S frame_max_square() noexcept {
+  constexpr S eps = std::numeric_limits<S>::epsilon();
+  return std::numeric_limits<S>::max() * (eps * eps);
+}
+
+/// try_frame for X1, X2 whose squared norms n1sq, n2sq are in the normal range above.
+template <class S>
+constexpr std::optional<Frame<S>> frame_in_range(const Vec3<S>& X1, const Vec3<S>& X2, S n1sq,
+                                                 S n2sq) noexcept {
+  Frame<S> f;
+  f.x1_norm = detail::sqrt(n1sq);
+  f.W3 = (S(1) / f.x1_norm) * X1;
+  Vec3<S> N = X2 - dot(X2, f.W3) * f.W3;
+  S nsq = squared_norm(N);
+  const S tol = frame_tolerance<S>();
+  if (!(nsq > tol * tol * n2sq)) return std::nullopt;
+  // One Gram-Schmidt pass leaves an error of eps |X2| in N, i.e. <W1, W3> ~ eps |X2| / |N|:
+  // up to sqrt(eps) at the acceptance threshold (fuzz finding). Where |N| < |X2| / 2 (X2
+  // within 30 degrees of X1) a second pass ("twice is enough") restores orthogonality to
+  // rounding; elsewhere ||S^T S - I||_F stays below 8 eps with one pass, and the evaluation
+  // pays one comparison.
+  if (nsq * S(4) < n2sq) {
+    N = N - dot(N, f.W3) * f.W3;
+    nsq = squared_norm(N);
+  }
+  f.n = detail::sqrt(nsq);
+  f.W1 = (S(1) / f.n) * N;
+  f.W2 = cross(f.W3, f.W1);
+  return f;
+}
+
+/// try_frame for X1, X2 whose squares would underflow or overflow (|X2| = 1e-161 gave
+/// ||S^T S - I||_F = 0.03, fuzz finding): S(X1, X2) depends only on their directions, so they
+/// are scaled to max-norm 1 first. Cold: x^ reaches it only for extreme data.
+template <class S>
+[[gnu::cold]] constexpr std::optional<Frame<S>> frame_scaled(const Vec3<S>& X1,
+                                                             const Vec3<S>& X2) noexcept {
   const S m1 = max_abs(X1), m2 = max_abs(X2);
   if (!(m1 > S(0)) || !(m2 > S(0)) || !detail::isfinite(m1) || !detail::isfinite(m2)) {
     return std::nullopt;
   }
-  const bool scale1 = !(m1 > lo && m1 < hi), scale2 = !(m2 > lo && m2 < hi);
-  const Vec3<S> U1 = scale1 ? X1 / m1 : X1, U2 = scale2 ? X2 / m2 : X2;
-  const S n1 = norm(U1);
-  const S n2sq = squared_norm(U2);
-  Frame<S> f;
-  f.x1_norm = scale1 ? m1 * n1 : n1;
-  f.W3 = (S(1) / n1) * U1;
-  // Two Gram-Schmidt passes ("twice is enough"): one leaves an error of eps |X2| in N, i.e.
-  // <W1, W3> ~ eps |X2| / |N|, up to sqrt(eps) at the acceptance threshold below.
-  Vec3<S> N = U2 - dot(U2, f.W3) * f.W3;
-  N = N - dot(N, f.W3) * f.W3;
-  const S nsq = squared_norm(N);
-  const S tol = frame_tolerance<S>();
-  if (!(nsq > tol * tol * n2sq)) return std::nullopt;
-  const S n = detail::sqrt(nsq);
-  f.n = scale2 ? m2 * n : n;
-  if (!detail::isfinite(f.x1_norm) || !detail::isfinite(f.n)) return std::nullopt;
-  f.W1 = (S(1) / n) * N;
-  f.W2 = cross(f.W3, f.W1);
+  const Vec3<S> U1 = (S(1) / m1) * X1, U2 = (S(1) / m2) * X2;
+  auto f = frame_in_range(U1, U2, squared_norm(U1), squared_norm(U2));
+  if (!f) return std::nullopt;
+  f->x1_norm *= m1;
+  f->n *= m2;
+  if (!detail::isfinite(f->x1_norm) || !detail::isfinite(f->n)) return std::nullopt;
   return f;
+}
+
+}  // namespace detail
+
+/// S(X1, X2), or std::nullopt when X1 and X2 are (numerically) linearly dependent or not
+/// finite. Orthonormal to rounding for all finite X1, X2 (of any magnitude) it accepts.
+template <class S>
+constexpr std::optional<Frame<S>> try_frame(const Vec3<S>& X1, const Vec3<S>& X2) noexcept {
+  const S n1sq = squared_norm(X1);
+  const S n2sq = squared_norm(X2);
+  constexpr S lo = detail::frame_min_square<S>(), hi = detail::frame_max_square<S>();
+  // The common case: the same four comparisons (which also reject 0, inf and NaN) that
+  // guarded the unscaled formulas before.
+  if (n1sq >= lo && n1sq <= hi && n2sq >= lo && n2sq <= hi) {
+    return detail::frame_in_range(X1, X2, n1sq, n2sq);
+  }
+  return detail::frame_scaled(X1, X2);
 }
 
 /// S(X1, X2). @throws rcubic::undefined_frame when X1, X2 are linearly dependent.

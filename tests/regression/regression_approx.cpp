@@ -80,7 +80,8 @@ TEST_CASE("regression: gamma() < 2 pi when atan2 is a tiny negative angle",
 }
 
 // phi() returned NaN when its scale sqrt(c) / (d |y2|^2) overflowed (d = 1e-20, |y2| = 1e-155),
-// and rho() = -2 c2 / (d^2 beta) returned -inf for c2 = 5e299, beta = 1e-100. Both now throw:
+// and rho() = -2 c2 / (d^2 beta) returned -inf for c2 = 5e299, beta = 1e-100 (such data is now
+// rejected at construction; c2 = 5e153, beta = 1e-160 still overflows rho). Both now throw:
 // phi invalid_argument (the approximant overflows, as x does), rho degenerate_input (beta is
 // too small for rho to exist in double).
 TEST_CASE("regression: phi() and rho() throw instead of returning NaN or inf",
@@ -90,7 +91,7 @@ TEST_CASE("regression: phi() and rho() throw instead of returning NaN or inf",
   CHECK_THROWS_AS(a.phi(1.0), rcubic::invalid_argument);
   CHECK_FALSE(a.try_x(1.0).has_value());
 
-  const LieQuadratic<double> big_c2(0.0, V3{1, 0, 0}, V3{0, 0.1, 0}, V3{1e300, 1e-100, 0});
+  const LieQuadratic<double> big_c2(0.0, V3{1, 0, 0}, V3{0, 0.1, 0}, V3{1e154, 1e-160, 0});
   const NearlyGeodesic<double> b(big_c2, SO3<double>());
   CHECK_THROWS_AS(b.rho(), rcubic::degenerate_input);
   const LieQuadratic<double> ok(0.0, V3{1, 0, 0}, V3{0, 0.1, 0}, V3{0.02, 0.01, 0});

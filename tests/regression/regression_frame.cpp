@@ -13,8 +13,7 @@
 // NearlyGeodesic::x(t), against the SO3 invariant (orthonormal to a few ulps). A second pass
 // ("twice is enough") restores orthogonality to rounding.
 TEMPLATE_TEST_CASE(
-    "regression: S(X1, X2) is orthonormal to rounding when X2 is nearly parallel "
-    "to X1",
+    "regression: the frame S is orthonormal to rounding when X2 is nearly parallel to X1",
     "[regression][frame]", float, double, long double) {
   using S = TestType;
   constexpr S eps = std::numeric_limits<S>::epsilon();
@@ -40,7 +39,7 @@ TEMPLATE_TEST_CASE(
 // |X2|^2 was subnormal, so W1 = N / |N| was not a unit vector. S depends only on the
 // directions of X1 and X2, which are now scaled to max-norm 1 when their squares would leave
 // the normal range (and left alone otherwise).
-TEMPLATE_TEST_CASE("regression: S(X1, X2) is orthonormal for tiny and huge X1, X2",
+TEMPLATE_TEST_CASE("regression: the frame S is orthonormal for tiny and huge X1 and X2",
                    "[regression][frame]", float, double, long double) {
   using S = TestType;
   constexpr S eps = std::numeric_limits<S>::epsilon();

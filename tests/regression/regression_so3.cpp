@@ -25,7 +25,7 @@ void require_rotation(const SO3<S>& r) {
 // with det > 0 and the 6 Newton-Schulz steps returned a non-rotation (e.g. 0.1 I stayed at
 // 0.84 I). The projection converges in 6 steps only within 0.1 of SO(3), so a tolerance outside
 // [0, max_tolerance() = 0.1] is now an invalid_argument.
-TEMPLATE_TEST_CASE("regression: SO3 checked constructors reject a tolerance outside [0, 0.1]",
+TEMPLATE_TEST_CASE("regression: SO3 checked constructors reject a tolerance outside 0 to 0.1",
                    "[regression][so3]", float, double, long double) {
   using S = TestType;
   const S inf = std::numeric_limits<S>::infinity(), nan = std::numeric_limits<S>::quiet_NaN();
