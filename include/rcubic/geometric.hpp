@@ -252,9 +252,6 @@ GeometricSolution<S> solve_geometric_fixed(
   detail::Jet<S> y{lq.V0(), lq.dV0(), lq.ddV0()};
   Mat3<S> x = x0.matrix();
   S t = lq.t0();
-  // V''' = V'' x V enters every sample, also that of an output time equal to t0 (no step).
-  if (!detail::isfinite(detail::cubic_rhs(y)))
-    detail::throw_non_finite_state(static_cast<double>(t));
   for (const S tout : times) {
     if (tout > t) {
       const long m = detail::fixed_step_count(t, tout, options.steps_per_unit, options.max_steps);
@@ -273,7 +270,10 @@ GeometricSolution<S> solve_geometric_fixed(
       out.stats.steps += m;
       out.stats.rhs_evals += 4 * m;
     }
+    // V''' = V'' x V enters every sample (also that of an output time equal to t0, where no
+    // step was taken), and can overflow where V, V', V'' did not (fuzz findings).
     out.samples.push_back(detail::make_geometric_sample(tout, y, x));
+    if (!isfinite(out.samples.back().dddV)) detail::throw_non_finite_state(static_cast<double>(t));
   }
   return out;
 }
