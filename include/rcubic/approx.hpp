@@ -334,6 +334,9 @@ class NearlyGeodesic {
     for (int p = 0; p < panels; ++p)
       zeta += panel_integral(t0_ + S(p) * h, h, t);
     e.attitude = detail::sqrt(S(2)) * norm(zeta);
+    // The quadrature weights vanish at t = t0 and multiply an infinite phi^' for data whose
+    // phi^ scale sqrt(c) / (d |y2|^2) overflows: NaN there, as x(t) throws (fuzz finding).
+    if (!detail::isfinite(e.attitude)) throw_overflow(t);
     return e;
   }
 

@@ -136,3 +136,21 @@ TEST_CASE("regression: NearlyGeodesic rejects data whose squares overflow",
   CHECK(rcubic::isfinite(ng.A1()));
   CHECK(rcubic::isfinite(ng.B()));
 }
+
+// fuzz_approx (seed 1, after the merge with main): |V| = 5.8e-50 and |V''_perp| = 1.4e-150,
+// so the phi^ scale sqrt(c) / (d |y2|^2) overflows at construction. x(t) and phi(t) threw,
+// but error_estimate(t0).attitude was NaN (zero quadrature weights times an infinite phi^').
+TEST_CASE("regression: error_estimate throws where the phi scale overflows",
+          "[regression][approx]") {
+  const LieQuadratic<double> lq(0.0, V3{-5.8025197784589778e-50, 1e-150, 1e-150},
+                                V3{0, 0, 0.099999964237213135},
+                                V3{-5.8025168836547905e-50, 1e-150, 1e-150});
+  const auto x0 = SO3<double>::exp(V3{1e-150, 1e-150, 0.5});
+  const NearlyGeodesic<double> ng(lq, x0);
+  CHECK(rcubic::isfinite(ng.V2(0.0)));
+  CHECK_THROWS_AS(ng.x(0.0), rcubic::invalid_argument);
+  for (double t : {0.0, 1e-3, 1.0}) {
+    CAPTURE(t);
+    CHECK_THROWS_AS(ng.error_estimate(t), rcubic::invalid_argument);
+  }
+}
