@@ -29,6 +29,14 @@ rcubic_add_test(test_approx_batch SOURCES test_approx_batch.cpp)
 # The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them).
 rcubic_add_test(test_approx_batch_native SOURCES test_approx_batch.cpp)
 target_compile_options(test_approx_batch_native PRIVATE -O3 -march=native -fno-math-errno)
+# Shared read-only objects evaluated from 8 threads (also run under ThreadSanitizer, preset tsan).
+find_package(Threads REQUIRED)
+if(RCUBIC_WITH_CVODE)
+  rcubic_add_test(test_concurrency SOURCES test_concurrency.cpp CVODE)
+else()
+  rcubic_add_test(test_concurrency SOURCES test_concurrency.cpp)
+endif()
+target_link_libraries(test_concurrency PRIVATE Threads::Threads)
 # Regression tests of the fuzzing / sanitizer / static-analysis findings (issue 6).
 add_subdirectory(regression)
 # The geometric integrator needs no SUNDIALS; with rcubic::cvode it is also compared to CVODE.
