@@ -42,7 +42,10 @@ inline constexpr long double pio2_hi = 1.5707963267341256141662597656250L;  // 3
 inline constexpr long double pio2_lo = 6.0771005065061926014751442098584e-11L;
 
 constexpr long double sqrt(long double x) noexcept {
-  if (!(x > 0.0L) || x > std::numeric_limits<long double>::max()) return x == 0.0L ? x : x;
+  // sqrt(+-0) = +-0, sqrt(inf) = inf, sqrt(NaN) = NaN, and NaN for x < 0 as std::sqrt (this
+  // returned x itself for x < 0: clang-tidy bugprone-branch-clone found `x == 0 ? x : x`).
+  if (x == 0.0L || x > std::numeric_limits<long double>::max() || x != x) return x;
+  if (x < 0.0L) return std::numeric_limits<long double>::quiet_NaN();
   // Scale into [0.25, 4) by powers of 4, so that Newton converges in a few steps.
   long double scale = 1.0L;
   while (x >= 4.0L) {
