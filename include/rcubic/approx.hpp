@@ -324,6 +324,9 @@ class NearlyGeodesic {
   [[nodiscard]] ApproximationError<S> error_estimate(S t) const {
     ApproximationError<S> e;
     e.velocity = norm(Y2_jet(t)[0]) / S(2);
+    // Y2's components are checked, but its norm can still overflow (|Y2| ~ 1e154 in double,
+    // fuzz finding).
+    if (!detail::isfinite(e.velocity)) throw_overflow(t);
     if (geodesic_) return e;  // x(t) is exact
     const S tau = t - t0_;
     const S span = detail::abs(tau) * rotation_rate();

@@ -154,3 +154,19 @@ TEST_CASE("regression: error_estimate throws where the phi scale overflows",
     CHECK_THROWS_AS(ng.error_estimate(t), rcubic::invalid_argument);
   }
 }
+
+// fuzz_approx (seed 1): V''(t0) = (-2e-85, 9.6e113, 1.5e-47) about D = (6.75, 6.75, 6.75) gives
+// a finite Y2(t) whose norm overflows at t = 1e-3 already: error_estimate(t).velocity = inf.
+TEST_CASE("regression: error_estimate throws where the norm of Y2 overflows",
+          "[regression][approx]") {
+  const LieQuadratic<double> lq(
+      0.0, V3{3.4732827106519577e-310, 8.9011298367257462e-306, -6.7968610898380287e-320},
+      V3{6.3659873728958169e-313, 0, 0},
+      V3{-2.1716258580568247e-85, 9.5999145507812504e+113, 1.5197906159128558e-47});
+  const NearlyGeodesic<double> ng(lq, SO3<double>::exp(V3{6.75, 6.75, 0.5}), V3{6.75, 6.75, 6.75});
+  CHECK(ng.error_estimate(0.0).velocity == 0.0);
+  for (double t : {1e-3, 1.0, 6.75}) {
+    CAPTURE(t);
+    CHECK_THROWS_AS(ng.error_estimate(t), rcubic::invalid_argument);
+  }
+}
