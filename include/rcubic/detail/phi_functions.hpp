@@ -112,7 +112,11 @@ template <class S>
                                            S(1) / S(3), S(1) / S(4), S(1) / S(5)};
   std::array<S, kPhiMax + 1> pow_fact{};
   pow_fact[0] = S(1);
+  // cppcheck 2.10 takes both arrays for std::array<S, 5> (it drops the + 1 of kPhiMax + 1) and
+  // reports k = kPhiMax as out of bounds; the size is 6, as the static_assert checks.
+  static_assert(pow_fact.size() == kPhiMax + 1 && inv.size() == kPhiMax + 1);
   for (int k = 1; k <= kPhiMax; ++k)
+    // cppcheck-suppress containerOutOfBounds
     pow_fact[k] = pow_fact[k - 1] * tau * inv[k];
 
   if (abs(u) >= kPhiSeriesSwitch<S>) {
@@ -132,8 +136,9 @@ template <class S>
   const S w = -(u * u);
   const S re = polynomial(c.even, w);
   const S im = -u * polynomial(c.odd, w);  // (-iu)^{2m+1} = -i u (-u^2)^m
-  t.P[kPhiMax] =
-      pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};  // tau^5 phi_5 = 5! (tau^5/5!) phi_5
+  // tau^5 phi_5 = 5! (tau^5/5!) phi_5. (cppcheck: the same false size 5 as above.)
+  // cppcheck-suppress containerOutOfBounds
+  t.P[kPhiMax] = pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};
   // Phi_k = tau^k / k! - i d Phi_{k+1}, downward to k = 1; Phi_0 stays the exact e^{-iu}.
 #pragma GCC unroll 8
   for (int k = kPhiMax - 1; k >= 1; --k) {
