@@ -85,3 +85,11 @@ if(RCUBIC_INSTALL AND RCUBIC_WITH_CVODE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer_find_package PROPERTIES LABELS consumer TIMEOUT 600)
 endif()
+
+# The translation unit clang-tidy and cppcheck analyse (.ci/run): compiled here too, so that it
+# keeps compiling with every header and warning flag.
+add_library(rcubic_all_headers OBJECT static/all_headers.cpp)
+target_link_libraries(rcubic_all_headers PRIVATE rcubic::rcubic rcubic_warnings)
+if(RCUBIC_WITH_CVODE)
+  target_link_libraries(rcubic_all_headers PRIVATE rcubic::cvode)
+endif()

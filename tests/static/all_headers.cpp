@@ -1,0 +1,72 @@
+// The translation unit that clang-tidy and cppcheck analyse (.ci/run): every public header of
+// include/rcubic/, with the templates instantiated for float, double and long double so that
+// the checks see their bodies. Also compiled by the test build (target rcubic_all_headers), so
+// that it cannot rot.
+#include <rcubic/approx.hpp>
+#include <rcubic/eigen.hpp>
+#include <rcubic/error.hpp>
+#include <rcubic/frame.hpp>
+#include <rcubic/geometric.hpp>
+#include <rcubic/hybrid.hpp>
+#include <rcubic/lie_quadratic.hpp>
+#include <rcubic/mat3.hpp>
+#include <rcubic/rcubic.hpp>
+#include <rcubic/so3.hpp>
+#include <rcubic/vec3.hpp>
+#ifdef RCUBIC_WITH_CVODE
+#include <rcubic/cvode.hpp>
+#endif
+#if __has_include(<rcubic/spline.hpp>)
+#include <rcubic/spline.hpp>
+#endif
+
+#include <span>
+#include <vector>
+
+template struct rcubic::Vec3<float>;
+template struct rcubic::Vec3<double>;
+template struct rcubic::Vec3<long double>;
+template struct rcubic::Mat3<float>;
+template struct rcubic::Mat3<double>;
+template struct rcubic::Mat3<long double>;
+template class rcubic::SO3<float>;
+template class rcubic::SO3<double>;
+template class rcubic::SO3<long double>;
+template class rcubic::LieQuadratic<float>;
+template class rcubic::LieQuadratic<double>;
+template class rcubic::LieQuadratic<long double>;
+template class rcubic::NearlyGeodesic<float>;
+template class rcubic::NearlyGeodesic<double>;
+template class rcubic::NearlyGeodesic<long double>;
+
+namespace rcubic_static {
+
+template <class S>
+void use_functions() {
+  using V3 = rcubic::Vec3<S>;
+  const rcubic::LieQuadratic<S> lq(S(0), V3{S(1), S(0), S(0)}, V3{S(0), S(0.1), S(0)},
+                                   V3{S(0), S(0), S(0.01)});
+  const auto x0 = rcubic::SO3<S>::identity();
+  const std::vector<S> times{S(1), S(2)};
+  (void)rcubic::solve_geometric_fixed(lq, x0, times);
+  (void)rcubic::solve_geometric_adaptive(lq, x0, times);
+  (void)rcubic::solve_hybrid(lq, x0, times);
+  (void)rcubic::try_frame(V3{S(1), S(0), S(0)}, V3{S(0), S(1), S(0)});
+  (void)rcubic::frame(V3{S(1), S(0), S(0)}, V3{S(0), S(1), S(0)});
+  (void)rcubic::to_eigen(x0);
+}
+
+}  // namespace rcubic_static
+
+template void rcubic_static::use_functions<float>();
+template void rcubic_static::use_functions<double>();
+template void rcubic_static::use_functions<long double>();
+
+#ifdef RCUBIC_WITH_CVODE
+[[maybe_unused]] static auto numeric = [] {
+  using V3 = rcubic::Vec3<double>;
+  const rcubic::LieQuadratic<double> lq(0.0, V3{1, 0, 0}, V3{0, 0.1, 0}, V3{0, 0, 0.01});
+  const std::vector<double> times{1.0};
+  return rcubic::solve_numeric(lq, rcubic::SO3<double>::identity(), times).samples.size();
+};
+#endif
