@@ -67,6 +67,10 @@ struct ApproximationError {
   S attitude{};
 };
 
+/// Thread safety: immutable after construction (every constant is computed by the constructor;
+/// evaluation, the batch functions, error_estimate and trusted_horizon are const and write no
+/// member, cache or global). One object may be evaluated from any number of threads at once:
+/// tests/test_concurrency.cpp checks that under ThreadSanitizer.
 template <class S>
 class NearlyGeodesic {
  public:

@@ -61,6 +61,8 @@ struct HybridSolution {
 /// @throws rcubic::invalid_argument for bad times or options; rcubic::integration_error if the
 ///         integrator fails. Degenerate closed forms (beta = 0, undefined frames) are not
 ///         errors here: those windows are left to the integrator.
+/// A pure function of its arguments (each call builds its own closed forms and integrator
+/// state): any number of threads may call it at once.
 template <class S>
 HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
                                std::type_identity_t<std::span<const S>> times,

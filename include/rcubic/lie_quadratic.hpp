@@ -17,6 +17,7 @@
 
 namespace rcubic {
 
+/// Thread safety: an immutable value; safe to share read-only between threads.
 template <class S>
 class LieQuadratic {
  public:

@@ -9,6 +9,7 @@
 
 namespace rcubic {
 
+/// A plain value (aggregate): safe to share read-only between threads.
 template <class S>
 struct Mat3 {
   /// Row-major entries: m[3 * row + col]. (The loops below carry `#pragma GCC unroll`: GCC -O2

@@ -16,6 +16,9 @@
 
 namespace rcubic {
 
+/// Thread safety: an immutable value (every member function is const or static, no mutable
+/// or global state); one object may be read by any number of threads at once
+/// (tests/test_concurrency.cpp).
 template <class S>
 class SO3 {
  public:

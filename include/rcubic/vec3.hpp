@@ -12,6 +12,7 @@
 
 namespace rcubic {
 
+/// A plain value (aggregate): safe to share read-only between threads.
 template <class S>
 struct Vec3 {
   std::array<S, 3> c{};
