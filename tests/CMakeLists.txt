@@ -51,18 +51,26 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_convergence SOURCES test_convergence.cpp CVODE)
   rcubic_add_test(test_hybrid SOURCES test_hybrid.cpp CVODE)
 
-  # valgrind memcheck on one CVODE integration (and one failure path): no leaks, no errors.
-  add_executable(valgrind_cvode valgrind_cvode.cpp)
-  target_link_libraries(valgrind_cvode PRIVATE rcubic::cvode rcubic_warnings)
+  # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).
   find_program(RCUBIC_VALGRIND valgrind)
-  if(RCUBIC_VALGRIND)
-    add_test(NAME valgrind_cvode_memcheck
-      COMMAND ${RCUBIC_VALGRIND} --tool=memcheck --leak-check=full --show-leak-kinds=all
-              --errors-for-leak-kinds=all --error-exitcode=3 $<TARGET_FILE:valgrind_cvode>)
-    set_tests_properties(valgrind_cvode_memcheck PROPERTIES LABELS valgrind)
-  else()
-    message(STATUS "rcubic: valgrind not found, the memcheck test is skipped")
+  if(NOT RCUBIC_VALGRIND)
+    message(STATUS "rcubic: valgrind not found, the memcheck tests are skipped")
   endif()
+  # rcubic_add_memcheck(<name> <source>): the program <source>, and the ctest case
+  # <name>_memcheck that runs it under memcheck (label valgrind; the asan preset skips it).
+  function(rcubic_add_memcheck name source)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE rcubic::cvode rcubic_warnings)
+    if(RCUBIC_VALGRIND)
+      add_test(NAME ${name}_memcheck
+        COMMAND ${RCUBIC_VALGRIND} --tool=memcheck --leak-check=full --show-leak-kinds=all
+                --errors-for-leak-kinds=all --error-exitcode=3 $<TARGET_FILE:${name}>)
+      set_tests_properties(${name}_memcheck PROPERTIES LABELS valgrind)
+    endif()
+  endfunction()
+  # One CVODE integration (Adams and BDF) and one failure path.
+  rcubic_add_memcheck(valgrind_cvode valgrind_cvode.cpp)
+  # (issue 5) one spline solve: rcubic_add_memcheck(valgrind_spline valgrind_spline.cpp)
 endif()
 
 # The command-line contract of rcubic-eval (exit status 2, one stderr line, nothing on stdout).
