@@ -9,6 +9,8 @@
 //    or throw invalid_argument, degenerate_input or undefined_frame;
 //  - x(t) is a rotation (||R^T R - I||_F <= 1e-12); try_x(t) is std::nullopt exactly when x(t)
 //    throws, and otherwise the same rotation to the bit;
+//  - x_batch and V2_batch on all the times of one input return rotations / finite vectors,
+//    and throw exactly when one of the single evaluations would;
 //  - the parameters A0, A1, B, beta, gamma, rho are finite, gamma in [0, 2 pi); gamma throws
 //    degenerate_input only when beta = 0, rho also when -2 c2 / (d^2 beta) exceeds double.
 // No other exception, no crash, no sanitizer report.
@@ -19,6 +21,7 @@
 #include <exception>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include <rcubic/approx.hpp>
 
@@ -141,6 +144,48 @@ void check_parameters(const NG& ng) {
   }
 }
 
+/// x_batch and V2_batch (main's vectorised kernels, detail/approx_batch.hpp) on all the times
+/// at once: rotations and finite vectors, or the documented exceptions of x and V2; a batch
+/// succeeds exactly when every single evaluation does.
+void check_batch(const NG& ng, const std::vector<double>& times) {
+  bool all_x = true, all_v = true;
+  for (double t : times) {
+    all_x = all_x && ng.try_x(t).has_value();
+    try {
+      (void)ng.V2(t);
+    } catch (const rcubic::invalid_argument&) {
+      all_v = false;
+    }
+  }
+  std::vector<rcubic::SO3<double>> xs(times.size());
+  const bool x_ok = attitude_like(
+      "x_batch",
+      [&] {
+        ng.x_batch(times, xs);
+        return 0;
+      },
+      [](int) {});
+  require(x_ok == all_x, "x_batch and x disagree about failure");
+  if (x_ok) {
+    for (const auto& r : xs)
+      rcubic::fuzz::require_rotation(r.matrix(), 1e-12, "x_batch is not a rotation");
+  }
+  std::vector<V3> vs(times.size());
+  bool v_ok = false;
+  velocity_like(
+      "V2_batch",
+      [&] {
+        ng.V2_batch(times, vs);
+        return 0;
+      },
+      [&](int) { v_ok = true; });
+  require(v_ok == all_v, "V2_batch and V2 disagree about failure");
+  if (v_ok) {
+    for (const auto& v : vs)
+      require(finite(v), "V2_batch");
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -164,11 +209,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   check_parameters(*ng);
   evaluate(*ng, rcubic::norm(V), t0);
+  std::vector<double> times{t0};
   for (int i = 0; i < 8 && in.remaining() > 0; ++i) {
     // Half the times are offsets from t0 (the regime that matters), half arbitrary.
     const std::uint8_t how = in.byte();
     const double v = in.any_double();
-    evaluate(*ng, rcubic::norm(V), (how & 1) != 0 ? t0 + v : v);
+    times.push_back((how & 1) != 0 ? t0 + v : v);
+    evaluate(*ng, rcubic::norm(V), times.back());
   }
+  check_batch(*ng, times);
   return 0;
 }
