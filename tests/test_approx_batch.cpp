@@ -22,11 +22,15 @@ struct Case {
 
 std::vector<Case> cases() {
   return {
-      {"Example 10", LieQuadratic<double>(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125}),
+      {"Example 10",
+       LieQuadratic<double>(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125}),
        V3{1, 0, 0}},
-      {"oblique", LieQuadratic<double>(0.7, V3{0.55, -1.33, 0.9}, V3{0.02, 0.01, -0.03}, V3{-0.01, 0.02, 0.015}),
+      {"oblique",
+       LieQuadratic<double>(0.7, V3{0.55, -1.33, 0.9}, V3{0.02, 0.01, -0.03},
+                            V3{-0.01, 0.02, 0.015}),
        V3{0.51, -1.36, 0.85}},
-      {"d = 1e3", LieQuadratic<double>(3.0, V3{620, 800, 30}, V3{1e4, -2e4, 1.5e4}, V3{2e7, 1e7, -1e7}),
+      {"d = 1e3",
+       LieQuadratic<double>(3.0, V3{620, 800, 30}, V3{1e4, -2e4, 1.5e4}, V3{2e7, 1e7, -1e7}),
        V3{600, 800, 0}},
   };
 }
@@ -41,7 +45,8 @@ TEST_CASE("x_batch and V2_batch equal x and V2 to rounding", "[approx][batch]") 
     const double span = 8.0 / ng.d();
     for (std::size_t n : {1u, 7u, 8u, 9u, 1000u}) {
       std::vector<double> t(n);
-      for (std::size_t i = 0; i < n; ++i) t[i] = c.lq.t0() + span * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
+      for (std::size_t i = 0; i < n; ++i)
+        t[i] = c.lq.t0() + span * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
       std::vector<SO3<double>> xs(n);
       std::vector<V3> vs(n);
       ng.x_batch(t, xs);
@@ -49,7 +54,8 @@ TEST_CASE("x_batch and V2_batch equal x and V2 to rounding", "[approx][batch]") 
       double worst_x = 0, worst_v = 0;
       for (std::size_t i = 0; i < n; ++i) {
         const double u = ng.d() * (t[i] - c.lq.t0());
-        worst_x = std::max(worst_x, rcubic::frobenius_norm(xs[i].matrix() - ng.x(t[i]).matrix()) / (1 + u));
+        worst_x = std::max(worst_x,
+                           rcubic::frobenius_norm(xs[i].matrix() - ng.x(t[i]).matrix()) / (1 + u));
         const V3 v = ng.V2(t[i]);
         worst_v = std::max(worst_v, rcubic::norm(vs[i] - v) / rcubic::norm(v) / (1 + u));
       }
@@ -78,7 +84,8 @@ TEST_CASE("batch evaluators reject bad input like the single ones", "[approx][ba
   CHECK_THROWS_AS(ngb.x_batch(ok, two), rcubic::degenerate_input);
   // A reparameterised geodesic takes the exact branch in batch too.
   const V3 a{0.48, -0.6, 0.64};
-  const NearlyGeodesic<double> geo(LieQuadratic<double>(0.0, 0.9 * a, -0.2 * a, 0.06 * a), SO3<double>(), a);
+  const NearlyGeodesic<double> geo(LieQuadratic<double>(0.0, 0.9 * a, -0.2 * a, 0.06 * a),
+                                   SO3<double>(), a);
   geo.x_batch(ok, two);
   CHECK(rcubic::frobenius_norm(two[1].matrix() - geo.x(1.0).matrix()) == 0.0);
 }

@@ -17,15 +17,16 @@ struct Worst {
   double x = 0, V = 0;
 };
 
-Worst compare(const LieQuadratic<double>& lq, const SO3<double>& x0, const std::vector<double>& times,
-              const rcubic::HybridSolution<double>& got) {
+Worst compare(const LieQuadratic<double>& lq, const SO3<double>& x0,
+              const std::vector<double>& times, const rcubic::HybridSolution<double>& got) {
   rcubic::CvodeOptions o;
   o.rtol = 1e-12;
   o.atol = 1e-15;
   const auto ref = rcubic::solve_numeric(lq, x0, times, o);
   Worst w;
   for (std::size_t i = 0; i < times.size(); ++i) {
-    w.x = std::max(w.x, rcubic::frobenius_norm(got.samples[i].x.matrix() - ref.samples[i].x.matrix()));
+    w.x = std::max(w.x,
+                   rcubic::frobenius_norm(got.samples[i].x.matrix() - ref.samples[i].x.matrix()));
     w.V = std::max(w.V, rcubic::norm(got.samples[i].V - ref.samples[i].V));
   }
   return w;
@@ -33,7 +34,8 @@ Worst compare(const LieQuadratic<double>& lq, const SO3<double>& x0, const std::
 
 std::vector<double> grid(double a, double b, int n) {
   std::vector<double> t;
-  for (int i = 0; i <= n; ++i) t.push_back(a + (b - a) * i / n);
+  for (int i = 0; i <= n; ++i)
+    t.push_back(a + (b - a) * i / n);
   return t;
 }
 
@@ -49,8 +51,9 @@ TEST_CASE("hybrid: Example 9 over [0, 25] within the stated tolerance", "[hybrid
     const auto sol = rcubic::solve_hybrid(ex9, SO3<double>(), times, opt);
     const Worst w = compare(ex9, SO3<double>(), times, sol);
     INFO("tol " << tol << ": max attitude error " << w.x << ", max velocity error " << w.V
-                << "; closed-form answers " << sol.stats.closed_form_answers << ", integrator answers "
-                << sol.stats.integrator_answers << ", steps " << sol.stats.integrator_steps);
+                << "; closed-form answers " << sol.stats.closed_form_answers
+                << ", integrator answers " << sol.stats.integrator_answers << ", steps "
+                << sol.stats.integrator_steps);
     CHECK(w.x <= tol);
     CHECK(w.V <= tol);
     CHECK(sol.stats.closed_form_answers > 0);
@@ -68,8 +71,8 @@ TEST_CASE("hybrid: the Example 10 delta ladder within the stated tolerance", "[h
       opt.tol = tol;
       const auto sol = rcubic::solve_hybrid(lq, x0, times, opt);
       const Worst w = compare(lq, x0, times, sol);
-      INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity " << w.V
-                    << "; closed-form answers " << sol.stats.closed_form_answers);
+      INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity "
+                    << w.V << "; closed-form answers " << sol.stats.closed_form_answers);
       CHECK(w.x <= tol);
       CHECK(w.V <= tol);
     }
