@@ -50,6 +50,8 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_theorem4 SOURCES test_theorem4.cpp CVODE)
   rcubic_add_test(test_convergence SOURCES test_convergence.cpp CVODE)
   rcubic_add_test(test_hybrid SOURCES test_hybrid.cpp CVODE)
+  rcubic_add_test(test_segment_flow SOURCES test_segment_flow.cpp CVODE)
+  rcubic_add_test(test_spline SOURCES test_spline.cpp CVODE)
 
   # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).
   find_program(RCUBIC_VALGRIND valgrind)
@@ -79,6 +81,12 @@ if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_eval.sh $<TARGET_FILE:rcubic-eval>
             ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(rcubic_eval_cli PROPERTIES LABELS cli)
+endif()
+# The command-line contract of rcubic-spline (examples/ is built only with CVODE).
+if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
+  add_test(NAME rcubic_spline_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline.sh $<TARGET_FILE:rcubic-spline>)
+  set_tests_properties(rcubic_spline_cli PROPERTIES LABELS cli)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with
