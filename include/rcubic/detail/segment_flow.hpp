@@ -177,7 +177,8 @@ inline FlowPoint evaluate_step(const TaylorStep& st, double s) noexcept {
 /// int_0^length |V'(s)|^2 ds of a step's polynomial, exactly: with V' = sum a_m s^m,
 /// a_m = (m+1) v_{m+1}, it is sum_{i,j} <a_i, a_j> length^{i+j+1} / (i+j+1).
 inline double step_energy(const Coef* c, std::size_t p, double length) noexcept {
-  std::array<double, 2 * kTaylorMaxOrder> powers{};  // length^{k+1} / (k+1), k = 0..2p-2
+  std::array<double, static_cast<std::size_t>(2 * kTaylorMaxOrder)>
+      powers{};  // length^{k+1} / (k+1), k = 0..2p-2
   double L = length;
   for (std::size_t k = 0; k + 1 < 2 * p; ++k) {
     powers[k] = L / static_cast<double>(k + 1);
@@ -260,7 +261,7 @@ inline bool taylor_coefficients(const Vec3<double>& V, const Vec3<double>& dV,
       Vec3<double> acc{};
       for (int j = 0; j <= m; ++j) {
         acc += static_cast<double>((j + 1) * (j + 2)) *
-               cross(v[static_cast<std::size_t>(j + 2)], v[static_cast<std::size_t>(m - j)]);
+               cross(v[static_cast<std::size_t>(j) + 2], v[static_cast<std::size_t>(m - j)]);
       }
       v[uk] = acc / static_cast<double>((m + 1) * (m + 2) * (m + 3));
     }

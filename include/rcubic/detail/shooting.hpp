@@ -48,7 +48,8 @@ struct ShootingProblem {
   std::vector<double> hbar;    ///< n + 1 knot time scales: mean of the adjacent intervals
   EndSpec start, end;
 
-  ShootingProblem(std::vector<double> times, std::vector<SO3<double>> keys, EndSpec s, EndSpec e)
+  ShootingProblem(std::vector<double> times, std::vector<SO3<double>> keys, const EndSpec& s,
+                  const EndSpec& e)
       : t(std::move(times)), R(std::move(keys)), start(s), end(e) {
     const std::size_t n = t.size() - 1;
     h.resize(n);
