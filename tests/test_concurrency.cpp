@@ -3,12 +3,12 @@
 // the single-threaded one. CI runs this file under ThreadSanitizer (preset tsan), which reports
 // any data race even when the results happen to agree; the other builds run it as a unit test.
 //
-// To add a shared object (the spline of rcubic/spline.hpp, once it lands): write a function
-// that evaluates it at a few hundred times into a std::vector<double>, and call
-// check_shared(that_function) in a new TEST_CASE, as below.
+// To add a shared object: write a function that evaluates it at a few hundred times into a
+// std::vector<double>, and call check_shared(that_function) in a new TEST_CASE, as below.
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <latch>
 #include <thread>
@@ -19,6 +19,9 @@
 #include <rcubic/hybrid.hpp>
 #ifdef RCUBIC_WITH_CVODE
 #include <rcubic/cvode.hpp>
+#endif
+#if __has_include(<rcubic/spline.hpp>)
+#include <rcubic/spline.hpp>
 #endif
 
 namespace {
@@ -134,6 +137,31 @@ TEST_CASE("concurrency: separate CVODE integrations on 8 threads", "[concurrency
       append(out, s.x);
       append(out, s.V);
     }
+    return out;
+  });
+}
+#endif
+
+#if __has_include(<rcubic/spline.hpp>)
+TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency]") {
+  std::vector<rcubic::Keyframe> keys;
+  for (int i = 0; i < 12; ++i) {
+    const double s = 0.4 * i;
+    keys.push_back({0.5 * i, rcubic::SO3<double>::exp(V3{s, 0.3 * std::sin(s), -0.2 * s})});
+  }
+  const rcubic::CubicSpline shared(keys, rcubic::EndCondition::natural(),
+                                   rcubic::EndCondition::natural());
+  const std::vector<double> ts = times(5.5 / 400, 401);
+  check_shared([&] {
+    std::vector<double> out;
+    for (double t : ts) {
+      const auto p = shared.evaluate(t);
+      append(out, p.x);
+      append(out, p.V);
+      append(out, p.dV);
+      append(out, p.ddV);
+    }
+    out.push_back(shared.energy());
     return out;
   });
 }
