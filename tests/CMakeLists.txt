@@ -72,7 +72,8 @@ if(RCUBIC_WITH_CVODE)
   endfunction()
   # One CVODE integration (Adams and BDF) and one failure path.
   rcubic_add_memcheck(valgrind_cvode valgrind_cvode.cpp)
-  # (issue 5) one spline solve: rcubic_add_memcheck(valgrind_spline valgrind_spline.cpp)
+  # Two spline solves (natural, clamped) with evaluation, and one failure path.
+  rcubic_add_memcheck(valgrind_spline valgrind_spline.cpp)
 endif()
 
 # The command-line contract of rcubic-eval (exit status 2, one stderr line, nothing on stdout).
