@@ -29,6 +29,16 @@ rcubic_add_test(test_approx_batch SOURCES test_approx_batch.cpp)
 # The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them).
 rcubic_add_test(test_approx_batch_native SOURCES test_approx_batch.cpp)
 target_compile_options(test_approx_batch_native PRIVATE -O3 -march=native -fno-math-errno)
+# Shared read-only objects evaluated from 8 threads (also run under ThreadSanitizer, preset tsan).
+find_package(Threads REQUIRED)
+if(RCUBIC_WITH_CVODE)
+  rcubic_add_test(test_concurrency SOURCES test_concurrency.cpp CVODE)
+else()
+  rcubic_add_test(test_concurrency SOURCES test_concurrency.cpp)
+endif()
+target_link_libraries(test_concurrency PRIVATE Threads::Threads)
+# Regression tests of the fuzzing / sanitizer / static-analysis findings (issue 6).
+add_subdirectory(regression)
 # The geometric integrator needs no SUNDIALS; with rcubic::cvode it is also compared to CVODE.
 if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_geometric SOURCES test_geometric.cpp CVODE)
@@ -43,18 +53,27 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_segment_flow SOURCES test_segment_flow.cpp CVODE)
   rcubic_add_test(test_spline SOURCES test_spline.cpp CVODE)
 
-  # valgrind memcheck on one CVODE integration (and one failure path): no leaks, no errors.
-  add_executable(valgrind_cvode valgrind_cvode.cpp)
-  target_link_libraries(valgrind_cvode PRIVATE rcubic::cvode rcubic_warnings)
+  # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).
   find_program(RCUBIC_VALGRIND valgrind)
-  if(RCUBIC_VALGRIND)
-    add_test(NAME valgrind_cvode_memcheck
-      COMMAND ${RCUBIC_VALGRIND} --tool=memcheck --leak-check=full --show-leak-kinds=all
-              --errors-for-leak-kinds=all --error-exitcode=3 $<TARGET_FILE:valgrind_cvode>)
-    set_tests_properties(valgrind_cvode_memcheck PROPERTIES LABELS valgrind)
-  else()
-    message(STATUS "rcubic: valgrind not found, the memcheck test is skipped")
+  if(NOT RCUBIC_VALGRIND)
+    message(STATUS "rcubic: valgrind not found, the memcheck tests are skipped")
   endif()
+  # rcubic_add_memcheck(<name> <source>): the program <source>, and the ctest case
+  # <name>_memcheck that runs it under memcheck (label valgrind; the asan preset skips it).
+  function(rcubic_add_memcheck name source)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE rcubic::cvode rcubic_warnings)
+    if(RCUBIC_VALGRIND)
+      add_test(NAME ${name}_memcheck
+        COMMAND ${RCUBIC_VALGRIND} --tool=memcheck --leak-check=full --show-leak-kinds=all
+                --errors-for-leak-kinds=all --error-exitcode=3 $<TARGET_FILE:${name}>)
+      set_tests_properties(${name}_memcheck PROPERTIES LABELS valgrind)
+    endif()
+  endfunction()
+  # One CVODE integration (Adams and BDF) and one failure path.
+  rcubic_add_memcheck(valgrind_cvode valgrind_cvode.cpp)
+  # Two spline solves (natural, clamped) with evaluation, and one failure path.
+  rcubic_add_memcheck(valgrind_spline valgrind_spline.cpp)
 endif()
 
 # The command-line contract of rcubic-eval (exit status 2, one stderr line, nothing on stdout).
@@ -82,4 +101,12 @@ if(RCUBIC_INSTALL AND RCUBIC_WITH_CVODE)
       -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer_find_package PROPERTIES LABELS consumer TIMEOUT 600)
+endif()
+
+# The translation unit clang-tidy and cppcheck analyse (.ci/run): compiled here too, so that it
+# keeps compiling with every header and warning flag.
+add_library(rcubic_all_headers OBJECT static/all_headers.cpp)
+target_link_libraries(rcubic_all_headers PRIVATE rcubic::rcubic rcubic_warnings)
+if(RCUBIC_WITH_CVODE)
+  target_link_libraries(rcubic_all_headers PRIVATE rcubic::cvode)
 endif()

@@ -67,6 +67,10 @@ struct ApproximationError {
   S attitude{};
 };
 
+/// Thread safety: immutable after construction (every constant is computed by the constructor;
+/// evaluation, the batch functions, error_estimate and trusted_horizon are const and write no
+/// member, cache or global). One object may be evaluated from any number of threads at once:
+/// tests/test_concurrency.cpp checks that under ThreadSanitizer.
 template <class S>
 class NearlyGeodesic {
  public:
@@ -75,12 +79,22 @@ class NearlyGeodesic {
 
   /// The approximants of the cubic with initial data `data` at t0 and x(t0) = x0, about the
   /// constant Lie quadratic D.
-  /// @throws rcubic::invalid_argument if D is not finite.
+  /// @throws rcubic::invalid_argument if D is not finite, or if the square of |V(t0)|,
+  ///         |V'(t0)|, |V''(t0)|, |D| or |V(t0) - D| overflows S.
   /// @throws rcubic::degenerate_input if d = |D| = 0, or d is so small that the parameters of
   ///         Theorem 2 (B = -Y''(t0)_perp / d^2) overflow.
   constexpr NearlyGeodesic(const LieQuadratic<S>& data, const SO3<S>& x0, const Vec3<S>& D)
       : t0_(data.t0()), x0_(x0), D_(D) {
     if (!isfinite(D)) throw invalid_argument("NearlyGeodesic: D is not finite");
+    // Every constant below squares the data (|y2|^2, sqrt(c), the frame at t0); data whose
+    // squares overflow S (|v| > 1.3e154 in double) is rejected, as CvodeSolver does.
+    if (!(detail::isfinite(squared_norm(data.V0())) && detail::isfinite(squared_norm(data.dV0())) &&
+          detail::isfinite(squared_norm(data.ddV0())) && detail::isfinite(squared_norm(D)) &&
+          detail::isfinite(squared_norm(data.V0() - D)))) {
+      throw invalid_argument(
+          "NearlyGeodesic: |V(t0)|^2, |V'(t0)|^2, |V''(t0)|^2, |D|^2 or |V(t0) - D|^2 overflows: "
+          "the data is too large for the scalar type");
+    }
     d_ = norm(D);
     if (!(d_ > S(0))) {
       throw degenerate_input("NearlyGeodesic: d = |D| = 0; Theorem 2 needs a nonzero D");
@@ -106,14 +120,19 @@ class NearlyGeodesic {
     y1_ = perp(data.dV0());
     y2_ = perp(data.ddV0());
     y2_norm2_ = detail::norm2(y2_);
+    // A perpendicular part whose square underflows (|y2| < 1.5e-154 in double) cannot enter
+    // Theorem 4, which divides by |y2|^2: it is taken as 0, so that beta() = |B| is 0 exactly
+    // when Theorem 4 reports beta = 0.
+    if (!(y2_norm2_ > S(0))) y2_ = C{};
     sqrt_c_ = norm(data.ddV0());
 
     // Theorem 2's own parameters, for users; evaluation does not divide by d (see above).
     b_ = (S(-1) / (d_ * d_)) * y2_;
     a0_ = y0_ - b_;
     a1_ = y1_ + d_ * detail::times_i(b_);
+    // |B|^2 too: beta(), rho() and Theorem 4 square B (a finite B = 1e160 gave beta() = inf).
     if (!(detail::isfinite(b_.re) && detail::isfinite(b_.im) && detail::isfinite(a1_.re) &&
-          detail::isfinite(a1_.im))) {
+          detail::isfinite(a1_.im) && detail::isfinite(detail::norm2(b_)))) {
       throw degenerate_input(
           "NearlyGeodesic: d = |D| = " + std::to_string(static_cast<double>(d_)) +
           " is too small: B = -Y''(t0)_perp / d^2 overflows");
@@ -127,8 +146,10 @@ class NearlyGeodesic {
     beta_zero_ = !(y2_norm2_ > S(0));
     beta_ = detail::sqrt(detail::norm2(b_));
     if (!beta_zero_) {
-      const S g = detail::atan2(b_.im, b_.re);
-      gamma_ = g < S(0) ? g + S(2) * detail::pi<S> : g;
+      S g = detail::atan2(b_.im, b_.re);
+      if (g < S(0)) g += S(2) * detail::pi<S>;
+      // A tiny negative atan2 plus 2 pi rounds to 2 pi, which is the same angle as 0.
+      gamma_ = g < S(2) * detail::pi<S> ? g : S(0);
       rho_ = S(-2) * c2_ / (d_ * d_ * beta_);
     }
     if (!geodesic_ && !beta_zero_) {
@@ -171,9 +192,15 @@ class NearlyGeodesic {
     require_beta("gamma");
     return gamma_;
   }
-  /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0.
+  /// rho = -2 c2 / (d^2 beta). @throws rcubic::degenerate_input if beta = 0, or so small
+  /// against c2 that rho is not representable in S.
   [[nodiscard]] constexpr S rho() const {
     require_beta("rho");
+    // rho_ is computed at construction and may be inf for a tiny beta (evaluation never uses
+    // it); only this accessor reports that.
+    if (!detail::isfinite(rho_)) {
+      throw degenerate_input("NearlyGeodesic::rho: -2 c2 / (d^2 beta) overflows (beta too small)");
+    }
     return rho_;
   }
   /// True when V, V', V'' at t0 are parallel (a cubically reparameterised geodesic, NOTES.md);
@@ -201,20 +228,23 @@ class NearlyGeodesic {
   }
 
   /// The perturbation terms themselves: Y1 and Y2 with derivatives of order 0..4.
+  /// @throws rcubic::invalid_argument for non-finite t or overflow.
   [[nodiscard]] constexpr Vec3Jet<S, 5> Y1_jet(S t) const {
     const S tau = checked_tau(t, "Y1_jet");
     const auto P = detail::phi_table(tau, d_);
     const Terms w = terms(tau, P);
-    return Vec3Jet<S, 5>{
-        {lift(y1<0>(w)), lift(y1<1>(w)), lift(y1<2>(w)), lift(y1<3>(w)), lift(y1<4>(w))}};
+    return finite_or_throw(Vec3Jet<S, 5>{{lift(y1<0>(w)), lift(y1<1>(w)), lift(y1<2>(w)),
+                                          lift(y1<3>(w)), lift(y1<4>(w))}},
+                           t);
   }
   [[nodiscard]] constexpr Vec3Jet<S, 5> Y2_jet(S t) const {
     const S tau = checked_tau(t, "Y2_jet");
     const auto P = detail::phi_table(tau, d_);
     const Terms w = terms(tau, P);
     const Accelerations a = y2_accelerations<true>(w, P);
-    return Vec3Jet<S, 5>{
-        {lift(y2_low<0>(w, P)), lift(y2_low<1>(w, P)), lift(a.a2), lift(a.a3), lift(a.a4)}};
+    return finite_or_throw(Vec3Jet<S, 5>{{lift(y2_low<0>(w, P)), lift(y2_low<1>(w, P)), lift(a.a2),
+                                          lift(a.a3), lift(a.a4)}},
+                           t);
   }
 
   // --- Theorem 4 -----------------------------------------------------------------------------
@@ -223,10 +253,13 @@ class NearlyGeodesic {
   /// equal to the printed delta (rho^2 + 1)^{1/2} (tau beta + (a11 (cos(gamma - u) - cos gamma)
   /// + a12 (sin(gamma - u) - sin gamma)) / d^2) (docs/approximants.md).
   /// @throws rcubic::degenerate_input if beta = 0 (Theorem 4 divides by beta).
+  /// @throws rcubic::invalid_argument for non-finite t or overflow.
   [[nodiscard]] constexpr S phi(S t) const {
     require_beta("phi");
     const S tau = checked_tau(t, "phi");
-    return phase(detail::phi_table(tau, d_), 2);
+    const S p = phase(detail::phi_table(tau, d_), 2);
+    if (!detail::isfinite(p)) throw_overflow(t);
+    return p;
   }
 
   /// x^(t) of Theorem 4: x^(t) = x(t0) y^(t0)^T y^(t), y^ = R_{phi^} S(V^2'', V^2''').
@@ -238,7 +271,11 @@ class NearlyGeodesic {
   /// @throws rcubic::undefined_frame if V^2'' and V^2''' are parallel at t or at t0.
   [[nodiscard]] constexpr SO3<S> x(S t) const {
     const S tau = checked_tau(t, "x");
-    if (geodesic_) return geodesic_x(tau);
+    if (geodesic_) {
+      const SO3<S> g = geodesic_x(tau);
+      if (!isfinite(g.matrix())) throw_overflow(t);
+      return g;
+    }
     require_beta("x");
     require_frame_at_t0();
     const auto P = detail::phi_table(tau, d_);
@@ -252,7 +289,11 @@ class NearlyGeodesic {
   [[nodiscard]] constexpr std::optional<SO3<S>> try_x(S t) const noexcept {
     if (!detail::isfinite(t)) return std::nullopt;
     const S tau = t - t0_;
-    if (geodesic_) return geodesic_x(tau);
+    if (geodesic_) {
+      const SO3<S> g = geodesic_x(tau);
+      if (!isfinite(g.matrix())) return std::nullopt;
+      return g;
+    }
     if (beta_zero_ || !frame_at_t0_) return std::nullopt;
     const auto P = detail::phi_table(tau, d_);
     const auto acc = accelerations<false>(tau, P);
@@ -268,7 +309,11 @@ class NearlyGeodesic {
   /// @throws as x(t).
   [[nodiscard]] constexpr Vec3<S> x_angular_velocity(S t) const {
     const S tau = checked_tau(t, "x_angular_velocity");
-    if (geodesic_) return V0_ + tau * dV0_ + (tau * tau / S(2)) * ddV0_;
+    if (geodesic_) {
+      const Vec3<S> w = V0_ + tau * dV0_ + (tau * tau / S(2)) * ddV0_;
+      if (!isfinite(w)) throw_overflow(t);
+      return w;
+    }
     require_beta("x_angular_velocity");
     require_frame_at_t0();
     const auto P = detail::phi_table(tau, d_);
@@ -285,6 +330,9 @@ class NearlyGeodesic {
   [[nodiscard]] ApproximationError<S> error_estimate(S t) const {
     ApproximationError<S> e;
     e.velocity = norm(Y2_jet(t)[0]) / S(2);
+    // Y2's components are checked, but its norm can still overflow (|Y2| ~ 1e154 in double,
+    // fuzz finding).
+    if (!detail::isfinite(e.velocity)) throw_overflow(t);
     if (geodesic_) return e;  // x(t) is exact
     const S tau = t - t0_;
     const S span = detail::abs(tau) * rotation_rate();
@@ -295,6 +343,9 @@ class NearlyGeodesic {
     for (int p = 0; p < panels; ++p)
       zeta += panel_integral(t0_ + S(p) * h, h, t);
     e.attitude = detail::sqrt(S(2)) * norm(zeta);
+    // The quadrature weights vanish at t = t0 and multiply an infinite phi^' for data whose
+    // phi^ scale sqrt(c) / (d |y2|^2) overflows: NaN there, as x(t) throws (fuzz finding).
+    if (!detail::isfinite(e.attitude)) throw_overflow(t);
     return e;
   }
 
@@ -453,9 +504,10 @@ class NearlyGeodesic {
                            detail::describe("t", t) + " is not finite");
   }
   [[noreturn]] void throw_overflow(S t) const {
-    throw invalid_argument("NearlyGeodesic: " + detail::describe("t", t) +
-                           " is too far from t0 = " + std::to_string(static_cast<double>(t0_)) +
-                           ": the approximant overflows");
+    throw invalid_argument("NearlyGeodesic: the approximant overflows at " +
+                           detail::describe("t", t) +
+                           " (t0 = " + std::to_string(static_cast<double>(t0_)) +
+                           "): |t - t0| or the data is too large for the scalar type");
   }
   /// j, after checking its first `used` entries (the others are not computed).
   template <int N>

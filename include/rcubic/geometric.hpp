@@ -270,7 +270,10 @@ GeometricSolution<S> solve_geometric_fixed(
       out.stats.steps += m;
       out.stats.rhs_evals += 4 * m;
     }
+    // V''' = V'' x V enters every sample (also that of an output time equal to t0, where no
+    // step was taken), and can overflow where V, V', V'' did not (fuzz findings).
     out.samples.push_back(detail::make_geometric_sample(tout, y, x));
+    if (!isfinite(out.samples.back().dddV)) detail::throw_non_finite_state(static_cast<double>(t));
   }
   return out;
 }

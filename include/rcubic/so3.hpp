@@ -16,6 +16,9 @@
 
 namespace rcubic {
 
+/// Thread safety: an immutable value (every member function is const or static, no mutable
+/// or global state); one object may be read by any number of threads at once
+/// (tests/test_concurrency.cpp).
 template <class S>
 class SO3 {
  public:
@@ -34,6 +37,12 @@ class SO3 {
     return loose > eps64 ? loose : eps64;
   }
 
+  /// Largest tolerance the checked constructors accept. Within 0.1 of SO(3) the projection
+  /// (Newton-Schulz, see project()) converges quadratically and reaches rounding level in its
+  /// 6 steps; a larger tolerance would let through matrices it cannot make orthonormal, and for
+  /// quaternions a tolerance >= 1 would accept q = 0.
+  static constexpr S max_tolerance() noexcept { return S(0.1); }
+
   /// Below this angle exp and log use their Taylor series: the truncation error
   /// theta^4/120 of sin(theta)/theta = 1 - theta^2/6 + ... is below eps/2 there.
   static constexpr S small_angle() noexcept {
@@ -47,7 +56,9 @@ class SO3 {
   /// Checked construction from a matrix.
   /// @throws rcubic::not_a_rotation if `r` has a non-finite entry, if ||r^T r - I||_F > tol,
   ///         or if det r <= 0. An accepted matrix is projected onto SO(3) (polar factor).
+  /// @throws rcubic::invalid_argument unless 0 <= tol <= max_tolerance().
   static constexpr SO3 from_matrix(const Mat3<S>& r, S tol = default_tolerance()) {
+    require_tolerance("SO3::from_matrix", tol);
     if (!isfinite(r)) throw not_a_rotation("SO3::from_matrix: matrix has a non-finite entry");
     const S drift = orthonormality_error(r);
     if (!(drift <= tol)) {
@@ -69,7 +80,9 @@ class SO3 {
 
   /// Checked construction from a scalar-first quaternion (w, x, y, z). q and -q give the same
   /// rotation. @throws rcubic::not_a_rotation if an entry is non-finite or | |q| - 1 | > tol.
+  /// @throws rcubic::invalid_argument unless 0 <= tol <= max_tolerance().
   static constexpr SO3 from_quaternion(S w, S x, S y, S z, S tol = default_tolerance()) {
+    require_tolerance("SO3::from_quaternion", tol);
     if (!(detail::isfinite(w) && detail::isfinite(x) && detail::isfinite(y) &&
           detail::isfinite(z))) {
       throw not_a_rotation("SO3::from_quaternion: quaternion has a non-finite entry");
@@ -90,7 +103,10 @@ class SO3 {
   }
 
   /// The group exponential exp(hat(omega)): rotation by |omega| about omega (Rodrigues).
+  /// Defined for every finite omega; beyond |omega| = sqrt(max of S) (1.3e154 in double) the
+  /// angle is known to far less than one turn, but the result is still a rotation.
   static constexpr SO3 exp(const Vec3<S>& omega) noexcept {
+    if (squares_overflow(omega)) return SO3(Mat3<S>::identity() + huge_exp_minus_identity(omega));
     S a = 0, b = 0;
     rodrigues_coefficients(omega, a, b);
     const Mat3<S> w = hat(omega);
@@ -102,6 +118,7 @@ class SO3 {
   /// rotation x by a small increment without the rounding of I + (small) in every step (the
   /// geometric integrator composes 1e4+ such increments, rcubic/geometric.hpp).
   static constexpr Mat3<S> exp_minus_identity(const Vec3<S>& omega) noexcept {
+    if (squares_overflow(omega)) return huge_exp_minus_identity(omega);
     S a = 0, b = 0;
     rodrigues_coefficients(omega, a, b);
     const Mat3<S> w = hat(omega);
@@ -194,6 +211,35 @@ class SO3 {
 
  private:
   constexpr explicit SO3(const Mat3<S>& m) noexcept : m_(m) {}
+
+  static constexpr void require_tolerance(const char* who, S tol) {
+    if (!(tol >= S(0) && tol <= max_tolerance())) throw_bad_tolerance(who, tol);
+  }
+  [[noreturn]] static void throw_bad_tolerance(const char* who, S tol) {
+    throw invalid_argument(std::string(who) + ": " + detail::describe("tol", tol) +
+                           " is outside [0, max_tolerance() = 0.1]");
+  }
+
+  /// True when |omega|^2 overflows although omega is finite: a W + b W^2 would form
+  /// inf * 0 (fuzz_geometric found exp returning NaN there).
+  static constexpr bool squares_overflow(const Vec3<S>& omega) noexcept {
+    return !detail::isfinite(squared_norm(omega)) && isfinite(omega);
+  }
+
+  /// exp(hat(omega)) - I = sin(theta) K + 2 sin^2(theta/2) K^2 with the unit axis K = hat(n),
+  /// for omega whose square overflows (theta from the scaled norm; if even that overflows, any
+  /// angle is as accurate as another and theta = max |omega_i| is used).
+  static Mat3<S> huge_exp_minus_identity(const Vec3<S>& omega) noexcept {
+    const S m = max_abs(omega);
+    const Vec3<S> u = (S(1) / m) * omega;
+    const S r = norm(u);
+    S theta = m * r;
+    if (!detail::isfinite(theta)) theta = m;
+    const Mat3<S> k = hat((S(1) / r) * u);
+    S sh = 0, ch = 0;
+    detail::sincos(theta / S(2), sh, ch);
+    return (S(2) * sh * ch) * k + (S(2) * sh * sh) * (k * k);
+  }
 
   /// exp(hat(omega)) = I + a W + b W^2 with a = sin(theta)/theta, b = (1 - cos theta)/theta^2.
   static constexpr void rodrigues_coefficients(const Vec3<S>& omega, S& a, S& b) noexcept {

@@ -154,20 +154,27 @@ struct NearlyGeodesicBatch {
                                                      const Vec3<S>& X2, S ph, std::array<S, 9>& out,
                                                      bool& ok) noexcept {
     // std::sqrt vectorises only where it need not set errno: compile with -fno-math-errno.
-    const S n1 = std::sqrt(squared_norm(X1));
+    const S n1sq = squared_norm(X1), n2sq = squared_norm(X2);
+    const S n1 = std::sqrt(n1sq);
     const Vec3<S> W3 = (S(1) / n1) * X1;
-    const Vec3<S> N = X2 - dot(X2, W3) * W3;
+    const Vec3<S> N1 = X2 - dot(X2, W3) * W3;
+    // Always two Gram-Schmidt passes (try_frame takes the second only within 30 degrees): a
+    // branch here would stop the vectoriser, and sending those lanes to the scalar path would
+    // make batches of such data scalar.
+    const Vec3<S> N = N1 - dot(N1, W3) * W3;
     const S nsq = squared_norm(N);
     constexpr S tol = frame_tolerance<S>();
+    constexpr S lo = frame_min_square<S>(), hi = frame_max_square<S>();
     const S n = std::sqrt(nsq);
     const Vec3<S> W1 = (S(1) / n) * N;
     const Vec3<S> W2 = cross(W3, W1);
     S s = 0, c = 0;
     sincos_kernel(ph, s, c);
-    // products of 0/1 doubles, not && (control flow) or & on bools (clang warns)
-    ok =
-        S(nsq > tol * tol * squared_norm(X2)) * S(n1 > S(0)) * S(std::abs(ph) < kFastSincosLimit) !=
-        S(0);
+    // products of 0/1 doubles, not && (control flow) or & on bools (clang warns). Lanes that
+    // try_frame scales (squares outside the normal range) or rejects go to the scalar path.
+    ok = S(n1sq >= lo) * S(n1sq <= hi) * S(n2sq >= lo) * S(n2sq <= hi) * S(nsq > tol * tol * n2sq) *
+             S(std::abs(ph) < kFastSincosLimit) !=
+         S(0);
     const Vec3<S> r1 = c * W1 + s * W2;
     const Vec3<S> r2 = c * W2 - s * W1;
     // x(t0) y^(t0)^T times R_phi S, written out: loops here would stop the lane loop from
