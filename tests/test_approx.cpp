@@ -290,7 +290,7 @@ TEST_CASE("degenerate and bad input get clear errors", "[approx][errors]") {
   CHECK_FALSE(nb.try_x(1.0).has_value());
 }
 
-TEMPLATE_TEST_CASE("float, double and long double agree to their precision", "[approx][types]",
+TEMPLATE_TEST_CASE("float double and long double agree to their precision", "[approx][types]",
                    float, double) {
   using S = TestType;
   using VS = rcubic::Vec3<S>;

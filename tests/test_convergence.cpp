@@ -76,7 +76,8 @@ double slope(const std::vector<double>& err) {
 
 }  // namespace
 
-TEST_CASE("observed orders: V^1 ~ delta^2, V^2 ~ delta^3, x^ ~ delta^2", "[approx][convergence]") {
+TEST_CASE("observed orders: V^1 ~ delta^2 and V^2 ~ delta^3 and x^ ~ delta^2",
+          "[approx][convergence]") {
   for (const Family& f : families()) {
     std::vector<double> e1, e2, ex;
     for (double delta : kDeltas) {

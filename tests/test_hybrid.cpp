@@ -41,7 +41,7 @@ std::vector<double> grid(double a, double b, int n) {
 
 }  // namespace
 
-TEST_CASE("hybrid: Example 9 over [0, 25] within the stated tolerance", "[hybrid]") {
+TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated tolerance", "[hybrid]") {
   const LieQuadratic<double> ex9(0.0, V3{1.005, 0.006, -0.01}, V3{-0.005, -0.00449, 0},
                                  V3{0.001, -0.005, 0.005});
   const auto times = grid(0, 25, 250);

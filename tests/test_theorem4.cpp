@@ -81,7 +81,7 @@ TEST_CASE("Lemma 1 with the exact V reproduces the integrated x", "[theorem4][le
   }
 }
 
-TEST_CASE("x^ starts at x(t0), is a rotation, and matches NOTES.md on Example 10", "[theorem4]") {
+TEST_CASE("x^ starts at x(t0) and is a rotation and matches NOTES.md on Example 10", "[theorem4]") {
   const SO3<double> x0 = SO3<double>::exp(V3{0.2, 0.5, -0.3});
   const NearlyGeodesic<double> ng(kExample10, x0, V3{1, 0, 0});
   // x^(t0) = x0 y^(t0)^T y^(t0): two 3x3 products of orthonormal matrices, each entry within
