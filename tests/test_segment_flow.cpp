@@ -9,6 +9,7 @@
 #include <rcubic/detail/segment_flow.hpp>
 #include <vector>
 
+#include "support/cvode_reference.hpp"
 #include "support/random.hpp"
 
 using rcubic::LieQuadratic;
@@ -22,11 +23,7 @@ using V3 = rcubic::Vec3<double>;
 namespace {
 
 rcubic::CvodeOptions tight() {
-  rcubic::CvodeOptions o;
-  o.rtol = 1e-13;
-  o.atol = 1e-16;
-  o.max_steps = 1000000;
-  return o;
+  return rcubic::test::reference_cvode_options();
 }
 
 struct Flow {

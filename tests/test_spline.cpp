@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../bench/rotvec_spline_baseline.hpp"
+#include "support/cvode_reference.hpp"
 #include "support/random.hpp"
 #include "support/reference_data.hpp"
 
@@ -43,11 +44,7 @@ std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed, double
 }
 
 rcubic::CvodeOptions tight() {
-  rcubic::CvodeOptions o;
-  o.rtol = 1e-13;
-  o.atol = 1e-16;
-  o.max_steps = 1000000;
-  return o;
+  return rcubic::test::reference_cvode_options();
 }
 
 double dist(const SO3<double>& a, const SO3<double>& b) {
