@@ -4,25 +4,26 @@
 #   fuzz_approx       NearlyGeodesic construction and every evaluation
 #   fuzz_geometric    solve_geometric_fixed / solve_geometric_adaptive
 #   fuzz_rcubic_eval  rcubic-eval's argument parsing and evaluation (its own run())
-#   (issue 5) fuzz_rcubic_spline: rcubic-spline's arguments and its --keys CSV
-#             (t,qw,qx,qy,qz), once examples/rcubic_spline.cpp exposes its run() the way
-#             examples/rcubic_eval_main.hpp does; add it with rcubic_add_fuzzer(... CVODE) below,
-#             a seed corpus in corpus/fuzz_rcubic_spline/ and its name in scripts/fuzz.
+#   fuzz_rcubic_spline rcubic-spline's arguments, its --keys CSV (t,qw,qx,qy,qz) and the fit
+#                     (its own run(), examples/rcubic_spline_main.hpp)
 # Each target also gets a ctest case that replays its committed corpus (corpus/<target>/),
 # so `cmake --workflow --preset fuzz` checks every seed and every past finding.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "RCUBIC_BUILD_FUZZERS needs clang++ (libFuzzer); use the fuzz preset")
 endif()
 
-# rcubic_add_fuzzer(<name> SOURCE <file> [CVODE])
+# rcubic_add_fuzzer(<name> SOURCE <file> [CVODE] [EXAMPLES])
+# CVODE links rcubic::cvode and implies EXAMPLES; EXAMPLES adds examples/ (the tools' logic).
 function(rcubic_add_fuzzer name)
-  cmake_parse_arguments(ARG "CVODE" "SOURCE" "" ${ARGN})
+  cmake_parse_arguments(ARG "CVODE;EXAMPLES" "SOURCE" "" ${ARGN})
   add_executable(${name} ${ARG_SOURCE})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE rcubic::rcubic rcubic_warnings)
   if(ARG_CVODE)
     target_link_libraries(${name} PRIVATE rcubic::cvode)
+  endif()
+  if(ARG_CVODE OR ARG_EXAMPLES)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -37,3 +38,5 @@ rcubic_add_fuzzer(fuzz_geometric SOURCE fuzz_geometric.cpp)
 if(RCUBIC_WITH_CVODE)
   rcubic_add_fuzzer(fuzz_rcubic_eval SOURCE fuzz_rcubic_eval.cpp CVODE)
 endif()
+# rcubic-spline needs no CVODE (the spline is the library's own shooting method).
+rcubic_add_fuzzer(fuzz_rcubic_spline SOURCE fuzz_rcubic_spline.cpp EXAMPLES)

@@ -4,6 +4,7 @@
 The byte layouts follow ByteReader in fuzz_input.hpp and each target's LLVMFuzzerTestOneInput.
 Inputs found by fuzzing are kept next to the seeds as corpus/<target>/regression-* (never
 regenerated here)."""
+import math
 import os
 import struct
 
@@ -110,3 +111,48 @@ cli = {
 }
 for name, args in cli.items():
     write('fuzz_rcubic_eval', name, '\0'.join(args).encode())
+
+# --- fuzz_rcubic_spline: the arguments, NUL-separated, then "\0\0", then the --keys CSV -------
+KEYS = ('t,qw,qx,qy,qz\n0,1,0,0,0\n1,0.8775825618903728,0.479425538604203,0,0\n'
+        '2,0.5,0.5,0.5,0.5\n3,0,0,1,0\n4.5,-0.5,0.5,0.5,-0.5\n')
+# the same rotations with q -> -q on rows 2 and 4, spaces and CRLF line ends
+FLIPPED = ('t, qw, qx, qy, qz\r\n0,1,0,0,0\r\n1,-0.8775825618903728,-0.479425538604203,0,0\r\n'
+           '2,0.5,0.5,0.5,0.5\r\n3, 0, 0, -1, 0\r\n4.5,-0.5,0.5,0.5,-0.5\r\n\r\n')
+# turns of pi - 1e-9 and exactly pi about z between keys (the principal angle is ambiguous)
+c, s = math.cos((math.pi - 1e-9) / 2), math.sin((math.pi - 1e-9) / 2)
+NEAR_PI = 't,qw,qx,qy,qz\n0,1,0,0,0\n1,%r,0,0,%r\n2,0,0,0,1\n3,1,0,0,0\n' % (c, s)
+NAT = ['--keys', '-', '--bc', 'natural']
+spline = {
+    'natural-samples': (NAT + ['--samples', '37'], KEYS),
+    'natural-times': (NAT + ['--times', '0,1,2,3,4.5'], KEYS),
+    'clamped': (['--keys=-', '--bc', 'clamped', '--w0', '0.5,0,0', '--w1', '0,0,-1',
+                 '--times', '0:0.25:4.5'], KEYS),
+    'natural-clamped': (['--keys', '-', '--bc', 'natural-clamped', '--w1=1,2,3', '--samples',
+                         '5', '--tol', '1e-12'], KEYS),
+    'clamped-natural': (['--keys', '-', '--bc', 'clamped-natural', '--w0', '0,0,0',
+                         '--samples', '3'], KEYS),
+    'sign-flips-crlf': (NAT + ['--samples', '10'], FLIPPED),
+    'near-pi': (NAT + ['--samples', '13'], NEAR_PI),
+    'two-keys': (NAT + ['--samples', '2'],
+                 't,qw,qx,qy,qz\n0,1,0,0,0\n1,0.7071067811865476,0.7071067811865476,0,0\n'),
+    'tiny-interval': (NAT + ['--samples', '2'], 't,qw,qx,qy,qz\n0,1,0,0,0\n1e-9,0,1,0,0\n'),
+    'help': (['--help'], ''),
+    'bad-header': (NAT + ['--samples', '3'], 't,qx,qy,qz,qw\n0,1,0,0,0\n1,1,0,0,0\n'),
+    'bad-field-count': (NAT + ['--samples', '3'], 't,qw,qx,qy,qz\n0,1,0,0\n1,1,0,0,0\n'),
+    'bad-number': (NAT + ['--samples', '3'], 't,qw,qx,qy,qz\n0,1,0,0,0\n1,nan,0,0,0\n'),
+    'not-unit': (NAT + ['--samples', '3'], 't,qw,qx,qy,qz\n0,1,0,0,0\n1,2,0,0,0\n'),
+    'times-not-increasing': (NAT + ['--samples', '3'], 't,qw,qx,qy,qz\n0,1,0,0,0\n0,1,0,0,0\n'),
+    'one-key': (NAT + ['--samples', '3'], 't,qw,qx,qy,qz\n0,1,0,0,0\n'),
+    'empty': (NAT + ['--samples', '3'], ''),
+    'bad-bc': (['--keys', '-', '--bc', 'free', '--samples', '3'], KEYS),
+    'w0-without-clamp': (NAT + ['--w0', '1,0,0', '--samples', '3'], KEYS),
+    'clamped-missing-w1': (['--keys', '-', '--bc', 'clamped', '--w0', '1,0,0', '--samples',
+                            '3'], KEYS),
+    'samples-and-times': (NAT + ['--samples', '3', '--times', '0,1'], KEYS),
+    'times-outside': (NAT + ['--times', '-1,5'], KEYS),
+    'too-many-samples': (NAT + ['--samples', '100000'], KEYS),
+    'bad-tol': (NAT + ['--samples', '3', '--tol', '-1'], KEYS),
+    'unknown-option': (NAT + ['--samples', '3', '--order', '2'], KEYS),
+}
+for name, (args, body) in spline.items():
+    write('fuzz_rcubic_spline', name, '\0'.join(args).encode() + b'\0\0' + body.encode())
