@@ -28,10 +28,11 @@
 
 namespace rcubic::spline_tool {
 
-/// Work bounds. The default is the tool's own; the fuzzer lowers it so that one input cannot
-/// take seconds. Exceeding it is reported like any other bad input.
+/// Work bounds. The defaults are the tool's (and the library's) own; the fuzzer lowers them so
+/// that one input cannot take seconds. Exceeding one is reported like any other bad input.
 struct Limits {
-  std::size_t max_times = rcubic::cli::kMaxTimes;  ///< output times (--samples, --times)
+  std::size_t max_times = rcubic::cli::kMaxTimes;              ///< output times
+  int max_newton_iterations = SplineOptions{}.max_iterations;  ///< of the spline solve
 };
 
 using rcubic::cli::usage_error;
@@ -195,6 +196,7 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
     throw usage_error("give exactly one of --samples N and --times LIST");
   }
   rcubic::SplineOptions options;
+  options.max_iterations = limits.max_newton_iterations;
   if (opts.count("--tol") != 0) {
     options.tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
     if (!(options.tolerance > 0)) throw usage_error("--tol must be > 0");

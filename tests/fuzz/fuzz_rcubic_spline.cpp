@@ -13,10 +13,13 @@
 //    one row of 14 finite numbers with a unit quaternion (to 1e-6) on stdout and exactly one
 //    stderr line "energy=<J> iterations=<k> residual=<r>", J and r finite.
 // The work per input is bounded so that libFuzzer's timeout cannot fire: inputs with more
-// than 32 lines in the CSV body (an upper bound on the keyframes) or whose --keys is not "-"
+// than 16 lines in the CSV body (an upper bound on the keyframes) or whose --keys is not "-"
 // (a file: the fuzzer must not read the filesystem, e.g. /dev/zero) are skipped before the
-// call, and Limits caps the output times at 256 (a larger --samples or --times is a
-// rejection, exit status 2, like every other bad input).
+// call, and Limits caps the output times at 256 and the spline's Newton iterations at 8 (a
+// larger --samples or --times, or a solve that needs more iterations, is a rejection, exit
+// status 2, like every other bad input). Without the iteration cap, 5 keyframes with one long
+// interval took 5 s under ASan (50 iterations, each with up to 40 line-search trials); valid
+// keyframes converge in 2 to 5.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -35,8 +38,9 @@ namespace {
 using rcubic::fuzz::require;
 
 constexpr const char* kHeader = "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3";
-constexpr std::size_t kMaxBodyLines = 32;
+constexpr std::size_t kMaxBodyLines = 16;
 constexpr std::size_t kMaxTimes = 256;
+constexpr int kMaxNewtonIterations = 8;
 
 /// Parses a double at p (as printed with %.17g or %.3g), requiring it to be finite.
 double finite_number(const char*& p, const char* what) {
@@ -139,6 +143,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   rcubic::spline_tool::Limits limits;
   limits.max_times = kMaxTimes;
+  limits.max_newton_iterations = kMaxNewtonIterations;
   std::istringstream in(body);
   std::ostringstream out, err;
   int status = -1;
