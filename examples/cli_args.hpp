@@ -1,5 +1,5 @@
 #pragma once
-// Argument parsing shared by the command-line tools (rcubic-eval, later rcubic-spline).
+// Argument parsing shared by the command-line tools (rcubic-eval and rcubic-spline).
 //
 // Every function either returns a fully validated value or throws rcubic::cli::usage_error with
 // a one-line message; the tools turn that into "tool: message" on stderr and exit status 2.
