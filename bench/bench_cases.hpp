@@ -2,8 +2,11 @@
 // The two benchmark cases of issue 4 and their reference solutions (CVODE at rtol 1e-13),
 // shared by every benchmark so that each row reports its error against the same reference.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include <rcubic/approx.hpp>
 #include <rcubic/cvode.hpp>
@@ -57,6 +60,20 @@ inline std::vector<CubicSample> reference(const Case& c, const std::vector<doubl
 
 inline double attitude_error(const Mat3<double>& a, const Mat3<double>& b) {
   return frobenius_norm(a - b);
+}
+
+/// The max errors of V and x of `got` against `ref` (same times) as the counters
+/// max_error_V and max_error_x of a benchmark row, so every row is a (cost, error) point.
+template <class Sample>
+void report_errors(benchmark::State& state, const std::vector<Sample>& got,
+                   const std::vector<CubicSample>& ref) {
+  double ev = 0, ex = 0;
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    ev = std::max(ev, norm(got[k].V - ref[k].V));
+    ex = std::max(ex, attitude_error(got[k].x.matrix(), ref[k].x.matrix()));
+  }
+  state.counters["max_error_V"] = ev;
+  state.counters["max_error_x"] = ex;
 }
 
 }  // namespace rcubic::bench

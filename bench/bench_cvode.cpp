@@ -19,17 +19,6 @@ rcubic::CvodeOptions options(int neg_log_rtol, bool bdf) {
   return o;
 }
 
-void report_errors(benchmark::State& state, const std::vector<rcubic::CubicSample>& got,
-                   const std::vector<rcubic::CubicSample>& ref) {
-  double ev = 0, ex = 0;
-  for (std::size_t k = 0; k < ref.size(); ++k) {
-    ev = std::max(ev, rcubic::norm(got[k].V - ref[k].V));
-    ex = std::max(ex, rcubic::bench::attitude_error(got[k].x.matrix(), ref[k].x.matrix()));
-  }
-  state.counters["max_error_V"] = ev;
-  state.counters["max_error_x"] = ex;
-}
-
 /// args: case, -log10(rtol), bdf
 void BM_cvode_single_time(benchmark::State& state) {
   const Case& c = rcubic::bench::cases()[static_cast<std::size_t>(state.range(0))];
@@ -49,7 +38,7 @@ void BM_cvode_single_time(benchmark::State& state) {
     const double tt[1] = {t};
     got.push_back(solver.solve(c.data, c.x0, tt).samples.back());
   }
-  report_errors(state, got, rcubic::bench::reference(c, times));
+  rcubic::bench::report_errors(state, got, rcubic::bench::reference(c, times));
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -70,8 +59,8 @@ void BM_cvode_amortised(benchmark::State& state) {
     benchmark::DoNotOptimize(sol.samples.back().x);
   }
   times = rcubic::bench::grid(c.data.t0(), rcubic::bench::kLongSpan, n);
-  report_errors(state, solver.solve(c.data, c.x0, times).samples,
-                rcubic::bench::reference(c, times));
+  rcubic::bench::report_errors(state, solver.solve(c.data, c.x0, times).samples,
+                               rcubic::bench::reference(c, times));
   state.SetItemsProcessed(state.iterations() * n);
 }
 

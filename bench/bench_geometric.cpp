@@ -13,18 +13,6 @@ namespace {
 
 using rcubic::bench::Case;
 
-template <class Sample>
-void report_errors(benchmark::State& state, const std::vector<Sample>& got,
-                   const std::vector<rcubic::CubicSample>& ref) {
-  double ev = 0, ex = 0;
-  for (std::size_t k = 0; k < ref.size(); ++k) {
-    ev = std::max(ev, rcubic::norm(got[k].V - ref[k].V));
-    ex = std::max(ex, rcubic::bench::attitude_error(got[k].x.matrix(), ref[k].x.matrix()));
-  }
-  state.counters["max_error_V"] = ev;
-  state.counters["max_error_x"] = ex;
-}
-
 /// args: case, steps per unit, outputs (1 = one output per solve on [t0, t0 + 2])
 void BM_geometric_fixed(benchmark::State& state) {
   const Case& c = rcubic::bench::cases()[static_cast<std::size_t>(state.range(0))];
@@ -61,7 +49,7 @@ void BM_geometric_fixed(benchmark::State& state) {
     got = rcubic::solve_geometric_fixed(c.data, c.x0, check, opt).samples;
     state.SetItemsProcessed(state.iterations() * outputs);
   }
-  report_errors(state, got, rcubic::bench::reference(c, check));
+  rcubic::bench::report_errors(state, got, rcubic::bench::reference(c, check));
 }
 
 /// args: case, -log10(tol), outputs (1 = one output per solve on [t0, t0 + 2])
@@ -103,7 +91,7 @@ void BM_hybrid(benchmark::State& state) {
         static_cast<double>(sol.stats.closed_form_answers) / static_cast<double>(outputs);
     state.SetItemsProcessed(state.iterations() * outputs);
   }
-  report_errors(state, got, rcubic::bench::reference(c, check));
+  rcubic::bench::report_errors(state, got, rcubic::bench::reference(c, check));
 }
 
 void geometric_args(benchmark::internal::Benchmark* b) {
