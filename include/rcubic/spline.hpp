@@ -135,6 +135,17 @@ inline void require_finite_vec(const char* who, const char* name, const Vec3<dou
   }
 }
 
+/// J is summed from step polynomials in powers of the step length; for intervals so long that
+/// those powers overflow (fuzz finding: keys at t = 5 and t = 1e19) the sum is not finite, and
+/// the solve is rejected rather than returning J = NaN.
+inline void require_finite_energy(const char* who, double J) {
+  if (!std::isfinite(J)) {
+    throw invalid_argument(std::string(who) +
+                           ": the energy J is not representable in double for these keyframe "
+                           "times (an interval is too long)");
+  }
+}
+
 inline SplineSample make_sample(double t, const FlowPoint& p) {
   return SplineSample{t, rotation_of(p.q), p.V, p.dV, p.ddV};
 }
@@ -173,6 +184,7 @@ class HermiteSegment {
                                         dense, system, residual_);
     data_ = z[0];
     cubic_ = detail::PiecewiseCubic(std::move(dense), t0, t1);
+    detail::require_finite_energy(who, cubic_.energy());
   }
 
   /// The cubic at t in [t0, t1]. @throws rcubic::invalid_argument outside [t0, t1].
@@ -282,6 +294,7 @@ class CubicSpline {
     keys_ = pb.R;
     knots_ = std::move(z);
     cubic_ = detail::PiecewiseCubic(std::move(dense), times_.front(), times_.back());
+    detail::require_finite_energy(who, cubic_.energy());
   }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
