@@ -1,6 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
+# The version has one source, include/rcubic/version.hpp.
+file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/include/rcubic/version.hpp _rcubic_version_lines
+  REGEX "^#define RCUBIC_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+foreach(_line IN LISTS _rcubic_version_lines)
+  string(REGEX MATCH "RCUBIC_VERSION_([A-Z]+) ([0-9]+)" _ "${_line}")
+  set(_rcubic_version_${CMAKE_MATCH_1} ${CMAKE_MATCH_2})
+endforeach()
 project(rcubic
-  VERSION 0.1.0
+  VERSION ${_rcubic_version_MAJOR}.${_rcubic_version_MINOR}.${_rcubic_version_PATCH}
   DESCRIPTION "Riemannian cubics in SO(3): Lie quadratics, CVODE integration and the closed-form approximants of nearly geodesic cubics"
   LANGUAGES CXX)
 
@@ -8,7 +15,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 option(RCUBIC_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
-option(RCUBIC_BUILD_EXAMPLES "Build the demo and the command-line tools" ${PROJECT_IS_TOP_LEVEL})
+option(RCUBIC_BUILD_EXAMPLES "Build the demo, the paper's figures and the spline example" ${PROJECT_IS_TOP_LEVEL})
+option(RCUBIC_BUILD_TOOLS "Build the command-line tools rcubic-spline and rcubic-eval" ${PROJECT_IS_TOP_LEVEL})
 option(RCUBIC_BUILD_BENCHMARKS "Build rcubic-bench (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(RCUBIC_WITH_CVODE "Provide rcubic::cvode (needs SUNDIALS CVODE 6.4)" ON)
 option(RCUBIC_WARNINGS_AS_ERRORS "Compile rcubic's own targets with -Werror" OFF)
@@ -36,7 +44,7 @@ if(RCUBIC_WITH_CVODE)
   target_compile_definitions(rcubic_cvode INTERFACE RCUBIC_WITH_CVODE=1)
 endif()
 
-# Warning flags for rcubic's own executables (tests, examples, bench), never for consumers.
+# Warning flags for rcubic's own executables (tests, tools, examples, bench), never for consumers.
 add_library(rcubic_warnings INTERFACE)
 target_compile_options(rcubic_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${RCUBIC_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -44,6 +52,9 @@ target_compile_options(rcubic_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(RCUBIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(RCUBIC_BUILD_TOOLS)
+  add_subdirectory(tools)
 endif()
 if(RCUBIC_BUILD_EXAMPLES)
   add_subdirectory(examples)

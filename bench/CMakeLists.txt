@@ -5,7 +5,7 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
 endif()
 add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_floor.cpp bench_cvode.cpp bench_geometric.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
-target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 # Riemannian cubic splines (issue 5) and the rotation-vector baseline.
 target_sources(rcubic-bench PRIVATE bench_spline.cpp)
 

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include <rcubic/detail/fast_sincos.hpp>
+#include <rcubic/math/fast_sincos.hpp>
 #include <rcubic/vec3.hpp>
 
 namespace {

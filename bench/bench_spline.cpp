@@ -1,7 +1,7 @@
 // Riemannian cubic splines (issue 5): build time for n = 10, 100, 1000 keyframes on random
 // walks with 0.1, 0.5 and 1 rad steps (natural ends, unit time steps), cost per evaluation,
 // and, as counters, the Newton iterations, final residual, J, and the ratios of J and of the
-// peak |V'| of the C^2 rotation-vector baseline (bench/rotvec_spline_baseline.hpp, scipy's
+// peak |V'| of the C^2 rotation-vector baseline (tests/support/rotvec_spline_baseline.hpp, scipy's
 // RotationSpline construction with natural ends) to those of the true spline.
 #include <benchmark/benchmark.h>
 
@@ -13,7 +13,7 @@
 
 #include <rcubic/spline.hpp>
 
-#include "rotvec_spline_baseline.hpp"
+#include "support/rotvec_spline_baseline.hpp"
 
 namespace {
 

@@ -1,13 +1,9 @@
+# The demo, the paper's figures and the spline example. The installed command-line tools are
+# in tools/.
 if(NOT RCUBIC_WITH_CVODE)
-  message(STATUS "rcubic: examples need RCUBIC_WITH_CVODE=ON; skipped")
+  message(STATUS "rcubic: the examples need RCUBIC_WITH_CVODE=ON; skipped")
   return()
 endif()
-
-add_executable(rcubic-eval rcubic_eval.cpp)
-target_link_libraries(rcubic-eval PRIVATE rcubic::cvode rcubic_warnings)
-
-add_executable(rcubic-spline rcubic_spline.cpp)
-target_link_libraries(rcubic-spline PRIVATE rcubic::rcubic rcubic_warnings)
 
 add_executable(demo_example10 demo_example10.cpp)
 target_link_libraries(demo_example10 PRIVATE rcubic::cvode rcubic_warnings)
@@ -17,10 +13,6 @@ target_link_libraries(spline_tumbling PRIVATE rcubic::rcubic rcubic_warnings)
 
 add_executable(paper_figures paper_figures.cpp)
 target_link_libraries(paper_figures PRIVATE rcubic::cvode rcubic_warnings)
-
-if(RCUBIC_INSTALL)
-  install(TARGETS rcubic-eval rcubic-spline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
 
 # `cmake --build --target run-demo` (the `demo` workflow preset): run the demo, then plot.
 set(RCUBIC_DEMO_DIR ${PROJECT_BINARY_DIR}/demo)

@@ -77,14 +77,14 @@ if(RCUBIC_WITH_CVODE)
 endif()
 
 # The command-line contract of rcubic-eval (exit status 2, one stderr line, nothing on stdout).
-if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
+if(RCUBIC_BUILD_TOOLS AND RCUBIC_WITH_CVODE)
   add_test(NAME rcubic_eval_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_eval.sh $<TARGET_FILE:rcubic-eval>
             ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(rcubic_eval_cli PROPERTIES LABELS cli)
 endif()
-# The command-line contract of rcubic-spline (examples/ is built only with CVODE).
-if(RCUBIC_BUILD_EXAMPLES AND RCUBIC_WITH_CVODE)
+# The command-line contract of rcubic-spline (needs only rcubic::rcubic).
+if(RCUBIC_BUILD_TOOLS)
   add_test(NAME rcubic_spline_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline.sh $<TARGET_FILE:rcubic-spline>)
   set_tests_properties(rcubic_spline_cli PROPERTIES LABELS cli)

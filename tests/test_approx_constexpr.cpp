@@ -1,4 +1,4 @@
-// V^1, V^2 and x^ evaluated in constant expressions (g++ and clang++; detail/cmath.hpp
+// V^1, V^2 and x^ evaluated in constant expressions (g++ and clang++; math/cmath.hpp
 // supplies sqrt/sin/cos when constant-evaluated). The expected values are independent:
 // V^1(0), V^2(0) must reproduce the initial data, and x^ at t0 must be x(t0).
 #include <catch2/catch.hpp>

@@ -1,10 +1,10 @@
-// detail/cmath.hpp: the constant-evaluated kernels must agree with the C library.
+// math/cmath.hpp: the constant-evaluated kernels must agree with the C library.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <rcubic/detail/cmath.hpp>
+#include <rcubic/math/cmath.hpp>
 
 namespace ce = rcubic::detail::ce;
 

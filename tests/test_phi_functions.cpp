@@ -1,10 +1,10 @@
-// detail/phi_functions.hpp against an independent long-double quadrature, on both sides of the
-// series switch u = 2, for float, double and long double.
+// approx/detail/phi_functions.hpp against an independent long-double quadrature, on both sides of
+// the series switch u = 2, for float, double and long double.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
-#include <rcubic/detail/phi_functions.hpp>
+#include <rcubic/approx/detail/phi_functions.hpp>
 
 namespace {
 

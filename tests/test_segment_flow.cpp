@@ -1,4 +1,4 @@
-// The Taylor-series segment flow (detail/segment_flow.hpp) against CVODE, exact solutions,
+// The Taylor-series segment flow (spline/detail/segment_flow.hpp) against CVODE, exact solutions,
 // and central differences of the flow for its Jacobian.
 #include <catch2/catch.hpp>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <rcubic/cvode.hpp>
-#include <rcubic/detail/segment_flow.hpp>
+#include <rcubic/spline/detail/segment_flow.hpp>
 #include <vector>
 
 #include "support/cvode_reference.hpp"

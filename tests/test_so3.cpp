@@ -17,7 +17,7 @@ using rcubic::Vec3;
 
 namespace {
 
-// Compile-time evaluation of exp and log (works with g++ and clang++ through detail/cmath.hpp).
+// Compile-time evaluation of exp and log (works with g++ and clang++ through math/cmath.hpp).
 constexpr SO3<double> kQuarterTurnZ = SO3<double>::exp(Vec3<double>{0, 0, 1.5707963267948966});
 static_assert(rcubic::detail::abs(kQuarterTurnZ.matrix()(0, 1) + 1.0) < 1e-15);
 static_assert(rcubic::detail::abs(kQuarterTurnZ.matrix()(1, 0) - 1.0) < 1e-15);

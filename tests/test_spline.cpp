@@ -14,10 +14,10 @@
 #include <thread>
 #include <vector>
 
-#include "../bench/rotvec_spline_baseline.hpp"
 #include "support/cvode_reference.hpp"
 #include "support/random.hpp"
 #include "support/reference_data.hpp"
+#include "support/rotvec_spline_baseline.hpp"
 
 using rcubic::CubicSpline;
 using rcubic::EndCondition;

@@ -13,7 +13,7 @@
 /// Representation (docs/approximants.md). With F0 = D/d and F0-perp identified with C through
 /// F1, F2, the perpendicular parts are complex, ad(F0) is i and e~ is E = e^{-iu}, u = d tau,
 /// tau = t - t0. Every term is a polynomial times Phi_k(tau) = tau^k phi_k(-iu), k <= 5
-/// (detail/phi_functions.hpp): the paper's L0, L1, M0, M1, M_B (eqs. 11-15) are such
+/// (approx/detail/phi_functions.hpp): the paper's L0, L1, M0, M1, M_B (eqs. 11-15) are such
 /// combinations with their 1/d^k prefactors cancelled, e.g. M0 = i Phi_3, M1 = i Phi_4, and the
 /// term the paper leaves unevaluated is
 ///   2 d^2 i~ I^2(I(q) e~)(B) = -2 i y2 (Q Phi_2 - 2 Q' Phi_3 + 3 Q'' Phi_4 - 4 Q''' Phi_5),
@@ -27,11 +27,11 @@
 #include <string>
 #include <type_traits>
 
-#include "detail/complex.hpp"
-#include "detail/phi_functions.hpp"
+#include "approx/detail/phi_functions.hpp"
 #include "error.hpp"
 #include "frame.hpp"
 #include "lie_quadratic.hpp"
+#include "math/complex.hpp"
 #include "so3.hpp"
 
 namespace rcubic {
@@ -383,7 +383,7 @@ class NearlyGeodesic {
 
   // --- batch evaluation ------------------------------------------------------------------------
   /// V^2 at every t of `t` into `out` (same length), vectorised across t for double
-  /// (detail/approx_batch.hpp); the results equal V2(t) to rounding.
+  /// (approx/detail/approx_batch.hpp); the results equal V2(t) to rounding.
   /// @throws as V2(t) for the first bad t; rcubic::invalid_argument if the lengths differ.
   void V2_batch(std::span<const S> t, std::span<Vec3<S>> out) const {
     require_same_length(t.size(), out.size(), "V2_batch");
@@ -774,4 +774,4 @@ class NearlyGeodesic {
 
 }  // namespace rcubic
 
-#include "detail/approx_batch.hpp"  // the batch kernels (need the complete class)
+#include "approx/detail/approx_batch.hpp"  // the batch kernels (need the complete class)

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "detail/sundials_handles.hpp"
 #include "error.hpp"
+#include "integrators/detail/sundials_handles.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <utility>
 
-#include "detail/cmath.hpp"
+#include "math/cmath.hpp"
 
 namespace rcubic {
 

@@ -4,8 +4,8 @@
 /// Lie quadratic V''' = V'' x V (eq. 3) together with x' = x hat(V) (left trivialisation).
 ///
 /// Method: Runge-Kutta-Munthe-Kaas of order 4 (classical RK4 tableau, dexp^{-1} correction for
-/// the SO(3) part; see detail/rkmk4.hpp). It was chosen over fourth-order Magnus with Gauss
-/// points because V is not known in advance: it is itself the solution of eq. (3), and RK4's
+/// the SO(3) part; see integrators/detail/rkmk4.hpp). It was chosen over fourth-order Magnus with
+/// Gauss points because V is not known in advance: it is itself the solution of eq. (3), and RK4's
 /// stages produce V exactly at the nodes RKMK4 needs (0, h/2, h/2, h), whereas Magnus would need
 /// V at the Gauss points c = 1/2 -+ sqrt(3)/6, i.e. a second integrator or an interpolant of
 /// matching order for V. The vector part (V, V', V'') uses the same RK4 stages.
@@ -33,8 +33,8 @@
 #include <utility>
 #include <vector>
 
-#include "detail/rkmk4.hpp"
 #include "error.hpp"
+#include "integrators/detail/rkmk4.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
 

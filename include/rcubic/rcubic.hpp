@@ -14,12 +14,8 @@
 #include "so3.hpp"
 #include "spline.hpp"
 #include "vec3.hpp"
+#include "version.hpp"
 
 #if defined(RCUBIC_WITH_CVODE)
 #include "cvode.hpp"
 #endif
-
-namespace rcubic {
-/// Library version, as in the CMake package.
-inline constexpr const char* version = "0.1.0";
-}  // namespace rcubic

@@ -9,8 +9,8 @@
 /// given). rcubic finds it by multiple shooting: Newton's method on the 9n unknowns V, V',
 /// V'' at the knots t_0..t_{n-1}, with the Jacobian from the variational equation (eq. 4,
 /// n = 1), a block-structured linear solve whose cost is linear in n, and a damped line search
-/// (detail/shooting.hpp); each segment is integrated by a Taylor series method
-/// (detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
+/// (spline/detail/shooting.hpp); each segment is integrated by a Taylor series method
+/// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
 /// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;
@@ -36,12 +36,12 @@
 #include <utility>
 #include <vector>
 
-#include "detail/piecewise_cubic.hpp"
-#include "detail/segment_flow.hpp"
-#include "detail/shooting.hpp"
 #include "error.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
+#include "spline/detail/piecewise_cubic.hpp"
+#include "spline/detail/segment_flow.hpp"
+#include "spline/detail/shooting.hpp"
 #include "vec3.hpp"
 
 namespace rcubic {

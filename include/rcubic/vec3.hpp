@@ -8,7 +8,7 @@
 #include <array>
 #include <cstddef>
 
-#include "detail/cmath.hpp"
+#include "math/cmath.hpp"
 
 namespace rcubic {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The command-line contract of rcubic-spline (see examples/rcubic_spline.cpp and the README):
+# The command-line contract of rcubic-spline (see tools/rcubic_spline.cpp and the README):
 #  - success: CSV on stdout (header with at least t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3), exit 0 and
 #    exactly one stderr line "energy=<J> iterations=<k> residual=<r>";
 #  - bad input or failure: exit 2, exactly one stderr line starting "rcubic-spline:", nothing

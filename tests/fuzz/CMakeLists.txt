@@ -5,7 +5,7 @@
 #   fuzz_geometric    solve_geometric_fixed / solve_geometric_adaptive
 #   fuzz_rcubic_eval  rcubic-eval's argument parsing and evaluation (its own run())
 #   fuzz_rcubic_spline rcubic-spline's arguments, its --keys CSV (t,qw,qx,qy,qz) and the fit
-#                     (its own run(), examples/rcubic_spline_main.hpp)
+#                     (its own run(), tools/rcubic_spline_main.hpp)
 # Each target also gets a ctest case that replays its committed corpus (corpus/<target>/),
 # so `cmake --workflow --preset fuzz` checks every seed and every past finding.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -13,7 +13,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # rcubic_add_fuzzer(<name> SOURCE <file> [CVODE] [EXAMPLES])
-# CVODE links rcubic::cvode and implies EXAMPLES; EXAMPLES adds examples/ (the tools' logic).
+# CVODE links rcubic::cvode and implies EXAMPLES; EXAMPLES adds tools/ (the tools' logic).
 function(rcubic_add_fuzzer name)
   cmake_parse_arguments(ARG "CVODE;EXAMPLES" "SOURCE" "" ${ARGN})
   add_executable(${name} ${ARG_SOURCE})
@@ -24,7 +24,7 @@ function(rcubic_add_fuzzer name)
     target_link_libraries(${name} PRIVATE rcubic::cvode)
   endif()
   if(ARG_CVODE OR ARG_EXAMPLES)
-    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME ${name}_corpus

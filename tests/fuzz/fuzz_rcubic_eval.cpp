@@ -1,5 +1,5 @@
 // libFuzzer target: rcubic-eval's argument parsing and evaluation, through the very run() the
-// tool calls (examples/rcubic_eval_main.hpp).
+// tool calls (tools/rcubic_eval_main.hpp).
 //
 // Input: the arguments after argv[0], separated by NUL bytes (so a corpus file is the command
 // line with spaces replaced by '\0'). Properties:

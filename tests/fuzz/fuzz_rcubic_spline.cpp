@@ -1,5 +1,5 @@
 // libFuzzer target: rcubic-spline's argument parsing, its --keys CSV (t,qw,qx,qy,qz) and the
-// spline fit, through the very run() the tool calls (examples/rcubic_spline_main.hpp).
+// spline fit, through the very run() the tool calls (tools/rcubic_spline_main.hpp).
 //
 // Input: the arguments after argv[0], separated by NUL bytes, then two NUL bytes, then the
 // CSV body that "--keys -" reads (so a corpus file is the command line with spaces replaced

@@ -1,10 +1,10 @@
-// Regressions of the constant-evaluation kernels (rcubic/detail/cmath.hpp) found by static
+// Regressions of the constant-evaluation kernels (rcubic/math/cmath.hpp) found by static
 // analysis (clang-tidy, .clang-tidy).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
-#include <rcubic/detail/cmath.hpp>
+#include <rcubic/math/cmath.hpp>
 
 // clang-tidy bugprone-branch-clone: the special-value branch of ce::sqrt was
 // `return x == 0.0L ? x : x;`, so the constant-evaluated sqrt of a negative number returned the

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/sundials_handles.hpp
+/// @file integrators/detail/sundials_handles.hpp
 /// RAII owners for the SUNDIALS 6.4 objects rcubic uses. Each handle frees exactly what its
 /// constructor's C call allocated, in reverse order of creation when members of one class.
 

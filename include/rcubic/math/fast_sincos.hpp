@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/fast_sincos.hpp
+/// @file math/fast_sincos.hpp
 /// A branch-light sincos for double, for the closed forms' hot paths (issue 4).
 ///
 /// glibc's sincos is correctly rounded but costs about 100 instructions with its argument

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/segment_flow.hpp
+/// @file spline/detail/segment_flow.hpp
 /// The flow of one Riemannian cubic segment and its exact linearisation, by a Taylor series
 /// method: what the multiple shooting of `rcubic/spline.hpp` needs.
 ///
@@ -36,8 +36,8 @@
 
 #include <Eigen/Core>
 
-#include "../so3.hpp"
-#include "../vec3.hpp"
+#include "../../so3.hpp"
+#include "../../vec3.hpp"
 
 namespace rcubic::detail {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/phi_functions.hpp
+/// @file approx/detail/phi_functions.hpp
 /// Phi_k(tau) = tau^k phi_k(-i d tau), k = 0..5: the k-fold integrals of e^{-i d s} from 0.
 ///
 /// phi_k(z) = sum_{j>=0} z^j / (j + k)! are the functions of exponential integrators. The
@@ -18,8 +18,8 @@
 #include <cstddef>
 #include <limits>
 
-#include "cmath.hpp"
-#include "complex.hpp"
+#include "../../math/cmath.hpp"
+#include "../../math/complex.hpp"
 
 namespace rcubic::detail {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/rkmk4.hpp
+/// @file integrators/detail/rkmk4.hpp
 /// One step of the Runge-Kutta-Munthe-Kaas method of order 4 (RKMK4) for a Riemannian cubic:
 /// the Lie quadratic V''' = V'' x V (eq. 3) as a first-order system in y = (V, V', V''), and
 /// x' = x hat(V) on SO(3) (left trivialisation), with a third-order embedded error estimate.
@@ -23,8 +23,8 @@
 /// estimate of the local error of a third-order method, used to control the fourth-order
 /// solution (local extrapolation).
 
-#include "../lie_quadratic.hpp"
-#include "../vec3.hpp"
+#include "../../lie_quadratic.hpp"
+#include "../../vec3.hpp"
 
 namespace rcubic::detail {
 

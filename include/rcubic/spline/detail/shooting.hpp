@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/shooting.hpp
+/// @file spline/detail/shooting.hpp
 /// Multiple shooting for Riemannian cubic splines: the residual of the 9n conditions, the
 /// warm start, the block-structured Newton step and the damped Newton iteration.
 ///
@@ -23,8 +23,8 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "../error.hpp"
-#include "../so3.hpp"
+#include "../../error.hpp"
+#include "../../so3.hpp"
 #include "segment_flow.hpp"
 
 namespace rcubic::detail {

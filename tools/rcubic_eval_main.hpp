@@ -1,5 +1,5 @@
 #pragma once
-// The logic of rcubic-eval (examples/rcubic_eval.cpp), in a header so that the fuzzer
+// The logic of rcubic-eval (tools/rcubic_eval.cpp), in a header so that the fuzzer
 // tests/fuzz/fuzz_rcubic_eval.cpp runs exactly the code the tool runs. run() builds the whole
 // output in memory and returns it; main() prints it, or the one-line error (exit status 2).
 #include <charconv>

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/approx_batch.hpp
+/// @file approx/detail/approx_batch.hpp
 /// Batch evaluation of V^2 and x^ (NearlyGeodesic::V2_batch, x_batch): blocks of kLanes times
 /// are evaluated in loops over lanes whose bodies are straight-line code on scalars, so that
 /// the compiler vectorises across t (with -O3 -march=native: AVX2 / AVX-512 here). The
@@ -16,7 +16,7 @@
 #include <cstddef>
 #include <span>
 
-#include "fast_sincos.hpp"
+#include "../../math/fast_sincos.hpp"
 #include "phi_functions.hpp"
 
 namespace rcubic::detail {

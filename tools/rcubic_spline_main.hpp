@@ -1,5 +1,5 @@
 #pragma once
-// The logic of rcubic-spline (examples/rcubic_spline.cpp), in a header so that the fuzzer
+// The logic of rcubic-spline (tools/rcubic_spline.cpp), in a header so that the fuzzer
 // tests/fuzz/fuzz_rcubic_spline.cpp runs exactly the code the tool runs. run() takes the
 // arguments, the stream that "--keys -" reads, and the streams for stdout and stderr, and
 // returns the exit status: 0 with the table on `out` and one summary line on `err`, or 2 with

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/complex.hpp
+/// @file math/complex.hpp
 /// A minimal constexpr complex number for the plane F0-perp of Theorems 2-4.
 ///
 /// The approximants identify F0-perp with C through the basis F1, F2 (w = w1 F1 + w2 F2 <->

@@ -1,5 +1,5 @@
 #pragma once
-/// @file detail/cmath.hpp
+/// @file math/cmath.hpp
 /// sqrt, sin, cos, atan2 that are usable in constant expressions.
 ///
 /// When constant-evaluated (`std::is_constant_evaluated()`) these use the portable series

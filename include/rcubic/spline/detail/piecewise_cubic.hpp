@@ -1,7 +1,7 @@
 #pragma once
-/// @file detail/piecewise_cubic.hpp
+/// @file spline/detail/piecewise_cubic.hpp
 /// Evaluation of a converged spline or Hermite segment from the Taylor steps of its last
-/// integration (detail/segment_flow.hpp): the polynomials the integrator used are the dense
+/// integration (spline/detail/segment_flow.hpp): the polynomials the integrator used are the dense
 /// output, so evaluation is as accurate as the integration and costs one binary search over
 /// the step start times and two Horner sums (V with V', V''; the quaternion), one
 /// normalisation and the quaternion-to-matrix map.
@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "../error.hpp"
+#include "../../error.hpp"
 #include "segment_flow.hpp"
 
 namespace rcubic::detail {

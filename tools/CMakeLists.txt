@@ -1,0 +1,18 @@
+# The installed command-line tools. Each is built whenever its dependencies are there:
+# rcubic-spline needs only rcubic::rcubic, rcubic-eval also needs rcubic::cvode.
+# The tools' logic is in <tool>_main.hpp (a run() function), so that tests/fuzz can call it.
+add_executable(rcubic-spline rcubic_spline.cpp)
+target_link_libraries(rcubic-spline PRIVATE rcubic::rcubic rcubic_warnings)
+set(_rcubic_tools rcubic-spline)
+
+if(RCUBIC_WITH_CVODE)
+  add_executable(rcubic-eval rcubic_eval.cpp)
+  target_link_libraries(rcubic-eval PRIVATE rcubic::cvode rcubic_warnings)
+  list(APPEND _rcubic_tools rcubic-eval)
+else()
+  message(STATUS "rcubic: rcubic-eval needs RCUBIC_WITH_CVODE=ON; skipped")
+endif()
+
+if(RCUBIC_INSTALL)
+  install(TARGETS ${_rcubic_tools} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
