@@ -110,3 +110,20 @@ target_link_libraries(rcubic_all_headers PRIVATE rcubic::rcubic rcubic_warnings)
 if(RCUBIC_WITH_CVODE)
   target_link_libraries(rcubic_all_headers PRIVATE rcubic::cvode)
 endif()
+
+# --- Packaging (issue 13): --version, subproject, README install, .deb and pkg-config consumers.
+# Each passes ${PROJECT_VERSION} (read from include/rcubic/version.hpp), so the chain
+# version.hpp -> CMake -> .pc -> .deb -> --version is checked against the one source.
+if(RCUBIC_BUILD_TOOLS)
+  set(_rcubic_version_tools rcubic-spline)
+  if(RCUBIC_WITH_CVODE)
+    list(APPEND _rcubic_version_tools rcubic-eval)
+  endif()
+  foreach(_tool IN LISTS _rcubic_version_tools)
+    string(REPLACE "-" "_" _test ${_tool}_version)
+    add_test(NAME ${_test}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_version.sh $<TARGET_FILE:${_tool}> ${_tool}
+              ${PROJECT_VERSION})
+    set_tests_properties(${_test} PROPERTIES LABELS cli)
+  endforeach()
+endif()

@@ -4,12 +4,16 @@
 //               [--x0 r11,r12,r13,r21,...,r33] --times LIST [--rtol R] [--atol A]
 //   rcubic-eval --method approx [--order 1|2] [--D a,b,c] (same data options)
 //   rcubic-eval --method geometric [--steps N] (same data options)
+//   rcubic-eval --version   prints "rcubic-eval <version>" (rcubic::version), exit status 0
 //
 // On any bad input or failure: exit status 2, one line on stderr starting "rcubic-eval:",
 // nothing on stdout (the table is built in memory and printed only when complete).
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
+
+#include <rcubic/version.hpp>
 
 #include "cli_args.hpp"
 #include "rcubic_eval_main.hpp"
@@ -17,7 +21,12 @@
 int main(int argc, char** argv) {
   try {
     std::string out;
-    const int status = rcubic::eval_tool::run(argc, argv, out);
+    int status = 0;
+    if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+      out = std::string("rcubic-eval ") + rcubic::version + "\n";
+    } else {
+      status = rcubic::eval_tool::run(argc, argv, out);
+    }
     if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
       throw rcubic::cli::usage_error("cannot write to stdout");
     }

@@ -32,6 +32,7 @@ inline constexpr const char* kUsage =
     "                   [--rtol R] [--atol A]          (numeric)\n"
     "                   [--order 1|2] [--D a,b,c]      (approx)\n"
     "                   [--steps N]                    (geometric)\n"
+    "       rcubic-eval --help | --version\n"
     "\n"
     "Evaluates the Riemannian cubic x(t) in SO(3) with x(t0) = x0 whose body angular velocity\n"
     "V (x' = x hat(V)) has V(t0), V'(t0), V''(t0) as given, and prints CSV with the columns\n"

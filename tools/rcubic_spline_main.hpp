@@ -40,6 +40,7 @@ using rcubic::cli::usage_error;
 inline constexpr const char* kUsage =
     "usage: rcubic-spline --keys FILE --bc natural|clamped|natural-clamped|clamped-natural\n"
     "                     [--w0 a,b,c] [--w1 a,b,c] (--samples N | --times LIST) [--tol R]\n"
+    "       rcubic-spline --help | --version\n"
     "\n"
     "Fits the C^2 Riemannian cubic spline in SO(3) through the keyframes (critical for\n"
     "J = int |V'|^2 dt, V the body angular velocity, x' = x hat(V)) and prints it as CSV with\n"
