@@ -85,4 +85,8 @@ if(RCUBIC_INSTALL)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfig.cmake
                 ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfigVersion.cmake
           DESTINATION ${RCUBIC_CMAKE_DIR})
+  include(cmake/rcubicPkgConfig.cmake)
+  if(PROJECT_IS_TOP_LEVEL)  # CPack describes the top-level project: not a parent's package
+    include(cmake/rcubicPackaging.cmake)
+  endif()
 endif()

@@ -114,6 +114,7 @@ endif()
 # --- Packaging (issue 13): --version, subproject, README install, .deb and pkg-config consumers.
 # Each passes ${PROJECT_VERSION} (read from include/rcubic/version.hpp), so the chain
 # version.hpp -> CMake -> .pc -> .deb -> --version is checked against the one source.
+set(_rcubic_pkg_env "CMAKE=${CMAKE_COMMAND};CPACK=${CMAKE_CPACK_COMMAND}")
 if(RCUBIC_BUILD_TOOLS)
   set(_rcubic_version_tools rcubic-spline)
   if(RCUBIC_WITH_CVODE)
@@ -126,4 +127,46 @@ if(RCUBIC_BUILD_TOOLS)
               ${PROJECT_VERSION})
     set_tests_properties(${_test} PROPERTIES LABELS cli)
   endforeach()
+endif()
+if(RCUBIC_WITH_CVODE)
+  # rcubic built from this source tree inside a parent project (tests/consumer/subproject).
+  foreach(_via IN ITEMS add_subdirectory FetchContent)
+    string(TOLOWER consumer_${_via} _test)
+    add_test(NAME ${_test}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_subproject.sh ${_via}
+              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${_test} ${CMAKE_CXX_COMPILER})
+    set_tests_properties(${_test} PROPERTIES LABELS consumer TIMEOUT 600
+                                             ENVIRONMENT "${_rcubic_pkg_env}")
+  endforeach()
+  # The README's Install section, run as written into a scratch build dir and prefix.
+  add_test(NAME readme_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_readme_install.sh ${PROJECT_SOURCE_DIR}
+            ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/readme_install ${CMAKE_CXX_COMPILER})
+  set_tests_properties(readme_install PROPERTIES LABELS consumer TIMEOUT 900
+                                                 ENVIRONMENT "${_rcubic_pkg_env}")
+endif()
+# The .deb (cpack from this build tree, then only the unpacked package), and pkg-config on it.
+if(RCUBIC_INSTALL AND PROJECT_IS_TOP_LEVEL AND RCUBIC_WITH_CVODE AND RCUBIC_BUILD_TOOLS)
+  find_program(RCUBIC_DPKG_DEB dpkg-deb)
+  find_program(RCUBIC_PKG_CONFIG NAMES pkg-config pkgconf)
+  if(RCUBIC_DPKG_DEB)
+    add_test(NAME consumer_deb
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_deb.sh ${PROJECT_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/deb
+              ${CMAKE_CXX_COMPILER})
+    set_tests_properties(consumer_deb PROPERTIES LABELS consumer TIMEOUT 900
+                         ENVIRONMENT "${_rcubic_pkg_env}" FIXTURES_SETUP rcubic_deb)
+    if(RCUBIC_PKG_CONFIG)
+      add_test(NAME consumer_pkg_config
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_pkg_config.sh
+                ${CMAKE_CURRENT_BINARY_DIR}/deb ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION}
+                ${CMAKE_CXX_COMPILER})
+      set_tests_properties(consumer_pkg_config PROPERTIES LABELS consumer
+                           FIXTURES_REQUIRED rcubic_deb)
+    else()
+      message(STATUS "rcubic: pkg-config not found, consumer_pkg_config is skipped")
+    endif()
+  else()
+    message(STATUS "rcubic: dpkg-deb not found, consumer_deb and consumer_pkg_config are skipped")
+  endif()
 endif()
