@@ -154,6 +154,9 @@ if(RCUBIC_INSTALL AND PROJECT_IS_TOP_LEVEL AND RCUBIC_WITH_CVODE AND RCUBIC_BUIL
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_deb.sh ${PROJECT_BINARY_DIR}
               ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/deb
               ${CMAKE_CXX_COMPILER})
+    # cpack and consumer_find_package's cmake --install both install from this build tree.
+    set_tests_properties(consumer_deb consumer_find_package PROPERTIES
+                         RESOURCE_LOCK rcubic_build_tree_install)
     set_tests_properties(consumer_deb PROPERTIES LABELS consumer TIMEOUT 900
                          ENVIRONMENT "${_rcubic_pkg_env}" FIXTURES_SETUP rcubic_deb)
     if(RCUBIC_PKG_CONFIG)
