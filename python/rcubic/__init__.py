@@ -1,0 +1,16 @@
+"""rcubic: Riemannian cubics in SO(3).
+
+RotationSpline   the C^2 Riemannian cubic spline, called as scipy's RotationSpline
+solve            a cubic from initial data by CVODE, the geometric integrator or the closed forms
+NearlyGeodesic   the closed-form approximants V^1, V^2, x^ and their error estimate
+
+Errors: ValueError for bad input (the C++ message), ConvergenceError (a RuntimeError) when a
+spline's Newton iteration does not converge, RuntimeError when an integrator fails.
+"""
+
+from ._core import ConvergenceError, __version__, has_cvode
+from ._solve import ErrorEstimate, NearlyGeodesic, Solution, solve
+from ._spline import RotationSpline
+
+__all__ = ["RotationSpline", "solve", "NearlyGeodesic", "Solution", "ErrorEstimate",
+           "ConvergenceError", "has_cvode", "__version__"]

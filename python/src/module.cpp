@@ -1,0 +1,18 @@
+// The extension rcubic._core. The public Python API is the package python/rcubic, which checks
+// and converts its arguments and calls these bindings.
+
+#include <pybind11/pybind11.h>
+
+#include <rcubic/version.hpp>
+
+#include "errors.hpp"
+#include "solve_binding.hpp"
+#include "spline_binding.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "rcubic's C++ core (Riemannian cubics in SO(3)); import rcubic instead";
+  rcubic::python::register_errors(m);
+  rcubic::python::bind_spline(m);
+  rcubic::python::bind_solve(m);
+  m.attr("__version__") = RCUBIC_VERSION_STRING;
+}

@@ -1,0 +1,48 @@
+"""Shared helpers of the rcubic pytest suite (run by ctest as python_pytest)."""
+
+import os
+import pathlib
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+DATA_DIR = pathlib.Path(os.environ.get(
+    "RCUBIC_TEST_DATA_DIR", pathlib.Path(__file__).resolve().parents[2] / "tests" / "data"))
+
+
+def random_walk(n_keys, step, seed, dt=1.0):
+    """Keyframes at t = 0, dt, 2 dt, ...: each rotation is the last one times a random body
+    rotation by `step` rad (as tests/support's random walks)."""
+    rng = np.random.default_rng(seed)
+    axes = rng.normal(size=(n_keys - 1, 3))
+    axes *= step / np.linalg.norm(axes, axis=1)[:, None]
+    rotations = [Rotation.from_rotvec(rng.normal(size=3))]
+    for a in axes:
+        rotations.append(rotations[-1] * Rotation.from_rotvec(a))
+    return dt * np.arange(n_keys, dtype=float), Rotation.concatenate(rotations)
+
+
+def read_reference(name):
+    """A reference CSV of tests/data (scipy solve_ivp, independent of rcubic):
+    t (n,), V, dV, ddV (n, 3), x (n, 3, 3)."""
+    d = np.loadtxt(DATA_DIR / name, delimiter=",", comments="#", skiprows=3)
+    return d[:, 0], d[:, 1:4], d[:, 4:7], d[:, 7:10], d[:, 10:19].reshape(-1, 3, 3)
+
+
+def vee(a):
+    """(..., 3, 3) skew-symmetric part -> (..., 3)."""
+    return 0.5 * np.stack([a[..., 2, 1] - a[..., 1, 2], a[..., 0, 2] - a[..., 2, 0],
+                           a[..., 1, 0] - a[..., 0, 1]], axis=-1)
+
+
+def body_rate_by_differences(matrices_at, t, h=1e-5):
+    """vee(x^T x') with x' from a central difference of x(t)."""
+    x = matrices_at(t)
+    dx = (matrices_at(t + h) - matrices_at(t - h)) / (2 * h)
+    return vee(np.swapaxes(x, -1, -2) @ dx)
+
+
+@pytest.fixture
+def walk():
+    return random_walk(9, 0.5, 4242)
