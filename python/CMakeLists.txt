@@ -2,6 +2,13 @@
 # the numpy argument checks) around the extension rcubic._core (pybind11, python/src).
 # The build tree's python/ directory is an importable package root:
 #   PYTHONPATH=build/default/python /usr/bin/python3 -c "import rcubic"
+
+# A sanitizer-instrumented extension cannot be loaded by an uninstrumented interpreter (the
+# sanitizer runtime must come first), so the sanitizer presets build and test no Python.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  message(STATUS "rcubic: the Python module is not built with sanitizers (CMAKE_CXX_FLAGS)")
+  return()
+endif()
 pybind11_add_module(rcubic_python_core MODULE src/module.cpp)
 set_target_properties(rcubic_python_core PROPERTIES
   OUTPUT_NAME _core

@@ -2,6 +2,7 @@
 message, and no input crashes the interpreter (a bounded, seeded fuzz of every entry point)."""
 
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -192,3 +193,46 @@ def test_fuzz_every_entry_point_raises_python_exceptions_only():
             call(ng.V2, times)
             call(ng.error_estimate, times)
     assert splines >= 30  # the fuzz reached evaluation often enough
+
+
+# --- the GIL ----------------------------------------------------------------------------------
+
+
+def main_thread_progress_during(call):
+    """Runs `call` in a worker thread while this thread keeps executing Python; returns (the
+    call's duration, the span of this thread's timestamps that fall inside the call). If the
+    call held the GIL, this thread could not run inside it and the span would be about 0."""
+    stamps, window = [], {}
+    started, done = threading.Event(), threading.Event()
+
+    def worker():
+        started.set()
+        window["start"] = time.perf_counter()
+        call()
+        window["end"] = time.perf_counter()
+        done.set()
+
+    th = threading.Thread(target=worker)
+    th.start()
+    started.wait()
+    while not done.is_set():
+        stamps.append(time.perf_counter())
+    th.join()
+    inside = [s for s in stamps if window["start"] <= s <= window["end"]]
+    duration = window["end"] - window["start"]
+    return duration, (max(inside) - min(inside)) if inside else 0.0
+
+
+@pytest.mark.parametrize("what", ["evaluate", "build", "solve"])
+def test_long_calls_release_the_gil(what):
+    t, keys = random_walk(400, 0.5, 4)
+    s = rcubic.RotationSpline(t, keys)
+    tt = np.linspace(t[0], t[-1], 1_000_000)
+    calls = {
+        "evaluate": lambda: s(tt, 1),
+        "build": lambda: [rcubic.RotationSpline(t, keys) for _ in range(3)],
+        "solve": lambda: rcubic.solve(*EX10, np.linspace(0, 10, 200_000), method="approx"),
+    }
+    duration, span = main_thread_progress_during(calls[what])
+    assert duration > 0.02, "the call is too short to tell"
+    assert span > 0.5 * duration, (duration, span)
