@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <rcubic/spline.hpp>
@@ -20,6 +21,8 @@ namespace rcubic::python {
 
 /// The one name of the spline type in the module (CubicSpline becomes a template later).
 using Spline = rcubic::CubicSpline;
+/// What Spline::evaluate returns (x, V, dV at one time), named after it rather than by type.
+using Sample = decltype(std::declval<const Spline&>().evaluate(0.0));
 
 /// Which derivative `rates` returns, and in which frame.
 struct RateRequest {
@@ -28,7 +31,7 @@ struct RateRequest {
 };
 
 /// omega = x V and omega' = x V' in the world frame: (x V)' = x' V + x V' = x (V x V) + x V'.
-inline Vec3<double> world_rate(const SplineSample& s, int order) {
+inline Vec3<double> world_rate(const Sample& s, int order) {
   return s.x.matrix() * (order == 1 ? s.V : s.dV);
 }
 
@@ -63,7 +66,7 @@ class SplineBinding {
 
   /// (m,) times -> (m, 4) unit quaternions, scalar LAST (scipy's order), w >= 0.
   [[nodiscard]] Output quaternions(const Array& t_in) const {
-    return evaluate(t_in, {4}, [](const SplineSample& s, double* out) {
+    return evaluate(t_in, {4}, [](const Sample& s, double* out) {
       const auto q = s.x.quaternion();
       out[0] = q[1];
       out[1] = q[2];
@@ -74,7 +77,7 @@ class SplineBinding {
 
   /// (m,) times -> (m, 3, 3) rotation matrices.
   [[nodiscard]] Output matrices(const Array& t_in) const {
-    return evaluate(t_in, {3, 3}, [](const SplineSample& s, double* out) { store(out, s.x); });
+    return evaluate(t_in, {3, 3}, [](const Sample& s, double* out) { store(out, s.x); });
   }
 
   /// (m,) times -> (m, 3): the angular velocity (order 1) or acceleration (order 2), in the
@@ -83,7 +86,7 @@ class SplineBinding {
     if (order != 1 && order != 2) {
       throw invalid_argument("rates: order must be 1 or 2, got " + std::to_string(order));
     }
-    return evaluate(t_in, {3}, [order, world](const SplineSample& s, double* out) {
+    return evaluate(t_in, {3}, [order, world](const Sample& s, double* out) {
       store(out, world ? world_rate(s, order) : (order == 1 ? s.V : s.dV));
     });
   }
