@@ -16,7 +16,7 @@ struct Fixture {
   const Case& c;
   rcubic::NearlyGeodesic<double> ng;
   std::vector<double> times;
-  std::vector<rcubic::CubicSample> ref;
+  std::vector<rcubic::CubicState<double>> ref;
   explicit Fixture(const Case& cs)
       : c(cs),
         ng(cs.data, cs.x0, cs.D),
@@ -50,21 +50,21 @@ void run(benchmark::State& state, Eval eval, Error error) {
 void BM_V1(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.V1(t); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+      [](const auto& ng, double t, const rcubic::CubicState<double>& s) {
         return rcubic::norm(ng.V1(t) - s.V);
       });
 }
 void BM_V2(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.V2(t); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+      [](const auto& ng, double t, const rcubic::CubicState<double>& s) {
         return rcubic::norm(ng.V2(t) - s.V);
       });
 }
 void BM_V2_jet(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.V2_jet(t); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+      [](const auto& ng, double t, const rcubic::CubicState<double>& s) {
         const auto j = ng.V2_jet(t);
         return std::max(
             {rcubic::norm(j[0] - s.V), rcubic::norm(j[1] - s.dV), rcubic::norm(j[2] - s.ddV)});
@@ -73,7 +73,7 @@ void BM_V2_jet(benchmark::State& state) {
 void BM_xhat(benchmark::State& state) {
   run(
       state, [](const auto& ng, double t) { return ng.x(t); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+      [](const auto& ng, double t, const rcubic::CubicState<double>& s) {
         return rcubic::bench::attitude_error(ng.x(t).matrix(), s.x.matrix());
       });
 }
@@ -81,7 +81,7 @@ void BM_xhat_with_angular_velocity(benchmark::State& state) {
   run(
       state,
       [](const auto& ng, double t) { return std::make_pair(ng.x(t), ng.x_angular_velocity(t)); },
-      [](const auto& ng, double t, const rcubic::CubicSample& s) {
+      [](const auto& ng, double t, const rcubic::CubicState<double>& s) {
         return rcubic::bench::attitude_error(ng.x(t).matrix(), s.x.matrix());
       });
 }

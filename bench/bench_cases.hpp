@@ -50,12 +50,12 @@ inline std::vector<double> grid(double t0, double span, int n) {
 }
 
 /// Reference samples at `times` (CVODE Adams, rtol 1e-13, atol 1e-16).
-inline std::vector<CubicSample> reference(const Case& c, const std::vector<double>& times) {
+inline std::vector<CubicState<double>> reference(const Case& c, const std::vector<double>& times) {
   CvodeOptions o;
   o.rtol = 1e-13;
   o.atol = 1e-16;
-  o.max_steps = 1000000;
-  return solve_numeric(c.data, c.x0, times, o).samples;
+  o.max_steps_between_outputs = 1000000;
+  return solve_cvode(c.data, c.x0, times, o).samples;
 }
 
 inline double attitude_error(const Mat3<double>& a, const Mat3<double>& b) {
@@ -66,7 +66,7 @@ inline double attitude_error(const Mat3<double>& a, const Mat3<double>& b) {
 /// max_error_V and max_error_x of a benchmark row, so every row is a (cost, error) point.
 template <class Sample>
 void report_errors(benchmark::State& state, const std::vector<Sample>& got,
-                   const std::vector<CubicSample>& ref) {
+                   const std::vector<CubicState<double>>& ref) {
   double ev = 0, ex = 0;
   for (std::size_t k = 0; k < ref.size(); ++k) {
     ev = std::max(ev, norm(got[k].V - ref[k].V));

@@ -15,7 +15,7 @@ rcubic::CvodeOptions options(int neg_log_rtol, bool bdf) {
   o.rtol = std::pow(10.0, -neg_log_rtol);
   o.atol = o.rtol * 1e-3;
   o.method = bdf ? rcubic::CvodeMethod::bdf : rcubic::CvodeMethod::adams;
-  o.max_steps = 1000000;
+  o.max_steps_between_outputs = 1000000;
   return o;
 }
 
@@ -33,7 +33,7 @@ void BM_cvode_single_time(benchmark::State& state) {
     benchmark::DoNotOptimize(sol.samples.back().x);
     i = (i + 1) & 63;
   }
-  std::vector<rcubic::CubicSample> got;
+  std::vector<rcubic::CubicState<double>> got;
   for (double t : times) {
     const double tt[1] = {t};
     got.push_back(solver.solve(c.data, c.x0, tt).samples.back());

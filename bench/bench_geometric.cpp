@@ -17,10 +17,10 @@ using rcubic::bench::Case;
 void BM_geometric_fixed(benchmark::State& state) {
   const Case& c = rcubic::bench::cases()[static_cast<std::size_t>(state.range(0))];
   state.SetLabel(c.name);
-  rcubic::FixedStepOptions<double> opt;
+  rcubic::GeometricFixedOptions<double> opt;
   opt.steps_per_unit = static_cast<double>(state.range(1));
   const int outputs = static_cast<int>(state.range(2));
-  std::vector<rcubic::GeometricSample<double>> got;
+  std::vector<rcubic::CubicState<double>> got;
   std::vector<double> check;
   if (outputs == 1) {
     const auto times = rcubic::bench::grid(c.data.t0(), rcubic::bench::kShortSpan, 64);
@@ -57,10 +57,10 @@ void BM_hybrid(benchmark::State& state) {
   const Case& c = rcubic::bench::cases()[static_cast<std::size_t>(state.range(0))];
   state.SetLabel(c.name);
   rcubic::HybridOptions<double> opt;
-  opt.tol = std::pow(10.0, -static_cast<double>(state.range(1)));
+  opt.tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
   const int outputs = static_cast<int>(state.range(2));
   std::vector<double> check;
-  std::vector<rcubic::HybridSample<double>> got;
+  std::vector<rcubic::CubicState<double>> got;
   if (outputs == 1) {
     const auto times = rcubic::bench::grid(c.data.t0(), rcubic::bench::kShortSpan, 64);
     std::size_t i = 0;

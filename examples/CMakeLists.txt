@@ -40,16 +40,37 @@ add_custom_target(run-demo
   VERBATIM
   COMMENT "Example 10 demo, the paper's Figures 1-3 and the tumbling-body spline")
 
-# The README's C++ example is compiled and run as a test, so that it cannot rot.
+# Every C++ block of the README (```cpp and ```c++) is a complete program; each is compiled
+# as readme_example_<n> (n counts from 1 in README order) and run by ctest, and
+# check_readme_example.py compares what it prints with independent values (the reference
+# CSVs in tests/data, exact cases), so that the README cannot rot.
 file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
-string(REGEX MATCH "```cpp\n([^`]*)```" _match "${_readme}")
-if(NOT CMAKE_MATCH_1)
-  message(FATAL_ERROR "README.md has no ```cpp example block")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
+# Semicolons would split the CMake list of blocks: hidden while matching, restored below.
+string(REPLACE ";" "@RCUBIC_SEMICOLON@" _readme "${_readme}")
+string(REGEX MATCHALL "```(cpp|c\\+\\+)\n[^`]*```" _blocks "${_readme}")
+list(LENGTH _blocks _block_count)
+if(_block_count EQUAL 0)
+  message(FATAL_ERROR "README.md has no ```cpp or ```c++ block")
 endif()
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp CONTENT "${CMAKE_MATCH_1}" @ONLY)
-add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
-target_link_libraries(readme_example PRIVATE rcubic::rcubic rcubic::cvode rcubic_warnings)
-if(RCUBIC_BUILD_TESTS)
-  add_test(NAME readme_example COMMAND readme_example)
-  set_tests_properties(readme_example PROPERTIES LABELS example PASS_REGULAR_EXPRESSION "t=5 ")
-endif()
+set(_n 0)
+foreach(_block IN LISTS _blocks)
+  math(EXPR _n "${_n} + 1")
+  string(REGEX REPLACE "^```(cpp|c\\+\\+)\n" "" _code "${_block}")
+  string(REGEX REPLACE "```$" "" _code "${_code}")
+  string(REPLACE "@RCUBIC_SEMICOLON@" ";" _code "${_code}")
+  if(NOT _code MATCHES "int main\\(")
+    message(FATAL_ERROR "README.md: C++ block ${_n} is not a complete program (no main)")
+  endif()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example_${_n}.cpp CONTENT "${_code}"
+       @ONLY)
+  add_executable(readme_example_${_n} ${CMAKE_CURRENT_BINARY_DIR}/readme_example_${_n}.cpp)
+  target_link_libraries(readme_example_${_n} PRIVATE rcubic::rcubic rcubic::cvode rcubic_warnings)
+  if(RCUBIC_BUILD_TESTS)
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    add_test(NAME readme_example_${_n}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.py
+              $<TARGET_FILE:readme_example_${_n}> ${PROJECT_SOURCE_DIR}/tests/data)
+    set_tests_properties(readme_example_${_n} PROPERTIES LABELS example)
+  endif()
+endforeach()

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     std::vector<double> times;
     for (int i = 0; i <= 1000; ++i)
       times.push_back(i / 100.0);
-    const auto sol = rcubic::solve_numeric(example10, rcubic::SO3<double>(), times, opts);
+    const auto sol = rcubic::solve_cvode(example10, rcubic::SO3<double>(), times, opts);
 
     std::printf("Example 10 (delta = %.2f): second rows of x(t), CVODE Adams rtol 1e-12\n", delta);
     std::printf("%4s %21s %21s %21s\n", "t", "x21", "x22", "x23");

@@ -57,7 +57,7 @@ void example9(const std::string& path, double T) {
   std::vector<double> times;
   for (int i = 0; i <= 1000; ++i)
     times.push_back(T * i / 1000.0);
-  const auto sol = rcubic::solve_numeric(lq, rcubic::SO3<double>(), times, tight());
+  const auto sol = rcubic::solve_cvode(lq, rcubic::SO3<double>(), times, tight());
   File out(path);
   std::fprintf(out.get(), "# t,V(3),V1hat(3),V2hat(3),taylor2(3)\n");
   double e1 = 0, e2 = 0, et = 0;
@@ -87,7 +87,7 @@ void example10(const std::string& path) {
   std::vector<double> times;
   for (int i = 0; i <= 1000; ++i)
     times.push_back(i / 100.0);
-  const auto sol = rcubic::solve_numeric(lq, rcubic::SO3<double>(), times, tight());
+  const auto sol = rcubic::solve_cvode(lq, rcubic::SO3<double>(), times, tight());
   File out(path);
   std::fprintf(out.get(), "# t,x row 2 (3),xhat row 2 (3)\n");
   std::printf("Example 10 (delta = 0.05): ||x - x^||_F at t =");

@@ -127,12 +127,12 @@ TEST_CASE("concurrency: shared LieQuadratic and SO3 with the pure solvers from 8
 
 #ifdef RCUBIC_WITH_CVODE
 // A CvodeSolver is NOT shareable (mutable SUNDIALS state); separate solvers, each with its own
-// SUNContext, are independent: solve_numeric builds one per call.
+// SUNContext, are independent: solve_cvode builds one per call.
 TEST_CASE("concurrency: separate CVODE integrations on 8 threads", "[concurrency]") {
   const std::vector<double> ts = times(0.5, 21);
   check_shared([&] {
     std::vector<double> out;
-    const auto sol = rcubic::solve_numeric(kExample10, rcubic::SO3<double>(), ts);
+    const auto sol = rcubic::solve_cvode(kExample10, rcubic::SO3<double>(), ts);
     for (const auto& s : sol.samples) {
       append(out, s.x);
       append(out, s.V);

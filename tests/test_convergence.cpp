@@ -50,7 +50,7 @@ Errors errors(const Family& f, double delta) {
   rcubic::CvodeOptions o;
   o.rtol = 1e-12;
   o.atol = 1e-15;
-  const auto sol = rcubic::solve_numeric(lq, f.x0, times, o);
+  const auto sol = rcubic::solve_cvode(lq, f.x0, times, o);
   Errors e;
   for (const auto& s : sol.samples) {
     e.v1 = std::max(e.v1, rcubic::norm(s.V - ng.V1(s.t)));
@@ -105,7 +105,7 @@ TEST_CASE("error_estimate tracks the true error within a factor of 10", "[approx
       rcubic::CvodeOptions o;
       o.rtol = 1e-12;
       o.atol = 1e-15;
-      const auto sol = rcubic::solve_numeric(lq, f.x0, times, o);
+      const auto sol = rcubic::solve_cvode(lq, f.x0, times, o);
       for (const auto& s : sol.samples) {
         const auto est = ng.error_estimate(s.t);
         const double true_v1 = rcubic::norm(s.V - ng.V1(s.t));

@@ -1,9 +1,11 @@
 // The CVODE integrator against exact solutions, independent reference data, and invariants.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <rcubic/cvode.hpp>
+#include <string>
 #include <vector>
 
 #include "support/reference_data.hpp"
@@ -48,7 +50,7 @@ double max_abs_diff(const Mat3<double>& a, const Mat3<double>& b) {
 
 TEST_CASE("invariants are conserved on Example 9 over 0 <= t <= 25 at rtol 1e-12", "[cvode]") {
   const auto method = GENERATE(CvodeMethod::adams, CvodeMethod::bdf);
-  const auto sol = rcubic::solve_numeric(kExample9, SO3<double>(), grid(0, 25, 250), tight(method));
+  const auto sol = rcubic::solve_cvode(kExample9, SO3<double>(), grid(0, 25, 250), tight(method));
   const double c0 = kExample9.c();
   const double e0 = kExample9.energy_invariant();
   const V3 C = kExample9.C();
@@ -91,7 +93,7 @@ TEST_CASE("Examples 9 and 10 match the independent scipy reference to 1e-9", "[c
     std::vector<double> times;
     for (const auto& r : ref)
       times.push_back(r.t);
-    const auto sol = rcubic::solve_numeric(*c.lq, SO3<double>(), times, tight(method));
+    const auto sol = rcubic::solve_cvode(*c.lq, SO3<double>(), times, tight(method));
     double worst_v = 0, worst_x = 0;
     for (std::size_t i = 0; i < ref.size(); ++i) {
       const auto& s = sol.samples[i];
@@ -106,14 +108,15 @@ TEST_CASE("Examples 9 and 10 match the independent scipy reference to 1e-9", "[c
 }
 
 TEST_CASE("a cubically reparameterised geodesic is reproduced exactly", "[cvode][exact]") {
-  // V(t) = q(t) a with q quadratic: x(t) = x(t0) exp((Q(t) - Q(t0)) hat(a)), Q' = q (NOTES.md).
+  // V(t) = q(t) a with q quadratic: x(t) = x(t0) exp((Q(t) - Q(t0)) hat(a)), Q' = q
+  // (docs/conventions.md, "Exact special cases").
   const double t0 = 1.5;
   const V3 a = V3{0.48, -0.6, 0.64};           // unit
   const double q0 = 0.8, q1 = -0.3, q2 = 0.1;  // q(t) = q0 + q1 (t - t0) + q2 (t - t0)^2
   const LieQuadratic<double> lq(t0, q0 * a, q1 * a, (2 * q2) * a);
   const SO3<double> x0 = SO3<double>::exp(V3{0.3, 0.2, -1.0});
   const auto times = grid(t0, t0 + 10, 40);
-  const auto sol = rcubic::solve_numeric(lq, x0, times, tight());
+  const auto sol = rcubic::solve_cvode(lq, x0, times, tight());
   double worst = 0;
   for (const auto& s : sol.samples) {
     const double tau = s.t - t0;
@@ -136,7 +139,7 @@ TEST_CASE("Corollary 1: exp(tA) exp(tB) with A orthogonal to B is reproduced", "
   const LieQuadratic<double> lq(0.0, A + B, rcubic::cross(A, B),
                                 rcubic::cross(B, rcubic::cross(B, A)));
   const SO3<double> x0 = SO3<double>::exp(V3{-0.5, 1.0, 0.25});
-  const auto sol = rcubic::solve_numeric(lq, x0, grid(0, 10, 50), tight());
+  const auto sol = rcubic::solve_cvode(lq, x0, grid(0, 10, 50), tight());
   double worst = 0;
   for (const auto& s : sol.samples) {
     const SO3<double> exact = x0 * SO3<double>::exp(s.t * A) * SO3<double>::exp(s.t * B);
@@ -166,21 +169,21 @@ TEST_CASE("a solver object can be reused and gives the same answer", "[cvode]") 
 
 TEST_CASE("bad input throws the documented types", "[cvode][errors]") {
   const SO3<double> I;
-  CHECK_THROWS_AS(rcubic::solve_numeric(kExample9, I, std::vector<double>{}),
+  CHECK_THROWS_AS(rcubic::solve_cvode(kExample9, I, std::vector<double>{}),
                   rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::solve_numeric(kExample9, I, std::vector<double>{1, 2, 2}),
+  CHECK_THROWS_AS(rcubic::solve_cvode(kExample9, I, std::vector<double>{1, 2, 2}),
                   rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::solve_numeric(kExample9, I, std::vector<double>{1, 3, 2}),
+  CHECK_THROWS_AS(rcubic::solve_cvode(kExample9, I, std::vector<double>{1, 3, 2}),
                   rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::solve_numeric(kExample9, I, std::vector<double>{-1, 2}),
+  CHECK_THROWS_AS(rcubic::solve_cvode(kExample9, I, std::vector<double>{-1, 2}),
                   rcubic::invalid_argument);
   CHECK_THROWS_AS(
-      rcubic::solve_numeric(kExample9, I,
-                            std::vector<double>{1, std::numeric_limits<double>::quiet_NaN()}),
+      rcubic::solve_cvode(kExample9, I,
+                          std::vector<double>{1, std::numeric_limits<double>::quiet_NaN()}),
       rcubic::invalid_argument);
   CHECK_THROWS_AS(
-      rcubic::solve_numeric(kExample9, I,
-                            std::vector<double>{1, std::numeric_limits<double>::infinity()}),
+      rcubic::solve_cvode(kExample9, I,
+                          std::vector<double>{1, std::numeric_limits<double>::infinity()}),
       rcubic::invalid_argument);
   CvodeOptions bad;
   bad.rtol = 0;
@@ -192,7 +195,7 @@ TEST_CASE("bad input throws the documented types", "[cvode][errors]") {
   bad.rtol = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(rcubic::CvodeSolver(bad), rcubic::invalid_argument);
   bad = CvodeOptions{};
-  bad.max_steps = 0;
+  bad.max_steps_between_outputs = 0;
   CHECK_THROWS_AS(rcubic::CvodeSolver(bad), rcubic::invalid_argument);
   // A non-rotation x0 cannot even be formed: the solver only accepts SO3.
   CHECK_THROWS_AS(SO3<double>::from_matrix(Mat3<double>{{1, 0, 0, 0, 1, 0, 0, 0, -1}}),
@@ -204,9 +207,9 @@ TEST_CASE("bad input throws the documented types", "[cvode][errors]") {
 
 TEST_CASE("CVODE failure becomes rcubic::solver_error with flag name and time", "[cvode][errors]") {
   CvodeOptions few = tight();
-  few.max_steps = 5;
+  few.max_steps_between_outputs = 5;
   try {
-    (void)rcubic::solve_numeric(kExample9, SO3<double>(), std::vector<double>{25.0}, few);
+    (void)rcubic::solve_cvode(kExample9, SO3<double>(), std::vector<double>{25.0}, few);
     FAIL("expected rcubic::solver_error");
   } catch (const rcubic::solver_error& e) {
     CHECK(e.flag_name() == "CV_TOO_MUCH_WORK");
@@ -217,7 +220,7 @@ TEST_CASE("CVODE failure becomes rcubic::solver_error with flag name and time", 
   }
   // Fast but representable data: CVODE runs out of steps, and says so.
   const LieQuadratic<double> fast(0.0, V3{1e6, 1e6, 0}, V3{0, 1e6, 1e6}, V3{1e6, 0, 1e6});
-  CHECK_THROWS_AS(rcubic::solve_numeric(fast, SO3<double>(), std::vector<double>{1.0}),
+  CHECK_THROWS_AS(rcubic::solve_cvode(fast, SO3<double>(), std::vector<double>{1.0}),
                   rcubic::solver_error);
 }
 
@@ -226,6 +229,53 @@ TEST_CASE("data whose squares overflow is rejected before CVODE sees it", "[cvod
   // norms overflow); rcubic refuses such data instead.
   const LieQuadratic<double> huge(0.0, V3{1e150, 1e150, 0}, V3{0, 1e150, 1e150},
                                   V3{1e150, 0, 1e150});
-  CHECK_THROWS_AS(rcubic::solve_numeric(huge, SO3<double>(), std::vector<double>{1.0}),
+  CHECK_THROWS_AS(rcubic::solve_cvode(huge, SO3<double>(), std::vector<double>{1.0}),
                   rcubic::invalid_argument);
+}
+
+TEST_CASE("drift holds one orthonormality error per sample and max_drift is their maximum",
+          "[cvode]") {
+  const auto sol = rcubic::solve_cvode(kExample9, SO3<double>(), grid(0, 25, 50), tight());
+  REQUIRE(sol.drift.size() == sol.samples.size());
+  double worst = 0;
+  for (double d : sol.drift) {
+    CHECK(d >= 0.0);
+    worst = std::max(worst, d);
+  }
+  CHECK(worst == sol.max_drift);
+  CHECK(sol.drift.front() == 0.0);  // t = 0 returns x(t0) = I unchanged
+  CHECK(sol.max_drift > 0.0);       // CVODE does not keep x on SO(3)
+}
+
+TEST_CASE("the deprecated solve_numeric is solve_cvode", "[cvode]") {
+  const std::vector<double> times{1.0, 5.0};
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#endif
+  const auto old_name = rcubic::solve_numeric(kExample10, SO3<double>(), times, tight());
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+  const auto new_name = rcubic::solve_cvode(kExample10, SO3<double>(), times, tight());
+  REQUIRE(old_name.samples.size() == new_name.samples.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    CHECK(old_name.samples[i].x.matrix() == new_name.samples[i].x.matrix());
+    CHECK(old_name.samples[i].V == new_name.samples[i].V);
+  }
+}
+
+TEST_CASE("error messages print tolerances with 17 significant digits", "[cvode][errors]") {
+  CvodeOptions bad;
+  bad.rtol = -1e-9;  // std::to_string would print "-0.000000"
+  try {
+    rcubic::CvodeSolver solver(bad);
+    FAIL("expected rcubic::invalid_argument");
+  } catch (const rcubic::invalid_argument& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find("CvodeOptions::rtol") != std::string::npos);
+    CHECK(what.find("e-09") != std::string::npos);
+    CHECK(what.find("0.000000") == std::string::npos);
+  }
 }

@@ -16,8 +16,8 @@
 #include <rcubic/cvode.hpp>
 #endif
 
-using rcubic::AdaptiveOptions;
-using rcubic::FixedStepOptions;
+using rcubic::GeometricAdaptiveOptions;
+using rcubic::GeometricFixedOptions;
 using rcubic::GeometricSolution;
 using rcubic::LieQuadratic;
 using rcubic::Mat3;
@@ -109,7 +109,8 @@ struct Corollary1 {
   }
 };
 
-/// V(t) = q(t) a with q quadratic: x(t) = x(t0) exp((Q(t) - Q(t0)) hat(a)), Q' = q (NOTES.md).
+/// V(t) = q(t) a with q quadratic: x(t) = x(t0) exp((Q(t) - Q(t0)) hat(a)), Q' = q
+/// (docs/conventions.md, "Exact special cases").
 template <class S>
 struct Geodesic {
   S t0 = S(1.5);
@@ -136,14 +137,14 @@ struct Geodesic {
 };
 
 template <class S>
-FixedStepOptions<S> per_unit(S n) {
-  FixedStepOptions<S> o;
+GeometricFixedOptions<S> per_unit(S n) {
+  GeometricFixedOptions<S> o;
   o.steps_per_unit = n;
   return o;
 }
 
-AdaptiveOptions<double> tolerance(double rtol, double atol) {
-  AdaptiveOptions<double> o;
+GeometricAdaptiveOptions<double> tolerance(double rtol, double atol) {
+  GeometricAdaptiveOptions<double> o;
   o.rtol = rtol;
   o.atol = atol;
   return o;
@@ -184,7 +185,7 @@ TEST_CASE("observed order 4 in x and in V on Example 9 against CVODE", "[geometr
   rcubic::CvodeOptions tight;
   tight.rtol = 1e-12;
   tight.atol = 1e-15;
-  const auto ref = rcubic::solve_numeric(kExample9, SO3<double>(), times, tight);
+  const auto ref = rcubic::solve_cvode(kExample9, SO3<double>(), times, tight);
   std::vector<double> h, ex, ev;
   for (double n : {4.0, 8.0, 16.0, 32.0}) {  // errors 1e-4 .. 1e-8, far above CVODE's ~1e-11
     const auto sol = rcubic::solve_geometric_fixed(kExample9, SO3<double>(), times, per_unit(n));
@@ -253,7 +254,7 @@ TEST_CASE("Examples 9 and 10 match CVODE and the scipy reference to 1e-9",
     rcubic::CvodeOptions tight;
     tight.rtol = 1e-12;
     tight.atol = 1e-15;
-    const auto cvode = rcubic::solve_numeric(*c.lq, SO3<double>(), times, tight);
+    const auto cvode = rcubic::solve_cvode(*c.lq, SO3<double>(), times, tight);
 #endif
     const auto fixed = rcubic::solve_geometric_fixed(*c.lq, SO3<double>(), times, per_unit(100.0));
     const auto adaptive =
@@ -333,7 +334,7 @@ TEMPLATE_TEST_CASE("the adaptive driver meets its default tolerance on Corollary
                    "[geometric][adaptive]", float, double, long double) {
   using S = TestType;
   const Corollary1<S> c;
-  const AdaptiveOptions<S> o;
+  const GeometricAdaptiveOptions<S> o;
   const auto sol = rcubic::solve_geometric_adaptive(c.lq, c.x0, grid(S(0), S(10), 50), o);
   const auto [ex, ev] = c.errors(sol);
   INFO("rtol = " << static_cast<double>(o.rtol) << ", " << sol.stats.steps
@@ -377,7 +378,7 @@ TEST_CASE("the adaptive driver honours a ladder of tolerances on Example 9 (vs C
   rcubic::CvodeOptions tight;
   tight.rtol = 1e-12;
   tight.atol = 1e-15;
-  const auto ref = rcubic::solve_numeric(kExample9, SO3<double>(), times, tight);
+  const auto ref = rcubic::solve_cvode(kExample9, SO3<double>(), times, tight);
   for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {  // CVODE's own error is ~1e-11
     const auto sol = rcubic::solve_geometric_adaptive(kExample9, SO3<double>(), times,
                                                       tolerance(tol, tol / 1000));
@@ -444,10 +445,10 @@ TEST_CASE("bad input throws rcubic::invalid_argument naming the argument", "[geo
     }
     return "(no rcubic::invalid_argument thrown)";
   };
-  const auto fixed = [&](std::vector<double> t, FixedStepOptions<double> o = {}) {
+  const auto fixed = [&](std::vector<double> t, GeometricFixedOptions<double> o = {}) {
     return [&I, t, o] { (void)rcubic::solve_geometric_fixed(kExample9, I, t, o); };
   };
-  const auto adaptive = [&](std::vector<double> t, AdaptiveOptions<double> o = {}) {
+  const auto adaptive = [&](std::vector<double> t, GeometricAdaptiveOptions<double> o = {}) {
     return [&I, t, o] { (void)rcubic::solve_geometric_adaptive(kExample9, I, t, o); };
   };
   const LieQuadratic<double> later(2.0, kExample9.V0(), kExample9.dV0(), kExample9.ddV0());
@@ -466,8 +467,8 @@ TEST_CASE("bad input throws rcubic::invalid_argument naming the argument", "[geo
     INFO("steps_per_unit = " << n);
     CHECK(message_of(fixed({1}, per_unit(n))).find("steps_per_unit") != std::string::npos);
   }
-  FixedStepOptions<double> no_steps;
-  no_steps.max_steps = 0;
+  GeometricFixedOptions<double> no_steps;
+  no_steps.max_steps_between_outputs = 0;
   CHECK(message_of(fixed({1}, no_steps)).find("max_steps") != std::string::npos);
 
   for (double r : {0.0, -1e-8, nan, inf, 1e-17}) {  // 1e-17 is below double's epsilon
@@ -478,11 +479,11 @@ TEST_CASE("bad input throws rcubic::invalid_argument naming the argument", "[geo
     INFO("atol = " << a);
     CHECK(message_of(adaptive({1}, tolerance(1e-8, a))).find("atol") != std::string::npos);
   }
-  AdaptiveOptions<double> o;
-  o.max_steps = -3;
-  CHECK(message_of(adaptive({1}, o)).find("max_steps") != std::string::npos);
+  GeometricAdaptiveOptions<double> o;
+  o.max_attempts_between_outputs = -3;
+  CHECK(message_of(adaptive({1}, o)).find("max_attempts_between_outputs") != std::string::npos);
   for (double h : {-0.1, nan, inf}) {
-    o = AdaptiveOptions<double>{};
+    o = GeometricAdaptiveOptions<double>{};
     o.initial_step = h;
     CHECK(message_of(adaptive({1}, o)).find("initial_step") != std::string::npos);
   }
@@ -508,8 +509,8 @@ TEST_CASE("integration failures throw rcubic::integration_error with the reason"
   });
   CHECK(why == rcubic::IntegrationFailure::too_many_steps);
   CHECK(t == 0.0);
-  AdaptiveOptions<double> few;
-  few.max_steps = 5;
+  GeometricAdaptiveOptions<double> few;
+  few.max_attempts_between_outputs = 5;
   std::tie(why, t) = failure_of(
       [&] { (void)rcubic::solve_geometric_adaptive(kExample9, I, std::vector<double>{25}, few); });
   CHECK(why == rcubic::IntegrationFailure::too_many_steps);

@@ -2,10 +2,13 @@
 // over [0, 25] and on the Example 10 delta ladder, and does use the closed forms.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <rcubic/cvode.hpp>
 #include <rcubic/hybrid.hpp>
 #include <vector>
+
+#include "support/cubic_checks.hpp"
 
 using rcubic::LieQuadratic;
 using rcubic::SO3;
@@ -22,14 +25,9 @@ Worst compare(const LieQuadratic<double>& lq, const SO3<double>& x0,
   rcubic::CvodeOptions o;
   o.rtol = 1e-12;
   o.atol = 1e-15;
-  const auto ref = rcubic::solve_numeric(lq, x0, times, o);
-  Worst w;
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    w.x = std::max(w.x,
-                   rcubic::frobenius_norm(got.samples[i].x.matrix() - ref.samples[i].x.matrix()));
-    w.V = std::max(w.V, rcubic::norm(got.samples[i].V - ref.samples[i].V));
-  }
-  return w;
+  const auto ref = rcubic::solve_cvode(lq, x0, times, o);
+  const auto d = rcubic::test::max_distance(got.samples, ref.samples);
+  return Worst{d.x, d.V};
 }
 
 std::vector<double> grid(double a, double b, int n) {
@@ -47,7 +45,7 @@ TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated tolerance", "[hybrid
   const auto times = grid(0, 25, 250);
   for (double tol : {1e-4, 1e-6, 1e-8}) {
     rcubic::HybridOptions<double> opt;
-    opt.tol = tol;
+    opt.tolerance = tol;
     const auto sol = rcubic::solve_hybrid(ex9, SO3<double>(), times, opt);
     const Worst w = compare(ex9, SO3<double>(), times, sol);
     INFO("tol " << tol << ": max attitude error " << w.x << ", max velocity error " << w.V
@@ -68,7 +66,7 @@ TEST_CASE("hybrid: the Example 10 delta ladder within the stated tolerance", "[h
     const SO3<double> x0 = SO3<double>::exp(V3{0.3, -0.2, 0.5});
     for (double tol : {1e-5, 1e-7}) {
       rcubic::HybridOptions<double> opt;
-      opt.tol = tol;
+      opt.tolerance = tol;
       const auto sol = rcubic::solve_hybrid(lq, x0, times, opt);
       const Worst w = compare(lq, x0, times, sol);
       INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity "
@@ -83,9 +81,9 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
   const LieQuadratic<double> lq(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125});
   const std::vector<double> t{0.5, 1.0};
   rcubic::HybridOptions<double> bad;
-  bad.tol = 0;
+  bad.tolerance = 0;
   CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
-  bad.tol = 1e-20;  // below 1000 eps
+  bad.tolerance = 1e-20;  // below 1000 eps
   CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
   bad = {};
   bad.max_window = -1;
@@ -98,4 +96,70 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
   CHECK(sol.stats.integrator_answers > 0);
   const Worst w = compare(nb, SO3<double>(), grid(0, 2, 10), sol);
   CHECK(w.x <= 1e-6);
+}
+
+TEST_CASE("hybrid: closed_form says which samples came from the closed forms", "[hybrid]") {
+  const LieQuadratic<double> ex9(0.0, V3{1.005, 0.006, -0.01}, V3{-0.005, -0.00449, 0},
+                                 V3{0.001, -0.005, 0.005});
+  const auto sol = rcubic::solve_hybrid(ex9, SO3<double>(), grid(0, 25, 250));
+  REQUIRE(sol.closed_form.size() == sol.samples.size());
+  const auto closed = std::count(sol.closed_form.begin(), sol.closed_form.end(), true);
+  CHECK(closed == sol.stats.closed_form_answers);
+  CHECK(static_cast<long>(sol.samples.size()) - closed == sol.stats.integrator_answers);
+  CHECK(closed > 0);
+  CHECK(closed < static_cast<long>(sol.samples.size()));
+}
+
+// One generic check (tests/support/cubic_checks.hpp, written against rcubic::EvaluatedCubic)
+// applied to every solver's samples: V'' - V' x V is the constant C of eq. (2), V''' = V'' x V
+// (eq. 3), |V''|^2 and <V, C> - |V'|^2 / 2 are constant, x is on SO(3); and every solver agrees
+// with CVODE at rtol 1e-12.
+TEST_CASE("every solver's samples keep the invariants of eqs. 2 and 3 on Example 9",
+          "[hybrid][cvode][geometric]") {
+  const LieQuadratic<double> ex9(0.0, V3{1.005, 0.006, -0.01}, V3{-0.005, -0.00449, 0},
+                                 V3{0.001, -0.005, 0.005});
+  const auto times = grid(0, 25, 100);
+  rcubic::CvodeOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-15;
+  const auto cvode = rcubic::solve_cvode(ex9, SO3<double>(), times, tight);
+  const auto fixed = rcubic::solve_geometric_fixed(ex9, SO3<double>(), times);
+  rcubic::GeometricAdaptiveOptions<double> adaptive_options;
+  adaptive_options.rtol = 1e-11;
+  adaptive_options.atol = 1e-14;
+  const auto adaptive =
+      rcubic::solve_geometric_adaptive(ex9, SO3<double>(), times, adaptive_options);
+  rcubic::HybridOptions<double> hybrid_options;
+  hybrid_options.tolerance = 1e-6;
+  const auto hybrid = rcubic::solve_hybrid(ex9, SO3<double>(), times, hybrid_options);
+
+  const auto check = [&](const char* name, const auto& samples, long closed_form_answers,
+                         double invariant_tol, double distance_tol) {
+    const auto w = rcubic::test::invariant_errors(ex9, samples);
+    const auto d = rcubic::test::max_distance(samples, cvode.samples);
+    INFO(name << " (closed-form answers " << closed_form_answers << "): C " << w.C << ", eq. (3) "
+              << w.third << ", c " << w.c << ", energy " << w.energy << ", orthonormality "
+              << w.orthonormality << "; from CVODE: x " << d.x << ", V " << d.V << ", V' " << d.dV
+              << ", V'' " << d.ddV << ", V''' " << d.dddV);
+    CHECK(w.C <= invariant_tol);
+    CHECK(w.third <= 1e-13);  // V''' is eq. (3) of the sample's own V and V''
+    CHECK(w.c <= invariant_tol);
+    CHECK(w.energy <= invariant_tol);
+    CHECK(w.orthonormality <= 1e-13);
+    CHECK(d.x <= distance_tol);
+    CHECK(d.V <= distance_tol);
+    CHECK(d.dV <= distance_tol);
+    CHECK(d.ddV <= distance_tol);
+    CHECK(d.dddV <= distance_tol);
+  };
+  // CVODE and RKMK4 integrate eq. (3) itself and keep the invariants to 1e-9 (as in test_cvode).
+  // The hybrid's closed-form answers are V^2 and its derivatives: within the tolerance in V
+  // (and, as checked here, in V' and V''), so C = V'' - V' x V is within about the tolerance,
+  // relative to |C|: tolerance / |C| = 1e-6 / 7.1e-3.
+  check("CVODE", cvode.samples, 0, 1e-9, 1e-14);
+  check("geometric fixed", fixed.samples, 0, 1e-9, 1e-9);
+  check("geometric adaptive", adaptive.samples, 0, 1e-9, 1e-9);
+  REQUIRE(hybrid.stats.closed_form_answers > 0);
+  check("hybrid", hybrid.samples, hybrid.stats.closed_form_answers,
+        hybrid_options.tolerance / rcubic::norm(ex9.C()), hybrid_options.tolerance);
 }

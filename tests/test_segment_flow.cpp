@@ -77,7 +77,7 @@ TEST_CASE("the Taylor flow and its dense output agree with CVODE", "[segment_flo
       std::vector<double> times;
       for (int i = 1; i <= 20; ++i)
         times.push_back(t0 + h * i / 20.0);
-      const auto ref = rcubic::solve_numeric(lq, x0, times, tight());
+      const auto ref = rcubic::solve_cvode(lq, x0, times, tight());
       const auto& e = ref.samples.back();
       const double sc = scale(e.V, e.dV);
       worst_x = std::max(worst_x, dist(rcubic::detail::rotation_of(f.end.q), e.x));

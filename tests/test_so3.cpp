@@ -6,6 +6,7 @@
 #include <limits>
 #include <rcubic/eigen.hpp>
 #include <rcubic/so3.hpp>
+#include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
@@ -246,4 +247,27 @@ TEST_CASE("Eigen interop round trips", "[so3][eigen]") {
   Eigen::Matrix3d bad = m;
   bad(2, 2) = -bad(2, 2);
   CHECK_THROWS_AS(rcubic::so3_from_eigen(bad), rcubic::not_a_rotation);
+}
+
+TEST_CASE("rejection messages print small tolerances in full", "[so3][errors]") {
+  // With std::to_string a tolerance of 1e-9 read "0.000000" and |q| = 1.00000001 read "1.000000".
+  const auto message_of = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const rcubic::not_a_rotation& e) {
+      return e.what();
+    }
+    return "(no rcubic::not_a_rotation thrown)";
+  };
+  const std::string q =
+      message_of([] { (void)SO3<double>::from_quaternion(1.00000001, 0, 0, 0, 1e-9); });
+  INFO(q);
+  CHECK(q.find("tolerance = 1.0000000000000001e-09") != std::string::npos);
+  CHECK(q.find("|q| = 1.0000000") != std::string::npos);  // more than 6 decimals
+  const std::string m = message_of([] {
+    (void)SO3<double>::from_matrix(rcubic::Mat3<double>{{1, 0, 0, 0, 1, 0, 0, 0, 1 + 1e-8}}, 1e-9);
+  });
+  INFO(m);
+  CHECK(m.find("tolerance = 1.0000000000000001e-09") != std::string::npos);
+  CHECK(m.find("e-08 > tolerance") != std::string::npos);  // ||R^T R - I||_F = 2e-8
 }

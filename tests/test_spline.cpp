@@ -59,7 +59,7 @@ rcubic::CvodeSolution cvode_segment(const CubicSpline& s, std::size_t i, int m) 
   for (int j = 1; j <= m; ++j)
     times.push_back(a + (b - a) * j / (m + 1));
   times.push_back(b);
-  return rcubic::solve_numeric(lq, s.keyframe(i), times, tight());
+  return rcubic::solve_cvode(lq, s.keyframe(i), times, tight());
 }
 
 /// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n, independent of the library).
@@ -399,7 +399,7 @@ TEST_CASE("a 2-keyframe clamped spline is the Hermite segment and CVODE confirms
           std::max({eval_diff, dist(p.x, q.x), rcubic::norm(p.V - q.V), rcubic::norm(p.dV - q.dV)});
     }
     const double tt[1] = {t1};
-    const auto e = rcubic::solve_numeric(a, x0, tt, tight()).samples.back();
+    const auto e = rcubic::solve_cvode(a, x0, tt, tight()).samples.back();
     INFO("trial " << trial << ": Hermite " << hseg.iterations() << " iterations (residual "
                   << hseg.residual() << "), spline " << s.iterations() << "; knot data differ by "
                   << data_diff << ", evaluations by " << eval_diff << "; CVODE end |x - x1| "
@@ -497,7 +497,7 @@ TEST_CASE("J agrees with a quadrature of CVODE's V' from the knot data", "[splin
     for (double x : g.x)
       times.push_back(a + 0.5 * h * (1 + x));
     std::sort(times.begin(), times.end());
-    const auto sol = rcubic::solve_numeric(s.segment_data(i), s.keyframe(i), times, tight());
+    const auto sol = rcubic::solve_cvode(s.segment_data(i), s.keyframe(i), times, tight());
     std::vector<double> w = g.w;  // the nodes are symmetric, so sorting keeps the weights
     for (std::size_t j = 0; j < times.size(); ++j)
       J += 0.5 * h * w[j] * rcubic::squared_norm(sol.samples[j].dV);

@@ -57,10 +57,10 @@ TEST_CASE("Lemma 1 with the exact V reproduces the integrated x", "[theorem4][le
         times.push_back(t0 + (p + 0.5) * h + 0.5 * h * x);
       times.push_back(t0 + (p + 1) * h);
     }
-    const auto sol = rcubic::solve_numeric(dset.lq, dset.x0, times, tight());
+    const auto sol = rcubic::solve_cvode(dset.lq, dset.x0, times, tight());
     const double c = dset.lq.c();
     const V3 C = dset.lq.C();
-    const auto y_at = [&](const rcubic::CubicSample& s, double phi) {
+    const auto y_at = [&](const rcubic::CubicState<double>& s, double phi) {
       const auto f = rcubic::frame(s.ddV, s.dddV);
       return rcubic::rotation_R(std::cos(phi), std::sin(phi)) * f.matrix();
     };
@@ -96,7 +96,7 @@ TEST_CASE("x^ starts at x(t0) and is a rotation and matches NOTES.md on Example 
   CHECK(frobenius_distance(ng.x(2.5).matrix(), (x0 * ni.x(2.5)).matrix()) <= 1e-14);
   // NOTES.md: Frobenius errors about 3e-3 at t = 1, 4e-2 at t = 4, 0.24 at t = 6 (delta 0.05).
   const std::vector<double> times{1.0, 4.0, 6.0};
-  const auto sol = rcubic::solve_numeric(kExample10, SO3<double>(), times, tight());
+  const auto sol = rcubic::solve_cvode(kExample10, SO3<double>(), times, tight());
   const double expected[3] = {2.70e-3, 3.69e-2, 2.40e-1};  // helper's independent mpmath values
   for (std::size_t i = 0; i < 3; ++i) {
     const double err = frobenius_distance(ni.x(times[i]).matrix(), sol.samples[i].x.matrix());

@@ -11,13 +11,13 @@ int main() {
   for (auto method : {rcubic::CvodeMethod::adams, rcubic::CvodeMethod::bdf}) {
     rcubic::CvodeOptions opts;
     opts.method = method;
-    const auto sol = rcubic::solve_numeric(example9, rcubic::SO3<double>(), times, opts);
+    const auto sol = rcubic::solve_cvode(example9, rcubic::SO3<double>(), times, opts);
     if (sol.samples.size() != times.size() || !(sol.max_drift < 1e-6)) return 1;
   }
   rcubic::CvodeOptions few;
-  few.max_steps = 3;
+  few.max_steps_between_outputs = 3;
   try {
-    (void)rcubic::solve_numeric(example9, rcubic::SO3<double>(), times, few);
+    (void)rcubic::solve_cvode(example9, rcubic::SO3<double>(), times, few);
     return 1;
   } catch (const rcubic::solver_error&) {
     return 0;  // the failure path must free everything too

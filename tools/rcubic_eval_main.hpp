@@ -21,9 +21,10 @@ namespace rcubic::eval_tool {
 /// Work bounds. The defaults are the tool's (and the library's) own; the fuzzer lowers them so
 /// that one input cannot take seconds. Exceeding one is reported like any other bad input.
 struct Limits {
-  std::size_t max_times = rcubic::cli::kMaxTimes;                   ///< output times
-  long max_geometric_steps = FixedStepOptions<double>{}.max_steps;  ///< per interval
-  long max_cvode_steps = CvodeOptions{}.max_steps;                  ///< per output time
+  std::size_t max_times = rcubic::cli::kMaxTimes;  ///< output times
+  long max_geometric_steps =
+      GeometricFixedOptions<double>{}.max_steps_between_outputs;    ///< per interval
+  long max_cvode_steps = CvodeOptions{}.max_steps_between_outputs;  ///< per output time
 };
 
 inline constexpr const char* kUsage =
@@ -90,7 +91,7 @@ inline void append_row(std::string& out, double t, const rcubic::Vec3<double>& V
 inline rcubic::CvodeOptions cvode_options(const std::map<std::string, std::string>& opts,
                                           long max_steps) {
   rcubic::CvodeOptions copts;
-  copts.max_steps = max_steps;
+  copts.max_steps_between_outputs = max_steps;
   if (opts.count("--rtol") != 0) {
     copts.rtol = rcubic::cli::parse_number(opts.at("--rtol"), "--rtol");
   }
@@ -176,12 +177,12 @@ inline int run(int argc, const char* const* argv, std::string& out, const Limits
   out.reserve(out.size() + times.size() * 19 * 25);
   if (method == "numeric") {
     const auto sol =
-        rcubic::solve_numeric(lq, x0, times, cvode_options(opts, limits.max_cvode_steps));
+        rcubic::solve_cvode(lq, x0, times, cvode_options(opts, limits.max_cvode_steps));
     for (const auto& s : sol.samples)
       append_row(out, s.t, s.V, s.dV, s.ddV, s.x.matrix());
   } else if (method == "geometric") {
-    rcubic::FixedStepOptions<double> options;
-    options.max_steps = limits.max_geometric_steps;
+    rcubic::GeometricFixedOptions<double> options;
+    options.max_steps_between_outputs = limits.max_geometric_steps;
     if (opts.count("--steps") != 0) {
       options.steps_per_unit = static_cast<double>(parse_steps(opts.at("--steps")));
     }

@@ -7,8 +7,9 @@
 /// The only rcubic header that needs SUNDIALS; link `rcubic::cvode`.
 ///
 /// State (18 reals): V, V', V'' and x (row-major). CVODE does not keep x on SO(3): the drift
-/// ||x^T x - I||_F is reported for every sample, before x is projected onto SO(3) (polar
-/// factor) for the returned `SO3`. Precision is double (SUNDIALS realtype).
+/// ||x^T x - I||_F is reported for every sample (`CvodeSolution::drift`), before x is
+/// projected onto SO(3) (polar factor) for the returned `SO3`. Precision is double (SUNDIALS
+/// realtype).
 
 #include <limits>
 #include <memory>
@@ -16,10 +17,12 @@
 #include <string>
 #include <vector>
 
+#include "cubic_state.hpp"
 #include "error.hpp"
 #include "integrators/detail/sundials_handles.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
+#include "validate.hpp"
 
 namespace rcubic {
 
@@ -31,16 +34,12 @@ struct CvodeOptions {
   double rtol = 1e-10;  ///< relative tolerance, > 0
   double atol = 1e-14;  ///< absolute tolerance on every state component, > 0
   CvodeMethod method = CvodeMethod::adams;
-  long max_steps = 100000;  ///< max internal steps between two consecutive output times, > 0
+  /// Most internal CVODE steps between two consecutive output times, > 0 (CVODE's mxstep).
+  long max_steps_between_outputs = 100000;
 };
 
-/// The solution at one output time.
-struct CubicSample {
-  double t = 0;
-  Vec3<double> V, dV, ddV, dddV;  ///< V''' = V'' x V
-  SO3<double> x;                  ///< projected onto SO(3)
-  double drift = 0;               ///< ||x^T x - I||_F before projection
-};
+/// The former CVODE-only sample type; its drift is now `CvodeSolution::drift[i]`.
+using CubicSample [[deprecated("use rcubic::CubicState<double>")]] = CubicState<double>;
 
 struct CvodeStats {
   long steps = 0;
@@ -50,7 +49,8 @@ struct CvodeStats {
 };
 
 struct CvodeSolution {
-  std::vector<CubicSample> samples;
+  std::vector<CubicState<double>> samples;  ///< one per output time, x projected onto SO(3)
+  std::vector<double> drift;                ///< ||x^T x - I||_F of samples[i] before projection
   CvodeStats stats;
   double max_drift = 0;  ///< max over samples of the drift before projection
 };
@@ -59,20 +59,15 @@ struct CvodeSolution {
 /// must not be used by two threads at once; separate objects are independent.
 class CvodeSolver {
  public:
-  /// @throws rcubic::invalid_argument for non-positive or non-finite tolerances or max_steps.
+  /// @throws rcubic::invalid_argument for non-positive or non-finite tolerances or step limit.
   /// @throws rcubic::solver_error if SUNDIALS cannot be set up.
   explicit CvodeSolver(const CvodeOptions& options = {})
       : options_(options), last_message_(std::make_unique<std::string>()) {
-    if (!(options.rtol > 0) || !detail::isfinite(options.rtol)) {
-      throw invalid_argument(detail::describe("CvodeOptions::rtol (must be > 0)", options.rtol));
-    }
-    if (!(options.atol > 0) || !detail::isfinite(options.atol)) {
-      throw invalid_argument(detail::describe("CvodeOptions::atol (must be > 0)", options.atol));
-    }
-    if (options.max_steps <= 0) {
-      throw invalid_argument(
-          detail::describe("CvodeOptions::max_steps (must be > 0)", options.max_steps));
-    }
+    const char* who = "CvodeSolver";
+    detail::require_positive(who, "CvodeOptions::rtol (must be finite and > 0)", options.rtol);
+    detail::require_positive(who, "CvodeOptions::atol (must be finite and > 0)", options.atol);
+    detail::require_positive_count(who, "CvodeOptions::max_steps_between_outputs (must be > 0)",
+                                   options.max_steps_between_outputs);
     SUNContext raw_ctx = nullptr;
     check(SUNContext_Create(nullptr, &raw_ctx), "SUNContext_Create", 0.0);
     ctx_.reset(raw_ctx);
@@ -98,9 +93,10 @@ class CvodeSolver {
   /// @throws rcubic::solver_error on any CVODE failure (flag name and time reached).
   CvodeSolution solve(const LieQuadratic<double>& lq, const SO3<double>& x0,
                       std::span<const double> times) {
-    validate_times(lq.t0(), times);
+    detail::validate_output_times("CvodeSolver::solve", lq.t0(), times);
     CvodeSolution out;
     out.samples.reserve(times.size());
+    out.drift.reserve(times.size());
 
     double* y = N_VGetArrayPointer(y_.get());
     store_state(y, lq.V0(), lq.dV0(), lq.ddV0(), x0.matrix());
@@ -116,12 +112,14 @@ class CvodeSolver {
           throw solver_error(flag, detail::cvode_flag_name(flag), t_reached, *last_message_);
         }
       }
-      out.samples.push_back(make_sample(tout, y));
-      if (!is_finite_sample(out.samples.back())) {
+      double drift = 0;
+      out.samples.push_back(make_sample(tout, y, drift));
+      if (!is_finite_sample(out.samples.back(), drift)) {
         throw solver_error(CV_RHSFUNC_FAIL, "CV_RHSFUNC_FAIL", t_reached,
                            "the solution is no longer finite");
       }
-      if (out.samples.back().drift > out.max_drift) out.max_drift = out.samples.back().drift;
+      out.drift.push_back(drift);
+      if (drift > out.max_drift) out.max_drift = drift;
     }
     out.stats = statistics(t_reached);
     return out;
@@ -130,28 +128,6 @@ class CvodeSolver {
   static constexpr int kStateSize = 18;
 
  private:
-  static void validate_times(double t0, std::span<const double> times) {
-    if (times.empty()) throw invalid_argument("CvodeSolver::solve: no output times given");
-    double prev = t0;
-    for (std::size_t i = 0; i < times.size(); ++i) {
-      const double t = times[i];
-      const auto name = [i] { return "times[" + std::to_string(i) + "]"; };
-      if (!detail::isfinite(t)) {
-        throw invalid_argument("CvodeSolver::solve: non-finite " +
-                               detail::describe(name().c_str(), t));
-      }
-      if (t < t0) {
-        throw invalid_argument("CvodeSolver::solve: " + detail::describe(name().c_str(), t) +
-                               " is before " + detail::describe("t0", t0));
-      }
-      if (i > 0 && !(t > prev)) {
-        throw invalid_argument("CvodeSolver::solve: times are not strictly increasing at " +
-                               detail::describe(name().c_str(), t));
-      }
-      prev = t;
-    }
-  }
-
   /// CVODE's norms square the state and its derivative; if those squares overflow, CVODE can
   /// return the initial state as if it had integrated (seen at |V| = 1e150). Reject such data.
   static void require_representable(const LieQuadratic<double>& lq) {
@@ -177,27 +153,25 @@ class CvodeSolver {
       y[9 + i] = x.m[i];
   }
 
-  static CubicSample make_sample(double t, const double* y) {
-    CubicSample s;
-    s.t = t;
-    s.V = Vec3<double>{y[0], y[1], y[2]};
-    s.dV = Vec3<double>{y[3], y[4], y[5]};
-    s.ddV = Vec3<double>{y[6], y[7], y[8]};
-    s.dddV = LieQuadratic<double>::third_derivative(s.V, s.ddV);
+  /// The state at t from CVODE's vector y, and in `drift` ||x^T x - I||_F before projection
+  /// (infinite when x is not finite).
+  static CubicState<double> make_sample(double t, const double* y, double& drift) {
     Mat3<double> x;
     for (std::size_t i = 0; i < 9; ++i)
       x.m[i] = y[9 + i];
-    s.drift = SO3<double>::orthonormality_error(x);
-    if (isfinite(x) && s.drift < 0.1) {
-      s.x = SO3<double>::from_orthonormal_unchecked(SO3<double>::project(x));
+    drift = SO3<double>::orthonormality_error(x);
+    SO3<double> rotation;
+    if (isfinite(x) && drift < 0.1) {
+      rotation = SO3<double>::from_orthonormal_unchecked(SO3<double>::project(x));
     } else {
-      s.drift = detail::isfinite(s.drift) ? s.drift : std::numeric_limits<double>::infinity();
+      drift = detail::isfinite(drift) ? drift : std::numeric_limits<double>::infinity();
     }
-    return s;
+    return make_cubic_state(t, rotation, Vec3<double>{y[0], y[1], y[2]},
+                            Vec3<double>{y[3], y[4], y[5]}, Vec3<double>{y[6], y[7], y[8]});
   }
 
-  static bool is_finite_sample(const CubicSample& s) noexcept {
-    return isfinite(s.V) && isfinite(s.dV) && isfinite(s.ddV) && s.drift < 0.1;
+  static bool is_finite_sample(const CubicState<double>& s, double drift) noexcept {
+    return isfinite(s.V) && isfinite(s.dV) && isfinite(s.ddV) && drift < 0.1;
   }
 
   void check(int flag, const char* what, double t) const {
@@ -211,7 +185,8 @@ class CvodeSolver {
       check(CVodeSetErrHandlerFn(mem, &CvodeSolver::on_error, last_message_.get()),
             "CVodeSetErrHandlerFn", t0);
       check(CVodeSStolerances(mem, options_.rtol, options_.atol), "CVodeSStolerances", t0);
-      check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps", t0);
+      check(CVodeSetMaxNumSteps(mem, options_.max_steps_between_outputs), "CVodeSetMaxNumSteps",
+            t0);
       if (options_.method == CvodeMethod::adams) {
         nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()));
         if (!nls_) throw solver_error(-1, "SUNNonlinSol_FixedPoint", t0, "allocation failed");
@@ -324,11 +299,17 @@ class CvodeSolver {
 };
 
 /// One-shot convenience: `CvodeSolver(options).solve(lq, x0, times)`.
-inline CvodeSolution solve_numeric(const LieQuadratic<double>& lq, const SO3<double>& x0,
-                                   std::span<const double> times,
-                                   const CvodeOptions& options = {}) {
+inline CvodeSolution solve_cvode(const LieQuadratic<double>& lq, const SO3<double>& x0,
+                                 std::span<const double> times, const CvodeOptions& options = {}) {
   CvodeSolver solver(options);
   return solver.solve(lq, x0, times);
+}
+
+/// The former name of `solve_cvode` (RKMK4 is just as numeric), kept for one release.
+[[deprecated("use rcubic::solve_cvode")]] inline CvodeSolution solve_numeric(
+    const LieQuadratic<double>& lq, const SO3<double>& x0, std::span<const double> times,
+    const CvodeOptions& options = {}) {
+  return solve_cvode(lq, x0, times, options);
 }
 
 }  // namespace rcubic

@@ -1,18 +1,21 @@
 #pragma once
 /// @file error.hpp
-/// The exception hierarchy of rcubic (see docs/architecture.md, "Error policy").
+/// The exception hierarchy of rcubic (see docs/architecture.md, "Error policy"), and
+/// `detail::describe`, the one formatter of numbers in error messages (17 significant digits,
+/// so that a tolerance of 1e-9 does not read "0.000000" as with std::to_string).
+///
+/// Layer 0: includes nothing of rcubic. The checks that throw these types are in
+/// rcubic/validate.hpp.
 ///
 /// Every check that can throw is active in every build type: rcubic never relies on `assert`
 /// for input validation. All types derive from `rcubic::error`, itself a `std::runtime_error`,
 /// so `catch (const rcubic::error&)` catches everything the library throws on purpose.
 
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
-
-#include "math/cmath.hpp"
 
 namespace rcubic {
 
@@ -83,7 +86,7 @@ class solver_error : public error {
 /// Why the geometric integrator (rcubic/geometric.hpp) stopped short of an output time.
 enum class IntegrationFailure {
   non_finite_state,     ///< V, V', V'' or x became inf or NaN (data too large for the scalar)
-  too_many_steps,       ///< more than `max_steps` steps between two consecutive output times
+  too_many_steps,       ///< the options' step limit between two consecutive output times was hit
   step_size_underflow,  ///< the adaptive step fell below 16 eps |t|: tolerance unattainable
 };
 
@@ -142,25 +145,18 @@ class convergence_error : public error {
 
 namespace detail {
 
-/// Formats "name = value" with full precision, for error messages.
+/// Formats "name = value" with 17 significant digits, for error messages. Integers print as
+/// integers.
 template <class S>
 std::string describe(const char* name, S value) {
   std::ostringstream os;
   os.precision(17);
-  os << name << " = " << static_cast<long double>(value);
+  if constexpr (std::is_integral_v<S>) {
+    os << name << " = " << value;
+  } else {
+    os << name << " = " << static_cast<long double>(value);
+  }
   return os.str();
-}
-
-template <class S>
-[[noreturn]] void throw_non_finite(const char* name, S value) {
-  throw invalid_argument(std::string("non-finite argument: ") + describe(name, value));
-}
-
-/// Throws rcubic::invalid_argument naming `name` unless `value` is finite. Usable in constant
-/// expressions (the throwing path is never reached there).
-template <class S>
-constexpr void require_finite(const char* name, S value) {
-  if (!detail::isfinite(value)) throw_non_finite(name, value);
 }
 
 }  // namespace detail

@@ -4,7 +4,8 @@
 /// quadratic (Lemma 1), and the angular velocity of the reconstructed curve.
 ///
 /// Definition 3 as printed, S(X1, X2) with first row (|X1| X2 - <X1,X2> X1) / sqrt(...), is a
-/// unit vector only when |X1| = 1 (NOTES.md). rcubic uses the corrected frame with rows
+/// unit vector only when |X1| = 1 (docs/conventions.md, "Paper errata"). rcubic uses the corrected
+/// frame with rows
 ///   W1 = unit(X2 - <X2, W3> W3),   W2 = W3 x W1,   W3 = X1 / |X1|,
 /// which agrees with the printed one when |X1| = 1 and is in SO(3) for all X1, X2 that are
 /// linearly independent.
@@ -127,9 +128,8 @@ constexpr Frame<S> frame(const Vec3<S>& X1, const Vec3<S>& X2) {
   if (!f) {
     throw undefined_frame(
         "frame S(X1, X2) of Definition 3 is undefined: X1 = V'' and X2 = V''' are linearly "
-        "dependent (|X1| = " +
-        std::to_string(static_cast<double>(norm(X1))) +
-        ", |X2| = " + std::to_string(static_cast<double>(norm(X2))) + ")");
+        "dependent (" +
+        detail::describe("|X1|", norm(X1)) + ", " + detail::describe("|X2|", norm(X2)) + ")");
   }
   return *f;
 }

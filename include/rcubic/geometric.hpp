@@ -33,20 +33,18 @@
 #include <utility>
 #include <vector>
 
+#include "cubic_state.hpp"
 #include "error.hpp"
 #include "integrators/detail/rkmk4.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
+#include "validate.hpp"
 
 namespace rcubic {
 
-/// The solution at one output time.
+/// The former sample type of the geometric integrator, now the common state.
 template <class S>
-struct GeometricSample {
-  S t = 0;
-  Vec3<S> V, dV, ddV, dddV;  ///< V''' = V'' x V (eq. 3)
-  SO3<S> x;                  ///< on SO(3) to rounding, never projected
-};
+using GeometricSample [[deprecated("use rcubic::CubicState<S>")]] = CubicState<S>;
 
 struct GeometricStats {
   long steps = 0;           ///< accepted steps
@@ -56,20 +54,25 @@ struct GeometricStats {
 
 template <class S>
 struct GeometricSolution {
-  std::vector<GeometricSample<S>> samples;  ///< one per output time, in the same order
+  /// One per output time, in the same order; x is on SO(3) to rounding and never projected.
+  std::vector<CubicState<S>> samples;
   GeometricStats stats;
 };
 
 /// Options of `solve_geometric_fixed`.
 template <class S>
-struct FixedStepOptions {
+struct GeometricFixedOptions {
   /// N > 0, finite. The interval between two consecutive output times (t0 before the first),
   /// of length L, is cut into ceil(N L) >= 1 equal steps: h <= 1/N (up to the rounding of the
   /// times), and every output time is the end of a step.
   S steps_per_unit = S(100);
   /// Most steps in one such interval, > 0 (checked for every interval before integrating).
-  long max_steps = 10'000'000;
+  long max_steps_between_outputs = 10'000'000;
 };
+
+template <class S>
+using FixedStepOptions [[deprecated("use rcubic::GeometricFixedOptions<S>")]] =
+    GeometricFixedOptions<S>;
 
 /// Options of `solve_geometric_adaptive`. The tolerances bound the estimated LOCAL error of
 /// every step (as in CVODE): a step is accepted when
@@ -82,41 +85,23 @@ struct FixedStepOptions {
 /// to 10 (tests/test_geometric.cpp measures it); tolerances near the rounding level of S
 /// cannot be met globally.
 template <class S>
-struct AdaptiveOptions {
+struct GeometricAdaptiveOptions {
   /// Relative tolerance, finite and >= epsilon of S.
   S rtol = std::max(S(1e-10), S(1000) * std::numeric_limits<S>::epsilon());
   /// Absolute tolerance, finite and > 0.
   S atol = std::max(S(1e-14), std::numeric_limits<S>::epsilon());
   /// Most step attempts (accepted and rejected) between two consecutive output times, > 0.
-  long max_steps = 100000;
+  long max_attempts_between_outputs = 100000;
   /// First trial step, finite and >= 0; 0 chooses it from the data (Hairer, Norsett, Wanner,
   /// Solving ODEs I, sec. II.4). Raised to 32 eps max(|t0|, |t1|) if smaller.
   S initial_step = 0;
 };
 
-namespace detail {
-
 template <class S>
-void validate_output_times(const char* who, S t0, std::span<const S> times) {
-  if (times.empty()) throw invalid_argument(std::string(who) + ": no output times given");
-  S prev = t0;
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    const S t = times[i];
-    const std::string name = "times[" + std::to_string(i) + "]";
-    if (!detail::isfinite(t)) {
-      throw invalid_argument(std::string(who) + ": non-finite " + describe(name.c_str(), t));
-    }
-    if (t < t0) {
-      throw invalid_argument(std::string(who) + ": " + describe(name.c_str(), t) + " is before " +
-                             describe("t0", t0));
-    }
-    if (i > 0 && !(t > prev)) {
-      throw invalid_argument(std::string(who) + ": times are not strictly increasing at " +
-                             describe(name.c_str(), t));
-    }
-    prev = t;
-  }
-}
+using AdaptiveOptions [[deprecated("use rcubic::GeometricAdaptiveOptions<S>")]] =
+    GeometricAdaptiveOptions<S>;
+
+namespace detail {
 
 template <class S>
 bool isfinite(const Jet<S>& y) noexcept {
@@ -124,13 +109,8 @@ bool isfinite(const Jet<S>& y) noexcept {
 }
 
 template <class S>
-GeometricSample<S> make_geometric_sample(S t, const Jet<S>& y, const Mat3<S>& x) noexcept {
-  return GeometricSample<S>{t,
-                            y.V,
-                            y.dV,
-                            y.ddV,
-                            LieQuadratic<S>::third_derivative(y.V, y.ddV),
-                            SO3<S>::from_orthonormal_unchecked(x)};
+CubicState<S> make_geometric_sample(S t, const Jet<S>& y, const Mat3<S>& x) noexcept {
+  return make_cubic_state(t, SO3<S>::from_orthonormal_unchecked(x), y.V, y.dV, y.ddV);
 }
 
 /// x <- x exp(omega), as x + x (exp(omega) - I) (see the file comment).
@@ -150,10 +130,10 @@ long fixed_step_count(S a, S b, S per_unit, long max_steps) {
   const S raw = length * per_unit;
   // 2^62 keeps the conversion to long defined whatever max_steps is.
   if (!(raw <= std::min(static_cast<S>(max_steps), S(4.6e18)))) {
-    throw integration_error(IntegrationFailure::too_many_steps, static_cast<double>(a),
-                            describe("interval length", length) + " needs " +
-                                describe("steps", raw) + " > " +
-                                describe("FixedStepOptions::max_steps", max_steps));
+    throw integration_error(
+        IntegrationFailure::too_many_steps, static_cast<double>(a),
+        describe("interval length", length) + " needs " + describe("steps", raw) + " > " +
+            describe("GeometricFixedOptions::max_steps_between_outputs", max_steps));
   }
   const S slack =
       per_unit * (S(4) * eps * std::max(detail::abs(a), detail::abs(b)) + S(16) * eps * length);
@@ -161,7 +141,7 @@ long fixed_step_count(S a, S b, S per_unit, long max_steps) {
   return n < S(1) ? 1L : static_cast<long>(n);
 }
 
-/// The scaled max-norm of the embedded error estimate (see AdaptiveOptions).
+/// The scaled max-norm of the embedded error estimate (see GeometricAdaptiveOptions).
 template <class S>
 S scaled_error(const Jet<S>& y0, const Rkmk4Step<S>& st, S rtol, S atol) noexcept {
   S err = norm(st.omega_err) / (atol + rtol);
@@ -221,28 +201,24 @@ S initial_step(const Jet<S>& y0, const Jet<S>& f0, S rtol, S atol) noexcept {
 /// step; global error O(h^4).
 /// @throws rcubic::invalid_argument for bad `times` or options (the message names them).
 /// @throws rcubic::integration_error with `too_many_steps` (before integrating) if an interval
-///         needs more than `options.max_steps` steps, or `non_finite_state` if the solution
-///         overflows.
+///         needs more than `options.max_steps_between_outputs` steps, or `non_finite_state`
+///         if the solution overflows.
 template <class S>
 GeometricSolution<S> solve_geometric_fixed(
     const LieQuadratic<S>& lq, const SO3<S>& x0, std::type_identity_t<std::span<const S>> times,
-    const FixedStepOptions<std::type_identity_t<S>>& options = {}) {
+    const GeometricFixedOptions<std::type_identity_t<S>>& options = {}) {
   const char* who = "solve_geometric_fixed";
-  if (!(options.steps_per_unit > S(0)) || !detail::isfinite(options.steps_per_unit)) {
-    throw invalid_argument(
-        std::string(who) + ": " +
-        detail::describe("FixedStepOptions::steps_per_unit (must be > 0)", options.steps_per_unit));
-  }
-  if (options.max_steps <= 0) {
-    throw invalid_argument(
-        std::string(who) + ": " +
-        detail::describe("FixedStepOptions::max_steps (must be > 0)", options.max_steps));
-  }
+  detail::require_positive(who, "GeometricFixedOptions::steps_per_unit (must be finite and > 0)",
+                           options.steps_per_unit);
+  detail::require_positive_count(who,
+                                 "GeometricFixedOptions::max_steps_between_outputs (must be > 0)",
+                                 options.max_steps_between_outputs);
   detail::validate_output_times(who, lq.t0(), times);
+  const long max_steps = options.max_steps_between_outputs;
   S from = lq.t0();
   for (const S tout : times) {  // every step count is checked before any work is done
     if (tout > from) {
-      (void)detail::fixed_step_count(from, tout, options.steps_per_unit, options.max_steps);
+      (void)detail::fixed_step_count(from, tout, options.steps_per_unit, max_steps);
     }
     from = tout;
   }
@@ -254,7 +230,7 @@ GeometricSolution<S> solve_geometric_fixed(
   S t = lq.t0();
   for (const S tout : times) {
     if (tout > t) {
-      const long m = detail::fixed_step_count(t, tout, options.steps_per_unit, options.max_steps);
+      const long m = detail::fixed_step_count(t, tout, options.steps_per_unit, max_steps);
       const S start = t;
       const S h_nominal = (tout - start) / static_cast<S>(m);
       for (long j = 1; j <= m; ++j) {
@@ -280,32 +256,31 @@ GeometricSolution<S> solve_geometric_fixed(
 
 /// Integrates like `solve_geometric_fixed`, but chooses each step from the embedded error
 /// estimate so that the local error meets `options.rtol` and `options.atol` (see
-/// AdaptiveOptions for their exact meaning). Steps are shortened to end exactly at every
+/// GeometricAdaptiveOptions for their exact meaning). Steps are shortened to end exactly at every
 /// output time. Four evaluations of eq. (3) per attempted step (the last stage is reused).
 /// @throws rcubic::invalid_argument for bad `times` or options (the message names them).
-/// @throws rcubic::integration_error with `too_many_steps` (more than `options.max_steps`
-///         attempts between two output times), `step_size_underflow` (the step the tolerance
+/// @throws rcubic::integration_error with `too_many_steps` (more than
+///         `options.max_attempts_between_outputs` attempts between two output times),
+///         `step_size_underflow` (the step the tolerance
 ///         needs is below 16 eps |t|), or `non_finite_state`; `t_reached()` is the last time
 ///         reached.
 template <class S>
 GeometricSolution<S> solve_geometric_adaptive(
     const LieQuadratic<S>& lq, const SO3<S>& x0, std::type_identity_t<std::span<const S>> times,
-    const AdaptiveOptions<std::type_identity_t<S>>& options = {}) {
+    const GeometricAdaptiveOptions<std::type_identity_t<S>>& options = {}) {
   const char* who = "solve_geometric_adaptive";
   constexpr S eps = std::numeric_limits<S>::epsilon();
-  const auto bad = [who](const char* what, auto value) {
-    throw invalid_argument(std::string(who) + ": " + detail::describe(what, value));
-  };
-  if (!(options.rtol >= eps) || !detail::isfinite(options.rtol)) {
-    bad("AdaptiveOptions::rtol (must be finite and >= epsilon of the scalar type)", options.rtol);
-  }
-  if (!(options.atol > S(0)) || !detail::isfinite(options.atol)) {
-    bad("AdaptiveOptions::atol (must be finite and > 0)", options.atol);
-  }
-  if (options.max_steps <= 0) bad("AdaptiveOptions::max_steps (must be > 0)", options.max_steps);
-  if (!(options.initial_step >= S(0)) || !detail::isfinite(options.initial_step)) {
-    bad("AdaptiveOptions::initial_step (must be finite and >= 0)", options.initial_step);
-  }
+  detail::require_at_least(
+      who, "GeometricAdaptiveOptions::rtol (must be finite and >= epsilon of the scalar type)",
+      options.rtol, eps);
+  detail::require_positive(who, "GeometricAdaptiveOptions::atol (must be finite and > 0)",
+                           options.atol);
+  detail::require_positive_count(
+      who, "GeometricAdaptiveOptions::max_attempts_between_outputs (must be > 0)",
+      options.max_attempts_between_outputs);
+  detail::require_nonnegative(who,
+                              "GeometricAdaptiveOptions::initial_step (must be finite and >= 0)",
+                              options.initial_step);
   detail::validate_output_times(who, lq.t0(), times);
 
   // Hairer's controller for an embedded pair of orders 4(3): h_new = h * 0.9 err^(-1/4),
@@ -342,10 +317,12 @@ GeometricSolution<S> solve_geometric_adaptive(
         h = std::max(h, S(2) * min_step(tout));
         first = false;
       }
-      if (++attempts > options.max_steps) {
-        throw integration_error(IntegrationFailure::too_many_steps, static_cast<double>(t),
-                                detail::describe("AdaptiveOptions::max_steps", options.max_steps) +
-                                    " attempts before " + detail::describe("t", tout));
+      if (++attempts > options.max_attempts_between_outputs) {
+        throw integration_error(
+            IntegrationFailure::too_many_steps, static_cast<double>(t),
+            detail::describe("GeometricAdaptiveOptions::max_attempts_between_outputs",
+                             options.max_attempts_between_outputs) +
+                " attempts before " + detail::describe("t", tout));
       }
       // Shorten the step to land on tout; split a remainder shorter than two steps in two
       // halves rather than leave a sliver. hs is the step the time grid really takes.

@@ -5,13 +5,13 @@
 ///
 /// The evaluator keeps an anchor: an accurate state (t_a, V, V', V'', x) of the cubic, first
 /// the initial data. About it, a NearlyGeodesic (D = V(t_a)) is trusted on
-/// [t_a, t_a + h_a], h_a = trusted_horizon(tol / 2) (both indicators below tol/2). Output
-/// times inside that window are answered by V^2 and x^. The first output time t beyond it is
+/// [t_a, t_a + h_a], h_a = trusted_horizon(tolerance / 2) (both indicators below tolerance/2).
+/// Output times inside that window are answered by V^2 and x^. The first output time t beyond it is
 /// reached by the adaptive RKMK4 integrator restarted from the anchor (the last trusted state),
-/// at rtol = tol / 100, and becomes the next anchor. So the integrator runs over the whole span
-/// once, unbroken by output times inside windows; where the windows turn out shorter than the
+/// at rtol = tolerance / 100, and becomes the next anchor. So the integrator runs over the whole
+/// span once, unbroken by output times inside windows; where the windows turn out shorter than the
 /// gaps between outputs, closed forms are built ever more rarely (the run of outputs handed to
-/// the integrator in one call doubles). Every answer is within tol of the cubic
+/// the integrator in one call doubles). Every answer is within tolerance of the cubic
 /// as far as the indicators are right (the indicator is an estimate, not a bound: the tests
 /// check the stated tolerance against CVODE on Example 9 and on delta ladders).
 
@@ -21,27 +21,26 @@
 #include <vector>
 
 #include "approx.hpp"
+#include "cubic_state.hpp"
 #include "geometric.hpp"
+#include "validate.hpp"
 
 namespace rcubic {
 
 template <class S>
 struct HybridOptions {
   /// Target accuracy of every answer: ||x - x_true||_F and |V - V_true|. Finite, > 0, and at
-  /// least 1000 eps (the integrator runs at tol / 100).
-  S tol = S(1e-6);
+  /// least 1000 eps (the integrator runs at tolerance / 100).
+  S tolerance = S(1e-6);
   /// Longest closed-form window, > 0: beyond about a radian of rotation the indicator's
   /// quadrature costs more than the integrator it would save.
   S max_window = S(10);
 };
 
+/// The former sample type of the hybrid evaluator; `closed_form` is now
+/// `HybridSolution::closed_form[i]`.
 template <class S>
-struct HybridSample {
-  S t = 0;
-  Vec3<S> V, dV, ddV;
-  SO3<S> x;
-  bool closed_form = false;  ///< answered by V^2 and x^ (else by the integrator)
-};
+using HybridSample [[deprecated("use rcubic::CubicState<S>")]] = CubicState<S>;
 
 struct HybridStats {
   long closed_form_answers = 0;
@@ -52,7 +51,9 @@ struct HybridStats {
 
 template <class S>
 struct HybridSolution {
-  std::vector<HybridSample<S>> samples;
+  /// One per output time. V''' is eq. (3) of the sample's V and V'' for both kinds of answer.
+  std::vector<CubicState<S>> samples;
+  std::vector<bool> closed_form;  ///< samples[i] answered by V^2 and x^ (else by the integrator)
   HybridStats stats;
 };
 
@@ -68,21 +69,20 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
                                std::type_identity_t<std::span<const S>> times,
                                const HybridOptions<std::type_identity_t<S>>& options = {}) {
   constexpr S eps = std::numeric_limits<S>::epsilon();
-  if (!(options.tol >= S(1000) * eps) || !detail::isfinite(options.tol)) {
-    throw invalid_argument(
-        detail::describe("solve_hybrid: HybridOptions::tol (must be >= 1000 eps)", options.tol));
-  }
-  if (!(options.max_window > S(0)) || !detail::isfinite(options.max_window)) {
-    throw invalid_argument(detail::describe("solve_hybrid: HybridOptions::max_window (must be > 0)",
-                                            options.max_window));
-  }
-  detail::validate_output_times("solve_hybrid", lq.t0(), times);
-  AdaptiveOptions<S> integrator;
-  integrator.rtol = options.tol / S(100);
-  integrator.atol = options.tol / S(1e4);
+  const char* who = "solve_hybrid";
+  detail::require_at_least(who, "HybridOptions::tolerance (must be finite and >= 1000 eps)",
+                           options.tolerance, S(1000) * eps);
+  detail::require_positive(who, "HybridOptions::max_window (must be finite and > 0)",
+                           options.max_window);
+  detail::validate_output_times(who, lq.t0(), times);
+  const S tolerance = options.tolerance;
+  GeometricAdaptiveOptions<S> integrator;
+  integrator.rtol = tolerance / S(100);
+  integrator.atol = tolerance / S(1e4);
 
   HybridSolution<S> out;
   out.samples.reserve(times.size());
+  out.closed_form.reserve(times.size());
   LieQuadratic<S> anchor = lq;
   SO3<S> x_anchor = x0;
   std::optional<NearlyGeodesic<S>> closed;
@@ -94,7 +94,7 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
     if (!(squared_norm(anchor.V0()) > S(0))) return;  // no default D
     try {
       closed.emplace(anchor, x_anchor, anchor.V0());
-      window = closed->trusted_horizon(options.tol / S(2), options.max_window);
+      window = closed->trusted_horizon(tolerance / S(2), options.max_window);
     } catch (const rcubic::error&) {  // degenerate here: the integrator takes this stretch
       closed.reset();
       window = S(0);
@@ -108,16 +108,10 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
   for (std::size_t i = 0; i < times.size();) {
     const S t = times[i];
     if (closed && t <= anchor.t0() + window) {
-      HybridSample<S> s;
-      s.t = t;
       const auto v = closed->V2_jet(t);
-      s.V = v[0];
-      s.dV = v[1];
-      s.ddV = v[2];
-      s.x = closed->x(t);
-      s.closed_form = true;
+      out.samples.push_back(make_cubic_state(t, closed->x(t), v[0], v[1], v[2]));
+      out.closed_form.push_back(true);
       ++out.stats.closed_form_answers;
-      out.samples.push_back(s);
       run = 1;
       ++i;
       continue;
@@ -125,15 +119,8 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
     const std::size_t n = std::min(run, times.size() - i);
     const auto sol = solve_geometric_adaptive(anchor, x_anchor, times.subspan(i, n), integrator);
     out.stats.integrator_steps += sol.stats.steps;
-    for (const auto& g : sol.samples) {
-      HybridSample<S> s;
-      s.t = g.t;
-      s.V = g.V;
-      s.dV = g.dV;
-      s.ddV = g.ddV;
-      s.x = g.x;
-      out.samples.push_back(s);
-    }
+    out.samples.insert(out.samples.end(), sol.samples.begin(), sol.samples.end());
+    out.closed_form.insert(out.closed_form.end(), n, false);
     out.stats.integrator_answers += static_cast<long>(n);
     const auto& last = sol.samples.back();
     anchor = LieQuadratic<S>(last.t, last.V, last.dV, last.ddV);

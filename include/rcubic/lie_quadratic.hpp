@@ -10,9 +10,8 @@
 /// derivatives. V' is the body angular acceleration (torque / inertia for a spherically
 /// symmetric body).
 
-#include <string>
-
 #include "error.hpp"
+#include "validate.hpp"
 #include "vec3.hpp"
 
 namespace rcubic {
@@ -27,10 +26,10 @@ class LieQuadratic {
   /// @throws rcubic::invalid_argument naming the first non-finite argument.
   constexpr LieQuadratic(S t0, const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV)
       : t0_(t0), V_(V), dV_(dV), ddV_(ddV) {
-    detail::require_finite("t0", t0);
-    require_finite_vec("V(t0)", V);
-    require_finite_vec("V'(t0)", dV);
-    require_finite_vec("V''(t0)", ddV);
+    detail::require_finite("LieQuadratic", "t0", t0);
+    detail::require_finite("LieQuadratic", "V(t0)", V);
+    detail::require_finite("LieQuadratic", "V'(t0)", dV);
+    detail::require_finite("LieQuadratic", "V''(t0)", ddV);
   }
 
   [[nodiscard]] constexpr S t0() const noexcept { return t0_; }
@@ -46,7 +45,7 @@ class LieQuadratic {
   /// The constant c = |V''|^2 (Lie quadratics have constant acceleration norm, Section 6).
   [[nodiscard]] constexpr S c() const noexcept { return squared_norm(ddV_); }
 
-  /// The second invariant <V, C> - |V'|^2 / 2 at t0 (NOTES.md).
+  /// The second invariant <V, C> - |V'|^2 / 2 at t0 (docs/conventions.md, "Invariants").
   [[nodiscard]] constexpr S energy_invariant() const noexcept {
     return energy_invariant(V_, dV_, C());
   }
@@ -67,16 +66,6 @@ class LieQuadratic {
   }
 
  private:
-  static constexpr void require_finite_vec(const char* name, const Vec3<S>& v) {
-    if (!isfinite(v)) throw_non_finite_vec(name, v);
-  }
-  [[noreturn]] static void throw_non_finite_vec(const char* name, const Vec3<S>& v) {
-    throw invalid_argument(std::string("LieQuadratic: non-finite component in ") + name + " = (" +
-                           std::to_string(static_cast<double>(v[0])) + ", " +
-                           std::to_string(static_cast<double>(v[1])) + ", " +
-                           std::to_string(static_cast<double>(v[2])) + ")");
-  }
-
   S t0_;
   Vec3<S> V_, dV_, ddV_;
 };

@@ -5,6 +5,7 @@
 /// `rcubic::cvode` (which defines RCUBIC_WITH_CVODE).
 
 #include "approx.hpp"
+#include "cubic_state.hpp"
 #include "error.hpp"
 #include "frame.hpp"
 #include "geometric.hpp"
@@ -13,6 +14,7 @@
 #include "mat3.hpp"
 #include "so3.hpp"
 #include "spline.hpp"
+#include "validate.hpp"
 #include "vec3.hpp"
 #include "version.hpp"
 

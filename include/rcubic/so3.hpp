@@ -3,7 +3,7 @@
 /// `SO3<S>`: rotations of E^3, with hat/vee, exp/log, composition, inverse and action.
 ///
 /// Tangent trivialisation is on the LEFT throughout rcubic: a curve x(t) in SO(3) has body
-/// angular velocity V with x' = x hat(V) (NOTES.md, "Conventions"). `SO3::exp` is the group
+/// angular velocity V with x' = x hat(V) (docs/conventions.md). `SO3::exp` is the group
 /// exponential, so x(t) = x0 exp(t hat(V)) for constant V.
 
 #include <array>
@@ -62,13 +62,12 @@ class SO3 {
     if (!isfinite(r)) throw not_a_rotation("SO3::from_matrix: matrix has a non-finite entry");
     const S drift = orthonormality_error(r);
     if (!(drift <= tol)) {
-      throw not_a_rotation("SO3::from_matrix: matrix is not orthonormal: ||R^T R - I||_F = " +
-                           std::to_string(static_cast<double>(drift)) + " > tolerance " +
-                           std::to_string(static_cast<double>(tol)));
+      throw not_a_rotation("SO3::from_matrix: matrix is not orthonormal: " +
+                           detail::describe("||R^T R - I||_F", drift) + " > " +
+                           detail::describe("tolerance", tol));
     }
     if (!(r.determinant() > S(0))) {
-      throw not_a_rotation("SO3::from_matrix: determinant is " +
-                           std::to_string(static_cast<double>(r.determinant())) +
+      throw not_a_rotation("SO3::from_matrix: " + detail::describe("determinant", r.determinant()) +
                            " (a reflection, not a rotation)");
     }
     return SO3(project(r));
@@ -89,9 +88,8 @@ class SO3 {
     }
     const S n = detail::sqrt(w * w + x * x + y * y + z * z);
     if (!(detail::abs(n - S(1)) <= tol)) {
-      throw not_a_rotation("SO3::from_quaternion: |q| = " + std::to_string(static_cast<double>(n)) +
-                           " is not 1 within tolerance " +
-                           std::to_string(static_cast<double>(tol)));
+      throw not_a_rotation("SO3::from_quaternion: " + detail::describe("|q|", n) +
+                           " is not 1 within " + detail::describe("tolerance", tol));
     }
     w /= n;
     x /= n;

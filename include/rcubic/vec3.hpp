@@ -1,6 +1,6 @@
 #pragma once
 /// @file vec3.hpp
-/// `Vec3<S>`: a 3-vector, identified with so(3) through `hat(v) w = v x w` (NOTES.md).
+/// `Vec3<S>`: a 3-vector, identified with so(3) through `hat(v) w = v x w` (docs/conventions.md).
 ///
 /// A plain constexpr aggregate: `Vec3<double> v{1, 2, 3};`. No Eigen here; conversions live in
 /// `rcubic/eigen.hpp`.

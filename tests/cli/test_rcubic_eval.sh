@@ -85,7 +85,7 @@ else
   fail "geometric x0 run failed: $(cat "$tmp/err")"
 fi
 # --method approx on Example 10 (D = e1): V^2 and x^ against the reference within the accuracy
-# Theorems 3 and 4 give there (NOTES.md: ||x - x^||_F ~ 3e-3 at t = 1).
+# Theorems 3 and 4 give there (docs/conventions.md: ||x - x^||_F ~ 3e-3 at t = 1).
 if "$tool" --method approx "${ex10[@]}" --D 1,0,0 --times 0:0.25:1 >"$tmp/out" 2>"$tmp/err"; then
   head -n 1 "$tmp/out" | grep -q '^t,V1,V2,V3,.*x33$' || fail "approx: bad header"
   read -r wv wx < <(awk -F, 'NR==FNR { if ($1 ~ /^[0-9]/) for (i = 1; i <= 19; i++) ref[$1, i] = $i; next }

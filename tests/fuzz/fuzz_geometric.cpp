@@ -86,26 +86,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if ((mode & 1) == 0) {
-    rcubic::FixedStepOptions<double> opt;
+    rcubic::GeometricFixedOptions<double> opt;
     opt.steps_per_unit = (mode & 2) != 0 ? in.any_double() : opt.steps_per_unit;
     const long fuzzed_max = static_cast<long>(in.u16()) - 100;
-    opt.max_steps = std::min(fuzzed_max, kMaxSteps / n);
+    opt.max_steps_between_outputs = std::min(fuzzed_max, kMaxSteps / n);
     in.note("steps_per_unit", opt.steps_per_unit);
-    in.note("max_steps", static_cast<double>(opt.max_steps));
+    in.note("max_steps", static_cast<double>(opt.max_steps_between_outputs));
     solve_or_reject(
         "solve_geometric_fixed", [&] { return rcubic::solve_geometric_fixed(*lq, x0, times, opt); },
         times);
   } else {
-    rcubic::AdaptiveOptions<double> opt;
+    rcubic::GeometricAdaptiveOptions<double> opt;
     if ((mode & 2) != 0) opt.rtol = in.any_double();
     if ((mode & 4) != 0) opt.atol = in.any_double();
     if ((mode & 8) != 0) opt.initial_step = in.any_double();
     const long fuzzed_max = static_cast<long>(in.u16()) - 100;
-    opt.max_steps = std::min(fuzzed_max, kMaxSteps / n);
+    opt.max_attempts_between_outputs = std::min(fuzzed_max, kMaxSteps / n);
     in.note("rtol", opt.rtol);
     in.note("atol", opt.atol);
     in.note("initial_step", opt.initial_step);
-    in.note("max_steps", static_cast<double>(opt.max_steps));
+    in.note("max_steps", static_cast<double>(opt.max_attempts_between_outputs));
     solve_or_reject(
         "solve_geometric_adaptive",
         [&] { return rcubic::solve_geometric_adaptive(*lq, x0, times, opt); }, times);

@@ -40,8 +40,8 @@ TEST_CASE("regression: solve_geometric_fixed rejects a step whose V''' overflows
       V3{2.2250738585072014e-308, 2.2250738585072014e-308, 7.8248595266147437e-317});
   const auto x0 = rcubic::SO3<double>::exp(V3{0, 0, 0.25});
   const std::vector<double> times{1.1371428596115548e-174};
-  rcubic::FixedStepOptions<double> opt;
-  opt.max_steps = 2000;
+  rcubic::GeometricFixedOptions<double> opt;
+  opt.max_steps_between_outputs = 2000;
   try {
     (void)rcubic::solve_geometric_fixed(lq, x0, times, opt);
     FAIL("no exception");

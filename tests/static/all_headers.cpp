@@ -3,6 +3,7 @@
 // the checks see their bodies. Also compiled by the test build (target rcubic_all_headers), so
 // that it cannot rot.
 #include <rcubic/approx.hpp>
+#include <rcubic/cubic_state.hpp>
 #include <rcubic/eigen.hpp>
 #include <rcubic/error.hpp>
 #include <rcubic/frame.hpp>
@@ -12,6 +13,7 @@
 #include <rcubic/mat3.hpp>
 #include <rcubic/rcubic.hpp>
 #include <rcubic/so3.hpp>
+#include <rcubic/validate.hpp>
 #include <rcubic/vec3.hpp>
 #ifdef RCUBIC_WITH_CVODE
 #include <rcubic/cvode.hpp>
@@ -38,6 +40,9 @@ template class rcubic::LieQuadratic<long double>;
 template class rcubic::NearlyGeodesic<float>;
 template class rcubic::NearlyGeodesic<double>;
 template class rcubic::NearlyGeodesic<long double>;
+template struct rcubic::CubicState<float>;
+template struct rcubic::CubicState<double>;
+template struct rcubic::CubicState<long double>;
 
 namespace rcubic_static {
 
@@ -54,6 +59,13 @@ void use_functions() {
   (void)rcubic::try_frame(V3{S(1), S(0), S(0)}, V3{S(0), S(1), S(0)});
   (void)rcubic::frame(V3{S(1), S(0), S(0)}, V3{S(0), S(1), S(0)});
   (void)rcubic::to_eigen(x0);
+  (void)rcubic::make_cubic_state(S(0), x0, lq.V0(), lq.dV0(), lq.ddV0());
+  rcubic::detail::validate_output_times("use_functions", S(0), std::span<const S>(times));
+  rcubic::detail::require_finite("use_functions", "V", lq.V0());
+  rcubic::detail::require_positive("use_functions", "tolerance", S(1));
+  rcubic::detail::require_at_least("use_functions", "rtol", S(1), S(0));
+  rcubic::detail::require_nonnegative("use_functions", "step", S(0));
+  rcubic::detail::require_positive_count("use_functions", "steps", 1L);
 }
 
 }  // namespace rcubic_static
@@ -67,6 +79,6 @@ template void rcubic_static::use_functions<long double>();
   using V3 = rcubic::Vec3<double>;
   const rcubic::LieQuadratic<double> lq(0.0, V3{1, 0, 0}, V3{0, 0.1, 0}, V3{0, 0, 0.01});
   const std::vector<double> times{1.0};
-  return rcubic::solve_numeric(lq, rcubic::SO3<double>::identity(), times).samples.size();
+  return rcubic::solve_cvode(lq, rcubic::SO3<double>::identity(), times).samples.size();
 };
 #endif

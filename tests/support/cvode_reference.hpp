@@ -10,7 +10,7 @@ inline CvodeOptions reference_cvode_options() {
   CvodeOptions o;
   o.rtol = 1e-13;
   o.atol = 1e-16;
-  o.max_steps = 1000000;
+  o.max_steps_between_outputs = 1000000;
   return o;
 }
 
