@@ -110,3 +110,45 @@ target_link_libraries(rcubic_all_headers PRIVATE rcubic::rcubic rcubic_warnings)
 if(RCUBIC_WITH_CVODE)
   target_link_libraries(rcubic_all_headers PRIVATE rcubic::cvode)
 endif()
+
+# Every header under include/ compiles on its own: one generated translation unit per header
+# (found by GLOB, so a new header is covered without editing this list), all in one OBJECT
+# library that is part of the default build. The CVODE headers need rcubic::cvode.
+file(GLOB_RECURSE _rcubic_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/rcubic/*.hpp)
+# TEMPORARY exclusions, each naming a header that does not compile alone yet (owner's lane;
+# remove the entry together with the fix):
+#  - approx/detail/approx_batch.hpp uses NearlyGeodesic and Vec3 without including approx.hpp
+#    (it is included at the end of approx.hpp); approx's lane.
+set(_rcubic_not_self_contained rcubic/approx/detail/approx_batch.hpp)
+set(_self_contained_sources)
+foreach(_header IN LISTS _rcubic_headers)
+  if(_header IN_LIST _rcubic_not_self_contained)
+    message(STATUS "rcubic: ${_header} is excluded from the self-containment test (temporary)")
+    continue()
+  endif()
+  if(NOT RCUBIC_WITH_CVODE AND _header MATCHES "cvode\\.hpp$|sundials_handles\\.hpp$")
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER "${_header}" _id)
+  set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
+  list(APPEND _self_contained_sources ${_source})
+endforeach()
+add_library(rcubic_header_self_containment OBJECT ${_self_contained_sources})
+target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::rcubic rcubic_warnings)
+if(RCUBIC_WITH_CVODE)
+  target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::cvode)
+endif()
+
+# The includes obey the layers table of docs/architecture.md (and Eigen and SUNDIALS appear
+# only where that table says).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME header_layering
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/static/check_layering.py
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(header_layering PROPERTIES LABELS static)
+else()
+  message(STATUS "rcubic: no Python 3 interpreter, the header_layering test is skipped")
+endif()
