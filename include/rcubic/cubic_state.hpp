@@ -32,7 +32,7 @@ struct CubicState {
 
 /// The state with V''' from eq. (3). Differentiating eq. (2), V'' = V' x V + C, gives
 /// V''' = V'' x V + V' x V' = V'' x V, so every solver that knows V and V'' supplies V''' the
-/// same way (tests/test_lie_quadratic.cpp checks it against a difference quotient of V'').
+/// same way (tests/test_lie_quadratic.cpp checks it against the exact V''' of Corollary 1).
 template <class S>
 constexpr CubicState<S> make_cubic_state(S t, const SO3<S>& x, const Vec3<S>& V, const Vec3<S>& dV,
                                          const Vec3<S>& ddV) noexcept {
