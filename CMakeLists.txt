@@ -25,7 +25,8 @@ option(RCUBIC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang++ 
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# --- rcubic::rcubic: header-only core (Eigen appears only in rcubic/eigen.hpp) -------------
+# --- rcubic::rcubic: header-only core; Eigen is used by rcubic/eigen.hpp (interop) and by the
+# spline solver (rcubic/spline.hpp, spline/detail/) ------------------------------------------
 add_library(rcubic INTERFACE)
 add_library(rcubic::rcubic ALIAS rcubic)
 target_include_directories(rcubic INTERFACE

@@ -29,7 +29,7 @@ inline CvodeSolution cvode_solution(const LieQuadratic<double>& lq, const SO3<do
   CvodeOptions options;
   options.rtol = rtol;
   options.atol = atol;
-  return solve_numeric(lq, x0, t, options);
+  return solve_cvode(lq, x0, t, options);
 }
 #endif
 
@@ -70,7 +70,7 @@ void copy_samples(const Samples& samples, Trajectory::Sink sink) {
 inline void run(const std::string& method, const LieQuadratic<double>& lq, const SO3<double>& x0,
                 const std::vector<double>& t, double rtol, double atol, Trajectory::Sink sink) {
   if (method == "geometric") {
-    AdaptiveOptions<double> options;
+    GeometricAdaptiveOptions<double> options;
     options.rtol = rtol;
     options.atol = atol;
     copy_samples(solve_geometric_adaptive<double>(lq, x0, t, options).samples, sink);
