@@ -126,7 +126,6 @@ TEST_CASE("Y1 and Y2 solve the ODEs that define them (eq. 5 and eq. 4 with n = 2
     UNSCOPED_INFO(c.name << ": max relative error of Y1 (orders 0-3) = " << worst1
                          << ", of Y2 = " << worst2);
   }
-  CHECK(true);  // the per-point checks above are the assertions; this reports the maxima
 }
 
 TEST_CASE("V^2 and V^1 carry the initial data exactly", "[approx]") {
@@ -290,10 +289,9 @@ TEST_CASE("degenerate and bad input get clear errors", "[approx][errors]") {
   CHECK_FALSE(nb.try_x(1.0).has_value());
 }
 
-TEMPLATE_TEST_CASE("float double and long double agree to their precision", "[approx][types]",
+TEMPLATE_TEST_CASE("float and double agree with long double to their precision", "[approx][types]",
                    float, double) {
   using S = TestType;
-  using VS = rcubic::Vec3<S>;
   const double delta = 0.05;
   const auto make = [&](auto tag) {
     using T = decltype(tag);
@@ -324,7 +322,6 @@ TEMPLATE_TEST_CASE("float double and long double agree to their precision", "[ap
     for (std::size_t i = 0; i < 9; ++i)
       dx = std::max(dx, std::abs(static_cast<long double>(x.m[i]) - xr.m[i]));
     CHECK(static_cast<double>(dx) <= static_cast<double>(256 * eps * (1 + u)));
-    (void)VS{};
   }
 }
 

@@ -81,7 +81,8 @@ TEST_CASE("Lemma 1 with the exact V reproduces the integrated x", "[theorem4][le
   }
 }
 
-TEST_CASE("x^ starts at x(t0) and is a rotation and matches NOTES.md on Example 10", "[theorem4]") {
+TEST_CASE("x^ starts at x(t0) and is a rotation and matches an independent script on Example 10",
+          "[theorem4]") {
   const SO3<double> x0 = SO3<double>::exp(V3{0.2, 0.5, -0.3});
   const NearlyGeodesic<double> ng(kExample10, x0, V3{1, 0, 0});
   // x^(t0) = x0 y^(t0)^T y^(t0): two 3x3 products of orthonormal matrices, each entry within
@@ -94,10 +95,11 @@ TEST_CASE("x^ starts at x(t0) and is a rotation and matches NOTES.md on Example 
   // x(t) = x(t0) exp(...) structure: x^ with x0 is x0 times x^ with the identity.
   const NearlyGeodesic<double> ni(kExample10, SO3<double>(), V3{1, 0, 0});
   CHECK(frobenius_distance(ng.x(2.5).matrix(), (x0 * ni.x(2.5)).matrix()) <= 1e-14);
-  // NOTES.md: Frobenius errors about 3e-3 at t = 1, 4e-2 at t = 4, 0.24 at t = 6 (delta 0.05).
+  // Frobenius errors at t = 1, 4, 6 (delta 0.05), printed by tests/data/theorem4_example10.py:
+  // x^ from the Y1, Y2 ODEs, the corrected frame and the printed phi^, x from scipy's DOP853.
   const std::vector<double> times{1.0, 4.0, 6.0};
   const auto sol = rcubic::solve_numeric(kExample10, SO3<double>(), times, tight());
-  const double expected[3] = {2.70e-3, 3.69e-2, 2.40e-1};  // helper's independent mpmath values
+  const double expected[3] = {2.70e-3, 3.69e-2, 2.40e-1};  // tests/data/theorem4_example10.py
   for (std::size_t i = 0; i < 3; ++i) {
     const double err = frobenius_distance(ni.x(times[i]).matrix(), sol.samples[i].x.matrix());
     INFO("t = " << times[i] << ": ||x - x^||_F = " << err);
