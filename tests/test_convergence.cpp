@@ -123,3 +123,33 @@ TEST_CASE("error_estimate tracks the true error within a factor of 10", "[approx
     }
   }
 }
+
+TEST_CASE("the V^2 error estimate tracks |V - V^2| within a factor of 10", "[approx][estimate]") {
+  // velocity2 = |Y3|/6 (the next term of the expansion) against the true |V - V^2| from CVODE
+  // at rtol 1e-12, on both delta ladders. CVODE's own error (about 1e-12 |V|) stays below the
+  // smallest |V - V^2| here (about 1e-9 at delta = 0.00625, t = t0 + 0.5).
+  for (const Family& f : families()) {
+    double lo = 1e300, hi = 0;
+    for (double delta : kDeltas) {
+      const LieQuadratic<double> lq(f.t0, f.D + delta * f.a, delta * f.b, delta * f.c);
+      const NearlyGeodesic<double> ng(lq, f.x0, f.D);
+      const std::vector<double> times{f.t0 + 0.5, f.t0 + 1.0, f.t0 + 2.5, f.t0 + 4.0, f.t0 + 6.0};
+      rcubic::CvodeOptions o;
+      o.rtol = 1e-12;
+      o.atol = 1e-15;
+      const auto sol = rcubic::solve_numeric(lq, f.x0, times, o);
+      for (const auto& s : sol.samples) {
+        const double est = ng.error_estimate(s.t).velocity2;
+        const double true_v2 = rcubic::norm(s.V - ng.V2(s.t));
+        const double ratio = est / true_v2;
+        lo = std::min(lo, ratio);
+        hi = std::max(hi, ratio);
+        INFO(f.name << " delta = " << delta << " t = " << s.t << ": V^2 estimate " << est
+                    << " vs |V - V^2| " << true_v2);
+        CHECK(ratio <= 10.0);
+        CHECK(ratio >= 0.1);
+      }
+    }
+    WARN(f.name << ": velocity2 / |V - V^2| in [" << lo << ", " << hi << "]");
+  }
+}

@@ -99,3 +99,48 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
   const Worst w = compare(nb, SO3<double>(), grid(0, 2, 10), sol);
   CHECK(w.x <= 1e-6);
 }
+
+TEST_CASE("trusted_horizon is continuous and trusts the README data at tol 1e-6",
+          "[hybrid][horizon]") {
+  // The README data (Example 10, delta 0.05, D = V(t0)). With quarter-radian panels alone the
+  // horizon at tol 1e-6 was 0, so solve_hybrid never answered from the closed forms there.
+  const LieQuadratic<double> lq(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125});
+  const rcubic::NearlyGeodesic<double> ng(lq, SO3<double>());
+  const double h6 = ng.trusted_horizon(1e-6, 10.0);
+  INFO("horizon at tol 1e-6: " << h6);
+  CHECK(h6 > 0.0);
+  // Continuous and increasing in tol: a 1 % looser tol moves the horizon a little, not by a
+  // panel (0.25 here), and never backwards.
+  const double h6b = ng.trusted_horizon(1.01e-6, 10.0);
+  INFO("horizon at tol 1.01e-6: " << h6b);
+  CHECK(h6b >= h6);
+  CHECK(h6b - h6 <= 0.02);
+  // At the horizon the larger indicator is tol (to the bisection's resolution), and the true
+  // errors of V^2 and x^ there (against CVODE at rtol 1e-12) are below tol.
+  const auto e = ng.error_estimate(h6);
+  const double larger = std::max(e.velocity2, e.attitude);
+  INFO("indicators at the horizon: velocity2 " << e.velocity2 << ", attitude " << e.attitude);
+  CHECK(larger <= 1e-6);
+  CHECK(larger >= 0.99e-6);
+  rcubic::CvodeOptions o;
+  o.rtol = 1e-12;
+  o.atol = 1e-15;
+  const std::vector<double> at{h6};
+  const auto ref = rcubic::solve_numeric(lq, SO3<double>(), at, o);
+  const double true_v = rcubic::norm(ref.samples[0].V - ng.V2(h6));
+  const double true_x = rcubic::frobenius_norm(ref.samples[0].x.matrix() - ng.x(h6).matrix());
+  INFO("true errors at the horizon: |V - V^2| " << true_v << ", ||x - x^||_F " << true_x);
+  CHECK(true_v <= 1e-6);
+  CHECK(true_x <= 1e-6);
+  // solve_hybrid at tol 1e-6 now answers the outputs inside the horizon of tol/2 from the
+  // closed forms.
+  rcubic::HybridOptions<double> opt;
+  opt.tol = 1e-6;
+  const auto times = grid(0, 2, 200);
+  const auto sol = rcubic::solve_hybrid(lq, SO3<double>(), times, opt);
+  INFO("closed-form answers " << sol.stats.closed_form_answers << " of " << times.size());
+  CHECK(sol.stats.closed_form_answers > 0);
+  const Worst w = compare(lq, SO3<double>(), times, sol);
+  CHECK(w.x <= 1e-6);
+  CHECK(w.V <= 1e-6);
+}

@@ -61,6 +61,10 @@ struct ApproximationError {
   /// |V^2(t) - V^1(t)| = |Y2(t)| / 2: the leading term of |V(t) - V^1(t)| (O(delta^2)), and an
   /// upper estimate of |V(t) - V^2(t)| (which is O(delta^3)).
   S velocity{};
+  /// |Y3(t)| / 6: the leading term of |V(t) - V^2(t)| (O(delta^3)). Y3 solves
+  /// Y3''' + D x Y3'' = 3 (Y1'' x Y2 + Y2'' x Y1) with zero data at t0 (eq. 4, n = 3); it is
+  /// integrated by the same composite Gauss-Legendre quadrature as `attitude`.
+  S velocity2{};
   /// Estimate of ||x(t) - x^(t)||_F, the attitude error of Theorem 4 (O(delta^2)): the
   /// linearised error sqrt(2) |int_{t0}^{t} x^(s) (V^2(s) - Omega^(s)) ds|, with Omega^ the
   /// angular velocity of x^, by composite Gauss-Legendre quadrature.
@@ -324,8 +328,8 @@ class NearlyGeodesic {
     return w;
   }
 
-  /// Error indicators at t (see ApproximationError). The attitude estimate costs about
-  /// 5 (1 + |t - t0| max(d, |V(t0)|)) evaluations of x^ and its angular velocity.
+  /// Error indicators at t (see ApproximationError). The velocity2 and attitude estimates cost
+  /// about 5 (1 + |t - t0| max(d, |V(t0)|)) evaluations of x^ and its angular velocity.
   /// @throws as x(t).
   [[nodiscard]] ApproximationError<S> error_estimate(S t) const {
     ApproximationError<S> e;
@@ -333,28 +337,36 @@ class NearlyGeodesic {
     // Y2's components are checked, but its norm can still overflow (|Y2| ~ 1e154 in double,
     // fuzz finding).
     if (!detail::isfinite(e.velocity)) throw_overflow(t);
-    if (geodesic_) return e;  // x(t) is exact
     const S tau = t - t0_;
     const S span = detail::abs(tau) * rotation_rate();
     const S max_panels = S(100000);
     const int panels = static_cast<int>(span < max_panels ? span : max_panels) + 1;
     const S h = tau / S(panels);
-    Vec3<S> zeta{};
+    if (!geodesic_) {
+      require_beta("error_estimate");
+      require_frame_at_t0();
+    }
+    Indicators ind;
     for (int p = 0; p < panels; ++p)
-      zeta += panel_integral(t0_ + S(p) * h, h, t);
-    e.attitude = detail::sqrt(S(2)) * norm(zeta);
+      ind = advance(ind, S(p) * h, h, !geodesic_, t);
+    e.velocity2 = velocity2(ind);
+    if (!detail::isfinite(e.velocity2)) throw_overflow(t);
+    if (geodesic_) return e;  // x(t) is exact
+    e.attitude = attitude(ind);
     // The quadrature weights vanish at t = t0 and multiply an infinite phi^' for data whose
     // phi^ scale sqrt(c) / (d |y2|^2) overflows: NaN there, as x(t) throws (fuzz finding).
     if (!detail::isfinite(e.attitude)) throw_overflow(t);
     return e;
   }
 
-  /// The largest tau in [0, max_span] (up to one quadrature panel, about a quarter radian of
-  /// rotation) such that both error indicators stay below `tol` on [t0, t0 + tau]: where x^
-  /// and V^2 can be trusted to `tol`. One pass of the quadrature of error_estimate, so it costs
-  /// about 20 evaluations of x^ per radian of rotation. Returns 0 when even the first panel
-  /// fails, and max_span for an exact (reparameterised geodesic) x^ whose velocity indicator
-  /// stays below tol.
+  /// The largest tau in [0, max_span] such that the indicators of V^2 and x^ (velocity2 and
+  /// attitude of error_estimate) stay below `tol` at the ends of the quadrature panels (about a
+  /// quarter radian of rotation each) on [t0, t0 + tau]: where V^2 and x^ can be trusted to
+  /// `tol`. In the first panel whose end exceeds tol the crossing is found by bisection on the
+  /// indicators (kHorizonBisections halvings, so the horizon is continuous in tol to 2^-14 of a
+  /// panel). It costs about 20 evaluations of x^ per radian of rotation, plus about 70 for the
+  /// bisection. Returns max_span for an exact (reparameterised geodesic) x^ whose velocity2
+  /// indicator stays below tol.
   /// @throws rcubic::invalid_argument unless tol > 0 and max_span >= 0 are finite.
   /// @throws as x(t).
   [[nodiscard]] S trusted_horizon(S tol, S max_span) const {
@@ -365,17 +377,33 @@ class NearlyGeodesic {
       throw invalid_argument("NearlyGeodesic::trusted_horizon: " +
                              detail::describe("max_span", max_span));
     }
+    if (!geodesic_) {
+      require_beta("trusted_horizon");
+      require_frame_at_t0();
+    }
     const S h = S(1) / (S(4) * rotation_rate());
-    Vec3<S> zeta{};
+    const auto within = [&](const Indicators& ind) {
+      return velocity2(ind) <= tol && (geodesic_ || attitude(ind) <= tol);
+    };
+    Indicators ind;
     S tau = S(0);
     while (tau < max_span) {
       const S step = max_span - tau < h ? max_span - tau : h;
-      const S t_end = t0_ + tau + step;
-      if (norm(Y2_jet(t_end)[0]) / S(2) > tol) break;
-      if (!geodesic_) {
-        zeta += panel_integral(t0_ + tau, step, t_end);
-        if (detail::sqrt(S(2)) * norm(zeta) > tol) break;
+      const Indicators next = advance(ind, tau, step, !geodesic_, t0_ + tau + step);
+      if (!within(next)) {
+        // The crossing lies in (tau, tau + step]: bisect on the length of the last panel.
+        S lo = S(0), hi = step;
+        for (int k = 0; k < kHorizonBisections; ++k) {
+          const S mid = S(0.5) * (lo + hi);
+          if (within(advance(ind, tau, mid, !geodesic_, t0_ + tau + mid))) {
+            lo = mid;
+          } else {
+            hi = mid;
+          }
+        }
+        return tau + lo;
       }
+      ind = next;
       tau += step;
     }
     return tau;
@@ -702,10 +730,44 @@ class NearlyGeodesic {
     return r > S(1e-300) ? r : S(1);
   }
 
-  /// int over [a, a + h] of x^(s) (V^2(s) - Omega^(s)) ds by 5-point Gauss-Legendre, with
-  /// x^, its angular velocity Omega^ and V^2 sharing one Phi table per node (the integrand of
-  /// the attitude indicator, see ApproximationError). `t_report` names the time in errors.
-  constexpr Vec3<S> panel_integral(S a, S h, S t_report) const {
+  /// Halvings of the last panel in trusted_horizon.
+  static constexpr int kHorizonBisections = 14;
+
+  /// What the indicators integrate from t0: the state (Y3, Y3', Y3'') of the third-order term
+  /// and zeta = int x^(s) (V^2(s) - Omega^(s)) ds (see ApproximationError).
+  struct Indicators {
+    Split y3{}, dy3{}, ddy3{};
+    Vec3<S> zeta{};
+  };
+  constexpr S velocity2(const Indicators& ind) const noexcept { return norm(lift(ind.y3)) / S(6); }
+  static constexpr S attitude(const Indicators& ind) noexcept {
+    return detail::sqrt(S(2)) * norm(ind.zeta);
+  }
+
+  /// a x b in split form: (Im(conj(a_perp) b_perp), i (a_F0 b_perp - b_F0 a_perp)), since
+  /// F0 x w = i w on F0-perp.
+  static constexpr Split cross_split(const Split& a, const Split& b) noexcept {
+    return {(detail::conj(a.v) * b.v).im, detail::times_i(a.f * b.v - b.f * a.v)};
+  }
+
+  /// Phi_K(sigma) applied to a split vector: sigma^K / K! on F0 (where e~ is the identity),
+  /// Phi_K on F0-perp; `P` is the table at sigma.
+  template <int K>
+  static constexpr Split phi_apply(const detail::PhiTable<S>& P, S sigma, const Split& a) noexcept {
+    S p = S(1);
+    for (int k = 1; k <= K; ++k)
+      p = p * sigma / S(k);
+    return {p * a.f, P.P[K] * a.v};
+  }
+
+  /// The indicators `from` at t0 + tau_a advanced over [tau_a, tau_a + h] (t_report names the
+  /// time in errors). Y3 by variation of constants: the homogeneous flow of
+  /// Y''' + D x Y'' = 0 over h is Y'' -> e~(h) Y'', Y' -> Y' + Phi_1(h) Y'',
+  /// Y -> Y + h Y' + Phi_2(h) Y'', and the forcing R3 = 3 (Y1'' x Y2 + Y2'' x Y1) enters as
+  /// int Phi_k(tau_a + h - s) R3(s) ds, k = 0, 1, 2, by 5-point Gauss-Legendre, whose nodes the
+  /// attitude integrand (if `with_attitude`) shares.
+  constexpr Indicators advance(const Indicators& from, S tau_a, S h, bool with_attitude,
+                               S t_report) const {
     constexpr std::array<long double, 5> nodes{
         -0.906179845938663992797626878299392965L, -0.538469310105683091036314420700208805L, 0.0L,
         0.538469310105683091036314420700208805L, 0.906179845938663992797626878299392965L};
@@ -713,24 +775,38 @@ class NearlyGeodesic {
         0.236926885056189087514264040719917363L, 0.478628670499366468041291514835638192L,
         0.568888888888888888888888888888888889L, 0.478628670499366468041291514835638192L,
         0.236926885056189087514264040719917363L};
-    require_beta("error_estimate");
-    require_frame_at_t0();
-    Vec3<S> sum{};
+    const auto Ph = detail::phi_table(h, d_);
+    Indicators to;
+    to.ddy3 = phi_apply<0>(Ph, h, from.ddy3);
+    to.dy3 = from.dy3 + phi_apply<1>(Ph, h, from.ddy3);
+    to.y3 = from.y3 + h * from.dy3 + phi_apply<2>(Ph, h, from.ddy3);
+    to.zeta = from.zeta;
     for (std::size_t q = 0; q < 5; ++q) {
-      const S tau = a - t0_ + S(0.5) * h * (S(1) + static_cast<S>(nodes[q]));
+      const S offset = S(0.5) * h * (S(1) + static_cast<S>(nodes[q]));
+      const S tau = tau_a + offset;
+      const S weight = S(0.5) * h * static_cast<S>(weights[q]);
       const auto P = detail::phi_table(tau, d_);
       const Terms w = terms(tau, P);
       const Accelerations acc = y2_accelerations<true>(w, P);
-      FrameInputs in;
-      in.X1 = lift(y1<2>(w) + S(0.5) * acc.a2);
-      in.X2 = lift(y1<3>(w) + S(0.5) * acc.a3);
-      in.X3 = lift(y1<4>(w) + S(0.5) * acc.a4);
-      const Frame<S> f = frame_or_throw(in, t_report);
-      const Vec3<S> omega = frame_angular_velocity(f, in.X3, phase(P, 1));
-      const Vec3<S> v2 = D_ + lift(y1<0>(w) + S(0.5) * y2_low<0>(w, P));
-      sum += (S(0.5) * h * static_cast<S>(weights[q])) * (rotate(f, P) * (v2 - omega));
+      const Split Y2 = y2_low<0>(w, P);
+      const Split R3 = S(3) * (cross_split(y1<2>(w), Y2) + cross_split(acc.a2, y1<0>(w)));
+      const S sigma = h - offset;
+      const auto K = detail::phi_table(sigma, d_);
+      to.ddy3 = to.ddy3 + weight * phi_apply<0>(K, sigma, R3);
+      to.dy3 = to.dy3 + weight * phi_apply<1>(K, sigma, R3);
+      to.y3 = to.y3 + weight * phi_apply<2>(K, sigma, R3);
+      if (with_attitude) {
+        FrameInputs in;
+        in.X1 = lift(y1<2>(w) + S(0.5) * acc.a2);
+        in.X2 = lift(y1<3>(w) + S(0.5) * acc.a3);
+        in.X3 = lift(y1<4>(w) + S(0.5) * acc.a4);
+        const Frame<S> f = frame_or_throw(in, t_report);
+        const Vec3<S> omega = frame_angular_velocity(f, in.X3, phase(P, 1));
+        const Vec3<S> v2 = D_ + lift(y1<0>(w) + S(0.5) * Y2);
+        to.zeta += weight * (rotate(f, P) * (v2 - omega));
+      }
     }
-    return sum;
+    return to;
   }
 
   /// All nine entries finite. They are bounded by 1 when finite, so their sum is finite exactly

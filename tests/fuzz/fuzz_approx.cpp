@@ -103,7 +103,8 @@ void evaluate(const NG& ng, double v0_norm, double t) {
       [](const V3& w) { require(finite(w), "x_angular_velocity"); });
 
   // error_estimate costs about 5 (1 + |t - t0| max(d, |V(t0)|)) evaluations: bounded here so
-  // that one input stays fast. Its velocity part is Y2_jet, fuzzed above for every t.
+  // that one input stays fast. Its velocity part is Y2_jet, fuzzed above for every t; velocity2
+  // and attitude share its quadrature.
   const double span = std::abs(t - ng.t0()) * std::max(ng.d(), v0_norm);
   if (std::isfinite(t) && span <= 64) {
     attitude_like(
@@ -113,6 +114,8 @@ void evaluate(const NG& ng, double v0_norm, double t) {
                   e.velocity);
           require(std::isfinite(e.attitude) && e.attitude >= 0, "error_estimate attitude",
                   e.attitude);
+          require(std::isfinite(e.velocity2) && e.velocity2 >= 0, "error_estimate velocity2",
+                  e.velocity2);
         });
   }
 }
