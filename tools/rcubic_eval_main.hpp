@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstddef>
 #include <cstdio>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <system_error>
@@ -30,7 +31,7 @@ inline constexpr const char* kUsage =
     "usage: rcubic-eval --method numeric|approx|geometric --V a,b,c --dV a,b,c --ddV a,b,c\n"
     "                   [--t0 T] [--x0 r11,r12,r13,r21,r22,r23,r31,r32,r33] --times LIST\n"
     "                   [--rtol R] [--atol A]          (numeric)\n"
-    "                   [--order 1|2] [--D a,b,c]      (approx)\n"
+    "                   [--order 1|2] [--D a,b,c] [--error-estimate]  (approx)\n"
     "                   [--steps N]                    (geometric)\n"
     "\n"
     "Evaluates the Riemannian cubic x(t) in SO(3) with x(t0) = x0 whose body angular velocity\n"
@@ -44,6 +45,9 @@ inline constexpr const char* kUsage =
     "                     nearly geodesic cubic (|V'|, |V''| small against |D|)\n"
     "  --order 1|2        approximant order for --method approx (default 2)\n"
     "  --D a,b,c          the nearby constant Lie quadratic (default V(t0)); |D| > 0\n"
+    "  --error-estimate   approx: append the columns eV,ex, the error indicators of V and x\n"
+    "                     at each time (|V - V^order| and ||x - x^||_F estimated from the\n"
+    "                     next term of the expansion and the linearised attitude error)\n"
     "  --method geometric Runge-Kutta-Munthe-Kaas of order 4 on V''' = V'' x V and\n"
     "                     x' = x hat(V), fixed steps; x stays on SO(3) to rounding (error\n"
     "                     ~1e-10 on the paper's Examples 9 and 10 at the default N)\n"
@@ -87,6 +91,16 @@ inline void append_row(std::string& out, double t, const rcubic::Vec3<double>& V
   out += '\n';
 }
 
+/// ",v1,v2,...\n" in the row format (17 significant digits).
+inline void append_values(std::string& out, std::initializer_list<double> values) {
+  char buf[32];
+  for (double v : values) {
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    out += buf;
+  }
+  out += '\n';
+}
+
 inline rcubic::CvodeOptions cvode_options(const std::map<std::string, std::string>& opts,
                                           long max_steps) {
   rcubic::CvodeOptions copts;
@@ -127,8 +141,19 @@ inline long parse_steps(const std::string& text) {
 ///         bad data or a solver failure (main() prints either as one line, exit status 2).
 inline int run(int argc, const char* const* argv, std::string& out, const Limits& limits = {}) {
   out.clear();
+  // --error-estimate is the one flag besides --help: taken out before the "--name value" parser.
+  std::vector<const char*> args;
+  bool error_estimate = false;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::string(argv[i]) == "--error-estimate") {
+      if (error_estimate) throw rcubic::cli::usage_error("option --error-estimate given twice");
+      error_estimate = true;
+      continue;
+    }
+    args.push_back(argv[i]);
+  }
   const auto opts =
-      rcubic::cli::parse_options(argc, argv,
+      rcubic::cli::parse_options(static_cast<int>(args.size()), args.data(),
                                  {"--method", "--V", "--dV", "--ddV", "--t0", "--x0", "--times",
                                   "--rtol", "--atol", "--order", "--D", "--steps"});
   if (opts.count("--help") != 0) {
@@ -149,6 +174,9 @@ inline int run(int argc, const char* const* argv, std::string& out, const Limits
   only_for("--order", "approx");
   only_for("--D", "approx");
   only_for("--steps", "geometric");
+  if (error_estimate && method != "approx") {
+    throw rcubic::cli::usage_error("--error-estimate is only valid with --method approx");
+  }
 
   const auto V = vec3(rcubic::cli::parse_list(required(opts, "--V"), "--V", 3));
   const auto dV = vec3(rcubic::cli::parse_list(required(opts, "--dV"), "--dV", 3));
@@ -172,8 +200,9 @@ inline int run(int argc, const char* const* argv, std::string& out, const Limits
   }
   const rcubic::LieQuadratic<double> lq(t0, V, dV, ddV);
 
-  out = "t,V1,V2,V3,dV1,dV2,dV3,ddV1,ddV2,ddV3,x11,x12,x13,x21,x22,x23,x31,x32,x33\n";
-  out.reserve(out.size() + times.size() * 19 * 25);
+  out = "t,V1,V2,V3,dV1,dV2,dV3,ddV1,ddV2,ddV3,x11,x12,x13,x21,x22,x23,x31,x32,x33";
+  out += error_estimate ? ",eV,ex\n" : "\n";
+  out.reserve(out.size() + times.size() * (error_estimate ? 21 : 19) * 25);
   if (method == "numeric") {
     const auto sol =
         rcubic::solve_numeric(lq, x0, times, cvode_options(opts, limits.max_cvode_steps));
@@ -195,6 +224,12 @@ inline int run(int argc, const char* const* argv, std::string& out, const Limits
     for (double t : times) {
       const auto v = order == 1 ? approx.V1_jet(t) : approx.V2_jet(t);
       append_row(out, t, v[0], v[1], v[2], approx.x(t).matrix());
+      if (error_estimate) {
+        // eV estimates the error of the printed V (V^1: |Y2|/2, V^2: |Y3|/6), ex that of x^.
+        const auto e = approx.error_estimate(t);
+        out.pop_back();  // the row's newline
+        append_values(out, {order == 1 ? e.velocity : e.velocity2, e.attitude});
+      }
     }
   }
   return 0;

@@ -100,6 +100,33 @@ else
 fi
 "$tool" --method approx --order 1 "${ex10[@]}" --times 0,1 >/dev/null 2>&1 || fail "approx --order 1 failed"
 
+# --error-estimate appends eV,ex (the V and x error indicators); the other columns are unchanged.
+# On Example 10 (D = e1) both indicators are within a factor of 10 of the true errors against
+# the scipy reference at t = 0.5, 1, 1.5, 2 (measured ratios 0.98-1.1: docs/approximants.md).
+if "$tool" --method approx "${ex10[@]}" --D 1,0,0 --times 0:0.5:2 --error-estimate \
+  >"$tmp/est" 2>"$tmp/err"; then
+  [ -s "$tmp/err" ] && fail "--error-estimate: success wrote to stderr: $(cat "$tmp/err")"
+  head -n 1 "$tmp/est" | grep -q '^t,V1,V2,V3,.*x31,x32,x33,eV,ex$' ||
+    fail "--error-estimate: bad header: $(head -n 1 "$tmp/est")"
+  "$tool" --method approx "${ex10[@]}" --D 1,0,0 --times 0:0.5:2 >"$tmp/plain" 2>/dev/null
+  cut -d, -f1-19 "$tmp/est" | diff -q - "$tmp/plain" >/dev/null ||
+    fail "--error-estimate changed the existing columns"
+  awk -F, 'NR > 1 && NF != 21 { bad = 1 } END { exit bad }' "$tmp/est" ||
+    fail "--error-estimate: rows without 21 columns"
+  ratios=$(awk -F, 'NR==FNR { if ($1 ~ /^[0-9]/) for (i = 1; i <= 19; i++) ref[$1, i] = $i; next }
+    FNR > 1 && $1 > 0 { v = 0; x = 0
+      for (i = 2; i <= 4; i++) { d = $i - ref[$1 + 0, i]; v += d * d }
+      for (i = 11; i <= 19; i++) { d = $i - ref[$1 + 0, i]; x += d * d }
+      printf "%.3g %.3g ", $20 / sqrt(v), $21 / sqrt(x) }' "$data/example10.csv" "$tmp/est")
+  for r in $ratios; do
+    awk -v r="$r" 'BEGIN { exit !(r >= 0.1 && r <= 10) }' ||
+      fail "--error-estimate: indicator / true error = $r (ratios: $ratios)"
+  done
+  echo "--error-estimate on Example 10: eV and ex over the true errors at t = 0.5..2: $ratios"
+else
+  fail "--error-estimate run failed: $(cat "$tmp/err")"
+fi
+
 expect_usage_error() {
   local label=$1
   shift
@@ -162,6 +189,11 @@ expect_usage_error "--steps with approx" --method approx "${ex10[@]}" --times 0,
 expect_usage_error "--order with geometric" --method geometric "${ex10[@]}" --times 0,1 --order 2
 expect_usage_error "--D with geometric" --method geometric "${ex10[@]}" --times 0,1 --D 1,0,0
 expect_usage_error "--rtol with geometric" --method geometric "${ex10[@]}" --times 0,1 --rtol 1e-8
+expect_usage_error "--error-estimate with numeric" --method numeric "${ex10[@]}" --times 0,1 --error-estimate
+expect_usage_error "--error-estimate with geometric" --method geometric "${ex10[@]}" --times 0,1 --error-estimate
+expect_usage_error "--error-estimate twice" --method approx "${ex10[@]}" --times 0,1 --error-estimate --error-estimate
+expect_usage_error "--error-estimate with a value" --method approx "${ex10[@]}" --times 0,1 --error-estimate=1
+expect_usage_error "--error-estimate beta = 0" --method approx --V 1,0.05,0 --dV 0,0,0.025 --ddV 0.0125,0,0 --D 1,0,0 --times 0,1 --error-estimate
 expect_usage_error "--atol with geometric" --method geometric "${ex10[@]}" --times 0,1 --atol 1e-8
 expect_usage_error "geometric too many steps" --method geometric "${ex10[@]}" --times 0,100 --steps 1000000000
 expect_usage_error "geometric time before t0" --method geometric "${ex10[@]}" --t0 1 --times 0,2
