@@ -94,3 +94,22 @@ TEST_CASE("Phi_k at tau = 0 and negative tau", "[phi]") {
     }
   }
 }
+
+TEST_CASE("the lane mode of the Phi table equals the scalar mode on both sides of the switch",
+          "[phi][batch]") {
+  // PhiMode::lanes computes both branches and selects; it must pick the branch the scalar mode
+  // takes, including at |u| = 2 exactly and for negative u, and agree to rounding (the same
+  // formulas; only FMA contraction in a -march=native build may differ).
+  const double d = 1.3;
+  for (double u : {0.0, 1e-8, 0.5, 1.999999, 2.0, 2.000001, 7.5, 40.0, -1.5, -2.0, -9.0}) {
+    const double tau = u / d;
+    const auto s = rcubic::detail::phi_table(tau, d);
+    const auto l = rcubic::detail::phi_table<double, rcubic::detail::PhiMode::lanes>(tau, d);
+    for (int k = 0; k <= rcubic::detail::kPhiMax; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const double scale = std::hypot(s.P[uk].re, s.P[uk].im);
+      INFO("u = " << u << " k = " << k);
+      CHECK(std::hypot(l.P[uk].re - s.P[uk].re, l.P[uk].im - s.P[uk].im) <= 4e-16 * scale);
+    }
+  }
+}

@@ -58,30 +58,68 @@ constexpr S frame_max_square() noexcept {
   return std::numeric_limits<S>::max() * (eps * eps);
 }
 
+/// S(X1, X2) under construction: W3 = X1 / |X1| and N, X2's part orthogonal to W3, with |N|^2.
+/// The steps below are shared by try_frame and the batch kernels of x^ (which always take the
+/// second pass: a branch would stop their lane loops from vectorising).
+template <class S>
+struct FrameDraft {
+  Vec3<S> W3, N;
+  S x1_norm{}, nsq{};
+};
+
+/// One Gram-Schmidt pass, for |X1|^2 = n1sq in the normal range above.
+template <class S>
+[[gnu::always_inline]] constexpr FrameDraft<S> frame_first_pass(const Vec3<S>& X1,
+                                                                const Vec3<S>& X2,
+                                                                S n1sq) noexcept {
+  FrameDraft<S> g;
+  g.x1_norm = detail::sqrt(n1sq);
+  g.W3 = (S(1) / g.x1_norm) * X1;
+  g.N = X2 - dot(X2, g.W3) * g.W3;
+  g.nsq = squared_norm(g.N);
+  return g;
+}
+
+/// The second pass ("twice is enough"): restores <N, W3> = 0 to rounding.
+template <class S>
+[[gnu::always_inline]] constexpr void frame_second_pass(FrameDraft<S>& g) noexcept {
+  g.N = g.N - dot(g.N, g.W3) * g.W3;
+  g.nsq = squared_norm(g.N);
+}
+
+/// The square below which X2's part orthogonal to X1 counts as zero (S undefined): that of
+/// frame_tolerance |X2|. (A threshold rather than a bool-returning test: GCC does not
+/// vectorise the batch lane loops through the bool.)
+template <class S>
+[[gnu::always_inline]] constexpr S frame_undefined_below(S n2sq) noexcept {
+  constexpr S tol = frame_tolerance<S>();
+  return tol * tol * n2sq;
+}
+
+/// The rows W1 = N / |N|, W2 = W3 x W1, W3.
+template <class S>
+[[gnu::always_inline]] constexpr Frame<S> frame_finish(const FrameDraft<S>& g) noexcept {
+  Frame<S> f;
+  f.x1_norm = g.x1_norm;
+  f.W3 = g.W3;
+  f.n = detail::sqrt(g.nsq);
+  f.W1 = (S(1) / f.n) * g.N;
+  f.W2 = cross(f.W3, f.W1);
+  return f;
+}
+
 /// try_frame for X1, X2 whose squared norms n1sq, n2sq are in the normal range above.
 template <class S>
 constexpr std::optional<Frame<S>> frame_in_range(const Vec3<S>& X1, const Vec3<S>& X2, S n1sq,
                                                  S n2sq) noexcept {
-  Frame<S> f;
-  f.x1_norm = detail::sqrt(n1sq);
-  f.W3 = (S(1) / f.x1_norm) * X1;
-  Vec3<S> N = X2 - dot(X2, f.W3) * f.W3;
-  S nsq = squared_norm(N);
-  const S tol = frame_tolerance<S>();
-  if (!(nsq > tol * tol * n2sq)) return std::nullopt;
+  FrameDraft<S> g = frame_first_pass(X1, X2, n1sq);
+  if (!(g.nsq > frame_undefined_below(n2sq))) return std::nullopt;
   // One Gram-Schmidt pass leaves an error of eps |X2| in N, i.e. <W1, W3> ~ eps |X2| / |N|:
   // up to sqrt(eps) at the acceptance threshold (fuzz finding). Where |N| < |X2| / 2 (X2
-  // within 30 degrees of X1) a second pass ("twice is enough") restores orthogonality to
-  // rounding; elsewhere ||S^T S - I||_F stays below 8 eps with one pass, and the evaluation
-  // pays one comparison.
-  if (nsq * S(4) < n2sq) {
-    N = N - dot(N, f.W3) * f.W3;
-    nsq = squared_norm(N);
-  }
-  f.n = detail::sqrt(nsq);
-  f.W1 = (S(1) / f.n) * N;
-  f.W2 = cross(f.W3, f.W1);
-  return f;
+  // within 30 degrees of X1) a second pass restores orthogonality to rounding; elsewhere
+  // ||S^T S - I||_F stays below 8 eps with one pass, and the evaluation pays one comparison.
+  if (g.nsq * S(4) < n2sq) frame_second_pass(g);
+  return frame_finish(g);
 }
 
 /// try_frame for X1, X2 whose squares would underflow or overflow (|X2| = 1e-161 gave

@@ -147,7 +147,7 @@ void check_parameters(const NG& ng) {
   }
 }
 
-/// x_batch and V2_batch (main's vectorised kernels, approx/detail/approx_batch.hpp) on all the
+/// x_batch and V2_batch (main's vectorised kernels, approx/detail/batch_impl.hpp) on all the
 /// times at once: rotations and finite vectors, or the documented exceptions of x and V2; a batch
 /// succeeds exactly when every single evaluation does.
 void check_batch(const NG& ng, const std::vector<double>& times) {

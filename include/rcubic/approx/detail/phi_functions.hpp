@@ -17,9 +17,11 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 
 #include "../../math/cmath.hpp"
 #include "../../math/complex.hpp"
+#include "../../math/fast_sincos.hpp"
 
 namespace rcubic::detail {
 
@@ -95,15 +97,63 @@ constexpr S polynomial(const std::array<S, N>& c, S w) noexcept {
   return even + w * odd;
 }
 
-/// The table Phi_0..Phi_5 at tau for frequency d (any signs; u = d tau).
+/// How phi_table evaluates: `scalar` branches on |u| and uses detail::sincos (constexpr);
+/// `lanes` (double only) computes both branches and selects, with the branch-free
+/// sincos_kernel (valid for |u/2| < kFastSincosLimit), so that the batch loops over lanes,
+/// which call it, stay straight-line code that GCC vectorises.
+enum class PhiMode { scalar, lanes };
+
+/// Phi_1..Phi_5 by the forward recurrence Phi_{k+1} = i (Phi_k - tau^k / k!) / d from
+/// Phi_1 = e^{-iu/2} 2 sin(u/2) / d (sh, ch: sin and cos of u/2).
 template <class S>
+[[gnu::always_inline]] constexpr void phi_forward(PhiTable<S>& t,
+                                                  const std::array<S, kPhiMax + 1>& pow_fact, S sh,
+                                                  S ch, S d) noexcept {
+  const S inv_d = S(1) / d;
+  t.P[1] = (S(2) * sh * inv_d) * Complex<S>{ch, -sh};
+#pragma GCC unroll 8
+  for (int k = 1; k < kPhiMax; ++k) {
+    const Complex<S> diff = t.P[k] - Complex<S>{pow_fact[k], S(0)};
+    t.P[k + 1] = inv_d * times_i(diff);
+  }
+}
+
+/// Phi_5 from its Taylor series, then Phi_4..Phi_1 by the downward recurrence
+/// Phi_k = tau^k / k! - i d Phi_{k+1}.
+template <class S>
+[[gnu::always_inline]] constexpr void phi_series(PhiTable<S>& t,
+                                                 const std::array<S, kPhiMax + 1>& pow_fact, S u,
+                                                 S d) noexcept {
+  // phi_5(-iu) = sum_j (-iu)^j / (j+5)!: the even j give the real part, the odd j the
+  // imaginary part; both are polynomials in w = -u^2 (two Horner chains each, see polynomial).
+  constexpr const auto& c = kPhiSeriesCoefficients<S>;
+  const S w = -(u * u);
+  const S re = polynomial(c.even, w);
+  const S im = -u * polynomial(c.odd, w);  // (-iu)^{2m+1} = -i u (-u^2)^m
+  // tau^5 phi_5 = 5! (tau^5/5!) phi_5. (cppcheck 2.10 takes pow_fact for std::array<S, 5>.)
+  // cppcheck-suppress containerOutOfBounds
+  t.P[kPhiMax] = pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};
+#pragma GCC unroll 8
+  for (int k = kPhiMax - 1; k >= 1; --k) {
+    t.P[k] = Complex<S>{pow_fact[k], S(0)} - d * times_i(t.P[k + 1]);
+  }
+}
+
+/// The table Phi_0..Phi_5 at tau for frequency d (any signs; u = d tau). The one definition of
+/// the table for the single evaluation (Mode = scalar) and the batch lanes (Mode = lanes).
+template <class S, PhiMode Mode = PhiMode::scalar>
 [[gnu::always_inline]] constexpr PhiTable<S> phi_table(S tau, S d) noexcept {
   PhiTable<S> t;
   const S u = d * tau;
   // One sincos of u/2 gives e^{-iu} and Phi_1 = tau phi_1(-iu) = e^{-iu/2} 2 sin(u/2) / d
   // without the cancellation of e^{-iu} - 1 near u = 2 pi n.
   S sh{}, ch{};
-  sincos(u / S(2), sh, ch);
+  if constexpr (Mode == PhiMode::lanes) {
+    static_assert(std::is_same_v<S, double>, "the lane kernels are for double");
+    sincos_kernel(u / S(2), sh, ch);
+  } else {
+    sincos(u / S(2), sh, ch);
+  }
   t.cos_u = (ch - sh) * (ch + sh);
   t.sin_u = S(2) * sh * ch;
   t.P[0] = Complex<S>{t.cos_u, -t.sin_u};  // e^{-iu}
@@ -115,34 +165,28 @@ template <class S>
   // cppcheck 2.10 takes both arrays for std::array<S, 5> (it drops the + 1 of kPhiMax + 1) and
   // reports k = kPhiMax as out of bounds; the size is 6, as the static_assert checks.
   static_assert(pow_fact.size() == kPhiMax + 1 && inv.size() == kPhiMax + 1);
+#pragma GCC unroll 8
   for (int k = 1; k <= kPhiMax; ++k)
     // cppcheck-suppress containerOutOfBounds
     pow_fact[k] = pow_fact[k - 1] * tau * inv[k];
 
-  if (abs(u) >= kPhiSeriesSwitch<S>) {
-    // Phi_{k+1} = i (Phi_k - tau^k / k!) / d
-    const S inv_d = S(1) / d;
-    t.P[1] = (S(2) * sh * inv_d) * Complex<S>{ch, -sh};
-#pragma GCC unroll 8
-    for (int k = 1; k < kPhiMax; ++k) {
-      const Complex<S> diff = t.P[k] - Complex<S>{pow_fact[k], S(0)};
-      t.P[k + 1] = inv_d * times_i(diff);
+  const bool forward = abs(u) >= kPhiSeriesSwitch<S>;
+  if constexpr (Mode == PhiMode::scalar) {
+    if (forward) {
+      phi_forward(t, pow_fact, sh, ch, d);
+    } else {
+      phi_series(t, pow_fact, u, d);  // Phi_0 stays the exact e^{-iu}
     }
-    return t;
-  }
-  // phi_5(-iu) = sum_j (-iu)^j / (j+5)!: the even j give the real part, the odd j the
-  // imaginary part; both are polynomials in w = -u^2 (two Horner chains each, see polynomial).
-  constexpr const auto& c = kPhiSeriesCoefficients<S>;
-  const S w = -(u * u);
-  const S re = polynomial(c.even, w);
-  const S im = -u * polynomial(c.odd, w);  // (-iu)^{2m+1} = -i u (-u^2)^m
-  // tau^5 phi_5 = 5! (tau^5/5!) phi_5. (cppcheck: the same false size 5 as above.)
-  // cppcheck-suppress containerOutOfBounds
-  t.P[kPhiMax] = pow_fact[kPhiMax] * S(120) * Complex<S>{re, im};
-  // Phi_k = tau^k / k! - i d Phi_{k+1}, downward to k = 1; Phi_0 stays the exact e^{-iu}.
+  } else {
+    // Both branches, selected per component (a select on the struct would be a branch).
+    PhiTable<S> f = t, s = t;
+    phi_forward(f, pow_fact, sh, ch, d);
+    phi_series(s, pow_fact, u, d);
 #pragma GCC unroll 8
-  for (int k = kPhiMax - 1; k >= 1; --k) {
-    t.P[k] = Complex<S>{pow_fact[k], S(0)} - d * times_i(t.P[k + 1]);
+    for (std::size_t k = 1; k <= kPhiMax; ++k) {
+      t.P[k].re = forward ? f.P[k].re : s.P[k].re;
+      t.P[k].im = forward ? f.P[k].im : s.P[k].im;
+    }
   }
   return t;
 }
