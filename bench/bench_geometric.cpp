@@ -70,10 +70,15 @@ void BM_hybrid(benchmark::State& state) {
       benchmark::DoNotOptimize(sol.samples.back().x);
       i = (i + 1) & 63;
     }
+    long closed = 0;
     for (double t : times) {
       const double tt[1] = {t};
-      got.push_back(rcubic::solve_hybrid(c.data, c.x0, tt, opt).samples.back());
+      const auto sol = rcubic::solve_hybrid(c.data, c.x0, tt, opt);
+      closed += sol.stats.closed_form_answers;
+      got.push_back(sol.samples.back());
     }
+    state.counters["closed_form_share"] =
+        static_cast<double>(closed) / static_cast<double>(times.size());
     check = times;
     state.SetItemsProcessed(state.iterations());
   } else {

@@ -110,18 +110,20 @@ TEST_CASE("trusted_horizon is continuous and trusts the README data at tol 1e-6"
   INFO("horizon at tol 1e-6: " << h6);
   CHECK(h6 > 0.0);
   // Continuous and increasing in tol: a 1 % looser tol moves the horizon a little, not by a
-  // panel (0.25 here), and never backwards.
+  // quarter-radian panel (0.25 here, the old step of the horizon), and never backwards.
   const double h6b = ng.trusted_horizon(1.01e-6, 10.0);
   INFO("horizon at tol 1.01e-6: " << h6b);
   CHECK(h6b >= h6);
   CHECK(h6b - h6 <= 0.02);
-  // At the horizon the larger indicator is tol (to the bisection's resolution), and the true
-  // errors of V^2 and x^ there (against CVODE at rtol 1e-12) are below tol.
+  // At the horizon the larger indicator is tol to the bisection's resolution (2^-8 of a
+  // quarter-radian panel, 0.001 here, over which the attitude indicator, ~ tau^2 near 0.05,
+  // grows by about 4 %), and the true errors of V^2 and x^ there (against CVODE at rtol 1e-12)
+  // are below tol.
   const auto e = ng.error_estimate(h6);
-  const double larger = std::max(e.velocity2, e.attitude);
-  INFO("indicators at the horizon: velocity2 " << e.velocity2 << ", attitude " << e.attitude);
+  const double larger = std::max(e.velocity, e.attitude);
+  INFO("indicators at the horizon: velocity " << e.velocity << ", attitude " << e.attitude);
   CHECK(larger <= 1e-6);
-  CHECK(larger >= 0.99e-6);
+  CHECK(larger >= 0.95e-6);
   rcubic::CvodeOptions o;
   o.rtol = 1e-12;
   o.atol = 1e-15;

@@ -316,14 +316,14 @@ class NearlyGeodesic {
   /// @throws as x(t).
   [[nodiscard]] ApproximationError<S> error_estimate(S t) const;
 
-  /// The largest tau in [0, max_span] such that the indicators of V^2 and x^ (velocity2 and
-  /// attitude of error_estimate) stay below `tol` at the ends of the quadrature panels (about a
-  /// quarter radian of rotation each) on [t0, t0 + tau]: where V^2 and x^ can be trusted to
-  /// `tol`. In the first panel whose end exceeds tol the crossing is found by bisection on the
-  /// indicators (kHorizonBisections halvings, so the horizon is continuous in tol to 2^-14 of a
-  /// panel). It costs about 20 evaluations of x^ per radian of rotation, plus about 70 for the
-  /// bisection. Returns max_span for an exact (reparameterised geodesic) x^ whose velocity2
-  /// indicator stays below tol.
+  /// The largest tau in [0, max_span] such that the velocity and attitude indicators of
+  /// error_estimate (|Y2|/2, conservative for V^2, and the x^ estimate) stay below `tol` at the
+  /// ends of quadrature panels of 1/16 radian of rotation on [t0, t0 + tau]: where V^2 and x^
+  /// can be trusted to `tol`. In the first panel whose end exceeds tol the crossing is found by
+  /// bisection on the indicators (kHorizonBisections halvings, so the horizon is continuous in
+  /// tol to 2^-6 of a panel, 1/1024 radian). It costs about 80 evaluations of x^ per radian of
+  /// rotation, plus about 30 for the bisection. Returns max_span for an exact (reparameterised
+  /// geodesic) x^ whose velocity indicator stays below tol.
   /// @throws rcubic::invalid_argument unless tol > 0 and max_span >= 0 are finite.
   /// @throws as x(t).
   [[nodiscard]] S trusted_horizon(S tol, S max_span) const;
@@ -599,7 +599,7 @@ class NearlyGeodesic {
   }
 
   /// Halvings of the last panel in trusted_horizon.
-  static constexpr int kHorizonBisections = 14;
+  static constexpr int kHorizonBisections = 6;
 
   /// What the indicators integrate from t0: the state (Y3, Y3', Y3'') of the third-order term
   /// and zeta = int x^(s) (V^2(s) - Omega^(s)) ds (see ApproximationError).

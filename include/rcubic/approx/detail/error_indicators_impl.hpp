@@ -49,21 +49,28 @@ S NearlyGeodesic<S>::trusted_horizon(S tol, S max_span) const {
     require_beta("trusted_horizon");
     require_frame_at_t0();
   }
-  const S h = S(1) / (S(4) * rotation_rate());
-  const auto within = [&](const Indicators& ind) {
-    return velocity2(ind) <= tol && (geodesic_ || attitude(ind) <= tol);
+  // Panels of 1/16 radian: the indicators are checked at their ends, and the attitude error
+  // can rise above tol and fall back within a quarter radian (an anchor of solve_hybrid on the
+  // README data at tol 1e-6 did; the horizon then jumped past the bump).
+  const S h = S(1) / (S(16) * rotation_rate());
+  // V by the conservative |Y2|/2 (an upper estimate of |V - V^2|), not by velocity2: with
+  // velocity2 the attitude indicator alone set the horizon, and where it underestimates the
+  // x^ error (3x at an anchor near t = 0.6 of solve_hybrid on the README data at tol 1e-6),
+  // the hybrid missed its tolerance (docs/approximants.md).
+  const auto within = [&](const Indicators& ind, S tau_end) {
+    return norm(Y2_jet(t0_ + tau_end)[0]) / S(2) <= tol && (geodesic_ || attitude(ind) <= tol);
   };
   Indicators ind;
   S tau = S(0);
   while (tau < max_span) {
     const S step = max_span - tau < h ? max_span - tau : h;
     const Indicators next = advance(ind, tau, step, !geodesic_, t0_ + tau + step);
-    if (!within(next)) {
+    if (!within(next, tau + step)) {
       // The crossing lies in (tau, tau + step]: bisect on the length of the last panel.
       S lo = S(0), hi = step;
       for (int k = 0; k < kHorizonBisections; ++k) {
         const S mid = S(0.5) * (lo + hi);
-        if (within(advance(ind, tau, mid, !geodesic_, t0_ + tau + mid))) {
+        if (within(advance(ind, tau, mid, !geodesic_, t0_ + tau + mid), tau + mid)) {
           lo = mid;
         } else {
           hi = mid;
