@@ -60,17 +60,3 @@ if(Python3_Interpreter_FOUND AND RCUBIC_VALGRIND_BENCH)
     VERBATIM
     COMMENT "flops and instructions per closed-form evaluation (callgrind)")
 endif()
-
-# Temporary (bench/legacy/README.md): the approximant kernels before the unification, renamed
-# to rcubic_legacy, timed in the same binaries as the new ones.
-foreach(_legacy IN ITEMS scalar batch)
-  add_library(rcubic_bench_legacy_${_legacy} OBJECT legacy/bench_legacy_${_legacy}.cpp)
-  target_include_directories(rcubic_bench_legacy_${_legacy} PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR}/legacy/include ${CMAKE_CURRENT_SOURCE_DIR}/legacy)
-  target_compile_definitions(rcubic_bench_legacy_${_legacy} PRIVATE rcubic=rcubic_legacy)
-  target_compile_features(rcubic_bench_legacy_${_legacy} PRIVATE cxx_std_20)
-  target_link_libraries(rcubic_bench_legacy_${_legacy} PRIVATE benchmark::benchmark rcubic_warnings)
-endforeach()
-target_compile_options(rcubic_bench_legacy_batch PRIVATE -O3 -march=native -fno-math-errno)
-target_sources(rcubic-bench PRIVATE $<TARGET_OBJECTS:rcubic_bench_legacy_scalar>)
-target_sources(rcubic-bench-batch PRIVATE $<TARGET_OBJECTS:rcubic_bench_legacy_batch>)
