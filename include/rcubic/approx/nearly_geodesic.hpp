@@ -663,7 +663,7 @@ class NearlyGeodesic {
   template <detail::PhiMode Mode>
   [[gnu::always_inline]] constexpr Mat3<S> rotation(const Frame<S>& f, S ph) const noexcept {
     S s{}, c{};
-    if constexpr (Mode == detail::PhiMode::lanes) {
+    if constexpr (Mode == detail::PhiMode::lanes && std::is_same_v<S, double>) {
       detail::sincos_kernel(ph, s, c);
     } else {
       detail::sincos(ph, s, c);

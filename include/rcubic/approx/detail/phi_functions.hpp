@@ -98,7 +98,7 @@ constexpr S polynomial(const std::array<S, N>& c, S w) noexcept {
 }
 
 /// How phi_table evaluates: `scalar` branches on |u| and uses detail::sincos (constexpr);
-/// `lanes` (double only) computes both branches and selects, with the branch-free
+/// `lanes` computes both branches and selects, with (for double) the branch-free
 /// sincos_kernel (valid for |u/2| < kFastSincosLimit), so that the batch loops over lanes,
 /// which call it, stay straight-line code that GCC vectorises.
 enum class PhiMode { scalar, lanes };
@@ -148,10 +148,9 @@ template <class S, PhiMode Mode = PhiMode::scalar>
   // One sincos of u/2 gives e^{-iu} and Phi_1 = tau phi_1(-iu) = e^{-iu/2} 2 sin(u/2) / d
   // without the cancellation of e^{-iu} - 1 near u = 2 pi n.
   S sh{}, ch{};
-  if constexpr (Mode == PhiMode::lanes) {
-    static_assert(std::is_same_v<S, double>, "the lane kernels are for double");
+  if constexpr (Mode == PhiMode::lanes && std::is_same_v<S, double>) {
     sincos_kernel(u / S(2), sh, ch);
-  } else {
+  } else {  // (the batch functions use the lanes only for double)
     sincos(u / S(2), sh, ch);
   }
   t.cos_u = (ch - sh) * (ch + sh);
