@@ -179,11 +179,9 @@ endif()
 # library that is part of the default build. The CVODE headers need rcubic::cvode.
 file(GLOB_RECURSE _rcubic_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/rcubic/*.hpp)
-# TEMPORARY exclusions, each naming a header that does not compile alone yet (owner's lane;
-# remove the entry together with the fix):
-#  - approx/detail/approx_batch.hpp uses NearlyGeodesic and Vec3 without including approx.hpp
-#    (it is included at the end of approx.hpp); approx's lane.
-set(_rcubic_not_self_contained rcubic/approx/detail/approx_batch.hpp)
+# Exclusions, each naming a header that does not compile alone yet (none today; remove an
+# entry together with its fix):
+set(_rcubic_not_self_contained)
 set(_self_contained_sources)
 foreach(_header IN LISTS _rcubic_headers)
   if(_header IN_LIST _rcubic_not_self_contained)
