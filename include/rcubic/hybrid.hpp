@@ -94,7 +94,10 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
     if (!(squared_norm(anchor.V0()) > S(0))) return;  // no default D
     try {
       closed.emplace(anchor, x_anchor, anchor.V0());
-      window = closed->trusted_horizon(tolerance / S(2), options.max_window);
+      // The horizon is needed only up to the last output time: past it the scan is wasted.
+      const S last = times.back() - anchor.t0();
+      window = closed->trusted_horizon(tolerance / S(2),
+                                       last < options.max_window ? last : options.max_window);
     } catch (const rcubic::error&) {  // degenerate here: the integrator takes this stretch
       closed.reset();
       window = S(0);
@@ -126,8 +129,9 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
     anchor = LieQuadratic<S>(last.t, last.V, last.dV, last.ddV);
     x_anchor = last.x;
     i += n;
+    if (i == times.size()) break;  // no output left for a closed form about the new anchor
     build();
-    if (i < times.size() && !(closed && times[i] <= anchor.t0() + window)) {
+    if (!(closed && times[i] <= anchor.t0() + window)) {
       run = std::min<std::size_t>(2 * run, 1u << 16);
     }
   }
