@@ -1,0 +1,81 @@
+#pragma once
+/// @file rebuild.hpp
+/// A spline of the same type through the same rotations at new knot times: the one place
+/// where planning constructs splines (the constructor is the only public way; the solver's
+/// warm start is not exposed, so every rebuild is a full solve from the flat start).
+
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../../error.hpp"
+#include "../../spline.hpp"
+
+namespace rcubic {
+
+/// The end conditions a spline was built with. A spline does not report them, so planning
+/// functions that rebuild a spline take them (natural at both ends unless told otherwise)
+/// and check them against the spline (detail::check_ends).
+struct SplineEnds {
+  EndCondition start = EndCondition::natural();
+  EndCondition end = EndCondition::natural();
+};
+
+namespace detail {
+
+/// The spline's knot times.
+template <class Spline>
+std::vector<double> knot_times(const Spline& s) {
+  const auto t = s.times();
+  return std::vector<double>(t.begin(), t.end());
+}
+
+/// The same rotations at times `t` (t.size() == segments() + 1), same end conditions.
+template <class Spline>
+Spline rebuild(const Spline& s, std::span<const double> t, const SplineEnds& ends,
+               const SplineOptions& options) {
+  std::vector<Keyframe> keys;
+  keys.reserve(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i)
+    keys.push_back(Keyframe{t[i], s.keyframe(i)});
+  return Spline(keys, ends.start, ends.end, options);
+}
+
+/// Throws invalid_argument if `ends` cannot be the end conditions `s` was built with: a
+/// clamped V must match V at that end (to 1e-6 relative to the rate scale), a natural end
+/// must have V' = 0 there (to 1e-6 relative to the acceleration scale of its segment).
+template <class Spline>
+void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
+  const auto t = s.times();
+  auto check = [&](const EndCondition& e, double at, std::size_t seg, const char* which) {
+    const auto p = s.evaluate(at);
+    const auto d = s.segment_data(seg);
+    const double h = t[seg + 1] - t[seg];
+    const double rate_scale = std::max(norm(p.V), norm(d.V0())) + 1e-300;
+    const double accel_scale =
+        std::max({norm(d.dV0()), norm(d.ddV0()) * h, rate_scale / h}) + 1e-300;
+    bool ok = true;
+    if (e.kind == EndCondition::Kind::clamped) {
+      ok = norm(p.V - e.V) <= 1e-6 * std::max(rate_scale, norm(e.V));
+    } else {
+      ok = norm(p.dV) <= 1e-6 * accel_scale;
+    }
+    if (!ok) {
+      std::ostringstream os;
+      os.precision(17);
+      os << who << ": the " << which << " end condition given ("
+         << (e.kind == EndCondition::Kind::clamped ? "clamped" : "natural")
+         << ") is not the one the spline was built with (V = (" << p.V[0] << ", " << p.V[1] << ", "
+         << p.V[2] << "), V' = (" << p.dV[0] << ", " << p.dV[1] << ", " << p.dV[2] << ") there)";
+      throw invalid_argument(os.str());
+    }
+  };
+  check(ends.start, t.front(), 0, "start");
+  check(ends.end, t.back(), s.segments() - 1, "end");
+}
+
+}  // namespace detail
+}  // namespace rcubic

@@ -1,0 +1,249 @@
+#pragma once
+/// @file retiming.hpp
+/// Retiming a spline to rate and acceleration limits, keeping t_0, the keyframe order and
+/// the rotations.
+///
+/// Time scaling. If x(t) is a Riemannian cubic then so is y(t) = x(t_0 + (t - t_0)/k) for any
+/// k > 0: its body velocity is V/k, V' becomes V'/k^2 and V'' becomes V''/k^3, and eq. (2)
+/// V'' = V' x V + C holds with C/k^3. So stretching every interval by k maps the spline
+/// through (t_i, R_i) to the spline through (t_0 + k (t_i - t_0), R_i), with natural ends
+/// natural and a clamped end velocity V scaled to V/k; max |V| scales by 1/k and max |V'| by
+/// 1/k^2. The smallest k meeting both limits is therefore exact:
+///   k = max(max|V| / max_rate, sqrt(max|V'| / max_acceleration)),
+/// and one limit is attained (to the rounding of the exact extrema, planning/extrema.hpp).
+/// The new spline is built by a full solve from the scaled keyframes (the constructor is
+/// the only public way to make one); it equals the scaled original to the solve's tolerance
+/// (tests/test_planning.cpp, "uniform retiming").
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../error.hpp"
+#include "../spline.hpp"
+#include "detail/rebuild.hpp"
+#include "extrema.hpp"
+
+namespace rcubic {
+
+/// Actuator limits; either may be absent, not both.
+struct Limits {
+  std::optional<double> max_rate;          ///< bound on |V| = |omega|, rad per time unit, > 0
+  std::optional<double> max_acceleration;  ///< bound on |V'| = |omega'|, rad per unit^2, > 0
+};
+
+struct RetimeOptions {
+  /// `retimed` stops when one iteration shortens the best duration by less than this
+  /// (relative), or when every segment is within this of its limit.
+  double tolerance = 1e-4;
+  /// Iterations (each a spline solve) allowed to `retimed`, >= 1.
+  int max_iterations = 30;
+  /// Options of every spline solve.
+  SplineOptions spline{};
+};
+
+/// The result of `retimed`.
+template <class Spline>
+struct Retiming {
+  Spline spline;                ///< the retimed spline
+  std::vector<double> factors;  ///< new interval / old interval, per interval
+  double uniform_duration = 0;  ///< t_n - t_0 of `retimed_uniform` with the same limits
+  int iterations = 0;           ///< solves taken by the iteration (not counting the last)
+};
+
+namespace detail {
+
+inline void validate_limits(const char* who, const Limits& l) {
+  if (!l.max_rate && !l.max_acceleration) {
+    throw invalid_argument(std::string(who) + ": Limits has neither max_rate nor max_acceleration");
+  }
+  auto check = [&](const std::optional<double>& v, const char* name) {
+    if (v && !(std::isfinite(*v) && *v > 0)) {
+      throw invalid_argument(
+          std::string(who) + ": " +
+          describe((std::string("Limits::") + name + " (must be finite and > 0)").c_str(), *v));
+    }
+  };
+  check(l.max_rate, "max_rate");
+  check(l.max_acceleration, "max_acceleration");
+}
+
+/// The time-scale factor that brings peaks (rate, accel) exactly to the limits: the
+/// smallest k with rate / k <= max_rate and accel / k^2 <= max_acceleration.
+inline double scale_for(const Limits& l, double rate, double accel) noexcept {
+  double k = 0;
+  if (l.max_rate) k = std::max(k, rate / *l.max_rate);
+  if (l.max_acceleration) k = std::max(k, std::sqrt(accel / *l.max_acceleration));
+  return k;
+}
+
+/// Knot times t_0 + sum_{j<i} factor_j h_j, and the end conditions with clamped velocities
+/// divided by the factor of the adjacent interval.
+template <class Spline>
+std::vector<double> scaled_times(const Spline& s, const std::vector<double>& factor) {
+  const auto t = s.times();
+  std::vector<double> r(t.size());
+  r[0] = t[0];
+  for (std::size_t i = 0; i + 1 < t.size(); ++i)
+    r[i + 1] = r[i] + factor[i] * (t[i + 1] - t[i]);
+  return r;
+}
+inline SplineEnds scaled_ends(const SplineEnds& e, double first, double last) {
+  SplineEnds r = e;
+  if (r.start.kind == EndCondition::Kind::clamped) r.start.V = r.start.V / first;
+  if (r.end.kind == EndCondition::Kind::clamped) r.end.V = r.end.V / last;
+  return r;
+}
+
+inline void require_motion(const char* who, double k) {
+  if (!(k > 0) || !std::isfinite(k)) {
+    throw invalid_argument(std::string(who) +
+                           ": the spline does not move (zero rate and acceleration), so no time "
+                           "scaling attains a limit");
+  }
+}
+
+}  // namespace detail
+
+/// The uniform factor k of `retimed_uniform` (new interval = k old interval).
+/// @throws rcubic::invalid_argument for bad limits or a spline at rest.
+template <class Spline>
+double uniform_time_scale(const Spline& spline, const Limits& limits) {
+  constexpr const char* who = "uniform_time_scale";
+  detail::validate_limits(who, limits);
+  const double k = detail::scale_for(limits, limits.max_rate ? max_rate(spline).value : 0,
+                                     limits.max_acceleration ? max_acceleration(spline).value : 0);
+  detail::require_motion(who, k);
+  return k;
+}
+
+/// The spline retimed by one factor k on all intervals (see the file comment): the same
+/// rotations at t_0 + k (t_i - t_0), natural ends natural, clamped velocities V / k. One limit
+/// is attained. `ends` must be the end conditions `spline` was built with.
+/// @throws rcubic::invalid_argument for bad limits, a spline at rest, or ends that do not
+///         match the spline; what the spline's constructor throws.
+template <class Spline>
+Spline retimed_uniform(const Spline& spline, const Limits& limits, const SplineEnds& ends = {},
+                       const SplineOptions& options = {}) {
+  detail::check_ends("retimed_uniform", spline, ends);
+  const double k = uniform_time_scale(spline, limits);
+  const std::vector<double> f(spline.segments(), k);
+  return detail::rebuild(spline, detail::scaled_times(spline, f), detail::scaled_ends(ends, k, k),
+                         options);
+}
+
+/// The spline retimed with one factor per interval, never longer than `retimed_uniform`,
+/// with every limit respected everywhere.
+///
+/// Algorithm. Let r_i = scale_for(limits, peaks of segment i) on the current spline and
+/// r = max_i r_i; the current spline stretched uniformly by r is feasible with one limit
+/// attained (the file comment), and its duration r sum(h) is a candidate. Iteration m:
+///  1. solve the spline with intervals h (the first iterate is the given spline), take r_i, r,
+///     and keep the candidate h r if it is the shortest so far;
+///  2. shrink every slack interval: h_i <- h_i (r_i / r)^(1/2), the factor clamped to
+///     [1/2, 1] (segments at their limit keep their length; the square root damps the
+///     coupling through the neighbours' peaks).
+/// Stopping rule: stop when an iteration shortens the best duration by less than
+/// `options.tolerance` (relative), when every r_i >= (1 - tolerance) r, or after
+/// `options.max_iterations` solves. The best candidate is then solved once more; if its
+/// exact peaks exceed a limit (by the solve's tolerance) it is stretched uniformly by that
+/// ratio and solved again, so the returned spline respects the limits to the rounding of
+/// the exact extrema. The first candidate is the uniform retiming, so the result is never
+/// longer than it (if no iteration improves on it, the uniform spline is returned).
+/// Clamped ends: the end velocity is divided by its interval's factor, as under uniform
+/// scaling. The solver's warm start is not exposed, so each iteration is a full solve.
+/// @throws as retimed_uniform, and rcubic::invalid_argument for bad options.
+template <class Spline>
+Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const SplineEnds& ends = {},
+                         const RetimeOptions& options = {}) {
+  constexpr const char* who = "retimed";
+  detail::validate_limits(who, limits);
+  if (!(options.tolerance > 0 && options.tolerance < 1) || options.max_iterations < 1) {
+    throw invalid_argument(std::string(who) +
+                           ": RetimeOptions needs 0 < tolerance < 1 and max_iterations >= 1");
+  }
+  detail::check_ends(who, spline, ends);
+  const std::size_t n = spline.segments();
+  auto ratios = [&](const Spline& s) {
+    const auto rates = limits.max_rate ? segment_max_rates(s) : std::vector<Extremum>(n);
+    const auto accels =
+        limits.max_acceleration ? segment_max_accelerations(s) : std::vector<Extremum>(n);
+    std::vector<double> r(n);
+    for (std::size_t i = 0; i < n; ++i)
+      r[i] = detail::scale_for(limits, rates[i].value, accels[i].value);
+    return r;
+  };
+  const auto h0 = [&] {
+    const auto t = spline.times();
+    std::vector<double> h(n);
+    for (std::size_t i = 0; i < n; ++i)
+      h[i] = t[i + 1] - t[i];
+    return h;
+  }();
+  auto duration = [](const std::vector<double>& f, const std::vector<double>& h) {
+    double T = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      T += f[i] * h[i];
+    return T;
+  };
+
+  // factors relative to the original intervals
+  std::vector<double> f(n, 1.0);
+  std::vector<double> best;
+  double best_T = 0, uniform_T = 0;
+  int iterations = 0;
+  std::optional<Spline> current;
+  for (int m = 0; m < options.max_iterations; ++m) {
+    if (m > 0) {
+      current.emplace(detail::rebuild(spline, detail::scaled_times(spline, f),
+                                      detail::scaled_ends(ends, f.front(), f.back()),
+                                      options.spline));
+      ++iterations;
+    }
+    const std::vector<double> r = ratios(current ? *current : spline);
+    const double rmax = *std::max_element(r.begin(), r.end());
+    detail::require_motion(who, rmax);
+    const double T = rmax * duration(f, h0);
+    if (m == 0) uniform_T = T;
+    const double improvement = best.empty() ? 1.0 : (best_T - T) / best_T;
+    if (best.empty() || T < best_T) {
+      best_T = T;
+      best = f;
+      for (auto& v : best)
+        v *= rmax;
+    }
+    bool saturated = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double shrink = std::clamp(std::sqrt(r[i] / rmax), 0.5, 1.0);
+      saturated = saturated && r[i] >= (1 - options.tolerance) * rmax;
+      f[i] *= shrink;
+    }
+    if (saturated || (m > 0 && improvement < options.tolerance)) break;
+  }
+
+  // Solve the best candidate; stretch uniformly while rounding in the solve leaves a limit
+  // exceeded.
+  for (int pass = 0; pass < 3; ++pass) {
+    Spline s =
+        detail::rebuild(spline, detail::scaled_times(spline, best),
+                        detail::scaled_ends(ends, best.front(), best.back()), options.spline);
+    const std::vector<double> r = ratios(s);
+    const double k = *std::max_element(r.begin(), r.end());
+    if (k <= 1) {
+      if (duration(best, h0) > uniform_T) break;  // never longer than uniform
+      return Retiming<Spline>{std::move(s), best, uniform_T, iterations};
+    }
+    for (auto& v : best)
+      v *= k;
+  }
+  const double k = uniform_time_scale(spline, limits);
+  std::vector<double> uf(n, k);
+  return Retiming<Spline>{retimed_uniform(spline, limits, ends, options.spline), uf, uniform_T,
+                          iterations};
+}
+
+}  // namespace rcubic

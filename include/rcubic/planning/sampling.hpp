@@ -1,0 +1,116 @@
+#pragma once
+/// @file sampling.hpp
+/// Batch and uniform sampling through a spline's public `evaluate(t)`, and sign-continuous
+/// quaternion streams.
+///
+/// Each point costs one `evaluate` (a binary search over the dense output's steps, then the
+/// step polynomials): O(log steps) per point. Walking the steps for sorted input (O(1) a
+/// point) needs the spline's internals and is not done here.
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "../error.hpp"
+
+namespace rcubic {
+
+/// out[k] = spline.evaluate(t[k]). Any order of t.
+/// @throws rcubic::invalid_argument if the sizes differ, and what evaluate throws (a time
+///         outside [t_0, t_n]); out is then partly written.
+template <class Spline, class Sample>
+void sample(const Spline& spline, std::span<const double> t, std::span<Sample> out) {
+  if (t.size() != out.size()) {
+    throw invalid_argument("sample: " + std::to_string(t.size()) + " times but room for " +
+                           std::to_string(out.size()) + " samples");
+  }
+  for (std::size_t k = 0; k < t.size(); ++k)
+    out[k] = spline.evaluate(t[k]);
+}
+
+/// `count` >= 2 times spread evenly over [t_0, t_n], both ends included (the last is t_n
+/// exactly).
+template <class Spline>
+std::vector<double> uniform_times(const Spline& spline, std::size_t count) {
+  if (count < 2) {
+    throw invalid_argument("uniform_times: need a count >= 2, got " + std::to_string(count));
+  }
+  const auto knots = spline.times();
+  const double a = knots.front(), b = knots.back();
+  std::vector<double> t(count);
+  for (std::size_t k = 0; k + 1 < count; ++k)
+    t[k] = std::min(b, a + (b - a) * static_cast<double>(k) / static_cast<double>(count - 1));
+  t.back() = b;
+  return t;
+}
+
+/// Times t_0 + k / rate, k = 0, 1, ..., up to t_n (t_n itself only if it is on the grid, to
+/// 1e-9 of a period). rate in samples per time unit, finite and > 0.
+template <class Spline>
+std::vector<double> times_at_rate(const Spline& spline, double rate) {
+  if (!(std::isfinite(rate) && rate > 0)) {
+    throw invalid_argument("times_at_rate: " +
+                           detail::describe("rate (must be finite and > 0)", rate));
+  }
+  const auto knots = spline.times();
+  const double a = knots.front(), b = knots.back();
+  const double periods = (b - a) * rate;
+  if (!(periods < 1e9)) {
+    throw invalid_argument("times_at_rate: more than 1e9 samples at this rate");
+  }
+  const auto last = static_cast<std::size_t>(std::floor(periods + 1e-9));
+  std::vector<double> t(last + 1);
+  for (std::size_t k = 0; k <= last; ++k)
+    t[k] = std::min(b, a + static_cast<double>(k) / rate);
+  return t;
+}
+
+/// The spline at `count` evenly spread times (uniform_times).
+template <class Spline>
+auto sample_uniform(const Spline& spline, std::size_t count) {
+  const std::vector<double> t = uniform_times(spline, count);
+  std::vector<decltype(spline.evaluate(0.0))> out(t.size());
+  sample(spline, std::span<const double>(t), std::span(out));
+  return out;
+}
+
+/// The spline at t_0 + k / rate (times_at_rate).
+template <class Spline>
+auto sample_at_rate(const Spline& spline, double rate) {
+  const std::vector<double> t = times_at_rate(spline, rate);
+  std::vector<decltype(spline.evaluate(0.0))> out(t.size());
+  sample(spline, std::span<const double>(t), std::span(out));
+  return out;
+}
+
+/// Flips q[k] to -q[k] wherever <q[k], q[k-1]> < 0 (after the earlier flips), so that the
+/// stream has no sign jumps: q and -q are the same rotation, and SO3::quaternion() returns
+/// w >= 0, which jumps when w crosses 0. q[0] is kept. Any quaternion layout (the dot product
+/// does not depend on the component order).
+inline void make_sign_continuous(std::span<std::array<double, 4>> q) noexcept {
+  for (std::size_t k = 1; k < q.size(); ++k) {
+    const auto& p = q[k - 1];
+    auto& c = q[k];
+    if (p[0] * c[0] + p[1] * c[1] + p[2] * c[2] + p[3] * c[3] < 0) {
+      for (auto& v : c)
+        v = -v;
+    }
+  }
+}
+
+/// The scalar-first quaternions (w, x, y, z) of samples with member x (an SO3), made
+/// sign-continuous.
+template <class Sample>
+std::vector<std::array<double, 4>> quaternion_stream(std::span<const Sample> samples) {
+  std::vector<std::array<double, 4>> q;
+  q.reserve(samples.size());
+  for (const auto& s : samples)
+    q.push_back(s.x.quaternion());
+  make_sign_continuous(q);
+  return q;
+}
+
+}  // namespace rcubic
