@@ -8,6 +8,8 @@ target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rc
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 # Riemannian cubic splines (issue 5) and the rotation-vector baseline.
 target_sources(rcubic-bench PRIVATE bench_spline.cpp)
+# Planning on splines (issue 11): extrema, retiming, optimal knot times, sampling.
+target_sources(rcubic-bench PRIVATE bench_planning.cpp)
 
 # The batch evaluators are meant for -O3 -march=native (vectorised across t): a separate
 # binary, so that these flags cannot leak into rcubic-bench's -O2 code through inline functions.

@@ -1,0 +1,125 @@
+// Planning on splines (issue 11), 100 keyframes: the exact extrema, retimed_uniform, retimed,
+// optimise_times, and sampling per point through the public evaluate. Counters give what
+// each call achieved (duration ratios, J before and after, iterations), so that the cost is
+// read next to the result.
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <random>
+#include <rcubic/planning.hpp>
+#include <rcubic/spline.hpp>
+#include <vector>
+
+namespace {
+
+using V3 = rcubic::Vec3<double>;
+using rcubic::SO3;
+
+/// 101 keyframes at t = 0, 1, ..., 100 on a random walk with steps uniform in [0.1, 1] rad
+/// (uneven, so that per-interval retiming and time optimisation have work to do).
+std::vector<rcubic::Keyframe> planning_keys() {
+  std::mt19937_64 rng(2026);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> step(0.1, 1.0);
+  std::vector<rcubic::Keyframe> keys;
+  SO3<double> R = SO3<double>::identity();
+  for (int i = 0; i <= 100; ++i) {
+    keys.push_back({static_cast<double>(i), R});
+    const V3 v{g(rng), g(rng), g(rng)};
+    R = R * SO3<double>::exp(v * (step(rng) / rcubic::norm(v)));
+  }
+  return keys;
+}
+
+const rcubic::CubicSpline& planning_spline() {
+  static const auto keys = planning_keys();
+  static const rcubic::CubicSpline s(keys, rcubic::EndCondition::natural(),
+                                     rcubic::EndCondition::natural());
+  return s;
+}
+
+/// Limits at 60 % of the spline's own peaks, so that both bind somewhere.
+rcubic::Limits planning_limits() {
+  const auto& s = planning_spline();
+  return rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value};
+}
+
+double duration(const rcubic::CubicSpline& s) {
+  return s.times().back() - s.times().front();
+}
+
+/// The solve alone, for scale (every retiming and optimisation step is one).
+void BM_planning_solve_100(benchmark::State& state) {
+  const auto keys = planning_keys();
+  for (auto _ : state) {
+    const rcubic::CubicSpline s(keys, rcubic::EndCondition::natural(),
+                                rcubic::EndCondition::natural());
+    benchmark::DoNotOptimize(s.energy());
+  }
+}
+
+/// max_rate and max_acceleration over all 100 segments (certified root search).
+void BM_planning_extrema_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rcubic::max_rate(s).value);
+    benchmark::DoNotOptimize(rcubic::max_acceleration(s).value);
+  }
+}
+
+void BM_planning_retimed_uniform_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  const auto limits = planning_limits();
+  for (auto _ : state) {
+    const auto u = rcubic::retimed_uniform(s, limits);
+    benchmark::DoNotOptimize(u.energy());
+  }
+  state.counters["duration_ratio"] = duration(rcubic::retimed_uniform(s, limits)) / duration(s);
+}
+
+void BM_planning_retimed_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  const auto limits = planning_limits();
+  for (auto _ : state) {
+    const auto r = rcubic::retimed(s, limits);
+    benchmark::DoNotOptimize(r.spline.energy());
+  }
+  const auto r = rcubic::retimed(s, limits);
+  state.counters["solves"] = r.iterations;
+  state.counters["duration_vs_uniform"] = duration(r.spline) / r.uniform_duration;
+}
+
+void BM_planning_optimise_times_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  for (auto _ : state) {
+    const auto r = rcubic::optimise_times(s);
+    benchmark::DoNotOptimize(r.energy_after);
+  }
+  const auto r = rcubic::optimise_times(s);
+  state.counters["J_before"] = r.energy_before;
+  state.counters["J_after"] = r.energy_after;
+  state.counters["relative_gradient"] = r.relative_gradient;
+  state.counters["bfgs_iterations"] = r.iterations;
+  state.counters["converged"] = r.converged;
+}
+
+/// sample_uniform of 10^4 sorted points; items = points, so the time per item is per point.
+void BM_planning_sample_per_point_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  const auto t = rcubic::uniform_times(s, 10000);
+  std::vector<rcubic::SplineSample> out(t.size());
+  for (auto _ : state) {
+    rcubic::sample(s, std::span<const double>(t), std::span(out));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(t.size()));
+}
+
+}  // namespace
+
+BENCHMARK(BM_planning_solve_100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_planning_extrema_100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_planning_retimed_uniform_100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_planning_retimed_100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_planning_optimise_times_100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_planning_sample_per_point_100)->Unit(benchmark::kMicrosecond);
