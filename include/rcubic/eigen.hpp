@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <type_traits>
 
 #include "so3.hpp"
@@ -38,9 +39,9 @@ Eigen::Matrix<S, 3, 1> to_eigen(const Vec3<S>& v) {
 template <class S>
 Eigen::Matrix<S, 3, 3> to_eigen(const Mat3<S>& a) {
   Eigen::Matrix<S, 3, 3> r;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j)
-      r(i, j) = a(i, j);
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j)
+      r(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a(i, j);
   }
   return r;
 }
@@ -70,9 +71,9 @@ Vec3<S> from_eigen(const Eigen::Matrix<S, 3, 1>& v) {
 template <class To = void, class S>
 auto from_eigen(const Eigen::Matrix<S, 3, 3>& a, S tol = SO3<S>::default_tolerance()) {
   Mat3<S> r;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j)
-      r(i, j) = a(i, j);
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j)
+      r(i, j) = a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
   }
   if constexpr (std::is_same_v<To, SO3<S>>) {
     return SO3<S>::from_matrix(r, tol);
