@@ -307,6 +307,27 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("per-interval retiming with clamped ends divides the end velocities by their factors",
+          "[planning][retime]") {
+  const auto keys = random_keys(4, 1.0, 31);
+  const V3 v0{0.4, -0.3, 0.2}, v1{0.0, 0.0, 0.0};
+  const rcubic::SplineEnds ends{EndCondition::clamped(v0), EndCondition::clamped(v1)};
+  const CubicSpline s(keys, ends.start, ends.end);
+  const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value, std::nullopt};
+  const auto r = rcubic::retimed(s, limits, ends);
+  REQUIRE(r.factors.size() == s.segments());
+  CHECK(rcubic::norm(r.spline.evaluate(r.spline.times()[0]).V - v0 / r.factors.front()) <=
+        1e-9 * rcubic::norm(v0));
+  CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <= 1e-12);
+  CHECK(rcubic::max_rate(r.spline).value <= *limits.max_rate * (1 + 1e-12));
+  CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const double h = s.times()[i + 1] - s.times()[i];
+    const double hn = r.spline.times()[i + 1] - r.spline.times()[i];
+    CHECK(std::abs(hn - r.factors[i] * h) <= 1e-12 * hn);
+  }
+}
+
 TEST_CASE("dJ/dt_i is the jump of H = 2 <V, C> - |V'|^2 and matches central differences",
           "[planning][gradient]") {
   for (const std::uint32_t seed : {1u, 2u, 3u}) {
