@@ -255,6 +255,8 @@ TEST_CASE("uniform retiming is the time-scaled spline and attains one limit",
       const double rr = limits.max_rate ? ur / *limits.max_rate : 0;
       const double ra = limits.max_acceleration ? ua / *limits.max_acceleration : 0;
       CAPTURE(rr, ra);
+      // Exact for the scaled original; the re-solved spline matches it to the solve's
+      // tolerance (1e-10 scaled residual). Measured: 2.2e-16 (Newton ends far below it).
       CHECK(std::abs(std::max(rr, ra) - 1) <= 1e-9);
     }
   }
