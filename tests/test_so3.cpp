@@ -239,14 +239,14 @@ TEMPLATE_TEST_CASE("from_matrix rejects non-rotations and projects near-rotation
 TEST_CASE("Eigen interop round trips", "[so3][eigen]") {
   const SO3<double> r = SO3<double>::exp(Vec3<double>{0.2, -0.7, 1.1});
   const Eigen::Matrix3d m = rcubic::to_eigen(r);
-  CHECK(max_abs_diff(rcubic::so3_from_eigen(m).matrix(), r.matrix()) <= 4e-16);
-  const Eigen::Quaterniond q = rcubic::to_eigen_quaternion(r);
-  CHECK(max_abs_diff(rcubic::so3_from_eigen(q).matrix(), r.matrix()) <= 8e-16);
+  CHECK(max_abs_diff(rcubic::from_eigen<SO3<double>>(m).matrix(), r.matrix()) <= 4e-16);
+  const Eigen::Quaterniond q = rcubic::to_eigen<Eigen::Quaterniond>(r);
+  CHECK(max_abs_diff(rcubic::from_eigen(q).matrix(), r.matrix()) <= 8e-16);
   const Eigen::Vector3d v(1, 2, 3);
   CHECK(rcubic::to_eigen(rcubic::from_eigen(v)) == v);
   Eigen::Matrix3d bad = m;
   bad(2, 2) = -bad(2, 2);
-  CHECK_THROWS_AS(rcubic::so3_from_eigen(bad), rcubic::not_a_rotation);
+  CHECK_THROWS_AS(rcubic::from_eigen<SO3<double>>(bad), rcubic::not_a_rotation);
 }
 
 TEST_CASE("rejection messages print small tolerances in full", "[so3][errors]") {

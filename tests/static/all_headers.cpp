@@ -11,6 +11,7 @@
 #include <rcubic/hybrid.hpp>
 #include <rcubic/lie_quadratic.hpp>
 #include <rcubic/mat3.hpp>
+#include <rcubic/planning.hpp>
 #include <rcubic/rcubic.hpp>
 #include <rcubic/so3.hpp>
 #include <rcubic/validate.hpp>
