@@ -146,7 +146,7 @@ TEST_CASE("V^2 and V^1 carry the initial data exactly", "[approx]") {
 }
 
 TEST_CASE("Example 10 reproduces the paper's Theorem 2 parameters", "[approx][paper]") {
-  // With D = (1,0,0) and the data of eq. (17) per unit delta (NOTES.md): c0 = c1 = 0,
+  // With D = (1,0,0) and the data of eq. (17) per unit delta (docs/conventions.md): c0 = c1 = 0,
   // c2 = 1/8, a01 = 5/4, a02 = 1/4, a11 = a12 = 1/4, beta = sqrt(2)/4, gamma = 5 pi / 4.
   const LieQuadratic<double> lq(0.0, V3{1, 1, 0}, V3{0, 0, 0.5}, V3{0.25, 0.25, 0.25});
   const NearlyGeodesic<double> ng(lq, SO3<double>(), V3{1, 0, 0});

@@ -1,5 +1,6 @@
 #pragma once
-// An independent long-double solver of the ODEs that DEFINE the approximants (NOTES.md):
+// An independent long-double solver of the ODEs that DEFINE the approximants (docs/conventions.md,
+// docs/approximants.md):
 //   Y1''' + D x Y1'' = 0                      (eq. 5 with q0 = 1)
 //   Y2''' + D x Y2'' = 2 Y1'' x Y1,  Y2, Y2', Y2'' = 0 at t0   (eq. 4, n = 2)
 // by the Taylor series method (order 40, steps with d h <= 1/4), so the closed forms can be
