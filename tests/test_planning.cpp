@@ -46,7 +46,7 @@ double dist(const SO3<double>& a, const SO3<double>& b) {
 /// CVODE from segment i's knot data at `times` (inside [t_i, t_{i+1}], sorted).
 template <class Spline>
 rcubic::CvodeSolution cvode_on(const Spline& s, std::size_t i, const std::vector<double>& times) {
-  return rcubic::solve_numeric(s.segment_data(i), s.keyframe(i), times,
+  return rcubic::solve_cvode(s.segment_data(i), s.keyframe(i), times,
                                rcubic::test::reference_cvode_options());
 }
 
@@ -88,13 +88,13 @@ std::pair<double, double> brute_max(const Spline& s, std::size_t i, int m, bool 
 /// maximum inside the segment [-0.3, 0.05] (rare: on slow splines |V'|^2 is convex).
 CubicSpline fast_spin_spline() {
   // Data at t = -0.3 by integrating the reversed cubic W(s) = -V(-s) (W''' = W'' x W too).
-  const auto back = rcubic::solve_numeric(
+  const auto back = rcubic::solve_cvode(
       rcubic::LieQuadratic<double>(0.0, V3{0, 0, -6}, V3{1, 0, 0}, V3{0, 5, 0}),
       SO3<double>::identity(), std::vector<double>{0.3}, rcubic::test::reference_cvode_options());
   const auto& b = back.samples.back();
   const rcubic::LieQuadratic<double> lq(-0.3, -1.0 * b.V, b.dV, -1.0 * b.ddV);
   const auto fwd =
-      rcubic::solve_numeric(lq, SO3<double>::identity(), std::vector<double>{-0.3, 0.05, 0.4},
+      rcubic::solve_cvode(lq, SO3<double>::identity(), std::vector<double>{-0.3, 0.05, 0.4},
                             rcubic::test::reference_cvode_options());
   std::vector<Keyframe> keys;
   for (const auto& p : fwd.samples)
