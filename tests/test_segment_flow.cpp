@@ -16,8 +16,8 @@ using rcubic::LieQuadratic;
 using rcubic::Mat3;
 using rcubic::SO3;
 using rcubic::detail::integrate_segment;
-using rcubic::detail::SegmentEnd;
-using rcubic::detail::StepRecord;
+using SegmentEnd = rcubic::detail::SegmentEnd<double>;
+using StepRecord = rcubic::detail::StepRecord<double>;
 using V3 = rcubic::Vec3<double>;
 
 namespace {
@@ -27,7 +27,7 @@ rcubic::CvodeOptions tight() {
 }
 
 struct Flow {
-  rcubic::detail::StepStore store;
+  rcubic::detail::StepStore<double> store;
   SegmentEnd end;
 };
 
@@ -39,7 +39,7 @@ Flow flow(const LieQuadratic<double>& lq, const SO3<double>& x0, double h) {
 }
 
 /// Dense output at t (within the flow's range).
-rcubic::detail::FlowPoint at(const Flow& f, double t) {
+rcubic::detail::FlowPoint<double> at(const Flow& f, double t) {
   const auto& steps = f.store.steps;
   auto it = std::upper_bound(steps.begin(), steps.end(), t,
                              [](double tt, const StepRecord& s) { return tt < s.t0; });
@@ -176,7 +176,7 @@ TEST_CASE("the variational Jacobian matches central differences of the flow",
                                   rng.vec_with_norm(0.1, 1.0));
     const SO3<double> x0 = SO3<double>::exp(rng.vec(1.5));
     const Flow base = flow(lq, x0, h);
-    rcubic::detail::SegmentJacobian J;
+    rcubic::detail::SegmentJacobian<double> J;
     SegmentEnd jend;
     REQUIRE(integrate_segment(lq.t0(), h, lq.V0(), lq.dV0(), lq.ddV0(), rcubic::detail::quat_of(x0),
                               jend, nullptr, &J));
@@ -207,6 +207,57 @@ TEST_CASE("the variational Jacobian matches central differences of the flow",
     // Central differences with d = 1e-6 are accurate to about 1e-9 relative; the Jacobian is
     // summed to kJacobianTolerance (measured: 1.5e-6 relative at h = 1, 2.8e-6 at h = 2.5). A
     // wrong term in eq. (4) or in eta' would be an O(1) error.
-    CHECK(worst <= 10 * rcubic::detail::kJacobianTolerance * size);
+    CHECK(worst <= 10 * rcubic::detail::kJacobianTolerance<double> * size);
   }
+}
+
+TEST_CASE("the right Jacobian and its inverse match differences of exp and log",
+          "[so3][jacobian]") {
+  // Independent of the closed forms: central differences of exp and log themselves.
+  const double eps = 1e-6;
+  for (const V3 phi : {V3{1e-5, -2e-5, 3e-6}, V3{0.3, -0.2, 0.5}, V3{1.2, 0.4, -2.1}}) {
+    const auto Jr = rcubic::right_jacobian(phi), Ji = rcubic::inverse_right_jacobian(phi);
+    const SO3<double> X = SO3<double>::exp(phi);
+    double fd_jr = 0, fd_ji = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      V3 d{};
+      d[c] = eps;
+      // exp(phi + d) = exp(phi) exp(J_r d): column c of J_r.
+      const V3 col_jr = ((X.inverse() * SO3<double>::exp(phi + d)).log() -
+                         (X.inverse() * SO3<double>::exp(phi - d)).log()) /
+                        (2 * eps);
+      // log(exp(phi) exp(d)) = phi + J_r^{-1} d: column c of J_r^{-1}.
+      const V3 col_ji =
+          ((X * SO3<double>::exp(d)).log() - (X * SO3<double>::exp(-d)).log()) / (2 * eps);
+      fd_jr = std::max(fd_jr, rcubic::norm(col_jr - Jr.col(c)));
+      fd_ji = std::max(fd_ji, rcubic::norm(col_ji - Ji.col(c)));
+    }
+    const double inv = rcubic::frobenius_norm(Jr * Ji - rcubic::Mat3<double>::identity());
+    INFO("|phi| = " << rcubic::norm(phi) << ": J_r vs differences " << fd_jr
+                    << ", J_r^-1 vs differences " << fd_ji << ", |J_r J_r^-1 - I| " << inv);
+    CHECK(fd_jr <= 1e-9);
+    CHECK(fd_ji <= 1e-9);
+    CHECK(inv <= 1e-15);
+  }
+}
+
+TEST_CASE("one quaternion-to-matrix formula: SO3 and the attitude series agree",
+          "[so3][quaternion]") {
+  // q and -q give the same rotation, and the matrix round-trips through SO3::quaternion().
+  const rcubic::Quaternion<double> q = rcubic::Quaternion<double>{0.3, -0.5, 0.7, 0.2}.normalised();
+  const SO3<double> a = SO3<double>::from_quaternion(q.w, q.x, q.y, q.z);
+  const SO3<double> b =
+      rcubic::detail::rotation_of(rcubic::Quaternion<double>{-q.w, -q.x, -q.y, -q.z});
+  CHECK(dist(a, b) <= 1e-15);
+  const auto back = a.unit_quaternion();
+  const double s = back.w * q.w < 0 ? -1 : 1;
+  CHECK(std::abs(back.w - s * q.w) + std::abs(back.x - s * q.x) + std::abs(back.y - s * q.y) +
+            std::abs(back.z - s * q.z) <=
+        1e-15);
+  // Rotation by angle th about axis n is q = (cos th/2, sin th/2 n): check against Rodrigues.
+  const V3 n{0.6, 0.0, 0.8};
+  const double th = 1.1;
+  const SO3<double> c = rcubic::detail::rotation_of(rcubic::Quaternion<double>{
+      std::cos(th / 2), std::sin(th / 2) * n[0], std::sin(th / 2) * n[1], std::sin(th / 2) * n[2]});
+  CHECK(dist(c, SO3<double>::exp(th * n)) <= 1e-15);
 }

@@ -12,6 +12,7 @@
 #include <rcubic/cvode.hpp>
 #include <rcubic/spline.hpp>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
@@ -52,7 +53,7 @@ double dist(const SO3<double>& a, const SO3<double>& b) {
 }
 
 /// CVODE from segment i's knot data over [t_i, t_{i+1}] at `m` interior points and the end.
-rcubic::CvodeSolution cvode_segment(const CubicSpline& s, std::size_t i, int m) {
+rcubic::CvodeSolution cvode_segment(const CubicSpline<>& s, std::size_t i, int m) {
   const LieQuadratic<double> lq = s.segment_data(i);
   const double a = s.times()[i], b = s.times()[i + 1];
   std::vector<double> times;
@@ -757,4 +758,58 @@ TEST_CASE("1 rad random walks of 60 keyframes converge and the baseline is C^2",
   CHECK(jump <= 1e-4);  // 2 d |V''|: V'' jumps, V and V' do not
   CHECK(fd <= 1e-6);
   CHECK(ends <= 1e-12);
+}
+
+TEST_CASE("CubicSpline of long double reproduces the double spline and converges to 1e-15",
+          "[spline][long_double]") {
+  using L = long double;
+  const auto keys = random_walk(12, 0.5, 4242);
+  std::vector<rcubic::BasicKeyframe<L>> keys_l;
+  for (const Keyframe& k : keys)
+    keys_l.push_back({static_cast<L>(k.t), SO3<L>::cast(k.R)});
+  const auto nat_l = rcubic::BasicEndCondition<L>::natural();
+  rcubic::SplineOptions tight_options;
+  tight_options.tolerance = 1e-15;
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  const CubicSpline sl(keys_l, nat_l, nat_l, tight_options);  // deduces CubicSpline<long double>
+  static_assert(std::is_same_v<decltype(sl), const CubicSpline<L>>);
+  double diff = 0;
+  for (int j = 0; j <= 240; ++j) {
+    const double t = 12.0 * j / 240;
+    const auto p = s.evaluate(t);
+    const auto q = sl.evaluate(static_cast<L>(t));
+    const auto m = rcubic::Mat3<double>::cast(q.x.matrix());
+    diff = std::max({diff, rcubic::frobenius_norm(p.x.matrix() - m),
+                     rcubic::norm(p.V - rcubic::Vec3<double>::cast(q.V)),
+                     rcubic::norm(p.dV - rcubic::Vec3<double>::cast(q.dV))});
+  }
+  INFO("long double: " << sl.iterations() << " iterations, residual "
+                       << static_cast<double>(sl.residual()) << "; largest difference from double "
+                       << diff);
+  CHECK(sl.residual() <= 1e-15L);
+  CHECK(diff <= 1e-12);
+  CHECK(std::abs(static_cast<double>(sl.energy()) - s.energy()) <= 1e-12 * s.energy());
+
+  // Exact case in long double: keyframes on one geodesic x(t) = R0 exp(t w) at irregular
+  // times. The geodesic meets every condition (V = w constant, V' = 0), so it is the spline;
+  // the long double spline must match it far below double precision.
+  const rcubic::Vec3<L> w{0.7L, -0.4L, 0.25L};
+  const SO3<L> R0 = SO3<L>::exp(rcubic::Vec3<L>{0.3L, 0.2L, -0.1L});
+  std::vector<rcubic::BasicKeyframe<L>> geo;
+  L t = 0;
+  for (int i = 0; i <= 8; ++i) {
+    geo.push_back({t, R0 * SO3<L>::exp(t * w)});
+    t += static_cast<L>(0.3 + 0.25 * (i % 3));
+  }
+  const CubicSpline g(geo, nat_l, nat_l, tight_options);
+  L worst = 0;
+  for (int j = 0; j <= 100; ++j) {
+    const L tj = geo.back().t * static_cast<L>(j) / 100;
+    const auto p = g.evaluate(tj);
+    worst =
+        std::max({worst, rcubic::frobenius_norm(p.x.matrix() - (R0 * SO3<L>::exp(tj * w)).matrix()),
+                  rcubic::norm(p.V - w), rcubic::norm(p.dV)});
+  }
+  INFO("geodesic in long double: worst error " << static_cast<double>(worst));
+  CHECK(worst <= 1e-16L);
 }

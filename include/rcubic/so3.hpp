@@ -12,6 +12,8 @@
 
 #include "error.hpp"
 #include "mat3.hpp"
+#include "quaternion.hpp"
+#include "so3_jacobians.hpp"
 #include "vec3.hpp"
 
 namespace rcubic {
@@ -93,13 +95,13 @@ class SO3 {
                            " is not 1 within tolerance " +
                            std::to_string(static_cast<double>(tol)));
     }
-    w /= n;
-    x /= n;
-    y /= n;
-    z /= n;
-    return SO3(Mat3<S>{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
+    return SO3(rotation_matrix(Quaternion<S>{w / n, x / n, y / n, z / n}));
+  }
+
+  /// The rotation of a nonzero quaternion q / |q|, unchecked (for quaternions that are unit up
+  /// to rounding by construction, such as an integrated attitude series).
+  static constexpr SO3 from_quaternion_unchecked(const Quaternion<S>& q) noexcept {
+    return SO3(rotation_matrix(q.normalised()));
   }
 
   /// The group exponential exp(hat(omega)): rotation by |omega| about omega (Rodrigues).
@@ -178,6 +180,12 @@ class SO3 {
         qi = -qi;
     }
     return q;
+  }
+
+  /// quaternion() as a `Quaternion<S>` (w >= 0).
+  [[nodiscard]] constexpr Quaternion<S> unit_quaternion() const noexcept {
+    const auto q = quaternion();
+    return Quaternion<S>{q[0], q[1], q[2], q[3]};
   }
 
   [[nodiscard]] constexpr const Mat3<S>& matrix() const noexcept { return m_; }

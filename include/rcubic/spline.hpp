@@ -14,9 +14,10 @@
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
 /// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;
-/// quaternions are scalar-first (w, x, y, z). Precision is double. Objects are immutable
-/// after construction: evaluation is const and touches no mutable state, so a spline may be
-/// shared read-only between threads.
+/// quaternions are scalar-first (w, x, y, z). The scalar type S of `CubicSpline<S>` and
+/// `HermiteSegment<S>` is double by default (deduced from the keyframes); long double works
+/// too. Objects are immutable after construction: evaluation is const and touches no mutable
+/// state, so a spline may be shared read-only between threads.
 ///
 /// Branch choice. Keyframes are rotations, so q and -q (quaternions) are the same keyframe.
 /// Between consecutive keyframes the spline follows the branch of the warm start, which uses
@@ -46,11 +47,13 @@
 
 namespace rcubic {
 
-/// A keyframe: the attitude x(t) = R required at time t.
-struct Keyframe {
-  double t = 0;
-  SO3<double> R;
+/// A keyframe: the attitude x(t) = R required at time t. `Keyframe` is the double one.
+template <class S>
+struct BasicKeyframe {
+  S t = 0;
+  SO3<S> R;
 };
+using Keyframe = BasicKeyframe<double>;
 
 /// Keyframes from times and scalar-first quaternions (w, x, y, z). q and -q give the same
 /// keyframe. Each quaternion must have norm within 1e-6 of 1 (SO3::default_tolerance) and is
@@ -76,19 +79,21 @@ inline std::vector<Keyframe> keyframes_from_quaternions(
   return keys;
 }
 
-/// What a spline does at one end.
-struct EndCondition {
+/// What a spline does at one end. `EndCondition` is the double one.
+template <class S>
+struct BasicEndCondition {
   enum class Kind { natural, clamped };
   Kind kind = Kind::natural;
-  Vec3<double> V{};  ///< the body angular velocity, for clamped ends
+  Vec3<S> V{};  ///< the body angular velocity, for clamped ends
 
   /// V' = 0 there (the criticality condition of a free end, Example 3).
-  static EndCondition natural() noexcept { return EndCondition{}; }
+  static BasicEndCondition natural() noexcept { return BasicEndCondition{}; }
   /// V = `velocity` there (body angular velocity, rad per time unit).
-  static EndCondition clamped(const Vec3<double>& velocity) noexcept {
-    return EndCondition{Kind::clamped, velocity};
+  static BasicEndCondition clamped(const Vec3<S>& velocity) noexcept {
+    return BasicEndCondition{Kind::clamped, velocity};
   }
 };
+using EndCondition = BasicEndCondition<double>;
 
 struct SplineOptions {
   /// Newton stops when every scaled residual is at most this (> 0): the rotation mismatches
@@ -101,14 +106,16 @@ struct SplineOptions {
   int max_iterations = 50;
 };
 
-/// The spline (or Hermite segment) at one time.
-struct SplineSample {
-  double t = 0;
-  SO3<double> x;     ///< attitude
-  Vec3<double> V;    ///< body angular velocity, x' = x hat(V)
-  Vec3<double> dV;   ///< V', the body angular acceleration (covariant acceleration x V')
-  Vec3<double> ddV;  ///< V''; it jumps at knots (the segment that starts at t is used)
+/// The spline (or Hermite segment) at one time. `SplineSample` is the double one.
+template <class S>
+struct BasicSplineSample {
+  S t = 0;
+  SO3<S> x;     ///< attitude
+  Vec3<S> V;    ///< body angular velocity, x' = x hat(V)
+  Vec3<S> dV;   ///< V', the body angular acceleration (covariant acceleration x V')
+  Vec3<S> ddV;  ///< V''; it jumps at knots (the segment that starts at t is used)
 };
+using SplineSample = BasicSplineSample<double>;
 
 namespace detail {
 
@@ -125,7 +132,8 @@ inline void validate_options(const char* who, const SplineOptions& o) {
   }
 }
 
-inline void require_finite_vec(const char* who, const char* name, const Vec3<double>& v) {
+template <class S>
+void require_finite_vec(const char* who, const char* name, const Vec3<S>& v) {
   if (!isfinite(v)) {
     std::ostringstream os;
     os.precision(17);
@@ -138,16 +146,19 @@ inline void require_finite_vec(const char* who, const char* name, const Vec3<dou
 /// J is summed from step polynomials in powers of the step length; for intervals so long that
 /// those powers overflow (fuzz finding: keys at t = 5 and t = 1e19) the sum is not finite, and
 /// the solve is rejected rather than returning J = NaN.
-inline void require_finite_energy(const char* who, double J) {
+template <class S>
+void require_finite_energy(const char* who, S J) {
   if (!std::isfinite(J)) {
-    throw invalid_argument(std::string(who) +
-                           ": the energy J is not representable in double for these keyframe "
-                           "times (an interval is too long)");
+    throw invalid_argument(
+        std::string(who) +
+        ": the energy J is not representable in the scalar type for these keyframe "
+        "times (an interval is too long)");
   }
 }
 
-inline SplineSample make_sample(double t, const FlowPoint& p) {
-  return SplineSample{t, rotation_of(p.q), p.V, p.dV, p.ddV};
+template <class S>
+BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p) {
+  return BasicSplineSample<S>{t, rotation_of(p.q), p.V, p.dV, p.ddV};
 }
 
 }  // namespace detail
@@ -158,12 +169,15 @@ inline SplineSample make_sample(double t, const FlowPoint& p) {
 /// the variational equation, from the flat Hermite cubic as the start. The relative rotation
 /// x0^T x1 is reached along the branch of its principal logarithm (see the file comment).
 /// Immutable after construction; safe to share read-only between threads.
+template <class S = double>
 class HermiteSegment {
  public:
   /// @throws rcubic::invalid_argument for non-finite input or t1 <= t0, or bad options.
   /// @throws rcubic::convergence_error if Newton's method does not reach the tolerance.
-  HermiteSegment(double t0, const SO3<double>& x0, const Vec3<double>& V0, double t1,
-                 const SO3<double>& x1, const Vec3<double>& V1, const SplineOptions& options = {})
+  HermiteSegment(std::type_identity_t<S> t0, const SO3<S>& x0,
+                 const Vec3<std::type_identity_t<S>>& V0, std::type_identity_t<S> t1,
+                 const SO3<std::type_identity_t<S>>& x1, const Vec3<std::type_identity_t<S>>& V1,
+                 const SplineOptions& options = {})
       : t0_(t0), t1_(t1) {
     constexpr const char* who = "HermiteSegment";
     detail::validate_options(who, options);
@@ -175,83 +189,87 @@ class HermiteSegment {
     }
     detail::require_finite_vec(who, "V0", V0);
     detail::require_finite_vec(who, "V1", V1);
-    const detail::ShootingProblem pb({t0, t1}, {x0, x1}, detail::EndSpec{true, V0},
-                                     detail::EndSpec{true, V1});
-    std::vector<detail::KnotData> z = detail::flat_warm_start(pb);
-    detail::StepStore dense;
-    System system{t1 - t0, V1, detail::SegmentJacobian::Zero()};
+    const detail::ShootingProblem<S> pb({t0, t1}, {x0, x1}, detail::EndSpec<S>{true, V0},
+                                        detail::EndSpec<S>{true, V1});
+    std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
+    detail::StepStore<S> dense;
+    System system{t1 - t0, V1, detail::SegmentJacobian<S>::Zero()};
     iterations_ = detail::damped_newton(who, pb, z, {options.tolerance, options.max_iterations},
                                         dense, system, residual_);
     data_ = z[0];
-    cubic_ = detail::PiecewiseCubic(std::move(dense), t0, t1);
+    cubic_ = detail::PiecewiseCubic<S>(std::move(dense), t0, t1);
     detail::require_finite_energy(who, cubic_.energy());
   }
 
   /// The cubic at t in [t0, t1]. @throws rcubic::invalid_argument outside [t0, t1].
-  [[nodiscard]] SplineSample evaluate(double t) const {
+  [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
     return detail::make_sample(t, cubic_.evaluate(t, "HermiteSegment::evaluate"));
   }
   /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
-  [[nodiscard]] LieQuadratic<double> initial_data() const {
-    return LieQuadratic<double>(t0_, data_.V, data_.dV, data_.ddV);
+  [[nodiscard]] LieQuadratic<S> initial_data() const {
+    return LieQuadratic<S>(t0_, data_.V, data_.dV, data_.ddV);
   }
-  [[nodiscard]] double t0() const noexcept { return t0_; }
-  [[nodiscard]] double t1() const noexcept { return t1_; }
+  [[nodiscard]] S t0() const noexcept { return t0_; }
+  [[nodiscard]] S t1() const noexcept { return t1_; }
   /// J = int_{t0}^{t1} |V'|^2 dt.
-  [[nodiscard]] double energy() const noexcept { return cubic_.energy(); }
+  [[nodiscard]] S energy() const noexcept { return cubic_.energy(); }
   /// Newton iterations taken (0 if the warm start already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
-  [[nodiscard]] double residual() const noexcept { return residual_; }
+  [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
   /// The 6 x 6 Newton system in (V'(t0), V''(t0)) with V(t0) fixed.
   struct System {
-    double h;
-    Vec3<double> V1;
-    detail::SegmentJacobian G;
+    S h;
+    Vec3<S> V1;
+    detail::SegmentJacobian<S> G;
 
-    bool linearise(const detail::ShootingProblem&, std::span<const detail::KnotData>,
-                   const detail::Shot&, std::size_t, const detail::SegmentJacobian& J) {
+    bool linearise(const detail::ShootingProblem<S>&, std::span<const detail::KnotData<S>>,
+                   const detail::Shot<S>&, std::size_t, const detail::SegmentJacobian<S>& J) {
       G = J;
       return true;
     }
     /// Rows (rho, h (V(t1) - V1)) and unknowns (h^2 dV', h^3 dV''): both in radians.
-    bool direction(const detail::ShootingProblem&, std::span<const detail::KnotData>,
-                   const detail::Shot& s, std::vector<detail::KnotData>& dz) const {
-      detail::Vec6e col;
+    bool direction(const detail::ShootingProblem<S>&, std::span<const detail::KnotData<S>>,
+                   const detail::Shot<S>& s, std::vector<detail::KnotData<S>>& dz) const {
+      detail::Vec6e<S> col;
       col << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
           1 / (h * h * h);
-      detail::Mat6e Hw;
-      Hw.topRows<3>() = detail::inverse_right_jacobian(s.rho[0]) * G.block<3, 6>(0, 3);
-      Hw.bottomRows<3>() = h * G.block<3, 6>(3, 3);
-      const Eigen::PartialPivLU<detail::Mat6e> lu(Hw * col.asDiagonal());
+      detail::Mat6e<S> Hw;
+      Hw.template topRows<3>() =
+          detail::to_e(inverse_right_jacobian(s.rho[0])) * G.template block<3, 6>(0, 3);
+      Hw.template bottomRows<3>() = h * G.template block<3, 6>(3, 3);
+      const Eigen::PartialPivLU<detail::Mat6e<S>> lu(Hw * col.asDiagonal());
       if (!(lu.rcond() > 1e-14)) return false;
-      detail::Vec6e r;
+      detail::Vec6e<S> r;
       r << detail::to_e(s.rho[0]), detail::to_e((s.ends[0].V - V1) * h);
-      const detail::Vec6e dw = col.asDiagonal() * lu.solve(-r);
-      dz.assign(1, detail::KnotData{Vec3<double>{}, detail::from_e(dw.head<3>()),
-                                    detail::from_e(dw.tail<3>())});
+      const detail::Vec6e<S> dw = col.asDiagonal() * lu.solve(-r);
+      dz.assign(1, detail::KnotData<S>{Vec3<S>{}, detail::from_e(dw.template head<3>()),
+                                       detail::from_e(dw.template tail<3>())});
       return isfinite(dz[0].dV) && isfinite(dz[0].ddV);
     }
   };
 
-  double t0_, t1_;
-  detail::KnotData data_;
-  detail::PiecewiseCubic cubic_;
-  double residual_ = 0;
+  S t0_, t1_;
+  detail::KnotData<S> data_;
+  detail::PiecewiseCubic<S> cubic_;
+  S residual_ = 0;
   int iterations_ = 0;
 };
 
 /// The Riemannian cubic spline through keyframes with the given end conditions.
 ///
 /// Immutable after construction; safe to share read-only between threads.
+template <class S = double>
 class CubicSpline {
  public:
   /// @throws rcubic::invalid_argument for fewer than 2 keyframes, non-finite or not strictly
   ///         increasing times, a non-finite clamped velocity, or bad options.
   /// @throws rcubic::convergence_error if Newton's method does not reach the tolerance.
-  CubicSpline(std::span<const Keyframe> keys, const EndCondition& start, const EndCondition& end,
+  CubicSpline(std::span<const BasicKeyframe<S>> keys,
+              const BasicEndCondition<std::type_identity_t<S>>& start,
+              const BasicEndCondition<std::type_identity_t<S>>& end,
               const SplineOptions& options = {}) {
     constexpr const char* who = "CubicSpline";
     detail::validate_options(who, options);
@@ -259,12 +277,12 @@ class CubicSpline {
       throw invalid_argument(std::string(who) + ": need at least 2 keyframes, got " +
                              std::to_string(keys.size()));
     }
-    std::vector<double> t;
-    std::vector<SO3<double>> R;
+    std::vector<S> t;
+    std::vector<SO3<S>> R;
     t.reserve(keys.size());
     R.reserve(keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) {
-      const double ti = keys[i].t;
+      const S ti = keys[i].t;
       if (!std::isfinite(ti)) {
         throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) + ": " +
                                detail::describe("t", ti) + " is not finite");
@@ -279,56 +297,64 @@ class CubicSpline {
       t.push_back(ti);
       R.push_back(keys[i].R);
     }
-    const bool c0 = start.kind == EndCondition::Kind::clamped;
-    const bool c1 = end.kind == EndCondition::Kind::clamped;
+    const bool c0 = start.kind == BasicEndCondition<S>::Kind::clamped;
+    const bool c1 = end.kind == BasicEndCondition<S>::Kind::clamped;
     if (c0) detail::require_finite_vec(who, "clamped start velocity", start.V);
     if (c1) detail::require_finite_vec(who, "clamped end velocity", end.V);
-    const detail::ShootingProblem pb(std::move(t), std::move(R), detail::EndSpec{c0, start.V},
-                                     detail::EndSpec{c1, end.V});
-    std::vector<detail::KnotData> z = detail::flat_warm_start(pb);
-    detail::StepStore dense;
-    detail::NewtonSystem system;
+    const detail::ShootingProblem<S> pb(std::move(t), std::move(R), detail::EndSpec<S>{c0, start.V},
+                                        detail::EndSpec<S>{c1, end.V});
+    std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
+    detail::StepStore<S> dense;
+    detail::NewtonSystem<S> system;
     iterations_ = detail::damped_newton(who, pb, z, {options.tolerance, options.max_iterations},
                                         dense, system, residual_);
     times_ = pb.t;
     keys_ = pb.R;
     knots_ = std::move(z);
-    cubic_ = detail::PiecewiseCubic(std::move(dense), times_.front(), times_.back());
+    cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
     detail::require_finite_energy(who, cubic_.energy());
   }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment). @throws rcubic::invalid_argument outside [t_0, t_n].
-  [[nodiscard]] SplineSample evaluate(double t) const {
+  [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
     return detail::make_sample(t, cubic_.evaluate(t, "CubicSpline::evaluate"));
   }
 
   /// Number of segments n (keyframes - 1).
   [[nodiscard]] std::size_t segments() const noexcept { return knots_.size(); }
   /// Knot times t_0..t_n.
-  [[nodiscard]] std::span<const double> times() const noexcept { return times_; }
+  [[nodiscard]] std::span<const S> times() const noexcept { return times_; }
   /// Keyframe i (i <= n).
-  [[nodiscard]] const SO3<double>& keyframe(std::size_t i) const { return keys_.at(i); }
+  [[nodiscard]] const SO3<S>& keyframe(std::size_t i) const { return keys_.at(i); }
   /// The data (t_i, V, V', V'') of segment i at its start, i < n: the Riemannian cubic on
   /// [t_i, t_{i+1}] is the one with these initial data and x(t_i) = keyframe(i).
-  [[nodiscard]] LieQuadratic<double> segment_data(std::size_t i) const {
+  [[nodiscard]] LieQuadratic<S> segment_data(std::size_t i) const {
     const auto& k = knots_.at(i);
-    return LieQuadratic<double>(times_[i], k.V, k.dV, k.ddV);
+    return LieQuadratic<S>(times_[i], k.V, k.dV, k.ddV);
   }
   /// J = int_{t_0}^{t_n} |V'|^2 dt.
-  [[nodiscard]] double energy() const noexcept { return cubic_.energy(); }
+  [[nodiscard]] S energy() const noexcept { return cubic_.energy(); }
   /// Newton iterations taken (0 if the warm start already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
-  [[nodiscard]] double residual() const noexcept { return residual_; }
+  [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
-  std::vector<double> times_;
-  std::vector<SO3<double>> keys_;
-  std::vector<detail::KnotData> knots_;
-  detail::PiecewiseCubic cubic_;
-  double residual_ = 0;
+  std::vector<S> times_;
+  std::vector<SO3<S>> keys_;
+  std::vector<detail::KnotData<S>> knots_;
+  detail::PiecewiseCubic<S> cubic_;
+  S residual_ = 0;
   int iterations_ = 0;
 };
+
+/// Class template argument deduction: `CubicSpline s(keys, start, end)` takes its scalar type
+/// from the keyframes (a vector or span of `BasicKeyframe<S>`), so the double spelling needs no
+/// `<>`.
+template <class S, class... Rest>
+CubicSpline(const std::vector<BasicKeyframe<S>>&, Rest&&...) -> CubicSpline<S>;
+template <class S, class... Rest>
+CubicSpline(std::span<BasicKeyframe<S>>, Rest&&...) -> CubicSpline<S>;
 
 }  // namespace rcubic

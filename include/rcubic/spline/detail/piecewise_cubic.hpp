@@ -19,41 +19,42 @@
 namespace rcubic::detail {
 
 /// Immutable after construction; safe to share read-only between threads.
+template <class S>
 class PiecewiseCubic {
  public:
   PiecewiseCubic() = default;
 
   /// `store` holds steps that cover [t_begin, t_end] in order, each starting where the
   /// previous one ends; the object takes it over.
-  PiecewiseCubic(StepStore&& store, double t_begin, double t_end)
+  PiecewiseCubic(StepStore<S>&& store, S t_begin, S t_end)
       : store_(std::move(store)), t_begin_(t_begin), t_end_(t_end) {
     // The store was reserved with a little headroom; copying it to drop that is not worth it.
     starts_.reserve(store_.steps.size());
-    for (const StepRecord& s : store_.steps) {
+    for (const StepRecord<S>& s : store_.steps) {
       starts_.push_back(s.t0);
       energy_ += step_energy(&store_.coefs[s.offset], s.order, s.length);
     }
   }
 
-  [[nodiscard]] double t_begin() const noexcept { return t_begin_; }
-  [[nodiscard]] double t_end() const noexcept { return t_end_; }
+  [[nodiscard]] S t_begin() const noexcept { return t_begin_; }
+  [[nodiscard]] S t_end() const noexcept { return t_end_; }
   [[nodiscard]] std::size_t steps() const noexcept { return store_.steps.size(); }
   /// J = int |V'|^2 dt over [t_begin, t_end], summed exactly over the step polynomials.
-  [[nodiscard]] double energy() const noexcept { return energy_; }
+  [[nodiscard]] S energy() const noexcept { return energy_; }
 
   /// The solution at t. At a knot the segment that starts there is used (V'' may jump there;
   /// x, V, V' are continuous); at t_end, the last segment.
   /// @throws rcubic::invalid_argument if t is not finite or outside [t_begin, t_end].
-  [[nodiscard]] FlowPoint evaluate(double t, const char* who) const {
+  [[nodiscard]] FlowPoint<S> evaluate(S t, const char* who) const {
     if (!(t >= t_begin_ && t <= t_end_)) throw_outside(t, who);
     const auto it = std::upper_bound(starts_.begin(), starts_.end(), t);
     const auto i = it == starts_.begin() ? 0 : static_cast<std::size_t>(it - starts_.begin()) - 1;
-    const StepRecord& h = store_.steps[i];
+    const StepRecord<S>& h = store_.steps[i];
     return evaluate_step(&store_.coefs[h.offset], h.order, t - h.t0);
   }
 
  private:
-  [[noreturn]] void throw_outside(double t, const char* who) const {
+  [[noreturn]] void throw_outside(S t, const char* who) const {
     std::ostringstream os;
     os.precision(17);
     os << who << ": t = " << t << " is outside [" << t_begin_ << ", " << t_end_
@@ -61,9 +62,9 @@ class PiecewiseCubic {
     throw invalid_argument(os.str());
   }
 
-  StepStore store_;
-  std::vector<double> starts_;
-  double t_begin_ = 0, t_end_ = 0, energy_ = 0;
+  StepStore<S> store_;
+  std::vector<S> starts_;
+  S t_begin_ = 0, t_end_ = 0, energy_ = 0;
 };
 
 }  // namespace rcubic::detail

@@ -32,38 +32,31 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
+
+#include <limits>
 
 #include <Eigen/Core>
 
+#include "../../quaternion.hpp"
 #include "../../so3.hpp"
 #include "../../vec3.hpp"
 
 namespace rcubic::detail {
 
-/// A quaternion, scalar first. Unit quaternions represent rotations; q and -q the same one.
-struct Quat {
-  double w = 1, x = 0, y = 0, z = 0;
-};
+template <class S>
+using Quat = Quaternion<S>;
 
-inline Quat quat_of(const SO3<double>& r) noexcept {
-  const auto q = r.quaternion();
-  return Quat{q[0], q[1], q[2], q[3]};
+template <class S>
+Quat<S> quat_of(const SO3<S>& r) noexcept {
+  return r.unit_quaternion();
 }
 
 /// The rotation of q / |q| (q nonzero). The matrix is orthonormal to rounding.
-inline SO3<double> rotation_of(const Quat& q) noexcept {
-  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  const double w = q.w / n, x = q.x / n, y = q.y / n, z = q.z / n;
-  return SO3<double>::from_orthonormal_unchecked(
-      Mat3<double>{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                    2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                    2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
-}
-
-inline Quat normalised(const Quat& q) noexcept {
-  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  return Quat{q.w / n, q.x / n, q.y / n, q.z / n};
+template <class S>
+SO3<S> rotation_of(const Quat<S>& q) noexcept {
+  return SO3<S>::from_quaternion_unchecked(q);
 }
 
 /// Highest order of the series. The cost of a step grows like order^2 and its length like
@@ -74,7 +67,9 @@ inline constexpr int kTaylorMinOrder = 4;
 /// The flow keeps the last two retained terms of its series below this (in the error measure
 /// of `term_error_sq`). Measured: about 1e-12 absolute on V, V', V'' and 1e-13 on x over a unit
 /// segment with |V|, |V'|, |V''| ~ 1 (tests/test_segment_flow.cpp, against CVODE).
-inline constexpr double kTaylorTolerance = 1e-14;
+template <class S>
+inline constexpr S kTaylorTolerance = S(1e-14) * (std::numeric_limits<S>::epsilon() /
+                                                  std::numeric_limits<double>::epsilon());
 /// The variational equation is summed only to the order at which the same error measure is
 /// below this: the Jacobian is then accurate to about 3e-6 relative on unit segments (tested
 /// against central differences). Newton's method needs no more: with a Jacobian error e the
@@ -83,40 +78,45 @@ inline constexpr double kTaylorTolerance = 1e-14;
 /// 1000; bench/bench_spline.cpp) as with 1e-8, at 24 % fewer instructions (callgrind, n = 100,
 /// 0.5 rad: 69.0e6 against 90.7e6); 1e-5 saved 9 % more but left residuals near 5e-11, and
 /// 1e-4 took an extra iteration.
-inline constexpr double kJacobianTolerance = 1e-6;
+template <class S>
+inline constexpr S kJacobianTolerance = S(1e-6);
 /// A segment needing more steps than this (a diverging Newton trial) counts as failed.
 inline constexpr int kMaxStepsPerSegment = 2000;
 
 /// The workspace of one step: V(t0 + s) = sum_k v[k] s^k and q(t0 + s) = sum_k q[k] s^k,
 /// k = 0..order, for 0 <= s <= length. q[0] is a unit quaternion. `jacobian_order` <= order is
 /// where segment_jacobian truncates the variational series.
+template <class S>
 struct TaylorStep {
-  double t0 = 0;
-  double length = 0;
+  S t0 = 0;
+  S length = 0;
   int order = 0;
   int jacobian_order = 0;
-  std::array<Vec3<double>, kTaylorMaxOrder + 1> v;
-  std::array<Quat, kTaylorMaxOrder + 1> q;
+  std::array<Vec3<S>, kTaylorMaxOrder + 1> v;
+  std::array<Quat<S>, kTaylorMaxOrder + 1> q;
 };
 
 /// A stored step: its coefficients are coefs[offset .. offset + order] of its StepStore.
+template <class S>
 struct StepRecord {
-  double t0 = 0;
-  double length = 0;
+  S t0 = 0;
+  S length = 0;
   std::uint32_t offset = 0, order = 0;
 };
 
 /// One order of a step's polynomials.
+template <class S>
 struct Coef {
-  Vec3<double> v;
-  Quat q;
+  Vec3<S> v;
+  Quat<S> q;
 };
 
 /// The steps of one integration of a whole spline, with only the coefficients each step
 /// uses, contiguously (about 1 kB per step).
+template <class S>
 struct StepStore {
-  std::vector<StepRecord> steps;
-  std::vector<Coef> coefs;
+  std::vector<StepRecord<S>> steps;
+  std::vector<Coef<S>> coefs;
 
   void clear() noexcept {
     steps.clear();
@@ -126,26 +126,28 @@ struct StepStore {
     steps.reserve(n_steps);
     coefs.reserve(n_coefs);
   }
-  void append(const TaylorStep& st) {
-    steps.push_back(StepRecord{st.t0, st.length, static_cast<std::uint32_t>(coefs.size()),
-                               static_cast<std::uint32_t>(st.order)});
+  void append(const TaylorStep<S>& st) {
+    steps.push_back(StepRecord<S>{st.t0, st.length, static_cast<std::uint32_t>(coefs.size()),
+                                  static_cast<std::uint32_t>(st.order)});
     for (std::size_t k = 0; k <= static_cast<std::size_t>(st.order); ++k)
-      coefs.push_back(Coef{st.v[k], st.q[k]});
+      coefs.push_back(Coef<S>{st.v[k], st.q[k]});
   }
 };
 
 /// The solution at a point of a step.
+template <class S>
 struct FlowPoint {
-  Vec3<double> V, dV, ddV;
-  Quat q;  ///< not normalised
+  Vec3<S> V, dV, ddV;
+  Quat<S> q;  ///< not normalised
 };
 
 /// V, V', V'' and q at s in [0, length] of a step with coefficients c[0..order] (Horner with
 /// derivatives).
-inline FlowPoint evaluate_step(const Coef* c, std::size_t order, double s) noexcept {
+template <class S>
+FlowPoint<S> evaluate_step(const Coef<S>* c, std::size_t order, S s) noexcept {
   std::size_t k = order;
-  Vec3<double> b0 = c[k].v, b1{}, b2{};
-  Quat q = c[k].q;
+  Vec3<S> b0 = c[k].v, b1{}, b2{};
+  Quat<S> q = c[k].q;
   while (k-- > 0) {
     b2 = b2 * s + b1;
     b1 = b1 * s + b0;
@@ -155,13 +157,14 @@ inline FlowPoint evaluate_step(const Coef* c, std::size_t order, double s) noexc
     q.y = q.y * s + c[k].q.y;
     q.z = q.z * s + c[k].q.z;
   }
-  return FlowPoint{b0, b1, 2.0 * b2, q};
+  return FlowPoint<S>{b0, b1, S(2) * b2, q};
 }
 
-inline FlowPoint evaluate_step(const TaylorStep& st, double s) noexcept {
+template <class S>
+FlowPoint<S> evaluate_step(const TaylorStep<S>& st, S s) noexcept {
   const auto p = static_cast<std::size_t>(st.order);
-  Vec3<double> b0 = st.v[p], b1{}, b2{};
-  Quat q = st.q[p];
+  Vec3<S> b0 = st.v[p], b1{}, b2{};
+  Quat<S> q = st.q[p];
   for (std::size_t k = p; k-- > 0;) {
     b2 = b2 * s + b1;
     b1 = b1 * s + b0;
@@ -171,23 +174,24 @@ inline FlowPoint evaluate_step(const TaylorStep& st, double s) noexcept {
     q.y = q.y * s + st.q[k].y;
     q.z = q.z * s + st.q[k].z;
   }
-  return FlowPoint{b0, b1, 2.0 * b2, q};
+  return FlowPoint<S>{b0, b1, S(2) * b2, q};
 }
 
 /// int_0^length |V'(s)|^2 ds of a step's polynomial, exactly: with V' = sum a_m s^m,
 /// a_m = (m+1) v_{m+1}, it is sum_{i,j} <a_i, a_j> length^{i+j+1} / (i+j+1).
-inline double step_energy(const Coef* c, std::size_t p, double length) noexcept {
-  std::array<double, static_cast<std::size_t>(2 * kTaylorMaxOrder)>
+template <class S>
+S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
+  std::array<S, static_cast<std::size_t>(2 * kTaylorMaxOrder)>
       powers{};  // length^{k+1} / (k+1), k = 0..2p-2
-  double L = length;
+  S L = length;
   for (std::size_t k = 0; k + 1 < 2 * p; ++k) {
-    powers[k] = L / static_cast<double>(k + 1);
+    powers[k] = L / static_cast<S>(k + 1);
     L *= length;
   }
-  std::array<Vec3<double>, kTaylorMaxOrder> a{};
+  std::array<Vec3<S>, kTaylorMaxOrder> a{};
   for (std::size_t i = 0; i < p; ++i)
-    a[i] = static_cast<double>(i + 1) * c[i + 1].v;
-  double sum = 0;
+    a[i] = static_cast<S>(i + 1) * c[i + 1].v;
+  S sum = 0;
   for (std::size_t i = 0; i < p; ++i) {
     for (std::size_t j = 0; j < p; ++j)
       sum += dot(a[i], a[j]) * powers[i + j];
@@ -195,41 +199,32 @@ inline double step_energy(const Coef* c, std::size_t p, double length) noexcept 
   return sum;
 }
 
-/// (w, u) (0, v) = (-u.v, w v + u x v).
-inline Quat times_pure(const Quat& q, const Vec3<double>& v) noexcept {
-  const Vec3<double> u{q.x, q.y, q.z};
-  const Vec3<double> r = q.w * v + cross(u, v);
-  return Quat{-dot(u, v), r[0], r[1], r[2]};
-}
-
-inline double quat_norm(const Quat& c) noexcept {
-  return std::sqrt(c.w * c.w + c.x * c.x + c.y * c.y + c.z * c.z);
-}
-
 /// The square of the error measure of term k over a step of length s, given s^k:
 /// max(k |v_k| s^{k+1}, |q_k| s^k). The first is |v_k| s^k in radians (an error dV in V moves
 /// x by about dV s), times k for V', which the spline's continuity conditions compare; the
 /// second is the attitude term. (Squares, so that choosing a step takes no square roots.)
-inline double term_error_sq(const TaylorStep& st, int k, double s, double s_to_k) noexcept {
+template <class S>
+S term_error_sq(const TaylorStep<S>& st, int k, S s, S s_to_k) noexcept {
   const auto uk = static_cast<std::size_t>(k);
-  const Quat& q = st.q[uk];
-  const double ks = static_cast<double>(k) * s;
-  const double ev = ks * ks * squared_norm(st.v[uk]);
-  const double eq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+  const Quat<S>& q = st.q[uk];
+  const S ks = static_cast<S>(k) * s;
+  const S ev = ks * ks * squared_norm(st.v[uk]);
+  const S eq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
   return s_to_k * s_to_k * std::max(ev, eq);
 }
 
 /// The lowest order >= kTaylorMinOrder, and <= st.order, whose last two terms are below tol
 /// over st.length (st.order if there is none).
-inline int order_for(const TaylorStep& st, double tol) noexcept {
-  const double s = st.length, tol2 = tol * tol;
-  double sk = 1;  // s^(k-1)
+template <class S>
+int order_for(const TaylorStep<S>& st, S tol) noexcept {
+  const S s = st.length, tol2 = tol * tol;
+  S sk = 1;  // s^(k-1)
   for (int k = 1; k < kTaylorMinOrder; ++k)
     sk *= s;
-  double prev = term_error_sq(st, kTaylorMinOrder - 1, s, sk);
+  S prev = term_error_sq(st, kTaylorMinOrder - 1, s, sk);
   for (int k = kTaylorMinOrder; k <= st.order; ++k) {
     sk *= s;
-    const double err = term_error_sq(st, k, s, sk);
+    const S err = term_error_sq(st, k, s, sk);
     if (prev <= tol2 && err <= tol2) return k;
     prev = err;
   }
@@ -241,65 +236,66 @@ inline int order_for(const TaylorStep& st, double tol) noexcept {
 /// kTaylorTolerance over max_length; otherwise it takes kTaylorMaxOrder and the length at
 /// which the last two terms reach the tolerance.
 /// @return false if a coefficient is not finite.
-inline bool taylor_coefficients(const Vec3<double>& V, const Vec3<double>& dV,
-                                const Vec3<double>& ddV, const Quat& q0, double max_length,
-                                TaylorStep& out) noexcept {
+template <class S>
+bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV, const Quat<S>& q0,
+                         S max_length, TaylorStep<S>& out) noexcept {
   auto& v = out.v;
   auto& q = out.q;
   v[0] = V;
   v[1] = dV;
-  v[2] = 0.5 * ddV;
+  v[2] = S(0.5) * ddV;
   q[0] = q0;
-  const double tol = kTaylorTolerance;
+  const S tol = kTaylorTolerance<S>;
   out.length = max_length;
-  double prev_err = 0;
-  double Lk = 1;  // max_length^k
+  S prev_err = 0;
+  S Lk = 1;  // max_length^k
   for (int k = 1; k <= kTaylorMaxOrder; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     if (k >= 3) {  // eq. (3), m = k - 3
       const int m = k - 3;
-      Vec3<double> acc{};
+      Vec3<S> acc{};
       for (int j = 0; j <= m; ++j) {
-        acc += static_cast<double>((j + 1) * (j + 2)) *
+        acc += static_cast<S>((j + 1) * (j + 2)) *
                cross(v[static_cast<std::size_t>(j) + 2], v[static_cast<std::size_t>(m - j)]);
       }
-      v[uk] = acc / static_cast<double>((m + 1) * (m + 2) * (m + 3));
+      v[uk] = acc / static_cast<S>((m + 1) * (m + 2) * (m + 3));
     }
-    Quat acc{0, 0, 0, 0};
+    Quat<S> acc{0, 0, 0, 0};
     for (int j = 0; j < k; ++j) {
-      const Quat t =
-          times_pure(q[static_cast<std::size_t>(j)], v[static_cast<std::size_t>(k - 1 - j)]);
+      const Quat<S> t =
+          q[static_cast<std::size_t>(j)].times_pure(v[static_cast<std::size_t>(k - 1 - j)]);
       acc.w += t.w;
       acc.x += t.x;
       acc.y += t.y;
       acc.z += t.z;
     }
-    const double f = 1.0 / (2.0 * k);
-    q[uk] = Quat{acc.w * f, acc.x * f, acc.y * f, acc.z * f};
+    const S f = S(1) / (S(2) * k);
+    q[uk] = Quat<S>{acc.w * f, acc.x * f, acc.y * f, acc.z * f};
     if (!isfinite(v[uk]) || !std::isfinite(q[uk].w + q[uk].x + q[uk].y + q[uk].z)) return false;
     out.order = k;
     Lk *= max_length;
-    const double err = term_error_sq(out, k, max_length, Lk);
+    const S err = term_error_sq(out, k, max_length, Lk);
     if (k >= kTaylorMinOrder && err <= tol * tol && prev_err <= tol * tol) return true;
     prev_err = err;
   }
   const int p = kTaylorMaxOrder;
-  double s = max_length;
+  S s = max_length;
   for (int k = p - 1; k <= p; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    const double nv = static_cast<double>(k) * norm(v[uk]);
-    if (nv > 0) s = std::min(s, std::pow(tol / nv, 1.0 / (k + 1)));
-    const double nq = quat_norm(q[uk]);
-    if (nq > 0) s = std::min(s, std::pow(tol / nq, 1.0 / k));
+    const S nv = static_cast<S>(k) * norm(v[uk]);
+    if (nv > 0) s = std::min(s, std::pow(tol / nv, S(1) / (k + 1)));
+    const S nq = q[uk].norm();
+    if (nq > 0) s = std::min(s, std::pow(tol / nq, S(1) / k));
   }
   out.length = s;
   return s > 0 && std::isfinite(s);
 }
 
 /// The state at the end of a segment.
+template <class S>
 struct SegmentEnd {
-  Vec3<double> V, dV, ddV;
-  Quat q;                 ///< normalised
+  Vec3<S> V, dV, ddV;
+  Quat<S> q;              ///< normalised
   std::size_t steps = 0;  ///< steps taken
   std::size_t coefs = 0;  ///< sum of (order + 1) over them: the dense output's size
 };
@@ -307,10 +303,12 @@ struct SegmentEnd {
 /// 3 x 9 block: component c of column j at [c][j]. The 9 columns are the derivatives with
 /// respect to (V, V', V'') at the segment start; columns are contiguous so that the loops
 /// over them vectorise.
-using Cols = std::array<std::array<double, 9>, 3>;
+template <class S>
+using Cols = std::array<std::array<S, 9>, 3>;
 
 /// acc += f (a x b) with a a 3 x 9 block, b a vector.
-inline void add_cross(Cols& acc, double f, const Cols& a, const Vec3<double>& b) noexcept {
+template <class S>
+void add_cross(Cols<S>& acc, S f, const Cols<S>& a, const Vec3<S>& b) noexcept {
   for (std::size_t j = 0; j < 9; ++j) {
     acc[0][j] += f * (a[1][j] * b[2] - a[2][j] * b[1]);
     acc[1][j] += f * (a[2][j] * b[0] - a[0][j] * b[2]);
@@ -318,7 +316,8 @@ inline void add_cross(Cols& acc, double f, const Cols& a, const Vec3<double>& b)
   }
 }
 /// acc += f (a x b) with a a vector, b a 3 x 9 block.
-inline void add_cross(Cols& acc, double f, const Vec3<double>& a, const Cols& b) noexcept {
+template <class S>
+void add_cross(Cols<S>& acc, S f, const Vec3<S>& a, const Cols<S>& b) noexcept {
   for (std::size_t j = 0; j < 9; ++j) {
     acc[0][j] += f * (a[1] * b[2][j] - a[2] * b[1][j]);
     acc[1][j] += f * (a[2] * b[0][j] - a[0] * b[2][j]);
@@ -327,12 +326,13 @@ inline void add_cross(Cols& acc, double f, const Vec3<double>& a, const Cols& b)
 }
 
 /// The variation along a segment: Y, Y', Y'' (eq. 4) and eta, for the 9 columns.
+template <class S>
 struct Variation {
-  Cols Y{}, dY{}, ddY{}, E{};
+  Cols<S> Y{}, dY{}, ddY{}, E{};
 
   /// At the segment start: Y = dV, Y' = dV', Y'' = dV'' (unit columns), eta = 0.
-  static Variation identity() noexcept {
-    Variation v;
+  static Variation<S> identity() noexcept {
+    Variation<S> v;
     for (std::size_t c = 0; c < 3; ++c) {
       v.Y[c][c] = 1;
       v.dY[c][3 + c] = 1;
@@ -343,9 +343,9 @@ struct Variation {
 
   /// Advances over one step, summing eq. (4) and eta' = Y - V x eta to st.jacobian_order
   /// with the step's own V coefficients.
-  void advance(const TaylorStep& st) noexcept {
-    std::array<Cols, kTaylorMaxOrder + 1> y;
-    std::array<Cols, kTaylorMaxOrder + 1> eta;
+  void advance(const TaylorStep<S>& st) noexcept {
+    std::array<Cols<S>, kTaylorMaxOrder + 1> y;
+    std::array<Cols<S>, kTaylorMaxOrder + 1> eta;
     const auto p = static_cast<std::size_t>(st.jacobian_order);
     const auto& v = st.v;
     y[0] = Y;
@@ -357,33 +357,33 @@ struct Variation {
     eta[0] = E;
     for (std::size_t k = 3; k <= p; ++k) {  // eq. (4), m = k - 3
       const std::size_t m = k - 3;
-      Cols acc{};
+      Cols<S> acc{};
       for (std::size_t j = 0; j <= m; ++j) {
-        const auto f = static_cast<double>((j + 1) * (j + 2));
+        const auto f = static_cast<S>((j + 1) * (j + 2));
         add_cross(acc, f, y[j + 2], v[m - j]);
         add_cross(acc, f, v[j + 2], y[m - j]);
       }
-      const double inv = 1.0 / static_cast<double>((m + 1) * (m + 2) * (m + 3));
+      const S inv = S(1) / static_cast<S>((m + 1) * (m + 2) * (m + 3));
       for (auto& row : acc) {
-        for (double& x : row)
+        for (S& x : row)
           x *= inv;
       }
       y[k] = acc;
     }
     for (std::size_t k = 1; k <= p; ++k) {  // eta' = Y - V x eta
-      Cols acc = y[k - 1];
+      Cols<S> acc = y[k - 1];
       for (std::size_t j = 0; j < k; ++j)
-        add_cross(acc, -1.0, v[j], eta[k - 1 - j]);
-      const double inv = 1.0 / static_cast<double>(k);
+        add_cross(acc, S(-1), v[j], eta[k - 1 - j]);
+      const S inv = S(1) / static_cast<S>(k);
       for (auto& row : acc) {
-        for (double& x : row)
+        for (S& x : row)
           x *= inv;
       }
       eta[k] = acc;
     }
     // Horner at s = length for Y, Y', Y'' and eta.
-    const double s = st.length;
-    Cols b0 = y[p], b1{}, b2{}, e = eta[p];
+    const S s = st.length;
+    Cols<S> b0 = y[p], b1{}, b2{}, e = eta[p];
     for (std::size_t k = p; k-- > 0;) {
       for (std::size_t c = 0; c < 3; ++c) {
         for (std::size_t j = 0; j < 9; ++j) {
@@ -398,14 +398,15 @@ struct Variation {
     dY = b1;
     for (std::size_t c = 0; c < 3; ++c) {
       for (std::size_t j = 0; j < 9; ++j)
-        ddY[c][j] = 2.0 * b2[c][j];
+        ddY[c][j] = S(2) * b2[c][j];
     }
     E = e;
   }
 };
 
 /// Rows (eta, V, V') at the end of a segment, columns (V, V', V'') at its start.
-using SegmentJacobian = Eigen::Matrix<double, 9, 9>;
+template <class S>
+using SegmentJacobian = Eigen::Matrix<S, 9, 9>;
 
 /// Integrates the segment [t0, t0 + h] from (V, V', V'', q0).
 /// Steps are of equal length within the segment (the length the coefficients allow,
@@ -416,17 +417,18 @@ using SegmentJacobian = Eigen::Matrix<double, 9, 9>;
 /// (V, V', V''): eq. (4) and eta' = Y - V x eta summed on the same steps, each to its
 /// jacobian_order (see kJacobianTolerance). Nothing is allocated unless `dense` grows.
 /// @return false if a coefficient is not finite or more than kMaxStepsPerSegment are needed.
-inline bool integrate_segment(double t0, double h, Vec3<double> V, Vec3<double> dV,
-                              Vec3<double> ddV, Quat q0, SegmentEnd& end,
-                              StepStore* dense = nullptr, SegmentJacobian* jacobian = nullptr) {
-  TaylorStep st;
-  Variation var;
-  if (jacobian != nullptr) var = Variation::identity();
+template <class S>
+bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0,
+                       SegmentEnd<S>& end, StepStore<std::type_identity_t<S>>* dense = nullptr,
+                       SegmentJacobian<std::type_identity_t<S>>* jacobian = nullptr) {
+  TaylorStep<S> st;
+  Variation<S> var;
+  if (jacobian != nullptr) var = Variation<S>::identity();
   std::size_t coefs = 0;
-  double done = 0;
-  double pieces = 1;
+  S done = 0;
+  S pieces = 1;
   for (int n = 0; n < kMaxStepsPerSegment; ++n) {
-    const double remaining = h - done;
+    const S remaining = h - done;
     if (!taylor_coefficients(V, dV, ddV, q0, remaining, st)) return false;
     bool last = !(st.length < remaining);
     if (!last) {
@@ -440,22 +442,22 @@ inline bool integrate_segment(double t0, double h, Vec3<double> V, Vec3<double> 
         st.length = remaining;
         last = true;
       }
-      st.order = order_for(st, kTaylorTolerance);
+      st.order = order_for(st, kTaylorTolerance<S>);
     }
     st.t0 = t0 + done;
     coefs += static_cast<std::size_t>(st.order) + 1;
     if (dense != nullptr) dense->append(st);
     if (jacobian != nullptr) {
-      st.jacobian_order = order_for(st, kJacobianTolerance);
+      st.jacobian_order = order_for(st, kJacobianTolerance<S>);
       var.advance(st);
     }
-    const FlowPoint e = evaluate_step(st, st.length);
+    const FlowPoint<S> e = evaluate_step(st, st.length);
     V = e.V;
     dV = e.dV;
     ddV = e.ddV;
-    q0 = normalised(e.q);
+    q0 = e.q.normalised();
     if (last) {
-      end = SegmentEnd{V, dV, ddV, q0, static_cast<std::size_t>(n) + 1, coefs};
+      end = SegmentEnd<S>{V, dV, ddV, q0, static_cast<std::size_t>(n) + 1, coefs};
       if (jacobian != nullptr) {
         for (std::size_t c = 0; c < 3; ++c) {
           for (std::size_t j = 0; j < 9; ++j) {

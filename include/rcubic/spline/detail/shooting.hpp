@@ -17,6 +17,7 @@
 #include <span>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -30,26 +31,29 @@
 namespace rcubic::detail {
 
 /// V, V', V'' at a knot (the start of a segment).
+template <class S>
 struct KnotData {
-  Vec3<double> V, dV, ddV;
+  Vec3<S> V, dV, ddV;
 };
 
 /// An end condition: natural (V' = 0) or clamped (V = w).
+template <class S>
 struct EndSpec {
   bool clamped = false;
-  Vec3<double> w{};
+  Vec3<S> w{};
 };
 
+template <class S>
 struct ShootingProblem {
-  std::vector<double> t;       ///< n + 1 strictly increasing knot times
-  std::vector<SO3<double>> R;  ///< n + 1 keyframes
-  std::vector<Quat> q;         ///< quaternions of R (segment start attitudes)
-  std::vector<double> h;       ///< n interval lengths
-  std::vector<double> hbar;    ///< n + 1 knot time scales: mean of the adjacent intervals
-  EndSpec start, end;
+  std::vector<S> t;        ///< n + 1 strictly increasing knot times
+  std::vector<SO3<S>> R;   ///< n + 1 keyframes
+  std::vector<Quat<S>> q;  ///< quaternions of R (segment start attitudes)
+  std::vector<S> h;        ///< n interval lengths
+  std::vector<S> hbar;     ///< n + 1 knot time scales: mean of the adjacent intervals
+  EndSpec<S> start, end;
 
-  ShootingProblem(std::vector<double> times, std::vector<SO3<double>> keys, const EndSpec& s,
-                  const EndSpec& e)
+  ShootingProblem(std::vector<S> times, std::vector<SO3<S>> keys, const EndSpec<S>& s,
+                  const EndSpec<S>& e)
       : t(std::move(times)), R(std::move(keys)), start(s), end(e) {
     const std::size_t n = t.size() - 1;
     h.resize(n);
@@ -68,12 +72,13 @@ struct ShootingProblem {
 };
 
 /// One integration of every segment from given knot data, with the scaled residual.
+template <class S>
 struct Shot {
-  std::vector<SegmentEnd> ends;
-  std::vector<Vec3<double>> rho;  ///< rotation residuals log(R_{k+1}^T x_k(t_{k+1}))
-  bool linearised = false;        ///< the system received every segment's Jacobian here
-  double max_residual = std::numeric_limits<double>::infinity();
-  double merit = std::numeric_limits<double>::infinity();  ///< sum of squares
+  std::vector<SegmentEnd<S>> ends;
+  std::vector<Vec3<S>> rho;  ///< rotation residuals log(R_{k+1}^T x_k(t_{k+1}))
+  bool linearised = false;   ///< the system received every segment's Jacobian here
+  S max_residual = std::numeric_limits<S>::infinity();
+  S merit = std::numeric_limits<S>::infinity();  ///< sum of squares
   bool ok = false;
 };
 
@@ -81,25 +86,25 @@ struct Shot {
 /// Jacobian is handed to system->linearise(pb, z, out, k, J) as soon as the segment is done
 /// (so no Jacobian is stored); with `dense`, every step is appended to it (the final pass).
 /// ok = false if a segment could not be integrated (a diverging trial point).
-template <class System>
-void shoot(const ShootingProblem& pb, std::span<const KnotData> z, Shot& out, System* system,
-           StepStore* dense = nullptr) {
+template <class S, class System>
+void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_identity_t<S>>> z,
+           Shot<S>& out, System* system, StepStore<std::type_identity_t<S>>* dense = nullptr) {
   const std::size_t n = pb.segments();
   out.ends.resize(n);
   out.rho.resize(n);
   out.linearised = false;
   out.ok = false;
-  out.max_residual = out.merit = std::numeric_limits<double>::infinity();
-  double worst = 0, sum = 0;
-  auto add = [&](const Vec3<double>& r) {
+  out.max_residual = out.merit = std::numeric_limits<S>::infinity();
+  S worst = 0, sum = 0;
+  auto add = [&](const Vec3<S>& r) {
     worst = std::max(worst, max_abs(r));
     sum += squared_norm(r);
   };
   add(pb.start.clamped ? (z[0].V - pb.start.w) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
   bool linearised = system != nullptr;
-  SegmentJacobian J;
+  SegmentJacobian<S> J;
   for (std::size_t k = 0; k < n; ++k) {
-    SegmentEnd& e = out.ends[k];
+    SegmentEnd<S>& e = out.ends[k];
     if (!integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
                            system != nullptr ? &J : nullptr)) {
       return;
@@ -108,13 +113,13 @@ void shoot(const ShootingProblem& pb, std::span<const KnotData> z, Shot& out, Sy
     if (system != nullptr && linearised) linearised = system->linearise(pb, z, out, k, J);
     add(out.rho[k]);
     if (k + 1 < n) {
-      const double s = pb.hbar[k + 1];
+      const S s = pb.hbar[k + 1];
       add((e.V - z[k + 1].V) * s);
       add((e.dV - z[k + 1].dV) * (s * s));
     }
   }
-  const double hn = pb.h[n - 1];
-  const SegmentEnd& last = out.ends[n - 1];
+  const S hn = pb.h[n - 1];
+  const SegmentEnd<S>& last = out.ends[n - 1];
   add(pb.end.clamped ? (last.V - pb.end.w) * hn : last.dV * (hn * hn));
   out.max_residual = worst;
   out.merit = sum;
@@ -122,33 +127,34 @@ void shoot(const ShootingProblem& pb, std::span<const KnotData> z, Shot& out, Sy
   out.linearised = linearised && out.ok;
 }
 
-using Mat3e = Eigen::Matrix3d;
-using Vec3e = Eigen::Vector3d;
-using Vec6e = Eigen::Matrix<double, 6, 1>;
-using Mat6e = Eigen::Matrix<double, 6, 6>;
-using Mat63e = Eigen::Matrix<double, 6, 3>;
+template <class S>
+using Mat3e = Eigen::Matrix<S, 3, 3>;
+template <class S>
+using Vec3e = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Vec6e = Eigen::Matrix<S, 6, 1>;
+template <class S>
+using Mat6e = Eigen::Matrix<S, 6, 6>;
+template <class S>
+using Mat63e = Eigen::Matrix<S, 6, 3>;
 
-inline Vec3e to_e(const Vec3<double>& v) {
-  return Vec3e(v[0], v[1], v[2]);
+template <class S>
+Vec3e<S> to_e(const Vec3<S>& v) {
+  return Vec3e<S>(v[0], v[1], v[2]);
 }
-inline Vec3<double> from_e(const Vec3e& v) {
-  return Vec3<double>{v(0), v(1), v(2)};
+template <class Derived>
+Vec3<typename Derived::Scalar> from_e(const Eigen::MatrixBase<Derived>& v) {
+  return Vec3<typename Derived::Scalar>{v(0), v(1), v(2)};
 }
 
-/// J_r^{-1}(phi): log(exp(phi) exp(eta)) = phi + J_r^{-1}(phi) eta + O(|eta|^2), i.e.
-/// I + hat(phi)/2 + c hat(phi)^2 with c = (1 - (theta/2) cot(theta/2)) / theta^2, |phi| <= pi.
-inline Mat3e inverse_right_jacobian(const Vec3<double>& phi) {
-  const double th2 = squared_norm(phi), th = std::sqrt(th2);
-  double c = 0;
-  if (th < 1e-3) {
-    c = 1.0 / 12 + th2 * (1.0 / 720 + th2 / 30240);
-  } else {
-    const double half = 0.5 * th;
-    c = (1 - half * std::cos(half) / std::sin(half)) / th2;
+template <class S>
+Mat3e<S> to_e(const Mat3<S>& a) {
+  Mat3e<S> r;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    for (Eigen::Index j = 0; j < 3; ++j)
+      r(i, j) = a(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
   }
-  Mat3e W;
-  W << 0, -phi[2], phi[1], phi[2], 0, -phi[0], -phi[1], phi[0], 0;
-  return Mat3e::Identity() + 0.5 * W + c * (W * W);
+  return r;
 }
 
 /// The Newton step of the spline system, by static condensation (docs/architecture.md).
@@ -166,21 +172,22 @@ inline Mat3e inverse_right_jacobian(const Vec3<double>& phi) {
 /// in the flat limit it is the classical cubic spline system, diagonally dominant by a factor
 /// of 2, and the rotations between knots perturb that by O(angle). Each diagonal block is
 /// factorised with partial pivoting and its condition checked. Work and memory are O(n).
+template <class S>
 class NewtonSystem {
  public:
   /// Condenses segment k with its Jacobian G (rows eta, V, V' at t_{k+1}; columns V, V',
   /// V'' at t_k), called by shoot() right after the segment is integrated.
   /// @return false if the segment's 6 x 6 block is singular (reciprocal condition < 1e-14).
-  bool linearise(const ShootingProblem& pb, std::span<const KnotData> z, const Shot& shot,
-                 std::size_t k, const SegmentJacobian& G) {
+  bool linearise(const ShootingProblem<S>& pb, std::span<const KnotData<S>> z, const Shot<S>& shot,
+                 std::size_t k, const SegmentJacobian<S>& G) {
     if (seg_.size() != pb.segments()) seg_.resize(pb.segments());
     return condense(pb, z, shot, k, G, seg_[k]);
   }
 
   /// The Newton step dz at the shot that was linearised last.
   /// @return false if a block is singular (reciprocal condition below 1e-14).
-  bool direction(const ShootingProblem& pb, std::span<const KnotData> z, const Shot& shot,
-                 std::vector<KnotData>& dz) {
+  bool direction(const ShootingProblem<S>& pb, std::span<const KnotData<S>> z, const Shot<S>& shot,
+                 std::vector<KnotData<S>>& dz) {
     const std::size_t n = pb.segments();
     rows_.resize(n + 1);
     // Block rows j = 0..n: L_j dV_{j-1} + D_j dV_j + U_j dV_{j+1} = b_j (rows scaled by the
@@ -194,9 +201,9 @@ class NewtonSystem {
           r.D.setIdentity();
           r.b = to_e(pb.start.w - z[0].V);
         } else {  // V'_0 + dV'_0 = 0
-          r.D = seg_[0].F.topRows<3>();
-          r.U = seg_[0].G.topRows<3>();
-          r.b = -to_e(z[0].dV) - seg_[0].a.head<3>();
+          r.D = seg_[0].F.template topRows<3>();
+          r.U = seg_[0].G.template topRows<3>();
+          r.b = -to_e(z[0].dV) - seg_[0].a.template head<3>();
         }
       } else if (j == n) {
         const Seg& s = seg_[n - 1];
@@ -204,21 +211,21 @@ class NewtonSystem {
           r.D.setIdentity();
           r.b = to_e(pb.end.w - shot.ends[n - 1].V);
         } else {  // V'(t_n) + dV'(t_n) = 0
-          r.L = s.S;
-          r.D = s.T;
+          r.L = s.Sk;
+          r.D = s.Tk;
           r.b = -to_e(shot.ends[n - 1].dV) - s.alpha;
         }
       } else {  // V'(t_j^-) + its variation = V'_j + dV'_j
         const Seg& l = seg_[j - 1];
         const Seg& c = seg_[j];
-        r.L = l.S;
-        r.D = l.T - c.F.topRows<3>();
-        r.U = -c.G.topRows<3>();
-        r.b = to_e(z[j].dV - shot.ends[j - 1].dV) + c.a.head<3>() - l.alpha;
+        r.L = l.Sk;
+        r.D = l.Tk - c.F.template topRows<3>();
+        r.U = -c.G.template topRows<3>();
+        r.b = to_e(z[j].dV - shot.ends[j - 1].dV) + c.a.template head<3>() - l.alpha;
       }
       const bool clamped_row = (j == 0 && pb.start.clamped) || (j == n && pb.end.clamped);
       if (!clamped_row) {
-        const double s = pb.hbar[j];
+        const S s = pb.hbar[j];
         r.L *= s;
         r.D *= s;
         r.U *= s;
@@ -244,8 +251,9 @@ class NewtonSystem {
       dV_[j] = rows_[j].y - rows_[j].X * dV_[j + 1];
     dz.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
-      const Vec6e dw = seg_[k].a + seg_[k].F * dV_[k] + seg_[k].G * dV_[k + 1];
-      dz[k] = KnotData{from_e(dV_[k]), from_e(dw.head<3>()), from_e(dw.tail<3>())};
+      const Vec6e<S> dw = seg_[k].a + seg_[k].F * dV_[k] + seg_[k].G * dV_[k + 1];
+      dz[k] =
+          KnotData<S>{from_e(dV_[k]), from_e(dw.template head<3>()), from_e(dw.template tail<3>())};
       if (!(isfinite(dz[k].V) && isfinite(dz[k].dV) && isfinite(dz[k].ddV))) return false;
     }
     return true;
@@ -253,51 +261,51 @@ class NewtonSystem {
 
  private:
   struct Seg {
-    Vec6e a;
-    Mat63e F, G;
-    Vec3e alpha;
-    Mat3e S, T;
+    Vec6e<S> a;
+    Mat63e<S> F, G;
+    Vec3e<S> alpha;
+    Mat3e<S> Sk, Tk;  ///< S_k, T_k of the comment above
   };
   struct Row {
-    Mat3e L, D, U, X;
-    Vec3e b, y;
-    Eigen::PartialPivLU<Mat3e> lu;
+    Mat3e<S> L, D, U, X;
+    Vec3e<S> b, y;
+    Eigen::PartialPivLU<Mat3e<S>> lu;
   };
 
-  static bool condense(const ShootingProblem& pb, std::span<const KnotData> z, const Shot& shot,
-                       std::size_t k, const SegmentJacobian& G, Seg& out) {
+  static bool condense(const ShootingProblem<S>& pb, std::span<const KnotData<S>> z,
+                       const Shot<S>& shot, std::size_t k, const SegmentJacobian<S>& G, Seg& out) {
     const std::size_t n = pb.segments();
-    const double h = pb.h[k];
-    Eigen::Matrix<double, 6, 9> H;
-    H.topRows<3>() = inverse_right_jacobian(shot.rho[k]) * G.topRows<3>();
-    H.bottomRows<3>() = G.middleRows<3>(3);
+    const S h = pb.h[k];
+    Eigen::Matrix<S, 6, 9> H;
+    H.template topRows<3>() = to_e(inverse_right_jacobian(shot.rho[k])) * G.template topRows<3>();
+    H.template bottomRows<3>() = G.template middleRows<3>(3);
     // Scaled: rows (rho, h dV(t_{k+1})), columns (h^2 dV', h^3 dV'').
-    Vec6e row_scale, col_scale;
+    Vec6e<S> row_scale, col_scale;
     row_scale << 1, 1, 1, h, h, h;
     col_scale << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
         1 / (h * h * h);
-    const Mat6e Hw = row_scale.asDiagonal() * H.rightCols<6>() * col_scale.asDiagonal();
-    const Eigen::PartialPivLU<Mat6e> lu(Hw);
+    const Mat6e<S> Hw = row_scale.asDiagonal() * H.template rightCols<6>() * col_scale.asDiagonal();
+    const Eigen::PartialPivLU<Mat6e<S>> lu(Hw);
     if (!(lu.rcond() > 1e-14)) return false;
-    Vec6e rhs;
-    const Vec3<double> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<double>{};
+    Vec6e<S> rhs;
+    const Vec3<S> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<S>{};
     rhs << -to_e(shot.rho[k]), -to_e(d);
-    Mat63e E = Mat63e::Zero();
-    E.bottomRows<3>().setIdentity();
+    Mat63e<S> E = Mat63e<S>::Zero();
+    E.template bottomRows<3>().setIdentity();
     out.a = col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * rhs);
-    out.F = -(col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * H.leftCols<3>()));
+    out.F = -(col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * H.template leftCols<3>()));
     out.G = col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * E);
-    const auto GAV = G.block<3, 3>(6, 0);
-    const auto GAw = G.block<3, 6>(6, 3);
+    const auto GAV = G.template block<3, 3>(6, 0);
+    const auto GAw = G.template block<3, 6>(6, 3);
     out.alpha = GAw * out.a;
-    out.S = GAV + GAw * out.F;
-    out.T = GAw * out.G;
+    out.Sk = GAV + GAw * out.F;
+    out.Tk = GAw * out.G;
     return true;
   }
 
   std::vector<Seg> seg_;
   std::vector<Row> rows_;
-  std::vector<Vec3e> dV_;
+  std::vector<Vec3e<S>> dV_;
 };
 
 /// The warm start: the C^2 cubic spline of the flat (Euclidean) limit, in each knot's body
@@ -311,15 +319,16 @@ class NewtonSystem {
 /// traversed at constant speed (body velocity is constant along a geodesic, so the body
 /// coordinates of consecutive knots agree there) and first-order accurate in the angle
 /// otherwise.
-inline std::vector<KnotData> flat_warm_start(const ShootingProblem& pb) {
+template <class S>
+std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
   const std::size_t n = pb.segments();
-  std::vector<Vec3<double>> theta(n);
+  std::vector<Vec3<S>> theta(n);
   for (std::size_t k = 0; k < n; ++k)
     theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
   // Tridiagonal a_j v_{j-1} + b_j v_j + c_j v_{j+1} = r_j, Thomas algorithm (diagonally
   // dominant, no pivoting needed).
-  std::vector<double> a(n + 1, 0), b(n + 1, 0), c(n + 1, 0);
-  std::vector<Vec3<double>> r(n + 1);
+  std::vector<S> a(n + 1, 0), b(n + 1, 0), c(n + 1, 0);
+  std::vector<Vec3<S>> r(n + 1);
   if (pb.start.clamped) {
     b[0] = 1;
     r[0] = pb.start.w;
@@ -329,7 +338,7 @@ inline std::vector<KnotData> flat_warm_start(const ShootingProblem& pb) {
     r[0] = (6 / (pb.h[0] * pb.h[0])) * theta[0];
   }
   for (std::size_t j = 1; j < n; ++j) {
-    const double hl = pb.h[j - 1], hr = pb.h[j];
+    const S hl = pb.h[j - 1], hr = pb.h[j];
     a[j] = 2 / hl;
     b[j] = 4 * (1 / hl + 1 / hr);
     c[j] = 2 / hr;
@@ -339,26 +348,26 @@ inline std::vector<KnotData> flat_warm_start(const ShootingProblem& pb) {
     b[n] = 1;
     r[n] = pb.end.w;
   } else {
-    const double hl = pb.h[n - 1];
+    const S hl = pb.h[n - 1];
     a[n] = 2 / hl;
     b[n] = 4 / hl;
     r[n] = (6 / (hl * hl)) * theta[n - 1];
   }
   for (std::size_t j = 1; j <= n; ++j) {
-    const double m = a[j] / b[j - 1];
+    const S m = a[j] / b[j - 1];
     b[j] -= m * c[j - 1];
     r[j] -= m * r[j - 1];
   }
-  std::vector<Vec3<double>> v(n + 1);
+  std::vector<Vec3<S>> v(n + 1);
   v[n] = r[n] / b[n];
   for (std::size_t j = n; j-- > 0;)
     v[j] = (r[j] - c[j] * v[j + 1]) / b[j];
-  std::vector<KnotData> z(n);
+  std::vector<KnotData<S>> z(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const double h = pb.h[k];
+    const S h = pb.h[k];
     z[k].V = v[k];
-    z[k].dV = (6 / h * theta[k] - 4.0 * v[k] - 2.0 * v[k + 1]) / h;
-    z[k].ddV = (-12 / h * theta[k] + 6.0 * v[k] + 6.0 * v[k + 1]) / (h * h);
+    z[k].dV = (6 / h * theta[k] - S(4) * v[k] - S(2) * v[k + 1]) / h;
+    z[k].ddV = (-12 / h * theta[k] + S(6) * v[k] + S(6) * v[k + 1]) / (h * h);
   }
   return z;
 }
@@ -382,32 +391,32 @@ struct NewtonOptions {
 /// @return the number of Newton steps taken; `residual` receives the final max-norm of the
 ///         scaled residual.
 /// @throws rcubic::convergence_error if the tolerance is not reached within max_iterations,
-///         the line search fails (the residual stagnates, e.g. below what double precision can
+///         the line search fails (the residual stagnates, e.g. below what the precision can
 ///         resolve), the Newton system is singular, or the start cannot be integrated.
-template <class System>
-int damped_newton(const char* who, const ShootingProblem& pb, std::vector<KnotData>& z,
-                  const NewtonOptions& opt, StepStore& dense, System& system, double& residual) {
-  Shot cur, trial;
+template <class S, class System>
+int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
+                  const NewtonOptions& opt, StepStore<S>& dense, System& system, S& residual) {
+  Shot<S> cur, trial;
   System* none = nullptr;
   shoot(pb, z, cur, &system);
   if (!cur.ok) {
     throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
-                            cur.max_residual);
+                            static_cast<double>(cur.max_residual));
   }
-  std::vector<KnotData> dz, zt(z.size());
+  std::vector<KnotData<S>> dz, zt(z.size());
   int it = 0;
-  double previous = 0;      // the residual before the last step
+  S previous = 0;           // the residual before the last step
   bool have_dense = false;  // `dense` holds the integration at z
   auto fail = [&](const std::string& why) {
     std::ostringstream os;
     os.precision(3);
     os << who << ": Newton's method stopped after " << it << " iterations with residual "
        << cur.max_residual << " > tolerance " << opt.tolerance << ": " << why;
-    throw convergence_error(os.str(), it, cur.max_residual);
+    throw convergence_error(os.str(), it, static_cast<double>(cur.max_residual));
   };
-  auto reserve_dense = [&](const Shot& like) {
+  auto reserve_dense = [&](const Shot<S>& like) {
     std::size_t steps = 0, coefs = 0;
-    for (const SegmentEnd& e : like.ends) {
+    for (const SegmentEnd<S>& e : like.ends) {
       steps += e.steps;
       coefs += e.coefs;
     }
@@ -420,15 +429,15 @@ int damped_newton(const char* who, const ShootingProblem& pb, std::vector<KnotDa
     if (!cur.linearised || !system.direction(pb, z, cur, dz)) {
       fail("the Newton system is singular");
     }
-    const double r = cur.max_residual;
+    const S r = cur.max_residual;
     const bool last_expected = it > 0 && previous > 0 && r < previous &&
                                r * r * r <= 0.1 * opt.tolerance * previous * previous;
-    double lambda = 1;
+    S lambda = 1;
     bool accepted = false;
     for (int tries = 0; tries < 40 && !accepted; ++tries, lambda *= 0.5) {
       for (std::size_t k = 0; k < z.size(); ++k) {
-        zt[k] = KnotData{z[k].V + lambda * dz[k].V, z[k].dV + lambda * dz[k].dV,
-                         z[k].ddV + lambda * dz[k].ddV};
+        zt[k] = KnotData<S>{z[k].V + lambda * dz[k].V, z[k].dV + lambda * dz[k].dV,
+                            z[k].ddV + lambda * dz[k].ddV};
       }
       const bool store = tries == 0 && last_expected;
       if (store) reserve_dense(cur);
