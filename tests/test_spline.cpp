@@ -385,9 +385,13 @@ TEST_CASE("a 2-keyframe clamped spline is the Hermite segment and CVODE confirms
     const SO3<double> x0 = SO3<double>::exp(rng.vec(2.0));
     const SO3<double> x1 = x0 * SO3<double>::exp(rng.vec_with_norm(0.3, 1.5));
     const V3 V0 = rng.vec(1.0), V1 = rng.vec(1.0);
-    const HermiteSegment hseg(t0, x0, V0, t1, x1, V1);
+    // Both solvers are accurate to their tolerance (the iteration may stop just below it), so
+    // they are compared at a tolerance of 1e-12 with checks at 1e-10 and 1e-9.
+    rcubic::SplineOptions o;
+    o.tolerance = 1e-12;
+    const HermiteSegment hseg(t0, x0, V0, t1, x1, V1, o);
     const std::vector<Keyframe> keys{{t0, x0}, {t1, x1}};
-    const CubicSpline s(keys, EndCondition::clamped(V0), EndCondition::clamped(V1));
+    const CubicSpline s(keys, EndCondition::clamped(V0), EndCondition::clamped(V1), o);
     const LieQuadratic<double> a = hseg.initial_data(), b = s.segment_data(0);
     const double data_diff =
         std::max({rcubic::norm(a.V0() - b.V0()), rcubic::norm(a.dV0() - b.dV0()),
@@ -770,7 +774,11 @@ TEST_CASE("CubicSpline of long double reproduces the double spline and converges
   const auto nat_l = rcubic::BasicEndCondition<L>::natural();
   rcubic::SplineOptions tight_options;
   tight_options.tolerance = 1e-15;
-  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  // The double spline is accurate to its tolerance: 1e-13 here, so that it can be compared
+  // at 1e-12 (at the default 1e-10 the two differ by up to about 1e-10).
+  rcubic::SplineOptions double_options;
+  double_options.tolerance = 1e-13;
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(), double_options);
   const CubicSpline sl(keys_l, nat_l, nat_l, tight_options);  // deduces CubicSpline<long double>
   static_assert(std::is_same_v<decltype(sl), const CubicSpline<L>>);
   double diff = 0;

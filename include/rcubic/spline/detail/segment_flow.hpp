@@ -72,14 +72,21 @@ inline constexpr S kTaylorTolerance = S(1e-14) * (std::numeric_limits<S>::epsilo
                                                   std::numeric_limits<double>::epsilon());
 /// The variational equation is summed only to the order at which the same error measure is
 /// below this: the Jacobian is then accurate to about 3e-6 relative on unit segments (tested
-/// against central differences). Newton's method needs no more: with a Jacobian error e the
-/// residual goes from r to about e r + C r^2, so from the warm start (r ~ 1e-2) it still
-/// reaches 1e-10 in the same 2, 3, 4 iterations (0.1, 0.5, 1 rad random walks, n = 10, 100,
-/// 1000; bench/bench_spline.cpp) as with 1e-8, at 24 % fewer instructions (callgrind, n = 100,
-/// 0.5 rad: 69.0e6 against 90.7e6); 1e-5 saved 9 % more but left residuals near 5e-11, and
-/// 1e-4 took an extra iteration.
+/// against central differences). It is the default of integrate_segment; the spline's Newton
+/// iteration, which reuses Jacobians across iterations, sums it more loosely
+/// (kNewtonJacobianTolerance, spline/detail/shooting.hpp).
 template <class S>
 inline constexpr S kJacobianTolerance = S(1e-6);
+
+/// The truncation tolerances of one integration: the flow's (`kTaylorTolerance` for the final,
+/// exact residual and the dense output; looser in early Newton iterations, where the residual
+/// is far above it) and the variational equation's.
+template <class S>
+struct FlowAccuracy {
+  S taylor = kTaylorTolerance<S>;
+  S jacobian = kJacobianTolerance<S>;
+  [[nodiscard]] bool exact() const noexcept { return taylor <= kTaylorTolerance<S>; }
+};
 /// A segment needing more steps than this (a diverging Newton trial) counts as failed.
 inline constexpr int kMaxStepsPerSegment = 2000;
 
@@ -238,14 +245,14 @@ int order_for(const TaylorStep<S>& st, S tol) noexcept {
 /// @return false if a coefficient is not finite.
 template <class S>
 bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV, const Quat<S>& q0,
-                         S max_length, TaylorStep<S>& out) noexcept {
+                         S max_length, TaylorStep<S>& out,
+                         std::type_identity_t<S> tol = kTaylorTolerance<S>) noexcept {
   auto& v = out.v;
   auto& q = out.q;
   v[0] = V;
   v[1] = dV;
   v[2] = S(0.5) * ddV;
   q[0] = q0;
-  const S tol = kTaylorTolerance<S>;
   out.length = max_length;
   S prev_err = 0;
   S Lk = 1;  // max_length^k
@@ -420,7 +427,8 @@ using SegmentJacobian = Eigen::Matrix<S, 9, 9>;
 template <class S>
 bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0,
                        SegmentEnd<S>& end, StepStore<std::type_identity_t<S>>* dense = nullptr,
-                       SegmentJacobian<std::type_identity_t<S>>* jacobian = nullptr) {
+                       SegmentJacobian<std::type_identity_t<S>>* jacobian = nullptr,
+                       const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}) {
   TaylorStep<S> st;
   Variation<S> var;
   if (jacobian != nullptr) var = Variation<S>::identity();
@@ -429,7 +437,7 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
   S pieces = 1;
   for (int n = 0; n < kMaxStepsPerSegment; ++n) {
     const S remaining = h - done;
-    if (!taylor_coefficients(V, dV, ddV, q0, remaining, st)) return false;
+    if (!taylor_coefficients(V, dV, ddV, q0, remaining, st, accuracy.taylor)) return false;
     bool last = !(st.length < remaining);
     if (!last) {
       // Equal pieces: the first short step fixes how many the rest of the segment takes.
@@ -442,13 +450,13 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
         st.length = remaining;
         last = true;
       }
-      st.order = order_for(st, kTaylorTolerance<S>);
+      st.order = order_for(st, accuracy.taylor);
     }
     st.t0 = t0 + done;
     coefs += static_cast<std::size_t>(st.order) + 1;
     if (dense != nullptr) dense->append(st);
     if (jacobian != nullptr) {
-      st.jacobian_order = order_for(st, kJacobianTolerance<S>);
+      st.jacobian_order = order_for(st, accuracy.jacobian);
       var.advance(st);
     }
     const FlowPoint<S> e = evaluate_step(st, st.length);

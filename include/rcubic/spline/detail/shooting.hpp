@@ -80,33 +80,46 @@ struct Shot {
   S max_residual = std::numeric_limits<S>::infinity();
   S merit = std::numeric_limits<S>::infinity();  ///< sum of squares
   bool ok = false;
+  bool exact = false;             ///< integrated at kTaylorTolerance (the residual is the true one)
+  std::size_t worst_segment = 0;  ///< the segment whose conditions have the largest residual
 };
 
 /// Integrates every segment from z and fills the residual. With `system`, each segment's
 /// Jacobian is handed to system->linearise(pb, z, out, k, J) as soon as the segment is done
 /// (so no Jacobian is stored); with `dense`, every step is appended to it (the final pass).
 /// ok = false if a segment could not be integrated (a diverging trial point).
+/// `accuracy` sets the truncation tolerances (FlowAccuracy; the default is the exact one).
 template <class S, class System>
 void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_identity_t<S>>> z,
-           Shot<S>& out, System* system, StepStore<std::type_identity_t<S>>* dense = nullptr) {
+           Shot<S>& out, System* system, StepStore<std::type_identity_t<S>>* dense = nullptr,
+           const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}) {
   const std::size_t n = pb.segments();
   out.ends.resize(n);
   out.rho.resize(n);
   out.linearised = false;
   out.ok = false;
   out.max_residual = out.merit = std::numeric_limits<S>::infinity();
+  out.exact = accuracy.exact();
+  out.worst_segment = 0;
   S worst = 0, sum = 0;
+  std::size_t segment = 0;  // the segment whose conditions are being added
   auto add = [&](const Vec3<S>& r) {
-    worst = std::max(worst, max_abs(r));
+    const S m = max_abs(r);
+    if (m > worst) {
+      worst = m;
+      out.worst_segment = segment;
+    }
     sum += squared_norm(r);
   };
   add(pb.start.clamped ? (z[0].V - pb.start.w) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
   bool linearised = system != nullptr;
   SegmentJacobian<S> J;
   for (std::size_t k = 0; k < n; ++k) {
+    segment = k;
     SegmentEnd<S>& e = out.ends[k];
     if (!integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
-                           system != nullptr ? &J : nullptr)) {
+                           system != nullptr ? &J : nullptr, accuracy)) {
+      out.worst_segment = k;
       return;
     }
     out.rho[k] = (pb.R[k + 1].inverse() * rotation_of(e.q)).log();
@@ -176,73 +189,47 @@ template <class S>
 class NewtonSystem {
  public:
   /// Condenses segment k with its Jacobian G (rows eta, V, V' at t_{k+1}; columns V, V',
-  /// V'' at t_k), called by shoot() right after the segment is integrated.
+  /// V'' at t_k), called by shoot() right after the segment is integrated. Only the parts
+  /// that do not depend on the residual are kept (F_k, G_k, S_k, T_k and the factorised
+  /// block), so that one linearisation serves several steps (chord Newton, damped_newton).
   /// @return false if the segment's 6 x 6 block is singular (reciprocal condition < 1e-14).
-  bool linearise(const ShootingProblem<S>& pb, std::span<const KnotData<S>> z, const Shot<S>& shot,
+  bool linearise(const ShootingProblem<S>& pb, std::span<const KnotData<S>>, const Shot<S>& shot,
                  std::size_t k, const SegmentJacobian<S>& G) {
     if (seg_.size() != pb.segments()) seg_.resize(pb.segments());
-    return condense(pb, z, shot, k, G, seg_[k]);
+    factorised_ = false;
+    return condense(pb, shot, k, G, seg_[k]);
   }
 
-  /// The Newton step dz at the shot that was linearised last.
+  /// The Newton step dz for the residual of `shot`, with the Jacobian of the last
+  /// linearisation (which may be at an earlier iterate: then it is a chord step).
   /// @return false if a block is singular (reciprocal condition below 1e-14).
   bool direction(const ShootingProblem<S>& pb, std::span<const KnotData<S>> z, const Shot<S>& shot,
                  std::vector<KnotData<S>>& dz) {
     const std::size_t n = pb.segments();
-    rows_.resize(n + 1);
-    // Block rows j = 0..n: L_j dV_{j-1} + D_j dV_j + U_j dV_{j+1} = b_j (rows scaled by the
-    // knot's time scale so that blocks are O(1) whatever the time unit).
-    for (std::size_t j = 0; j <= n; ++j) {
-      Row& r = rows_[j];
-      r.L.setZero();
-      r.U.setZero();
-      if (j == 0) {
-        if (pb.start.clamped) {
-          r.D.setIdentity();
-          r.b = to_e(pb.start.w - z[0].V);
-        } else {  // V'_0 + dV'_0 = 0
-          r.D = seg_[0].F.template topRows<3>();
-          r.U = seg_[0].G.template topRows<3>();
-          r.b = -to_e(z[0].dV) - seg_[0].a.template head<3>();
-        }
-      } else if (j == n) {
-        const Seg& s = seg_[n - 1];
-        if (pb.end.clamped) {
-          r.D.setIdentity();
-          r.b = to_e(pb.end.w - shot.ends[n - 1].V);
-        } else {  // V'(t_n) + dV'(t_n) = 0
-          r.L = s.Sk;
-          r.D = s.Tk;
-          r.b = -to_e(shot.ends[n - 1].dV) - s.alpha;
-        }
-      } else {  // V'(t_j^-) + its variation = V'_j + dV'_j
-        const Seg& l = seg_[j - 1];
-        const Seg& c = seg_[j];
-        r.L = l.Sk;
-        r.D = l.Tk - c.F.template topRows<3>();
-        r.U = -c.G.template topRows<3>();
-        r.b = to_e(z[j].dV - shot.ends[j - 1].dV) + c.a.template head<3>() - l.alpha;
-      }
-      const bool clamped_row = (j == 0 && pb.start.clamped) || (j == n && pb.end.clamped);
-      if (!clamped_row) {
-        const S s = pb.hbar[j];
-        r.L *= s;
-        r.D *= s;
-        r.U *= s;
-        r.b *= s;
-      }
+    if (!factorised_ && !factorise(pb)) return false;
+    // The residual-dependent parts: a_k, alpha_k, and the right-hand sides b_j.
+    for (std::size_t k = 0; k < n; ++k) {
+      Seg& g = seg_[k];
+      Vec6e<S> rhs;
+      const Vec3<S> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<S>{};
+      rhs << -to_e(shot.rho[k]), -to_e(d);
+      g.a = g.col_scale.asDiagonal() * g.lu.solve(g.row_scale.asDiagonal() * rhs);
+      g.alpha = g.GAw * g.a;
     }
-    // Block LU: D'_j = D_j - L_j D'_{j-1}^{-1} U_{j-1}, then back substitution.
     for (std::size_t j = 0; j <= n; ++j) {
       Row& r = rows_[j];
-      if (j > 0) {
-        const Row& p = rows_[j - 1];
-        r.D -= r.L * p.X;
-        r.b -= r.L * p.y;
+      if (j == 0) {
+        r.b = pb.start.clamped ? to_e(pb.start.w - z[0].V)
+                               : Vec3e<S>(-to_e(z[0].dV) - seg_[0].a.template head<3>());
+      } else if (j == n) {
+        r.b = pb.end.clamped ? to_e(pb.end.w - shot.ends[n - 1].V)
+                             : Vec3e<S>(-to_e(shot.ends[n - 1].dV) - seg_[n - 1].alpha);
+      } else {
+        r.b =
+            to_e(z[j].dV - shot.ends[j - 1].dV) + seg_[j].a.template head<3>() - seg_[j - 1].alpha;
       }
-      r.lu.compute(r.D);
-      if (!(r.lu.rcond() > 1e-14)) return false;
-      r.X = r.lu.solve(r.U);
+      if (!clamped_row(pb, j)) r.b *= pb.hbar[j];
+      if (j > 0) r.b -= r.L * rows_[j - 1].y;
       r.y = r.lu.solve(r.b);
     }
     dV_.resize(n + 1);
@@ -261,10 +248,13 @@ class NewtonSystem {
 
  private:
   struct Seg {
-    Vec6e<S> a;
+    Eigen::PartialPivLU<Mat6e<S>> lu;  ///< of the scaled H^w
+    Vec6e<S> row_scale, col_scale;
     Mat63e<S> F, G;
+    Eigen::Matrix<S, 3, 6> GAw;  ///< d V'(t_{k+1}) / d (V', V'')
+    Mat3e<S> Sk, Tk;             ///< S_k, T_k of the comment above
+    Vec6e<S> a;                  ///< residual-dependent, set by direction()
     Vec3e<S> alpha;
-    Mat3e<S> Sk, Tk;  ///< S_k, T_k of the comment above
   };
   struct Row {
     Mat3e<S> L, D, U, X;
@@ -272,40 +262,86 @@ class NewtonSystem {
     Eigen::PartialPivLU<Mat3e<S>> lu;
   };
 
-  static bool condense(const ShootingProblem<S>& pb, std::span<const KnotData<S>> z,
-                       const Shot<S>& shot, std::size_t k, const SegmentJacobian<S>& G, Seg& out) {
+  static bool clamped_row(const ShootingProblem<S>& pb, std::size_t j) {
+    return (j == 0 && pb.start.clamped) || (j == pb.segments() && pb.end.clamped);
+  }
+
+  /// Block rows j = 0..n: L_j dV_{j-1} + D_j dV_j + U_j dV_{j+1} = b_j (rows scaled by the
+  /// knot's time scale so that blocks are O(1) whatever the time unit), and their block LU:
+  /// D'_j = D_j - L_j D'_{j-1}^{-1} U_{j-1}, X_j = D'_j^{-1} U_j.
+  bool factorise(const ShootingProblem<S>& pb) {
     const std::size_t n = pb.segments();
+    rows_.resize(n + 1);
+    for (std::size_t j = 0; j <= n; ++j) {
+      Row& r = rows_[j];
+      r.L.setZero();
+      r.U.setZero();
+      if (j == 0) {
+        if (pb.start.clamped) {
+          r.D.setIdentity();
+        } else {  // V'_0 + dV'_0 = 0
+          r.D = seg_[0].F.template topRows<3>();
+          r.U = seg_[0].G.template topRows<3>();
+        }
+      } else if (j == n) {
+        const Seg& g = seg_[n - 1];
+        if (pb.end.clamped) {
+          r.D.setIdentity();
+        } else {  // V'(t_n) + dV'(t_n) = 0
+          r.L = g.Sk;
+          r.D = g.Tk;
+        }
+      } else {  // V'(t_j^-) + its variation = V'_j + dV'_j
+        const Seg& l = seg_[j - 1];
+        const Seg& c = seg_[j];
+        r.L = l.Sk;
+        r.D = l.Tk - c.F.template topRows<3>();
+        r.U = -c.G.template topRows<3>();
+      }
+      if (!clamped_row(pb, j)) {
+        const S hs = pb.hbar[j];
+        r.L *= hs;
+        r.D *= hs;
+        r.U *= hs;
+      }
+      if (j > 0) r.D -= r.L * rows_[j - 1].X;
+      r.lu.compute(r.D);
+      if (!(r.lu.rcond() > 1e-14)) return false;
+      r.X = r.lu.solve(r.U);
+    }
+    factorised_ = true;
+    return true;
+  }
+
+  static bool condense(const ShootingProblem<S>& pb, const Shot<S>& shot, std::size_t k,
+                       const SegmentJacobian<S>& G, Seg& out) {
     const S h = pb.h[k];
     Eigen::Matrix<S, 6, 9> H;
     H.template topRows<3>() = to_e(inverse_right_jacobian(shot.rho[k])) * G.template topRows<3>();
     H.template bottomRows<3>() = G.template middleRows<3>(3);
     // Scaled: rows (rho, h dV(t_{k+1})), columns (h^2 dV', h^3 dV'').
-    Vec6e<S> row_scale, col_scale;
-    row_scale << 1, 1, 1, h, h, h;
-    col_scale << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
+    out.row_scale << 1, 1, 1, h, h, h;
+    out.col_scale << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
         1 / (h * h * h);
-    const Mat6e<S> Hw = row_scale.asDiagonal() * H.template rightCols<6>() * col_scale.asDiagonal();
-    const Eigen::PartialPivLU<Mat6e<S>> lu(Hw);
-    if (!(lu.rcond() > 1e-14)) return false;
-    Vec6e<S> rhs;
-    const Vec3<S> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<S>{};
-    rhs << -to_e(shot.rho[k]), -to_e(d);
+    out.lu.compute(out.row_scale.asDiagonal() * H.template rightCols<6>() *
+                   out.col_scale.asDiagonal());
+    if (!(out.lu.rcond() > 1e-14)) return false;
     Mat63e<S> E = Mat63e<S>::Zero();
     E.template bottomRows<3>().setIdentity();
-    out.a = col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * rhs);
-    out.F = -(col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * H.template leftCols<3>()));
-    out.G = col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * E);
+    out.F = -(out.col_scale.asDiagonal() *
+              out.lu.solve(out.row_scale.asDiagonal() * H.template leftCols<3>()));
+    out.G = out.col_scale.asDiagonal() * out.lu.solve(out.row_scale.asDiagonal() * E);
     const auto GAV = G.template block<3, 3>(6, 0);
-    const auto GAw = G.template block<3, 6>(6, 3);
-    out.alpha = GAw * out.a;
-    out.Sk = GAV + GAw * out.F;
-    out.Tk = GAw * out.G;
+    out.GAw = G.template block<3, 6>(6, 3);
+    out.Sk = GAV + out.GAw * out.F;
+    out.Tk = out.GAw * out.G;
     return true;
   }
 
   std::vector<Seg> seg_;
   std::vector<Row> rows_;
   std::vector<Vec3e<S>> dV_;
+  bool factorised_ = false;
 };
 
 /// The warm start: the C^2 cubic spline of the flat (Euclidean) limit, in each knot's body
@@ -377,42 +413,52 @@ struct NewtonOptions {
   int max_iterations = 50;
 };
 
-/// Damped Newton on the shooting residual: full steps when they reduce the sum of squares
-/// of the scaled residual enough (Armijo, c = 1e-4), halving otherwise. `system` is
-/// linearised during a shot (linearise(), see shoot) and gives the Newton step (direction()).
-/// The full-step trial is integrated with the linearisation (it is almost always accepted,
-/// and its linearisation is the next iteration's), except when quadratic convergence
-/// predicts it to be the last (r_next ~ r^3 / r_prev^2 below a tenth of the tolerance): then
-/// it is integrated storing its steps, the dense output. Shorter trials are integrated
-/// plainly. If the last accepted integration did not store its steps, one more pass at the
-/// solution does. Storing steps only then, with the size known, and condensing each
-/// segment's Jacobian as soon as it is computed keeps the iteration's memory small: on this
-/// machine a fresh page costs about 12 us, and a 1000-keyframe spline touched 5 MB of them.
-/// @return the number of Newton steps taken; `residual` receives the final max-norm of the
-///         scaled residual.
+/// The loosest flow tolerance damped_newton uses, far from the solution.
+template <class S>
+inline constexpr S kLooseTaylorTolerance = S(1e-6);
+/// The variational equation's tolerance in damped_newton's linearisations (see
+/// kJacobianTolerance): 1e-3 leaves a Jacobian error of about 3e-3 relative, below the error
+/// of a Jacobian reused from an earlier iterate, at 30 % less cost per linearised pass than
+/// 1e-6 (n = 100, 0.5 rad walks; docs/benchmarks.md).
+template <class S>
+inline constexpr S kNewtonJacobianTolerance = S(1e-3);
+
+/// Newton's method on the shooting residual, with the Jacobian reused while it serves
+/// (chord steps) and the flow integrated only as accurately as the iteration needs.
+///
+/// - Jacobian: `system` is linearised during a shot (linearise(), see shoot) and gives steps
+///   for the residual of any later shot (direction()). A step with an older linearisation is
+///   a chord step, which converges linearly at a rate of order |z - z_lin| (the Jacobian's
+///   change since). Integrating with the variational equation costs 3-7 plain passes (more
+///   at loose flow tolerances), so the trial is integrated with it only when the last step
+///   contracted the residual by less than a factor kRefresh = 0.01, or when a chord step failed
+///   (then the current point is linearised and the step repeated with a line search).
+/// - Line search: full steps when they reduce the sum of squares of the scaled residual
+///   enough (Armijo, c = 1e-4), halving otherwise, with a Jacobian taken at the current point.
+/// - Accuracy: a trial is integrated with the flow tolerance 1e-3 times its predicted
+///   residual (the current one times the last contraction), between kTaylorTolerance and
+///   kLooseTaylorTolerance, so the truncation error never decides the comparison of merits.
+///   The trial predicted to be the last (below a tenth of the tolerance) is integrated at
+///   kTaylorTolerance, storing its steps (the dense output). The iteration stops only on a
+///   residual computed at kTaylorTolerance: the final residual is the exact one.
+/// @return the number of steps taken; `residual` receives the final max-norm of the scaled
+///         residual.
 /// @throws rcubic::convergence_error if the tolerance is not reached within max_iterations,
 ///         the line search fails (the residual stagnates, e.g. below what the precision can
-///         resolve), the Newton system is singular, or the start cannot be integrated.
+///         resolve), the Newton system is singular, or the start cannot be integrated. The
+///         message names the segment with the largest residual.
 template <class S, class System>
 int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
                   const NewtonOptions& opt, StepStore<S>& dense, System& system, S& residual) {
-  Shot<S> cur, trial;
+  constexpr S kRefresh = S(0.01);
+  const S tol = static_cast<S>(opt.tolerance);
   System* none = nullptr;
-  shoot(pb, z, cur, &system);
-  if (!cur.ok) {
-    throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
-                            static_cast<double>(cur.max_residual));
-  }
-  std::vector<KnotData<S>> dz, zt(z.size());
-  int it = 0;
-  S previous = 0;           // the residual before the last step
-  bool have_dense = false;  // `dense` holds the integration at z
-  auto fail = [&](const std::string& why) {
-    std::ostringstream os;
-    os.precision(3);
-    os << who << ": Newton's method stopped after " << it << " iterations with residual "
-       << cur.max_residual << " > tolerance " << opt.tolerance << ": " << why;
-    throw convergence_error(os.str(), it, static_cast<double>(cur.max_residual));
+  Shot<S> cur, trial;
+  auto accuracy_for = [&](S predicted) {
+    FlowAccuracy<S> a;
+    a.taylor = std::clamp(S(1e-3) * predicted, kTaylorTolerance<S>, kLooseTaylorTolerance<S>);
+    a.jacobian = kNewtonJacobianTolerance<S>;
+    return a;
   };
   auto reserve_dense = [&](const Shot<S>& like) {
     std::size_t steps = 0, coefs = 0;
@@ -423,32 +469,89 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     dense.clear();
     dense.reserve(steps + steps / 8 + 4, coefs + coefs / 8 + 64);
   };
-  while (!(cur.max_residual <= opt.tolerance)) {
-    if (it >= opt.max_iterations) fail("iteration limit reached");
-    if (!cur.linearised) shoot(pb, z, cur, &system);
-    if (!cur.linearised || !system.direction(pb, z, cur, dz)) {
-      fail("the Newton system is singular");
+  int it = 0;
+  auto fail = [&](const std::string& why) {
+    std::ostringstream os;
+    os.precision(3);
+    os << who << ": Newton's method stopped after " << it << " iterations with residual "
+       << cur.max_residual << " > tolerance " << opt.tolerance << ": " << why;
+    if (pb.segments() > 1) {
+      os << "; the largest residual is at segment " << cur.worst_segment
+         << " [t = " << pb.t[cur.worst_segment] << ", " << pb.t[cur.worst_segment + 1]
+         << "]: insert a keyframe inside it or respace the times around it";
     }
+    throw convergence_error(os.str(), it, static_cast<double>(cur.max_residual));
+  };
+  // The start, linearised, at the loosest accuracy (its residual is not known yet).
+  shoot(pb, z, cur, &system, nullptr, accuracy_for(kLooseTaylorTolerance<S> * 1000));
+  if (!cur.ok) {
+    throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
+                            static_cast<double>(cur.max_residual));
+  }
+  bool linearised_here = cur.linearised;  // the system's Jacobian is at z
+  bool have_dense = false;                // `dense` holds the integration at z
+  S rate = S(1e-2);                       // the last contraction r_new / r_old (a guess at first)
+  std::vector<KnotData<S>> dz, zt(z.size());
+  auto try_step = [&](S lambda, bool linearise, const FlowAccuracy<S>& acc) {
+    for (std::size_t k = 0; k < z.size(); ++k) {
+      zt[k] = KnotData<S>{z[k].V + lambda * dz[k].V, z[k].dV + lambda * dz[k].dV,
+                          z[k].ddV + lambda * dz[k].ddV};
+    }
+    const bool store = acc.exact();
+    if (store) reserve_dense(cur);
+    shoot(pb, zt, trial, linearise ? &system : none, store ? &dense : nullptr, acc);
+    return trial.ok && trial.merit <= (1 - S(1e-4) * lambda) * cur.merit;
+  };
+  while (!(cur.exact && cur.max_residual <= tol)) {
+    if (it >= opt.max_iterations) fail("iteration limit reached");
     const S r = cur.max_residual;
-    const bool last_expected = it > 0 && previous > 0 && r < previous &&
-                               r * r * r <= 0.1 * opt.tolerance * previous * previous;
+    if (r <= tol) {  // met at a loose accuracy: confirm at the exact one
+      reserve_dense(cur);
+      shoot(pb, z, cur, none, &dense);
+      have_dense = true;
+      if (!cur.ok) fail("the solution cannot be integrated at full accuracy");
+      continue;
+    }
+    const S predicted = r * std::min(rate, S(1e-2));
+    const FlowAccuracy<S> acc =
+        predicted <= S(0.1) * tol ? FlowAccuracy<S>{} : accuracy_for(predicted);
+    const bool refresh = !linearised_here && rate > kRefresh;
+    if (!cur.linearised && linearised_here) fail("the Newton system is singular");
+    if (!system.direction(pb, z, cur, dz)) {
+      if (linearised_here) fail("the Newton system is singular");
+      shoot(pb, z, cur, &system, nullptr, accuracy_for(r));  // retry with a fresh Jacobian
+      linearised_here = true;
+      if (!cur.linearised || !system.direction(pb, z, cur, dz))
+        fail("the Newton system is singular");
+    }
+    bool accepted = try_step(1, refresh, acc);
+    bool linearised_trial = refresh && trial.linearised;
+    if (!accepted && !linearised_here) {
+      // The chord step failed: linearise at z, and take Newton steps with a line search.
+      shoot(pb, z, cur, &system, nullptr, accuracy_for(r));
+      linearised_here = true;
+      if (!cur.linearised || !system.direction(pb, z, cur, dz))
+        fail("the Newton system is singular");
+      accepted = try_step(1, false, acc);
+      linearised_trial = false;
+    }
     S lambda = 1;
-    bool accepted = false;
-    for (int tries = 0; tries < 40 && !accepted; ++tries, lambda *= 0.5) {
-      for (std::size_t k = 0; k < z.size(); ++k) {
-        zt[k] = KnotData<S>{z[k].V + lambda * dz[k].V, z[k].dV + lambda * dz[k].dV,
-                            z[k].ddV + lambda * dz[k].ddV};
+    for (int tries = 1; tries < 40 && !accepted; ++tries) {
+      if (linearised_trial) {  // the system now holds the rejected trial's Jacobian
+        shoot(pb, z, cur, &system, nullptr, accuracy_for(r));
+        if (!cur.linearised || !system.direction(pb, z, cur, dz))
+          fail("the Newton system is singular");
+        linearised_trial = false;
       }
-      const bool store = tries == 0 && last_expected;
-      if (store) reserve_dense(cur);
-      shoot(pb, zt, trial, tries == 0 && !last_expected ? &system : none, store ? &dense : nullptr);
-      have_dense = store;
-      accepted = trial.ok && trial.merit <= (1 - 1e-4 * lambda) * cur.merit;
+      lambda /= 2;
+      accepted = try_step(lambda, false, acc);
     }
     if (!accepted) fail("the line search found no decrease (the residual has stagnated)");
+    have_dense = acc.exact();
+    rate = trial.max_residual / r;
+    linearised_here = linearised_trial;
     z.swap(zt);
     std::swap(cur, trial);
-    previous = r;
     ++it;
   }
   if (!have_dense) {
