@@ -8,8 +8,10 @@
 /// at the knots (V'' jumps there), and at each end either natural (V' = 0) or clamped (V
 /// given). rcubic finds it by multiple shooting: Newton's method on the 9n unknowns V, V',
 /// V'' at the knots t_0..t_{n-1}, with the Jacobian from the variational equation (eq. 4,
-/// n = 1), a block-structured linear solve whose cost is linear in n, and a damped line search
-/// (spline/detail/shooting.hpp); each segment is integrated by a Taylor series method
+/// n = 1), reused across iterations while it serves (chord steps), a block-structured linear
+/// solve whose cost is linear in n, and a damped line search (spline/detail/shooting.hpp);
+/// where that stalls, continuation in the keyframe angles from the flat spline
+/// (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series method
 /// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
@@ -25,7 +27,8 @@
 /// A relative rotation near pi is ambiguous (the two ways round are almost equally short);
 /// rcubic takes the principal one, and at exactly pi the axis whose largest-magnitude
 /// component is positive (`SO3::log`). Newton's method then converges to the spline nearest
-/// that start, so two inputs whose relative rotation crosses pi give splines that turn
+/// that start (or, through the continuation, the one reached by continuing those branches from
+/// the flat spline), so two inputs whose relative rotation crosses pi give splines that turn
 /// opposite ways (tests/test_spline.cpp, "near pi").
 
 #include <array>
@@ -40,6 +43,7 @@
 #include "error.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
+#include "spline/detail/continuation.hpp"
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/segment_flow.hpp"
 #include "spline/detail/shooting.hpp"
@@ -102,7 +106,10 @@ struct SplineOptions {
   /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
   /// interior knot.
   double tolerance = 1e-10;
-  /// Newton iterations allowed (>= 1).
+  /// Newton iterations allowed (>= 1) per solve: the direct solve from the flat start and,
+  /// if that stalls far from the solution, each stage of the continuation in the keyframe
+  /// angles (spline/detail/continuation.hpp). A budget below the default 50 disables the
+  /// continuation (the first failure is reported).
   int max_iterations = 50;
 };
 
@@ -303,11 +310,10 @@ class CubicSpline {
     if (c1) detail::require_finite_vec(who, "clamped end velocity", end.V);
     const detail::ShootingProblem<S> pb(std::move(t), std::move(R), detail::EndSpec<S>{c0, start.V},
                                         detail::EndSpec<S>{c1, end.V});
-    std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
+    std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
-    detail::NewtonSystem<S> system;
-    iterations_ = detail::damped_newton(who, pb, z, {options.tolerance, options.max_iterations},
-                                        dense, system, residual_);
+    iterations_ = detail::solve_spline(who, pb, z, {options.tolerance, options.max_iterations},
+                                       dense, residual_);
     times_ = pb.t;
     keys_ = pb.R;
     knots_ = std::move(z);

@@ -442,14 +442,15 @@ inline constexpr S kNewtonJacobianTolerance = S(1e-3);
 ///   kTaylorTolerance, storing its steps (the dense output). The iteration stops only on a
 ///   residual computed at kTaylorTolerance: the final residual is the exact one.
 /// @return the number of steps taken; `residual` receives the final max-norm of the scaled
-///         residual.
+///         residual; on failure `worst_segment` (if given) the segment named in the message.
 /// @throws rcubic::convergence_error if the tolerance is not reached within max_iterations,
 ///         the line search fails (the residual stagnates, e.g. below what the precision can
 ///         resolve), the Newton system is singular, or the start cannot be integrated. The
 ///         message names the segment with the largest residual.
 template <class S, class System>
 int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                  const NewtonOptions& opt, StepStore<S>& dense, System& system, S& residual) {
+                  const NewtonOptions& opt, StepStore<S>& dense, System& system, S& residual,
+                  std::size_t* worst_segment = nullptr) {
   constexpr S kRefresh = S(0.01);
   const S tol = static_cast<S>(opt.tolerance);
   System* none = nullptr;
@@ -480,6 +481,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
          << " [t = " << pb.t[cur.worst_segment] << ", " << pb.t[cur.worst_segment + 1]
          << "]: insert a keyframe inside it or respace the times around it";
     }
+    if (worst_segment != nullptr) *worst_segment = cur.worst_segment;
     throw convergence_error(os.str(), it, static_cast<double>(cur.max_residual));
   };
   // The start, linearised, at the loosest accuracy (its residual is not known yet).
