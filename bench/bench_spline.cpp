@@ -6,9 +6,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include <rcubic/spline.hpp>
@@ -107,6 +109,64 @@ void BM_spline_evaluate(benchmark::State& state) {
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
 }
 
+/// Issue 10's hard families (the same generator as tests/test_spline.cpp, irregular_walk): 50
+/// keyframes, angle per interval uniform in [0.2, amax], mean angular speed a clamped random
+/// walk in log with adjacent ratios up to `ratio`.
+std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  auto unit = [&] {
+    const V3 v{g(rng), g(rng), g(rng)};
+    return v / rcubic::norm(v);
+  };
+  std::vector<rcubic::Keyframe> keys;
+  SO3<double> R = SO3<double>::exp(2.0 * unit());
+  double t = 0, log_speed = 0;
+  for (int i = 0; i < 50; ++i) {
+    keys.push_back({t, R});
+    const double a = 0.2 + (amax - 0.2) * U(rng);
+    if (i > 0) log_speed += std::log(ratio) * (2 * U(rng) - 1);
+    log_speed = std::clamp(log_speed, -std::log(ratio), std::log(ratio));
+    R = R * SO3<double>::exp(a * unit());
+    t += a / std::exp(log_speed);
+  }
+  return keys;
+}
+
+/// One row of the convergence table (docs/benchmarks.md): 8 seeds; counters: how many
+/// converged, the slowest converged build and the slowest failure (wall ms).
+void BM_spline_irregular_family(benchmark::State& state) {
+  constexpr double rows[][2] = {{1.0, 10}, {1.5, 3}, {1.5, 10}, {2.5, 3}, {2.5, 10}};
+  const auto& row = rows[state.range(0)];
+  int converged = 0;
+  double slowest_ok = 0, slowest_fail = 0;
+  for (auto _ : state) {
+    converged = 0;
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+      const auto keys = irregular_walk(row[0], row[1], seed);
+      const auto nat = rcubic::EndCondition::natural();
+      const auto t0 = std::chrono::steady_clock::now();
+      bool ok = true;
+      try {
+        const rcubic::CubicSpline s(keys, nat, nat);
+        benchmark::DoNotOptimize(s.energy());
+      } catch (const rcubic::convergence_error&) {
+        ok = false;
+      }
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      (ok ? slowest_ok : slowest_fail) = std::max(ok ? slowest_ok : slowest_fail, ms);
+      converged += ok ? 1 : 0;
+    }
+  }
+  state.counters["converged_of_8"] = converged;
+  state.counters["slowest_converged_ms"] = slowest_ok;
+  state.counters["slowest_failure_ms"] = slowest_fail;
+  state.SetLabel("0.2-" + std::to_string(row[0]).substr(0, 3) + " rad, ratio " +
+                 std::to_string(static_cast<int>(row[1])));
+}
+
 void spline_args(benchmark::internal::Benchmark* b) {
   for (int n : {10, 100, 1000}) {
     for (int step = 0; step < 3; ++step)
@@ -119,3 +179,7 @@ void spline_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_spline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_evaluate)->Apply(spline_args);
+BENCHMARK(BM_spline_irregular_family)
+    ->DenseRange(0, 4)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
