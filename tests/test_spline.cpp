@@ -12,6 +12,7 @@
 #include <rcubic/cvode.hpp>
 #include <rcubic/spline.hpp>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
@@ -52,7 +53,7 @@ double dist(const SO3<double>& a, const SO3<double>& b) {
 }
 
 /// CVODE from segment i's knot data over [t_i, t_{i+1}] at `m` interior points and the end.
-rcubic::CvodeSolution cvode_segment(const CubicSpline& s, std::size_t i, int m) {
+rcubic::CvodeSolution cvode_segment(const CubicSpline<>& s, std::size_t i, int m) {
   const LieQuadratic<double> lq = s.segment_data(i);
   const double a = s.times()[i], b = s.times()[i + 1];
   std::vector<double> times;
@@ -384,9 +385,13 @@ TEST_CASE("a 2-keyframe clamped spline is the Hermite segment and CVODE confirms
     const SO3<double> x0 = SO3<double>::exp(rng.vec(2.0));
     const SO3<double> x1 = x0 * SO3<double>::exp(rng.vec_with_norm(0.3, 1.5));
     const V3 V0 = rng.vec(1.0), V1 = rng.vec(1.0);
-    const HermiteSegment hseg(t0, x0, V0, t1, x1, V1);
+    // Both solvers are accurate to their tolerance (the iteration may stop just below it), so
+    // they are compared at a tolerance of 1e-12 with checks at 1e-10 and 1e-9.
+    rcubic::SplineOptions o;
+    o.tolerance = 1e-12;
+    const HermiteSegment hseg(t0, x0, V0, t1, x1, V1, o);
     const std::vector<Keyframe> keys{{t0, x0}, {t1, x1}};
-    const CubicSpline s(keys, EndCondition::clamped(V0), EndCondition::clamped(V1));
+    const CubicSpline s(keys, EndCondition::clamped(V0), EndCondition::clamped(V1), o);
     const LieQuadratic<double> a = hseg.initial_data(), b = s.segment_data(0);
     const double data_diff =
         std::max({rcubic::norm(a.V0() - b.V0()), rcubic::norm(a.dV0() - b.dV0()),
@@ -757,4 +762,145 @@ TEST_CASE("1 rad random walks of 60 keyframes converge and the baseline is C^2",
   CHECK(jump <= 1e-4);  // 2 d |V''|: V'' jumps, V and V' do not
   CHECK(fd <= 1e-6);
   CHECK(ends <= 1e-12);
+}
+
+TEST_CASE("CubicSpline of long double reproduces the double spline and converges to 1e-15",
+          "[spline][long_double]") {
+  using L = long double;
+  const auto keys = random_walk(12, 0.5, 4242);
+  std::vector<rcubic::BasicKeyframe<L>> keys_l;
+  for (const Keyframe& k : keys)
+    keys_l.push_back({static_cast<L>(k.t), SO3<L>::cast(k.R)});
+  const auto nat_l = rcubic::BasicEndCondition<L>::natural();
+  rcubic::SplineOptions tight_options;
+  tight_options.tolerance = 1e-15;
+  // The double spline is accurate to its tolerance: 1e-13 here, so that it can be compared
+  // at 1e-12 (at the default 1e-10 the two differ by up to about 1e-10).
+  rcubic::SplineOptions double_options;
+  double_options.tolerance = 1e-13;
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(), double_options);
+  const CubicSpline sl(keys_l, nat_l, nat_l, tight_options);  // deduces CubicSpline<long double>
+  static_assert(std::is_same_v<decltype(sl), const CubicSpline<L>>);
+  double diff = 0;
+  for (int j = 0; j <= 240; ++j) {
+    const double t = 12.0 * j / 240;
+    const auto p = s.evaluate(t);
+    const auto q = sl.evaluate(static_cast<L>(t));
+    const auto m = rcubic::Mat3<double>::cast(q.x.matrix());
+    diff = std::max({diff, rcubic::frobenius_norm(p.x.matrix() - m),
+                     rcubic::norm(p.V - rcubic::Vec3<double>::cast(q.V)),
+                     rcubic::norm(p.dV - rcubic::Vec3<double>::cast(q.dV))});
+  }
+  INFO("long double: " << sl.iterations() << " iterations, residual "
+                       << static_cast<double>(sl.residual()) << "; largest difference from double "
+                       << diff);
+  CHECK(sl.residual() <= 1e-15L);
+  CHECK(diff <= 1e-12);
+  CHECK(std::abs(static_cast<double>(sl.energy()) - s.energy()) <= 1e-12 * s.energy());
+
+  // Exact case in long double: keyframes on one geodesic x(t) = R0 exp(t w) at irregular
+  // times. The geodesic meets every condition (V = w constant, V' = 0), so it is the spline;
+  // the long double spline must match it far below double precision.
+  const rcubic::Vec3<L> w{0.7L, -0.4L, 0.25L};
+  const SO3<L> R0 = SO3<L>::exp(rcubic::Vec3<L>{0.3L, 0.2L, -0.1L});
+  std::vector<rcubic::BasicKeyframe<L>> geo;
+  L t = 0;
+  for (int i = 0; i <= 8; ++i) {
+    geo.push_back({t, R0 * SO3<L>::exp(t * w)});
+    t += static_cast<L>(0.3 + 0.25 * (i % 3));
+  }
+  const CubicSpline g(geo, nat_l, nat_l, tight_options);
+  L worst = 0;
+  for (int j = 0; j <= 100; ++j) {
+    const L tj = geo.back().t * static_cast<L>(j) / 100;
+    const auto p = g.evaluate(tj);
+    worst =
+        std::max({worst, rcubic::frobenius_norm(p.x.matrix() - (R0 * SO3<L>::exp(tj * w)).matrix()),
+                  rcubic::norm(p.V - w), rcubic::norm(p.dV)});
+  }
+  INFO("geodesic in long double: worst error " << static_cast<double>(worst));
+  CHECK(worst <= 1e-16L);
+}
+
+namespace {
+
+/// The hard families of issue 10: 50 keyframes, angle per interval uniform in [0.2, amax],
+/// mean angular speed (angle / interval) a clamped random walk in log with adjacent ratios up
+/// to `ratio` (so intervals spread over up to two decades).
+std::vector<Keyframe> irregular_walk(double amax, double ratio, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  auto unit = [&] {
+    const V3 v{g(rng), g(rng), g(rng)};
+    return v / rcubic::norm(v);
+  };
+  std::vector<Keyframe> keys;
+  SO3<double> R = SO3<double>::exp(2.0 * unit());
+  double t = 0, log_speed = 0;
+  for (int i = 0; i < 50; ++i) {
+    keys.push_back({t, R});
+    const double a = 0.2 + (amax - 0.2) * U(rng);
+    if (i > 0) log_speed += std::log(ratio) * (2 * U(rng) - 1);
+    log_speed = std::clamp(log_speed, -std::log(ratio), std::log(ratio));
+    R = R * SO3<double>::exp(a * unit());
+    t += a / std::exp(log_speed);
+  }
+  return keys;
+}
+
+}  // namespace
+
+TEST_CASE("irregular keyframes up to 2.5 rad per interval with speed ratios up to 3 converge",
+          "[spline][hard][cvode]") {
+  // Rows of issue 10's table that the continuation solves on every seed; each result is
+  // checked independently: CVODE from the knot data reaches the next keyframe with the next
+  // knot's V and V', and the natural ends hold.
+  for (const double amax : {1.5, 2.5}) {
+    for (unsigned seed = 1; seed <= 8; seed += (amax > 2 ? 1 : 3)) {
+      const auto keys = irregular_walk(amax, 3, seed);
+      const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+      double interp = 0, jump = 0;
+      for (std::size_t i = 0; i < s.segments(); ++i) {
+        const auto e = cvode_segment(s, i, 0).samples.back();
+        interp = std::max(interp, dist(e.x, keys[i + 1].R));
+        const double hs = keys[i + 1].t - keys[i].t;
+        if (i + 1 < s.segments()) {
+          const auto next = s.segment_data(i + 1);
+          jump = std::max({jump, rcubic::norm(e.V - next.V0()) * hs,
+                           rcubic::norm(e.dV - next.dV0()) * hs * hs});
+        } else {
+          jump = std::max(jump, rcubic::norm(e.dV) * hs * hs);
+        }
+      }
+      const double h0 = keys[1].t - keys[0].t;
+      const double start = rcubic::norm(s.segment_data(0).dV0()) * h0 * h0;
+      INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps, residual "
+                << s.residual() << "; CVODE keyframe error " << interp
+                << ", scaled V/V' jumps and end V' " << jump << ", start V' " << start);
+      CHECK(s.residual() <= 1e-10);
+      CHECK(interp <= 1e-8);
+      CHECK(jump <= 1e-8);
+      CHECK(start <= 1e-10);
+    }
+  }
+}
+
+TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocking segment",
+          "[spline][hard][convergence_error]") {
+  // 0.2-2.5 rad with speed ratios up to 10, seed 2: the continuation in the angles does not
+  // reach the data (docs/architecture.md, "where the solver still fails").
+  const auto keys = irregular_walk(2.5, 10, 2);
+  try {
+    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+    FAIL("expected convergence_error, got a spline with residual " << s.residual());
+  } catch (const rcubic::convergence_error& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find("CubicSpline: no spline found") == 0);
+    CHECK(what.find("segment ") != std::string::npos);
+    CHECK(what.find("insert a keyframe") != std::string::npos);
+    CHECK(what.find("respace the times") != std::string::npos);
+    CHECK(e.residual() > 1e-10);
+  }
 }
