@@ -31,7 +31,7 @@ std::vector<rcubic::Keyframe> planning_keys() {
   return keys;
 }
 
-const rcubic::CubicSpline& planning_spline() {
+const rcubic::CubicSpline<>& planning_spline() {
   static const auto keys = planning_keys();
   static const rcubic::CubicSpline s(keys, rcubic::EndCondition::natural(),
                                      rcubic::EndCondition::natural());
@@ -44,7 +44,7 @@ rcubic::Limits planning_limits() {
   return rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value};
 }
 
-double duration(const rcubic::CubicSpline& s) {
+double duration(const rcubic::CubicSpline<>& s) {
   return s.times().back() - s.times().front();
 }
 

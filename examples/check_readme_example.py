@@ -21,6 +21,24 @@ Line formats (one rule each):
                                               keyframes of a steady turn about z at 0.5 rad/s:
                                               the spline is that turn (exact), to 1e-8.
   energy=<J>                                  0 for that turn (V' = 0), to 1e-12.
+  max |V| = <w> at t = <t>, max |V'| = <a> at t = <t>
+  omega(1.7) = (a, b, c)                      the planning example turns about z only (angles
+                                              0, 0.8, 2.0 at t = 0, 1, 2.5, natural ends), so
+                                              the spline is the Euclidean natural cubic spline
+                                              of the angle (computed here): its peaks and rate,
+                                              to 1e-8 relative.
+  uniform: <U> s, per interval: <P> s, max |V| = <w>, max |V'| = <a>
+                                              retiming to |V| <= 0.5, |V'| <= 0.8: both limits
+                                              hold and per-interval is never longer than uniform.
+  J <a> -> <b>, relative gradient <g>, converged <c>, t_1 = <x>, t_2 = <y>
+                                              optimise_times: J does not rise, the gradient is
+                                              below 1e-8 relative, and 0 < t_1 < t_2 < 3.
+  <N> samples; last q = (w, x, y, z); omega(1.5) = (a, b, c)
+                                              100 Hz over [0, 2] (201 samples) of the turn about
+                                              z through 0, 2, 4 rad at t = 0, 1, 2 (natural
+                                              ends: angle 2t, so omega = (0, 0, 2) and the
+                                              sign-continuous last q is (cos 2, 0, 0, sin 2)),
+                                              to the printed 3 decimals.
 """
 import csv
 import math
@@ -58,6 +76,51 @@ def ref_at(rows, t):
 
 def dist(a, b):
     return math.sqrt(sum((p - q) ** 2 for p, q in zip(a, b)))
+
+
+def natural_cubic_spline(t, y):
+    """Second derivatives M_i of the Euclidean natural cubic spline through (t_i, y_i)."""
+    n = len(t) - 1
+    h = [t[i + 1] - t[i] for i in range(n)]
+    # Tridiagonal system for M_1..M_{n-1} (M_0 = M_n = 0), solved by elimination.
+    a = [h[i - 1] for i in range(1, n)]
+    b = [2 * (h[i - 1] + h[i]) for i in range(1, n)]
+    c = [h[i] for i in range(1, n)]
+    d = [6 * ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1]) for i in range(1, n)]
+    for i in range(1, n - 1):
+        f = a[i] / b[i - 1]
+        b[i] -= f * c[i - 1]
+        d[i] -= f * d[i - 1]
+    m = [0.0] * (n - 1)
+    for i in range(n - 2, -1, -1):
+        m[i] = (d[i] - (c[i] * m[i + 1] if i + 1 < n - 1 else 0.0)) / b[i]
+    return [0.0] + m + [0.0]
+
+
+def spline_rate(t, y, M, s):
+    """First derivative of that spline at s."""
+    i = max(k for k in range(len(t) - 1) if t[k] <= s) if s < t[-1] else len(t) - 2
+    h = t[i + 1] - t[i]
+    A, B = (t[i + 1] - s) / h, (s - t[i]) / h
+    return (y[i + 1] - y[i]) / h - (3 * A * A - 1) / 6 * h * M[i] + (3 * B * B - 1) / 6 * h * M[i + 1]
+
+
+def check_planar_extrema(w, tw, a, ta, line):
+    t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.0]
+    M = natural_cubic_spline(t, y)
+    # |theta''| is piecewise linear: its peak is at a knot. |theta'| peaks at an end or where
+    # theta'' = 0 inside a segment.
+    a_ref = max(abs(m) for m in M)
+    candidates = list(t)
+    for i in range(len(t) - 1):
+        if M[i] * M[i + 1] < 0:
+            candidates.append(t[i] + (t[i + 1] - t[i]) * M[i] / (M[i] - M[i + 1]))
+    w_ref = max(abs(spline_rate(t, y, M, s)) for s in candidates)
+    assert abs(w - w_ref) <= 1e-8 * w_ref, f"{line}: max |V| {w_ref!r} (Euclidean spline)"
+    assert abs(a - a_ref) <= 1e-8 * a_ref, f"{line}: max |V'| {a_ref!r} (Euclidean spline)"
+    assert abs(abs(spline_rate(t, y, M, tw)) - w_ref) <= 1e-8 * w_ref, f"{line}: where |V| peaks"
+    assert abs(ta - 1.0) <= 1e-6, f"{line}: |V'| of a natural spline peaks at the knot t = 1"
+    return spline_rate(t, y, M, 1.7)
 
 
 def check(lines, rows):
@@ -107,7 +170,46 @@ def check(lines, rows):
             assert abs(float(m.group(1))) <= 1e-12, line
             checked += 1
             continue
+        m = re.fullmatch(r"max \|V\| = (\S+) at t = (\S+), max \|V'\| = (\S+) at t = (\S+)", line)
+        if m:
+            velocity["planar rate at 1.7"] = check_planar_extrema(*(float(g) for g in m.groups()),
+                                                                  line)
+            checked += 1
+            continue
+        m = re.fullmatch(r"omega\(1\.7\) = \((\S+), (\S+), (\S+)\)", line)
+        if m:
+            t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.0]
+            rate = spline_rate(t, y, natural_cubic_spline(t, y), 1.7)
+            assert dist([float(g) for g in m.groups()], [0, 0, rate]) <= 1e-8 * abs(rate), line
+            checked += 1
+            continue
+        m = re.fullmatch(r"uniform: (\S+) s, per interval: (\S+) s, max \|V\| = (\S+), "
+                         r"max \|V'\| = (\S+)", line)
+        if m:
+            uniform, per_interval, w, a = (float(g) for g in m.groups())
+            assert 0 < per_interval <= uniform * (1 + 1e-12), f"{line}: longer than uniform"
+            assert w <= 0.5 * (1 + 1e-9) and a <= 0.8 * (1 + 1e-9), f"{line}: a limit is exceeded"
+            checked += 1
+            continue
+        m = re.fullmatch(r"J (\S+) -> (\S+), relative gradient (\S+), converged (\d), "
+                         r"t_1 = (\S+), t_2 = (\S+)", line)
+        if m:
+            before, after, gradient, converged, t1, t2 = (float(g) for g in m.groups())
+            assert after <= before and gradient <= 1e-8 and converged == 1, line
+            assert 0 < t1 < t2 < 3, line
+            checked += 1
+            continue
+        m = re.fullmatch(r"(\d+) samples; last q = \((\S+), (\S+), (\S+), (\S+)\); "
+                         r"omega\(1\.5\) = \((\S+), (\S+), (\S+)\)", line)
+        if m:
+            g = [float(v) for v in m.groups()]
+            assert int(g[0]) == 201, line
+            assert dist(g[1:5], [math.cos(2), 0, 0, math.sin(2)]) <= 1.5e-3, line
+            assert dist(g[5:8], [0, 0, 2]) <= 1.5e-3, line
+            checked += 1
+            continue
         raise AssertionError(f"unrecognised output line: {line!r}")
+    velocity.pop("planar rate at 1.7", None)
     for (order, t), err in velocity.items():
         if order == "V1":
             assert err <= 2 * DELTA**2, f"|V - V^1|({t}) = {err:.3g}"

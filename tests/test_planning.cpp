@@ -15,7 +15,7 @@
 #include "support/cvode_reference.hpp"
 #include "support/random.hpp"
 
-using rcubic::CubicSpline;
+using CubicSpline = rcubic::CubicSpline<>;
 using rcubic::EndCondition;
 using rcubic::Keyframe;
 using rcubic::SO3;
@@ -47,7 +47,7 @@ double dist(const SO3<double>& a, const SO3<double>& b) {
 template <class Spline>
 rcubic::CvodeSolution cvode_on(const Spline& s, std::size_t i, const std::vector<double>& times) {
   return rcubic::solve_cvode(s.segment_data(i), s.keyframe(i), times,
-                               rcubic::test::reference_cvode_options());
+                             rcubic::test::reference_cvode_options());
 }
 
 /// Brute-force max over a segment of |V| (rate) or |V'| (!rate) from CVODE on the knot
@@ -95,7 +95,7 @@ CubicSpline fast_spin_spline() {
   const rcubic::LieQuadratic<double> lq(-0.3, -1.0 * b.V, b.dV, -1.0 * b.ddV);
   const auto fwd =
       rcubic::solve_cvode(lq, SO3<double>::identity(), std::vector<double>{-0.3, 0.05, 0.4},
-                            rcubic::test::reference_cvode_options());
+                          rcubic::test::reference_cvode_options());
   std::vector<Keyframe> keys;
   for (const auto& p : fwd.samples)
     keys.push_back(Keyframe{p.t, p.x});

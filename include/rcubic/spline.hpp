@@ -40,6 +40,7 @@
 #include <utility>
 #include <vector>
 
+#include "cubic_state.hpp"
 #include "error.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
@@ -47,6 +48,7 @@
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/segment_flow.hpp"
 #include "spline/detail/shooting.hpp"
+#include "validate.hpp"
 #include "vec3.hpp"
 
 namespace rcubic {
@@ -115,39 +117,15 @@ struct SplineOptions {
 
 /// The spline (or Hermite segment) at one time. `SplineSample` is the double one.
 template <class S>
-struct BasicSplineSample {
-  S t = 0;
-  SO3<S> x;     ///< attitude
-  Vec3<S> V;    ///< body angular velocity, x' = x hat(V)
-  Vec3<S> dV;   ///< V', the body angular acceleration (covariant acceleration x V')
-  Vec3<S> ddV;  ///< V''; it jumps at knots (the segment that starts at t is used)
-};
+using BasicSplineSample =
+    CubicState<S>;  // V'' jumps at knots: the segment that starts at t is used
 using SplineSample = BasicSplineSample<double>;
 
 namespace detail {
 
 inline void validate_options(const char* who, const SplineOptions& o) {
-  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) {
-    throw invalid_argument(
-        std::string(who) + ": " +
-        describe("SplineOptions::tolerance (must be finite and > 0)", o.tolerance));
-  }
-  if (o.max_iterations < 1) {
-    throw invalid_argument(
-        std::string(who) + ": " +
-        describe("SplineOptions::max_iterations (must be >= 1)", o.max_iterations));
-  }
-}
-
-template <class S>
-void require_finite_vec(const char* who, const char* name, const Vec3<S>& v) {
-  if (!isfinite(v)) {
-    std::ostringstream os;
-    os.precision(17);
-    os << who << ": " << name << " = (" << v[0] << ", " << v[1] << ", " << v[2]
-       << ") is not finite";
-    throw invalid_argument(os.str());
-  }
+  require_positive(who, "SplineOptions::tolerance (must be finite and > 0)", o.tolerance);
+  require_positive_count(who, "SplineOptions::max_iterations (must be >= 1)", o.max_iterations);
 }
 
 /// J is summed from step polynomials in powers of the step length; for intervals so long that
@@ -165,7 +143,7 @@ void require_finite_energy(const char* who, S J) {
 
 template <class S>
 BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p) {
-  return BasicSplineSample<S>{t, rotation_of(p.q), p.V, p.dV, p.ddV};
+  return make_cubic_state(t, rotation_of(p.q), p.V, p.dV, p.ddV);
 }
 
 }  // namespace detail
@@ -194,8 +172,8 @@ class HermiteSegment {
       os << who << ": need finite t0 < t1, got t0 = " << t0 << ", t1 = " << t1;
       throw invalid_argument(os.str());
     }
-    detail::require_finite_vec(who, "V0", V0);
-    detail::require_finite_vec(who, "V1", V1);
+    detail::require_finite(who, "V0", V0);
+    detail::require_finite(who, "V1", V1);
     const detail::ShootingProblem<S> pb({t0, t1}, {x0, x1}, detail::EndSpec<S>{true, V0},
                                         detail::EndSpec<S>{true, V1});
     std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
@@ -306,8 +284,8 @@ class CubicSpline {
     }
     const bool c0 = start.kind == BasicEndCondition<S>::Kind::clamped;
     const bool c1 = end.kind == BasicEndCondition<S>::Kind::clamped;
-    if (c0) detail::require_finite_vec(who, "clamped start velocity", start.V);
-    if (c1) detail::require_finite_vec(who, "clamped end velocity", end.V);
+    if (c0) detail::require_finite(who, "clamped start velocity", start.V);
+    if (c1) detail::require_finite(who, "clamped end velocity", end.V);
     const detail::ShootingProblem<S> pb(std::move(t), std::move(R), detail::EndSpec<S>{c0, start.V},
                                         detail::EndSpec<S>{c1, end.V});
     std::vector<detail::KnotData<S>> z;

@@ -20,7 +20,7 @@
 namespace rcubic::python {
 
 /// The one name of the spline type in the module (CubicSpline becomes a template later).
-using Spline = rcubic::CubicSpline;
+using Spline = rcubic::CubicSpline<>;
 /// What Spline::evaluate returns (x, V, dV at one time), named after it rather than by type.
 using Sample = decltype(std::declval<const Spline&>().evaluate(0.0));
 

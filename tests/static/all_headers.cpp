@@ -44,6 +44,12 @@ template class rcubic::NearlyGeodesic<long double>;
 template struct rcubic::CubicState<float>;
 template struct rcubic::CubicState<double>;
 template struct rcubic::CubicState<long double>;
+// The spline is a template since it became one on its scalar type: instantiate it so that the
+// analysers see its bodies (double, the default, and long double, which is tested).
+template class rcubic::CubicSpline<double>;
+template class rcubic::CubicSpline<long double>;
+template class rcubic::HermiteSegment<double>;
+template class rcubic::HermiteSegment<long double>;
 
 namespace rcubic_static {
 
