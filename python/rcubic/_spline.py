@@ -1,5 +1,9 @@
 """rcubic.RotationSpline: the Riemannian cubic spline behind scipy's RotationSpline call."""
 
+import numbers
+from typing import NamedTuple
+
+import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _core
@@ -39,6 +43,42 @@ def _end_velocity(kind, w, name, which):
     return as_float_array(w, name, (3,))
 
 
+class Extremum(NamedTuple):
+    """A maximum of |V| or |V'|: its value, the time t where it occurs (the first if attained
+    twice) and the segment i of [t_i, t_{i+1}] that contains t."""
+    value: float
+    t: float
+    segment: int
+
+
+class TimeOptimisation(NamedTuple):
+    """What RotationSpline.optimise_times did: J before and after, dJ/dt_i (i = 1..n-1) at the
+    result, max |dJ/dt_i| / max |H_k| (scale-free), quasi-Newton iterations, and whether that
+    relative gradient reached gradient_tolerance."""
+    energy_before: float
+    energy_after: float
+    gradient: np.ndarray
+    relative_gradient: float
+    iterations: int
+    converged: bool
+
+
+def _limit(value, name):
+    """None, or a limit as a float (TypeError for non-numbers; the C++ core rejects NaN, inf
+    and values <= 0 with ValueError)."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number or None, got {type(value).__name__}")
+    return float(value)
+
+
+def _count(value, name):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    return int(value)
+
+
 class RotationSpline:
     """The C^2 Riemannian cubic spline through the keyframes (critical for J = int |V'|^2 dt).
 
@@ -57,6 +97,14 @@ class RotationSpline:
         v0 = _end_velocity(start, w0, "w0", "start")
         v1 = _end_velocity(end, w1, "w1", "end")
         self._spline = _core.Spline(times, matrices, v0, v1, float(tolerance), int(max_iterations))
+        self.optimisation = None
+
+    @classmethod
+    def _wrap(cls, core, optimisation=None):
+        self = cls.__new__(cls)
+        self._spline = core
+        self.optimisation = optimisation
+        return self
 
     def __call__(self, times, order=0, frame="body"):
         """As scipy's: order 0 gives a Rotation (a single one for a scalar time); orders 1 and 2
@@ -98,3 +146,46 @@ class RotationSpline:
     def times(self):
         """The knot times t_0..t_n."""
         return self._spline.times
+
+    def max_rate(self):
+        """The exact max |V| over [t_0, t_n] (a certified root search on V.V', not sampling) as
+        Extremum(value, t, segment); |V| = |omega|, so it holds in either frame."""
+        return Extremum(*self._spline.max_rate())
+
+    def max_acceleration(self):
+        """The exact max |V'| over [t_0, t_n] as Extremum(value, t, segment)."""
+        return Extremum(*self._spline.max_acceleration())
+
+    def retimed(self, max_rate=None, max_acceleration=None, method="segments"):
+        """A new RotationSpline through the same rotations, t_0 kept, with |V| <= max_rate and
+        |V'| <= max_acceleration everywhere (either limit may be omitted, not both).
+        method 'uniform': every interval stretched by the one factor k that attains a limit
+        (exact: time scaling maps a cubic to a cubic); 'segments' (default): one factor per
+        interval, never longer in total than 'uniform'. The end conditions are kept (a clamped
+        velocity is divided by its interval's factor). Bad limits or method: ValueError;
+        non-numbers: TypeError."""
+        if method not in ("segments", "uniform"):
+            raise ValueError(f"method must be 'segments' or 'uniform', got {method!r}")
+        rate = _limit(max_rate, "max_rate")
+        accel = _limit(max_acceleration, "max_acceleration")
+        if rate is None and accel is None:
+            raise ValueError("retimed needs max_rate, max_acceleration or both")
+        return RotationSpline._wrap(self._spline.retimed(rate, accel, method == "uniform"))
+
+    def optimise_times(self, gradient_tolerance=1e-9, max_iterations=200):
+        """A new RotationSpline with t_0, t_n, the rotations and the end conditions kept and the
+        interior knot times moved to minimise J (BFGS with the exact gradient dJ/dt_i). Its
+        `optimisation` attribute is a TimeOptimisation (J before and after, the gradient, ...).
+        gradient_tolerance > 0 and max_iterations >= 1, else ValueError."""
+        tol = _limit(gradient_tolerance, "gradient_tolerance")
+        if tol is None:
+            raise TypeError("gradient_tolerance must be a real number, got None")
+        core, r = self._spline.optimise_times(tol, _count(max_iterations, "max_iterations"))
+        report = TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
+                                  r.relative_gradient, r.iterations, r.converged)
+        return RotationSpline._wrap(core, report)
+
+    def energy_gradient(self):
+        """dJ/dt_i for the interior knots i = 1..n-1, shape (n-1,): the jump of
+        2 <V, C_k> - |V'|^2 at knot i (exact for the fitted spline)."""
+        return np.array(self._spline.energy_gradient())

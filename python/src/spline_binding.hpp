@@ -1,6 +1,7 @@
 #pragma once
-// rcubic._core.Spline: rcubic::CubicSpline behind numpy arrays. The fit and every batch
-// evaluation run with the GIL released, one C++ loop over the times.
+// rcubic._core.Spline: rcubic::CubicSpline behind numpy arrays, and the planning API
+// (rcubic/planning.hpp) on it. The fit, every batch evaluation and every planning call run
+// with the GIL released; a batch evaluation is one C++ loop over the times.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -10,9 +11,14 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
+#include <rcubic/planning/extrema.hpp>
+#include <rcubic/planning/knot_times.hpp>
+#include <rcubic/planning/retiming.hpp>
+#include <rcubic/planning/world_rates.hpp>
 #include <rcubic/spline.hpp>
 
 #include "arrays.hpp"
@@ -30,10 +36,20 @@ struct RateRequest {
   bool world;  ///< false: body frame (V, V'); true: world frame (x V, x V')
 };
 
-/// omega = x V and omega' = x V' in the world frame: (x V)' = x' V + x V' = x (V x V) + x V'.
-inline Vec3<double> world_rate(const Sample& s, int order) {
-  return s.x.matrix() * (order == 1 ? s.V : s.dV);
+/// An Extremum as the Python tuple (value, t, segment).
+using ExtremumTuple = std::tuple<double, double, std::size_t>;
+inline ExtremumTuple as_tuple(const Extremum& e) {
+  return {e.value, e.t, e.segment};
 }
+
+/// What optimise_times reports besides the spline (TimeOptimisation without it).
+struct TimeOptimisationReport {
+  double energy_before, energy_after;
+  std::vector<double> gradient;
+  double relative_gradient;
+  int iterations;
+  bool converged;
+};
 
 class SplineBinding {
  public:
@@ -54,13 +70,16 @@ class SplineBinding {
         throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
       }
     }
-    const EndCondition start =
-        w0 ? EndCondition::clamped(vec3(*w0, "w0")) : EndCondition::natural();
-    const EndCondition end = w1 ? EndCondition::clamped(vec3(*w1, "w1")) : EndCondition::natural();
-    const SplineOptions options{tolerance, max_iterations};
+    ends_.start = w0 ? EndCondition::clamped(vec3(*w0, "w0")) : EndCondition::natural();
+    ends_.end = w1 ? EndCondition::clamped(vec3(*w1, "w1")) : EndCondition::natural();
+    options_ = SplineOptions{tolerance, max_iterations};
     py::gil_scoped_release release;
-    spline_.emplace(keys, start, end, options);
+    spline_.emplace(keys, ends_.start, ends_.end, options_);
   }
+
+  /// A spline made by a planning function from this one's keyframes and end conditions.
+  SplineBinding(Spline&& spline, const SplineEnds& ends, const SplineOptions& options)
+      : spline_(std::move(spline)), ends_(ends), options_(options) {}
 
   [[nodiscard]] const Spline& spline() const { return *spline_; }
 
@@ -87,8 +106,60 @@ class SplineBinding {
       throw invalid_argument("rates: order must be 1 or 2, got " + std::to_string(order));
     }
     return evaluate(t_in, {3}, [order, world](const Sample& s, double* out) {
-      store(out, world ? world_rate(s, order) : (order == 1 ? s.V : s.dV));
+      if (world) {
+        const auto w = world_rates(s);  // omega = x V, omega' = x V'
+        store(out, order == 1 ? w.omega : w.domega);
+      } else {
+        store(out, order == 1 ? s.V : s.dV);
+      }
     });
+  }
+
+  /// Exact max |V| / max |V'| over [t_0, t_n] (planning/extrema.hpp).
+  [[nodiscard]] ExtremumTuple max_rate() const {
+    py::gil_scoped_release release;
+    return as_tuple(rcubic::max_rate(*spline_));
+  }
+  [[nodiscard]] ExtremumTuple max_acceleration() const {
+    py::gil_scoped_release release;
+    return as_tuple(rcubic::max_acceleration(*spline_));
+  }
+
+  /// The spline retimed to the limits: one factor for all intervals (`uniform`) or one per
+  /// interval (planning/retiming.hpp), with this spline's end conditions (a clamped velocity
+  /// divided by its interval's factor) and solver options.
+  [[nodiscard]] SplineBinding retimed(std::optional<double> rate, std::optional<double> accel,
+                                      bool uniform) const {
+    const Limits limits{rate, accel};
+    py::gil_scoped_release release;
+    if (uniform) {
+      const double k = uniform_time_scale(*spline_, limits);
+      return scaled(retimed_uniform(*spline_, limits, ends_, options_), k, k);
+    }
+    RetimeOptions options;
+    options.spline = options_;
+    auto r = rcubic::retimed(*spline_, limits, ends_, options);
+    return scaled(std::move(r.spline), r.factors.front(), r.factors.back());
+  }
+
+  /// Interior knot times moved to minimise J (planning/knot_times.hpp); t_0, t_n, the
+  /// keyframes and the end conditions kept.
+  [[nodiscard]] std::pair<SplineBinding, TimeOptimisationReport> optimise_times(
+      double gradient_tolerance, int max_iterations) const {
+    TimeOptimisationOptions options;
+    options.gradient_tolerance = gradient_tolerance;
+    options.max_iterations = max_iterations;
+    py::gil_scoped_release release;
+    auto r = rcubic::optimise_times(*spline_, ends_, options);
+    TimeOptimisationReport report{r.energy_before,     r.energy_after, std::move(r.gradient),
+                                  r.relative_gradient, r.iterations,   r.converged};
+    return {SplineBinding(std::move(r.spline), ends_, options.spline), std::move(report)};
+  }
+
+  /// dJ/dt_i at the interior knots i = 1..n-1 (planning/knot_times.hpp).
+  [[nodiscard]] std::vector<double> energy_gradient() const {
+    py::gil_scoped_release release;
+    return rcubic::energy_gradient(*spline_);
   }
 
  private:
@@ -111,10 +182,28 @@ class SplineBinding {
     return out;
   }
 
+  /// A retimed spline with this one's end conditions, a clamped velocity divided by the factor
+  /// of its interval (new length / old length), as `retimed` rebuilt it.
+  [[nodiscard]] SplineBinding scaled(Spline&& s, double first, double last) const {
+    SplineEnds ends = ends_;
+    if (ends.start.kind == EndCondition::Kind::clamped) ends.start.V = ends.start.V / first;
+    if (ends.end.kind == EndCondition::Kind::clamped) ends.end.V = ends.end.V / last;
+    return SplineBinding(std::move(s), ends, options_);
+  }
+
   std::optional<Spline> spline_;
+  SplineEnds ends_;          ///< the end conditions the spline was built with
+  SplineOptions options_{};  ///< the options of its solve, reused by planning rebuilds
 };
 
 inline void bind_spline(py::module_& m) {
+  py::class_<TimeOptimisationReport>(m, "TimeOptimisationReport")
+      .def_readonly("energy_before", &TimeOptimisationReport::energy_before)
+      .def_readonly("energy_after", &TimeOptimisationReport::energy_after)
+      .def_readonly("gradient", &TimeOptimisationReport::gradient)
+      .def_readonly("relative_gradient", &TimeOptimisationReport::relative_gradient)
+      .def_readonly("iterations", &TimeOptimisationReport::iterations)
+      .def_readonly("converged", &TimeOptimisationReport::converged);
   py::class_<SplineBinding>(m, "Spline",
                             "The Riemannian cubic spline through keyframes (rcubic::CubicSpline); "
                             "use rcubic.RotationSpline.")
@@ -127,6 +216,13 @@ inline void bind_spline(py::module_& m) {
       .def("matrices", &SplineBinding::matrices, py::arg("times"))
       .def("rates", &SplineBinding::rates, py::arg("times"), py::arg("order"),
            py::arg("world") = false)
+      .def("max_rate", &SplineBinding::max_rate)
+      .def("max_acceleration", &SplineBinding::max_acceleration)
+      .def("retimed", &SplineBinding::retimed, py::arg("max_rate"), py::arg("max_acceleration"),
+           py::arg("uniform"))
+      .def("optimise_times", &SplineBinding::optimise_times, py::arg("gradient_tolerance"),
+           py::arg("max_iterations"))
+      .def("energy_gradient", &SplineBinding::energy_gradient)
       .def_property_readonly("energy", [](const SplineBinding& s) { return s.spline().energy(); })
       .def_property_readonly("iterations",
                              [](const SplineBinding& s) { return s.spline().iterations(); })

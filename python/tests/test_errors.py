@@ -223,16 +223,24 @@ def main_thread_progress_during(call):
     return duration, (max(inside) - min(inside)) if inside else 0.0
 
 
-@pytest.mark.parametrize("what", ["evaluate", "build", "solve"])
+@pytest.mark.parametrize("what", ["evaluate", "build", "solve", "extrema", "retime", "optimise"])
 def test_long_calls_release_the_gil(what):
+    # Each check is ONE call lasting well over the interpreter's switch interval (5 ms): between
+    # several short calls the main thread would run even if each call held the GIL.
     t, keys = random_walk(400, 0.5, 4)
     s = rcubic.RotationSpline(t, keys)
     tt = np.linspace(t[0], t[-1], 1_000_000)
+    big = random_walk(8000, 0.5, 5) if what in ("build", "extrema") else None
     calls = {
         "evaluate": lambda: s(tt, 1),
-        "build": lambda: [rcubic.RotationSpline(t, keys) for _ in range(3)],
+        "build": lambda: rcubic.RotationSpline(*big),
         "solve": lambda: rcubic.solve(*EX10, np.linspace(0, 10, 200_000), method="approx"),
+        "extrema": lambda: big_spline.max_acceleration(),
+        "retime": lambda: s.retimed(max_rate=0.5),
+        "optimise": lambda: s.optimise_times(max_iterations=3),
     }
+    if what == "extrema":
+        big_spline = rcubic.RotationSpline(*big)
     duration, span = main_thread_progress_during(calls[what])
     assert duration > 0.02, "the call is too short to tell"
     assert span > 0.5 * duration, (duration, span)
