@@ -1,5 +1,6 @@
-"""The README's Python example runs as printed, and what it prints is true: rcubic's J (by the
-example's own trapezoid rule) is its exact energy and below scipy's."""
+"""The README's Python examples run as printed, and what they print is true: rcubic's J (by the
+example's own trapezoid rule) is its exact energy and below scipy's; the retimed spline is
+within the limits and no longer than the uniform one, and optimise_times lowers J."""
 
 import pathlib
 import re
@@ -9,15 +10,35 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def test_readme_python_example():
+def run_example(index):
+    """What the README's index-th ```python block prints, and the block printed after it."""
     text = (ROOT / "README.md").read_text()
-    match = re.search(r"```python\n(.*?)```", text, re.S)
-    assert match, "README.md has no ```python block"
-    out = subprocess.run([sys.executable, "-c", match.group(1)], capture_output=True, text=True,
+    blocks = re.findall(r"```python\n(.*?)```\n\nprints\n\n```\n(.*?)```", text, re.S)
+    assert len(blocks) > index, "README.md lacks a ```python block followed by its output"
+    code, printed = blocks[index]
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
+    assert out == printed, (out, printed)
+    return out
+
+
+def test_readme_python_example():
+    out = run_example(0)
     values = {name: (float(J), float(peak)) for name, J, peak in re.findall(
         r"(scipy|rcubic) *: J = ([0-9.]+) rad\^2/s\^3, peak \|alpha\| = ([0-9.]+)", out)}
     assert set(values) == {"scipy", "rcubic"}, out
     exact = float(re.search(r"rcubic's own J: ([0-9.]+)", out).group(1))
     assert abs(values["rcubic"][0] - exact) <= 1e-3 * exact
     assert values["rcubic"][0] < values["scipy"][0]
+
+
+def test_readme_planning_example():
+    out = run_example(1)
+    number = r"([0-9.]+)"
+    uniform, segments, rate, accel = map(float, re.search(
+        rf"retimed: {number} s uniform, {number} s per segment, max \|omega\| = {number}, "
+        rf"max \|alpha\| = {number}", out).groups())
+    assert segments <= uniform
+    assert rate <= 1.0 and accel <= 2.0  # the example's limits, at the printed precision
+    before, after = map(float, re.search(rf"J = {number} -> {number}", out).groups())
+    assert after < before
