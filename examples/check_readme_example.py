@@ -23,7 +23,7 @@ Line formats (one rule each):
   energy=<J>                                  0 for that turn (V' = 0), to 1e-12.
   max |V| = <w> at t = <t>, max |V'| = <a> at t = <t>
   omega(1.7) = (a, b, c)                      the planning example turns about z only (angles
-                                              0, 0.8, 2.0 at t = 0, 1, 2.5, natural ends), so
+                                              0, 0.8, 2.6 at t = 0, 1, 2.5, natural ends), so
                                               the spline is the Euclidean natural cubic spline
                                               of the angle (computed here): its peaks and rate,
                                               to 1e-8 relative.
@@ -106,7 +106,7 @@ def spline_rate(t, y, M, s):
 
 
 def check_planar_extrema(w, tw, a, ta, line):
-    t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.0]
+    t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.6]
     M = natural_cubic_spline(t, y)
     # |theta''| is piecewise linear: its peak is at a knot. |theta'| peaks at an end or where
     # theta'' = 0 inside a segment.
@@ -178,7 +178,7 @@ def check(lines, rows):
             continue
         m = re.fullmatch(r"omega\(1\.7\) = \((\S+), (\S+), (\S+)\)", line)
         if m:
-            t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.0]
+            t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.6]
             rate = spline_rate(t, y, natural_cubic_spline(t, y), 1.7)
             assert dist([float(g) for g in m.groups()], [0, 0, rate]) <= 1e-8 * abs(rate), line
             checked += 1

@@ -48,6 +48,7 @@
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/segment_flow.hpp"
 #include "spline/detail/shooting.hpp"
+#include "spline/options.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
 
@@ -84,36 +85,6 @@ inline std::vector<Keyframe> keyframes_from_quaternions(
   }
   return keys;
 }
-
-/// What a spline does at one end. `EndCondition` is the double one.
-template <class S>
-struct BasicEndCondition {
-  enum class Kind { natural, clamped };
-  Kind kind = Kind::natural;
-  Vec3<S> V{};  ///< the body angular velocity, for clamped ends
-
-  /// V' = 0 there (the criticality condition of a free end, Example 3).
-  static BasicEndCondition natural() noexcept { return BasicEndCondition{}; }
-  /// V = `velocity` there (body angular velocity, rad per time unit).
-  static BasicEndCondition clamped(const Vec3<S>& velocity) noexcept {
-    return BasicEndCondition{Kind::clamped, velocity};
-  }
-};
-using EndCondition = BasicEndCondition<double>;
-
-struct SplineOptions {
-  /// Newton stops when every scaled residual is at most this (> 0): the rotation mismatches
-  /// log(R_{i+1}^T x(t_{i+1}^-)) in radians, the velocity mismatches (continuity, clamped
-  /// ends) times the knot's time scale h, and the acceleration mismatches (continuity,
-  /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
-  /// interior knot.
-  double tolerance = 1e-10;
-  /// Newton iterations allowed (>= 1) per solve: the direct solve from the flat start and,
-  /// if that stalls far from the solution, each stage of the continuation in the keyframe
-  /// angles (spline/detail/continuation.hpp). A budget below the default 50 disables the
-  /// continuation (the first failure is reported).
-  int max_iterations = 50;
-};
 
 /// The spline (or Hermite segment) at one time. `SplineSample` is the double one.
 template <class S>
@@ -174,8 +145,8 @@ class HermiteSegment {
     }
     detail::require_finite(who, "V0", V0);
     detail::require_finite(who, "V1", V1);
-    const detail::ShootingProblem<S> pb({t0, t1}, {x0, x1}, detail::EndSpec<S>{true, V0},
-                                        detail::EndSpec<S>{true, V1});
+    const detail::ShootingProblem<S> pb({t0, t1}, {x0, x1}, BasicEndCondition<S>::clamped(V0),
+                                        BasicEndCondition<S>::clamped(V1));
     std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
     detail::StepStore<S> dense;
     System system{t1 - t0, V1, detail::SegmentJacobian<S>::Zero()};
@@ -218,18 +189,15 @@ class HermiteSegment {
     /// Rows (rho, h (V(t1) - V1)) and unknowns (h^2 dV', h^3 dV''): both in radians.
     bool direction(const detail::ShootingProblem<S>&, std::span<const detail::KnotData<S>>,
                    const detail::Shot<S>& s, std::vector<detail::KnotData<S>>& dz) const {
-      detail::Vec6e<S> col;
-      col << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
-          1 / (h * h * h);
       detail::Mat6e<S> Hw;
       Hw.template topRows<3>() =
           detail::to_e(inverse_right_jacobian(s.rho[0])) * G.template block<3, 6>(0, 3);
-      Hw.template bottomRows<3>() = h * G.template block<3, 6>(3, 3);
-      const Eigen::PartialPivLU<detail::Mat6e<S>> lu(Hw * col.asDiagonal());
-      if (!(lu.rcond() > 1e-14)) return false;
+      Hw.template bottomRows<3>() = G.template block<3, 6>(3, 3);
+      detail::ScaledSegmentBlock<S> block;
+      if (!block.factorise(h, Hw)) return false;
       detail::Vec6e<S> r;
-      r << detail::to_e(s.rho[0]), detail::to_e((s.ends[0].V - V1) * h);
-      const detail::Vec6e<S> dw = col.asDiagonal() * lu.solve(-r);
+      r << detail::to_e(s.rho[0]), detail::to_e(s.ends[0].V - V1);
+      const detail::Vec6e<S> dw = block.solve(-r);
       dz.assign(1, detail::KnotData<S>{Vec3<S>{}, detail::from_e(dw.template head<3>()),
                                        detail::from_e(dw.template tail<3>())});
       return isfinite(dz[0].dV) && isfinite(dz[0].ddV);
@@ -286,8 +254,7 @@ class CubicSpline {
     const bool c1 = end.kind == BasicEndCondition<S>::Kind::clamped;
     if (c0) detail::require_finite(who, "clamped start velocity", start.V);
     if (c1) detail::require_finite(who, "clamped end velocity", end.V);
-    const detail::ShootingProblem<S> pb(std::move(t), std::move(R), detail::EndSpec<S>{c0, start.V},
-                                        detail::EndSpec<S>{c1, end.V});
+    const detail::ShootingProblem<S> pb(std::move(t), std::move(R), start, end);
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
     iterations_ = detail::solve_spline(who, pb, z, {options.tolerance, options.max_iterations},

@@ -39,7 +39,7 @@ inline constexpr int kDefaultIterations = 50;
 ///         stage where the continuation stopped, and what the user can do.
 template <class S>
 int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                 const NewtonOptions& opt, StepStore<S>& dense, S& residual) {
+                 const SplineOptions& opt, StepStore<S>& dense, S& residual) {
   {
     NewtonSystem<S> system;
     z = flat_warm_start(pb);
@@ -63,9 +63,9 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
     for (std::size_t k = 0; k < n; ++k)
       R[k + 1] = R[k] * SO3<S>::exp(s * theta[k]);
     R[n] = s == S(1) ? pb.R[n] : R[n];
-    EndSpec<S> a = pb.start, b = pb.end;
-    a.w = a.w * s;  // clamped velocities deform with the angles
-    b.w = b.w * s;
+    BasicEndCondition<S> a = pb.start, b = pb.end;
+    a.V = a.V * s;  // clamped velocities deform with the angles
+    b.V = b.V * s;
     return ShootingProblem<S>(pb.t, std::move(R), a, b);
   };
   int total = 0;
@@ -88,9 +88,9 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
         k = KnotData<S>{k.V * f, k.dV * f, k.ddV * f};
     }
     NewtonSystem<S> system;
-    const NewtonOptions stage_opt =
+    const SplineOptions stage_opt =
         final_stage ? opt
-                    : NewtonOptions{std::max(opt.tolerance, kStageTolerance),
+                    : SplineOptions{std::max(opt.tolerance, kStageTolerance),
                                     std::min(opt.max_iterations, kStageIterations)};
     S stage_residual = 0;
     try {

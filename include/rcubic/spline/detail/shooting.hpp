@@ -26,6 +26,7 @@
 
 #include "../../error.hpp"
 #include "../../so3.hpp"
+#include "../options.hpp"
 #include "segment_flow.hpp"
 
 namespace rcubic::detail {
@@ -36,13 +37,6 @@ struct KnotData {
   Vec3<S> V, dV, ddV;
 };
 
-/// An end condition: natural (V' = 0) or clamped (V = w).
-template <class S>
-struct EndSpec {
-  bool clamped = false;
-  Vec3<S> w{};
-};
-
 template <class S>
 struct ShootingProblem {
   std::vector<S> t;        ///< n + 1 strictly increasing knot times
@@ -50,10 +44,10 @@ struct ShootingProblem {
   std::vector<Quat<S>> q;  ///< quaternions of R (segment start attitudes)
   std::vector<S> h;        ///< n interval lengths
   std::vector<S> hbar;     ///< n + 1 knot time scales: mean of the adjacent intervals
-  EndSpec<S> start, end;
+  BasicEndCondition<S> start, end;
 
-  ShootingProblem(std::vector<S> times, std::vector<SO3<S>> keys, const EndSpec<S>& s,
-                  const EndSpec<S>& e)
+  ShootingProblem(std::vector<S> times, std::vector<SO3<S>> keys, const BasicEndCondition<S>& s,
+                  const BasicEndCondition<S>& e)
       : t(std::move(times)), R(std::move(keys)), start(s), end(e) {
     const std::size_t n = t.size() - 1;
     h.resize(n);
@@ -111,7 +105,7 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
     }
     sum += squared_norm(r);
   };
-  add(pb.start.clamped ? (z[0].V - pb.start.w) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
+  add(pb.start.is_clamped() ? (z[0].V - pb.start.V) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
   bool linearised = system != nullptr;
   SegmentJacobian<S> J;
   for (std::size_t k = 0; k < n; ++k) {
@@ -133,7 +127,7 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
   }
   const S hn = pb.h[n - 1];
   const SegmentEnd<S>& last = out.ends[n - 1];
-  add(pb.end.clamped ? (last.V - pb.end.w) * hn : last.dV * (hn * hn));
+  add(pb.end.is_clamped() ? (last.V - pb.end.V) * hn : last.dV * (hn * hn));
   out.max_residual = worst;
   out.merit = sum;
   out.ok = std::isfinite(sum);
@@ -169,6 +163,32 @@ Mat3e<S> to_e(const Mat3<S>& a) {
   }
   return r;
 }
+
+/// A segment's 6 x 6 block: the rotation and velocity conditions at its end against (V', V'')
+/// at its start, factorised in radians (rows (rho, h dV(t_{k+1})), columns (h^2 dV', h^3 dV''))
+/// so that its condition number means the same in any time unit. The one scaled solve of both
+/// the spline's Newton system and the Hermite segment.
+template <class S>
+struct ScaledSegmentBlock {
+  Eigen::PartialPivLU<Mat6e<S>> lu;
+  Vec6e<S> row_scale, col_scale;
+
+  /// Factorises `block` (unscaled) of the segment of length h; false if it is singular
+  /// (reciprocal condition number <= 1e-14).
+  template <class Block>
+  bool factorise(S h, const Block& block) {
+    row_scale << 1, 1, 1, h, h, h;
+    col_scale << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
+        1 / (h * h * h);
+    lu.compute(row_scale.asDiagonal() * block * col_scale.asDiagonal());
+    return lu.rcond() > 1e-14;
+  }
+  /// The solution of block * x = rhs (unscaled), one column or several.
+  template <class Rhs>
+  auto solve(const Rhs& rhs) const {
+    return (col_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * rhs)).eval();
+  }
+};
 
 /// The Newton step of the spline system, by static condensation (docs/architecture.md).
 ///
@@ -213,17 +233,17 @@ class NewtonSystem {
       Vec6e<S> rhs;
       const Vec3<S> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<S>{};
       rhs << -to_e(shot.rho[k]), -to_e(d);
-      g.a = g.col_scale.asDiagonal() * g.lu.solve(g.row_scale.asDiagonal() * rhs);
+      g.a = g.block.solve(rhs);
       g.alpha = g.GAw * g.a;
     }
     for (std::size_t j = 0; j <= n; ++j) {
       Row& r = rows_[j];
       if (j == 0) {
-        r.b = pb.start.clamped ? to_e(pb.start.w - z[0].V)
-                               : Vec3e<S>(-to_e(z[0].dV) - seg_[0].a.template head<3>());
+        r.b = pb.start.is_clamped() ? to_e(pb.start.V - z[0].V)
+                                    : Vec3e<S>(-to_e(z[0].dV) - seg_[0].a.template head<3>());
       } else if (j == n) {
-        r.b = pb.end.clamped ? to_e(pb.end.w - shot.ends[n - 1].V)
-                             : Vec3e<S>(-to_e(shot.ends[n - 1].dV) - seg_[n - 1].alpha);
+        r.b = pb.end.is_clamped() ? to_e(pb.end.V - shot.ends[n - 1].V)
+                                  : Vec3e<S>(-to_e(shot.ends[n - 1].dV) - seg_[n - 1].alpha);
       } else {
         r.b =
             to_e(z[j].dV - shot.ends[j - 1].dV) + seg_[j].a.template head<3>() - seg_[j - 1].alpha;
@@ -248,8 +268,7 @@ class NewtonSystem {
 
  private:
   struct Seg {
-    Eigen::PartialPivLU<Mat6e<S>> lu;  ///< of the scaled H^w
-    Vec6e<S> row_scale, col_scale;
+    ScaledSegmentBlock<S> block;  ///< H^w, the columns of (V', V'')
     Mat63e<S> F, G;
     Eigen::Matrix<S, 3, 6> GAw;  ///< d V'(t_{k+1}) / d (V', V'')
     Mat3e<S> Sk, Tk;             ///< S_k, T_k of the comment above
@@ -263,7 +282,7 @@ class NewtonSystem {
   };
 
   static bool clamped_row(const ShootingProblem<S>& pb, std::size_t j) {
-    return (j == 0 && pb.start.clamped) || (j == pb.segments() && pb.end.clamped);
+    return (j == 0 && pb.start.is_clamped()) || (j == pb.segments() && pb.end.is_clamped());
   }
 
   /// Block rows j = 0..n: L_j dV_{j-1} + D_j dV_j + U_j dV_{j+1} = b_j (rows scaled by the
@@ -277,7 +296,7 @@ class NewtonSystem {
       r.L.setZero();
       r.U.setZero();
       if (j == 0) {
-        if (pb.start.clamped) {
+        if (pb.start.is_clamped()) {
           r.D.setIdentity();
         } else {  // V'_0 + dV'_0 = 0
           r.D = seg_[0].F.template topRows<3>();
@@ -285,7 +304,7 @@ class NewtonSystem {
         }
       } else if (j == n) {
         const Seg& g = seg_[n - 1];
-        if (pb.end.clamped) {
+        if (pb.end.is_clamped()) {
           r.D.setIdentity();
         } else {  // V'(t_n) + dV'(t_n) = 0
           r.L = g.Sk;
@@ -319,18 +338,11 @@ class NewtonSystem {
     Eigen::Matrix<S, 6, 9> H;
     H.template topRows<3>() = to_e(inverse_right_jacobian(shot.rho[k])) * G.template topRows<3>();
     H.template bottomRows<3>() = G.template middleRows<3>(3);
-    // Scaled: rows (rho, h dV(t_{k+1})), columns (h^2 dV', h^3 dV'').
-    out.row_scale << 1, 1, 1, h, h, h;
-    out.col_scale << 1 / (h * h), 1 / (h * h), 1 / (h * h), 1 / (h * h * h), 1 / (h * h * h),
-        1 / (h * h * h);
-    out.lu.compute(out.row_scale.asDiagonal() * H.template rightCols<6>() *
-                   out.col_scale.asDiagonal());
-    if (!(out.lu.rcond() > 1e-14)) return false;
+    if (!out.block.factorise(h, H.template rightCols<6>())) return false;
     Mat63e<S> E = Mat63e<S>::Zero();
     E.template bottomRows<3>().setIdentity();
-    out.F = -(out.col_scale.asDiagonal() *
-              out.lu.solve(out.row_scale.asDiagonal() * H.template leftCols<3>()));
-    out.G = out.col_scale.asDiagonal() * out.lu.solve(out.row_scale.asDiagonal() * E);
+    out.F = -out.block.solve(H.template leftCols<3>());
+    out.G = out.block.solve(E);
     const auto GAV = G.template block<3, 3>(6, 0);
     out.GAw = G.template block<3, 6>(6, 3);
     out.Sk = GAV + out.GAw * out.F;
@@ -365,9 +377,9 @@ std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
   // dominant, no pivoting needed).
   std::vector<S> a(n + 1, 0), b(n + 1, 0), c(n + 1, 0);
   std::vector<Vec3<S>> r(n + 1);
-  if (pb.start.clamped) {
+  if (pb.start.is_clamped()) {
     b[0] = 1;
-    r[0] = pb.start.w;
+    r[0] = pb.start.V;
   } else {
     b[0] = 4 / pb.h[0];
     c[0] = 2 / pb.h[0];
@@ -380,9 +392,9 @@ std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
     c[j] = 2 / hr;
     r[j] = (6 / (hl * hl)) * theta[j - 1] + (6 / (hr * hr)) * theta[j];
   }
-  if (pb.end.clamped) {
+  if (pb.end.is_clamped()) {
     b[n] = 1;
-    r[n] = pb.end.w;
+    r[n] = pb.end.V;
   } else {
     const S hl = pb.h[n - 1];
     a[n] = 2 / hl;
@@ -407,11 +419,6 @@ std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
   }
   return z;
 }
-
-struct NewtonOptions {
-  double tolerance = 1e-10;
-  int max_iterations = 50;
-};
 
 /// The loosest flow tolerance damped_newton uses, far from the solution.
 template <class S>
@@ -449,7 +456,7 @@ inline constexpr S kNewtonJacobianTolerance = S(1e-3);
 ///         message names the segment with the largest residual.
 template <class S, class System>
 int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                  const NewtonOptions& opt, StepStore<S>& dense, System& system, S& residual,
+                  const SplineOptions& opt, StepStore<S>& dense, System& system, S& residual,
                   std::size_t* worst_segment = nullptr) {
   constexpr S kRefresh = S(0.01);
   const S tol = static_cast<S>(opt.tolerance);
@@ -490,6 +497,20 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
                             static_cast<double>(cur.max_residual));
   }
+  // A start near the solution has a residual at the loose accuracy's noise floor: measure it
+  // again at the accuracy that residual calls for, so that an exact start (keyframes on one
+  // geodesic at constant speed, or a spline rescaled in time) takes no Newton step.
+  for (int k = 0; k < 3 && cur.ok && cur.max_residual > tol &&
+                  cur.max_residual <= S(100) * kLooseTaylorTolerance<S>;
+       ++k) {
+    const S before = cur.max_residual;
+    shoot(pb, z, cur, &system, nullptr, accuracy_for(before));
+    if (!(cur.max_residual < S(0.1) * before)) break;  // a real residual, not noise
+  }
+  if (!cur.ok) {
+    throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
+                            static_cast<double>(cur.max_residual));
+  }
   bool linearised_here = cur.linearised;  // the system's Jacobian is at z
   bool have_dense = false;                // `dense` holds the integration at z
   S rate = S(1e-2);                       // the last contraction r_new / r_old (a guess at first)
@@ -512,6 +533,10 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
       shoot(pb, z, cur, none, &dense);
       have_dense = true;
       if (!cur.ok) fail("the solution cannot be integrated at full accuracy");
+      // This pass did not touch the system: its Jacobian is still the one it held at z. (If
+      // the exact residual is just above tol, the iteration goes on from there; reading the
+      // pass's own `linearised` flag here reported that case as a singular Newton system.)
+      cur.linearised = linearised_here;
       continue;
     }
     const S predicted = r * std::min(rate, S(1e-2));
