@@ -15,6 +15,7 @@
 
 #include <rcubic/spline.hpp>
 
+#include "support/irregular_keyframes.hpp"
 #include "support/rotvec_spline_baseline.hpp"
 
 namespace {
@@ -109,31 +110,6 @@ void BM_spline_evaluate(benchmark::State& state) {
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
 }
 
-/// Issue 10's hard families (the same generator as tests/test_spline.cpp, irregular_walk): 50
-/// keyframes, angle per interval uniform in [0.2, amax], mean angular speed a clamped random
-/// walk in log with adjacent ratios up to `ratio`.
-std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0, 1);
-  std::normal_distribution<double> g(0, 1);
-  auto unit = [&] {
-    const V3 v{g(rng), g(rng), g(rng)};
-    return v / rcubic::norm(v);
-  };
-  std::vector<rcubic::Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(2.0 * unit());
-  double t = 0, log_speed = 0;
-  for (int i = 0; i < 50; ++i) {
-    keys.push_back({t, R});
-    const double a = 0.2 + (amax - 0.2) * U(rng);
-    if (i > 0) log_speed += std::log(ratio) * (2 * U(rng) - 1);
-    log_speed = std::clamp(log_speed, -std::log(ratio), std::log(ratio));
-    R = R * SO3<double>::exp(a * unit());
-    t += a / std::exp(log_speed);
-  }
-  return keys;
-}
-
 /// One row of the convergence table (docs/benchmarks.md): 8 seeds; counters: how many
 /// converged, the slowest converged build and the slowest failure (wall ms).
 void BM_spline_irregular_family(benchmark::State& state) {
@@ -144,7 +120,7 @@ void BM_spline_irregular_family(benchmark::State& state) {
   for (auto _ : state) {
     converged = 0;
     for (unsigned seed = 1; seed <= 8; ++seed) {
-      const auto keys = irregular_walk(row[0], row[1], seed);
+      const auto keys = rcubic::test::irregular_walk(row[0], row[1], seed);
       const auto nat = rcubic::EndCondition::natural();
       const auto t0 = std::chrono::steady_clock::now();
       bool ok = true;

@@ -41,16 +41,22 @@ struct Errors {
   double v1 = 0, v2 = 0, x = 0;
 };
 
+/// CVODE at rtol 1e-12 from the family's data at this delta: the true cubic at `times`.
+rcubic::CvodeSolution true_cubic(const LieQuadratic<double>& lq, const Family& f,
+                                 const std::vector<double>& times) {
+  rcubic::CvodeOptions o;
+  o.rtol = 1e-12;
+  o.atol = 1e-15;
+  return rcubic::solve_cvode(lq, f.x0, times, o);
+}
+
 Errors errors(const Family& f, double delta) {
   const LieQuadratic<double> lq(f.t0, f.D + delta * f.a, delta * f.b, delta * f.c);
   const NearlyGeodesic<double> ng(lq, f.x0, f.D);
   std::vector<double> times;
   for (int i = 1; i <= 60; ++i)
     times.push_back(f.t0 + f.span * i / 60.0);
-  rcubic::CvodeOptions o;
-  o.rtol = 1e-12;
-  o.atol = 1e-15;
-  const auto sol = rcubic::solve_cvode(lq, f.x0, times, o);
+  const auto sol = true_cubic(lq, f, times);
   Errors e;
   for (const auto& s : sol.samples) {
     e.v1 = std::max(e.v1, rcubic::norm(s.V - ng.V1(s.t)));
@@ -102,10 +108,7 @@ TEST_CASE("error_estimate tracks the true error within a factor of 10", "[approx
       const LieQuadratic<double> lq(f.t0, f.D + delta * f.a, delta * f.b, delta * f.c);
       const NearlyGeodesic<double> ng(lq, f.x0, f.D);
       const std::vector<double> times{f.t0 + 0.5, f.t0 + 1.0, f.t0 + 2.5, f.t0 + 4.0, f.t0 + 6.0};
-      rcubic::CvodeOptions o;
-      o.rtol = 1e-12;
-      o.atol = 1e-15;
-      const auto sol = rcubic::solve_cvode(lq, f.x0, times, o);
+      const auto sol = true_cubic(lq, f, times);
       for (const auto& s : sol.samples) {
         const auto est = ng.error_estimate(s.t);
         const double true_v1 = rcubic::norm(s.V - ng.V1(s.t));
@@ -134,10 +137,7 @@ TEST_CASE("the V^2 error estimate tracks |V - V^2| within a factor of 10", "[app
       const LieQuadratic<double> lq(f.t0, f.D + delta * f.a, delta * f.b, delta * f.c);
       const NearlyGeodesic<double> ng(lq, f.x0, f.D);
       const std::vector<double> times{f.t0 + 0.5, f.t0 + 1.0, f.t0 + 2.5, f.t0 + 4.0, f.t0 + 6.0};
-      rcubic::CvodeOptions o;
-      o.rtol = 1e-12;
-      o.atol = 1e-15;
-      const auto sol = rcubic::solve_cvode(lq, f.x0, times, o);
+      const auto sol = true_cubic(lq, f, times);
       for (const auto& s : sol.samples) {
         const double est = ng.error_estimate(s.t).velocity2;
         const double true_v2 = rcubic::norm(s.V - ng.V2(s.t));

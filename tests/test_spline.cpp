@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/cvode_reference.hpp"
+#include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
 #include "support/reference_data.hpp"
 #include "support/rotvec_spline_baseline.hpp"
@@ -822,35 +823,6 @@ TEST_CASE("CubicSpline of long double reproduces the double spline and converges
   CHECK(worst <= 1e-16L);
 }
 
-namespace {
-
-/// The hard families of issue 10: 50 keyframes, angle per interval uniform in [0.2, amax],
-/// mean angular speed (angle / interval) a clamped random walk in log with adjacent ratios up
-/// to `ratio` (so intervals spread over up to two decades).
-std::vector<Keyframe> irregular_walk(double amax, double ratio, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0, 1);
-  std::normal_distribution<double> g(0, 1);
-  auto unit = [&] {
-    const V3 v{g(rng), g(rng), g(rng)};
-    return v / rcubic::norm(v);
-  };
-  std::vector<Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(2.0 * unit());
-  double t = 0, log_speed = 0;
-  for (int i = 0; i < 50; ++i) {
-    keys.push_back({t, R});
-    const double a = 0.2 + (amax - 0.2) * U(rng);
-    if (i > 0) log_speed += std::log(ratio) * (2 * U(rng) - 1);
-    log_speed = std::clamp(log_speed, -std::log(ratio), std::log(ratio));
-    R = R * SO3<double>::exp(a * unit());
-    t += a / std::exp(log_speed);
-  }
-  return keys;
-}
-
-}  // namespace
-
 TEST_CASE("irregular keyframes up to 2.5 rad per interval with speed ratios up to 3 converge",
           "[spline][hard][cvode]") {
   // Rows of issue 10's table that the continuation solves on every seed; each result is
@@ -858,7 +830,7 @@ TEST_CASE("irregular keyframes up to 2.5 rad per interval with speed ratios up t
   // knot's V and V', and the natural ends hold.
   for (const double amax : {1.5, 2.5}) {
     for (unsigned seed = 1; seed <= 8; seed += (amax > 2 ? 1 : 3)) {
-      const auto keys = irregular_walk(amax, 3, seed);
+      const auto keys = rcubic::test::irregular_walk(amax, 3, seed);
       const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
       double interp = 0, jump = 0;
       for (std::size_t i = 0; i < s.segments(); ++i) {
@@ -890,7 +862,7 @@ TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocki
           "[spline][hard][convergence_error]") {
   // 0.2-2.5 rad with speed ratios up to 10, seed 2: the continuation in the angles does not
   // reach the data (docs/architecture.md, "where the solver still fails").
-  const auto keys = irregular_walk(2.5, 10, 2);
+  const auto keys = rcubic::test::irregular_walk(2.5, 10, 2);
   try {
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
     FAIL("expected convergence_error, got a spline with residual " << s.residual());
