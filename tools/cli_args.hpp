@@ -15,6 +15,8 @@
 #include <system_error>
 #include <vector>
 
+#include <rcubic/error.hpp>
+
 namespace rcubic::cli {
 
 class usage_error : public std::runtime_error {
@@ -75,7 +77,8 @@ inline std::vector<double> parse_times(std::string_view text) {
     const double start = parse_number(text.substr(0, a), "--times start");
     const double step = parse_number(text.substr(a + 1, b - a - 1), "--times step");
     const double stop = parse_number(text.substr(b + 1), "--times stop");
-    if (!(step > 0)) throw usage_error("--times: step must be > 0, got " + std::to_string(step));
+    if (!(step > 0))
+      throw usage_error("--times: step must be > 0, got " + rcubic::detail::describe("step", step));
     if (stop < start) throw usage_error("--times: stop is before start");
     const double count = std::floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1;
     if (!(count <= static_cast<double>(kMaxTimes))) {

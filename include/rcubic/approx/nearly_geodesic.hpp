@@ -119,9 +119,8 @@ class NearlyGeodesic {
     // |B|^2 too: beta(), rho() and Theorem 4 square B (a finite B = 1e160 gave beta() = inf).
     if (!(detail::isfinite(b_.re) && detail::isfinite(b_.im) && detail::isfinite(a1_.re) &&
           detail::isfinite(a1_.im) && detail::isfinite(detail::norm2(b_)))) {
-      throw degenerate_input(
-          "NearlyGeodesic: d = |D| = " + std::to_string(static_cast<double>(d_)) +
-          " is too small: B = -Y''(t0)_perp / d^2 overflows");
+      throw degenerate_input("NearlyGeodesic: " + detail::describe("d = |D|", d_) +
+                             " is too small: B = -Y''(t0)_perp / d^2 overflows");
     }
 
     geodesic_ = is_parallel(data.V0(), data.dV0()) && is_parallel(data.V0(), data.ddV0()) &&
@@ -370,8 +369,7 @@ class NearlyGeodesic {
   }
   [[noreturn]] void throw_overflow(S t) const {
     throw invalid_argument("NearlyGeodesic: the approximant overflows at " +
-                           detail::describe("t", t) +
-                           " (t0 = " + std::to_string(static_cast<double>(t0_)) +
+                           detail::describe("t", t) + " (" + detail::describe("t0", t0_) +
                            "): |t - t0| or the data is too large for the scalar type");
   }
   /// j, after checking its first `used` entries (the others are not computed).
