@@ -197,7 +197,8 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const Splin
   double best_T = 0, uniform_T = 0;
   int iterations = 0;
   std::optional<Spline> current;
-  for (int m = 0; m < options.max_iterations; ++m) {
+  // Runs at least once (max_iterations >= 1 is checked above), so `best` is never empty.
+  for (int m = 0;; ++m) {
     if (m > 0) {
       current.emplace(detail::rebuild(spline, detail::scaled_times(spline, f),
                                       detail::scaled_ends(ends, f.front(), f.back()),
@@ -222,7 +223,10 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const Splin
       saturated = saturated && r[i] >= (1 - options.tolerance) * rmax;
       f[i] *= shrink;
     }
-    if (saturated || (m > 0 && improvement < options.tolerance)) break;
+    if (saturated || (m > 0 && improvement < options.tolerance) ||
+        m + 1 >= options.max_iterations) {
+      break;
+    }
   }
 
   // Solve the best candidate; stretch uniformly while rounding in the solve leaves a limit
