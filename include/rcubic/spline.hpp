@@ -150,8 +150,7 @@ class HermiteSegment {
     std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
     detail::StepStore<S> dense;
     System system{t1 - t0, V1, detail::SegmentJacobian<S>::Zero()};
-    iterations_ = detail::damped_newton(who, pb, z, {options.tolerance, options.max_iterations},
-                                        dense, system, residual_);
+    iterations_ = detail::damped_newton(who, pb, z, options, dense, system, residual_);
     data_ = z[0];
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), t0, t1);
     detail::require_finite_energy(who, cubic_.energy());
@@ -257,8 +256,7 @@ class CubicSpline {
     const detail::ShootingProblem<S> pb(std::move(t), std::move(R), start, end);
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
-    iterations_ = detail::solve_spline(who, pb, z, {options.tolerance, options.max_iterations},
-                                       dense, residual_);
+    iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_);
     times_ = pb.t;
     keys_ = pb.R;
     knots_ = std::move(z);
