@@ -89,6 +89,11 @@ if(RCUBIC_BUILD_TOOLS)
   add_test(NAME rcubic_spline_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline.sh $<TARGET_FILE:rcubic-spline>)
   set_tests_properties(rcubic_spline_cli PROPERTIES LABELS cli)
+  # Its planning options (retiming, knot times, --knots-out, --frame, --normalize).
+  add_test(NAME rcubic_spline_planning_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_planning.sh
+            $<TARGET_FILE:rcubic-spline>)
+  set_tests_properties(rcubic_spline_planning_cli PROPERTIES LABELS cli)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with

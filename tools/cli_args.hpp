@@ -102,10 +102,12 @@ inline std::vector<double> parse_times(std::string_view text) {
   return times;
 }
 
-/// "--name value" or "--name=value" pairs; "--help" is a flag. Rejects unknown and repeated
-/// options and a missing value.
+/// "--name value" or "--name=value" pairs for the `known` options, and the `flags` (options
+/// without a value, stored with the value ""); "--help" is always a flag. Rejects unknown and
+/// repeated options, a missing value and a value given to a flag.
 inline std::map<std::string, std::string> parse_options(int argc, const char* const* argv,
-                                                        const std::set<std::string>& known) {
+                                                        const std::set<std::string>& known,
+                                                        const std::set<std::string>& flags = {}) {
   std::map<std::string, std::string> opts;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
@@ -119,11 +121,16 @@ inline std::map<std::string, std::string> parse_options(int argc, const char* co
     if (eq != std::string::npos) {
       value = arg.substr(eq + 1);
       arg = arg.substr(0, eq);
+      if (flags.count(arg) != 0) throw usage_error("option " + arg + " takes no value");
+    } else if (flags.count(arg) != 0) {
+      // a flag: no value to read
     } else {
       if (i + 1 >= argc) throw usage_error("option " + arg + " needs a value");
       value = argv[++i];
     }
-    if (known.count(arg) == 0) throw usage_error("unknown option " + arg);
+    if (known.count(arg) == 0 && flags.count(arg) == 0) {
+      throw usage_error("unknown option " + arg);
+    }
     if (opts.count(arg) != 0) throw usage_error("option " + arg + " given twice");
     opts[arg] = value;
   }

@@ -4,9 +4,10 @@
 // arguments, the stream that "--keys -" reads, and the streams for stdout and stderr, and
 // returns the exit status: 0 with the table on `out` and one summary line on `err`, or 2 with
 // one line "rcubic-spline: ..." on `err` and nothing on `out` (the table is built in memory and
-// written only when complete). Exceptions other than rcubic::cli::usage_error and
-// rcubic::error propagate (main() still reports them with exit status 2; the fuzzer treats
-// them as failures).
+// written only when complete; a --knots-out file is written just before it, and removed if it
+// cannot be written completely). Without arguments: the synopsis on `err` and status 2. Exceptions
+// other than rcubic::cli::usage_error and rcubic::error propagate (main() still reports them with
+// exit status 2; the fuzzer treats them as failures).
 #include <array>
 #include <charconv>
 #include <cstddef>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <istream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -22,25 +24,36 @@
 #include <vector>
 
 #include <rcubic/error.hpp>
+#include <rcubic/planning/extrema.hpp>
+#include <rcubic/planning/knot_times.hpp>
+#include <rcubic/planning/retiming.hpp>
+#include <rcubic/planning/world_rates.hpp>
 #include <rcubic/spline.hpp>
 
 #include "cli_args.hpp"
+#include "keys_csv.hpp"
 
 namespace rcubic::spline_tool {
 
 /// Work bounds. The defaults are the tool's (and the library's) own; the fuzzer lowers them so
 /// that one input cannot take seconds. Exceeding one is reported like any other bad input.
 struct Limits {
-  std::size_t max_times = rcubic::cli::kMaxTimes;              ///< output times
-  int max_newton_iterations = SplineOptions{}.max_iterations;  ///< of the spline solve
+  std::size_t max_times = rcubic::cli::kMaxTimes;                      ///< output times
+  int max_newton_iterations = SplineOptions{}.max_iterations;          ///< of every spline solve
+  int max_retime_iterations = RetimeOptions{}.max_iterations;          ///< of --retime segments
+  int max_time_iterations = TimeOptimisationOptions{}.max_iterations;  ///< of --optimise-times
 };
 
 using rcubic::cli::usage_error;
 
-inline constexpr const char* kUsage =
+inline constexpr const char* kSynopsis =
     "usage: rcubic-spline --keys FILE --bc natural|clamped|natural-clamped|clamped-natural\n"
     "                     [--w0 a,b,c] [--w1 a,b,c] (--samples N | --times LIST) [--tol R]\n"
-    "       rcubic-spline --help | --version\n"
+    "                     [--normalize] [--optimise-times] [--max-rate W] [--max-accel A]\n"
+    "                     [--retime uniform|segments] [--frame body|world] [--knots-out FILE]\n"
+    "       rcubic-spline --help | --version\n";
+
+inline constexpr const char* kDetails =
     "\n"
     "Fits the C^2 Riemannian cubic spline in SO(3) through the keyframes (critical for\n"
     "J = int |V'|^2 dt, V the body angular velocity, x' = x hat(V)) and prints it as CSV with\n"
@@ -59,8 +72,53 @@ inline constexpr const char* kUsage =
     "  --samples N   N >= 2 uniform times over [t_0, t_n], both ends included\n"
     "  --times LIST  t1,t2,... strictly increasing, or start:step:stop; inside [t_0, t_n]\n"
     "  --tol R       Newton tolerance on the scaled residual (default 1e-10), > 0\n"
+    "  --normalize   accept quaternions whose norm is off 1 by more than 1e-6, as q / |q|\n"
+    "  --optimise-times  keep t_0 and t_n and move the interior knot times to minimise J\n"
+    "                (exact gradient, BFGS); not converging is an error\n"
+    "  --max-rate W  retime so that |V| <= W everywhere (W > 0, rad per time unit)\n"
+    "  --max-accel A retime so that |V'| <= A everywhere (A > 0, rad per time unit^2)\n"
+    "  --retime M    how to retime to the limits: uniform (one factor on every interval, one\n"
+    "                limit attained) or segments (default: a factor per interval, never\n"
+    "                longer than uniform); needs --max-rate or --max-accel. t_0 is kept; a\n"
+    "                clamped end velocity is divided by its interval's factor. Runs after\n"
+    "                --optimise-times. --samples and --times refer to the new times.\n"
+    "  --frame F     body (default): w, a, j are V, V', V''; world: omega = x V,\n"
+    "                omega' = x V', omega'' = x (V'' + V x V')\n"
+    "  --knots-out FILE  also write the keyframes used (times after optimisation and\n"
+    "                retiming) as t,qw,qx,qy,qz, 17 significant digits; --keys reads it back\n"
     "\n"
-    "Exit status: 0 on success, 2 on bad input or non-convergence (one line on stderr).\n";
+    "On success stderr gets one line: energy=<J> iterations=<k> residual=<r> duration=<t_n - t_0>\n"
+    "max_rate=<max |V|> max_accel=<max |V'|>, the maxima exact over [t_0, t_n] (not sampled).\n"
+    "Exit status: 0 on success, 2 on bad input or non-convergence (one line on stderr);\n"
+    "without arguments the usage goes to stderr with exit status 2.\n";
+
+/// What --help prints.
+inline const std::string kUsage = std::string(kSynopsis) + kDetails;
+
+/// The --bc values: the kind of end condition at t_0 and at t_n. A new value is a new row (and,
+/// for a new kind, a case in end_condition below).
+enum class EndKind { natural, clamped };
+struct BoundaryChoice {
+  const char* name;
+  EndKind start;
+  EndKind end;
+};
+inline constexpr BoundaryChoice kBoundaryChoices[] = {
+    {"natural", EndKind::natural, EndKind::natural},
+    {"clamped", EndKind::clamped, EndKind::clamped},
+    {"natural-clamped", EndKind::natural, EndKind::clamped},
+    {"clamped-natural", EndKind::clamped, EndKind::natural},
+};
+
+inline const BoundaryChoice& parse_boundary(const std::string& bc) {
+  std::string names;
+  for (const auto& c : kBoundaryChoices) {
+    if (bc == c.name) return c;
+    names += names.empty() ? "" : ", ";
+    names += c.name;
+  }
+  throw usage_error("--bc: expected one of " + names + ", got '" + bc + "'");
+}
 
 inline rcubic::Vec3<double> vec3(const std::string& text, const char* what) {
   const auto v = rcubic::cli::parse_list(text, what, 3);
@@ -72,60 +130,6 @@ inline const std::string& required(const std::map<std::string, std::string>& opt
   const auto it = opts.find(k);
   if (it == opts.end()) throw usage_error("missing required option " + k);
   return it->second;
-}
-
-inline std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-/// Reads "t,qw,qx,qy,qz" rows; blank lines are skipped, anything else malformed is an error
-/// naming the line.
-inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::string& name) {
-  std::string line;
-  std::size_t line_no = 0;
-  bool header = false;
-  std::vector<double> times;
-  std::vector<std::array<double, 4>> quats;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string row = trim(line);
-    if (row.empty()) continue;
-    if (!header) {
-      std::string compact;
-      for (char c : row) {
-        if (c != ' ' && c != '\t') compact += c;
-      }
-      if (compact != "t,qw,qx,qy,qz") {
-        throw usage_error(name + ": line " + std::to_string(line_no) +
-                          ": expected the header t,qw,qx,qy,qz, got '" + row + "'");
-      }
-      header = true;
-      continue;
-    }
-    std::vector<double> v;
-    std::size_t start = 0;
-    const std::string where = name + " line " + std::to_string(line_no);
-    while (true) {
-      const std::size_t comma = row.find(',', start);
-      v.push_back(rcubic::cli::parse_number(
-          trim(row.substr(start, comma == std::string::npos ? std::string::npos : comma - start)),
-          where));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    if (v.size() != 5) {
-      throw usage_error(where + ": expected 5 fields t,qw,qx,qy,qz, got " +
-                        std::to_string(v.size()));
-    }
-    times.push_back(v[0]);
-    quats.push_back({v[1], v[2], v[3], v[4]});
-  }
-  if (in.bad()) throw usage_error(name + ": read error");
-  if (!header) throw usage_error(name + ": empty (expected the header t,qw,qx,qy,qz)");
-  return rcubic::keyframes_from_quaternions(times, quats);
 }
 
 /// --samples: an integer >= 2 in decimal digits.
@@ -140,11 +144,13 @@ inline std::size_t parse_samples(const std::string& text, std::size_t max_times)
   return static_cast<std::size_t>(n);
 }
 
-inline void put(std::string& out, double v, bool first = false) {
-  char buf[32];
-  if (!first) out += ',';
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  out += buf;
+/// A limit: finite and > 0.
+inline double parse_limit(const std::string& text, const char* what) {
+  const double v = rcubic::cli::parse_number(text, what);
+  if (!(v > 0)) {
+    throw usage_error(std::string(what) + ": must be > 0, got '" + text + "'");
+  }
+  return v;
 }
 
 /// Writes all of `text`; a failed write is reported as the tool always has.
@@ -154,116 +160,229 @@ inline void write_all(std::ostream& out, std::string_view text) {
   if (!out) throw usage_error("cannot write to stdout");
 }
 
-/// The tool without its error handling: returns 0 with the table in `out` and the summary line
-/// in `err`, or throws (usage_error, rcubic::error, or anything else that escapes).
-inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std::ostream& out,
-                        std::ostream& err, const Limits& limits) {
-  const auto opts = rcubic::cli::parse_options(
-      argc, argv, {"--keys", "--bc", "--w0", "--w1", "--samples", "--times", "--tol"});
-  if (opts.count("--help") != 0) {
-    out << kUsage;  // as before: a failed write of the usage is not an error
-    return 0;
+/// Writes `text` to the file `path`; if it cannot be written completely, the file is removed
+/// (no partial --knots-out) and the error is a usage_error naming it.
+inline void write_file(const std::string& path, std::string_view text) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) throw usage_error("--knots-out: cannot open '" + path + "' for writing");
+  file.write(text.data(), static_cast<std::streamsize>(text.size()));
+  file.close();
+  if (!file) {
+    std::remove(path.c_str());
+    throw usage_error("--knots-out: cannot write '" + path + "'");
   }
+}
+
+/// Everything the command line asks for, validated before any file is read or solve is run.
+struct Request {
+  std::string keys;
+  const BoundaryChoice* bc = nullptr;
+  rcubic::SplineEnds ends;
+  rcubic::SplineOptions options;
+  std::optional<std::size_t> samples;
+  std::vector<double> times;  ///< --times (when no --samples)
+  bool normalize = false;
+  bool optimise_times = false;
+  std::optional<rcubic::Limits> limits;
+  bool retime_uniform = false;
+  bool world_frame = false;
+  std::optional<std::string> knots_out;
+};
+
+inline Request parse_request(const std::map<std::string, std::string>& opts, const Limits& limits) {
+  Request r;
   const std::string& bc = required(opts, "--bc");
-  bool clamped0 = false, clamped1 = false;
-  if (bc == "natural") {
-  } else if (bc == "clamped") {
-    clamped0 = clamped1 = true;
-  } else if (bc == "natural-clamped") {
-    clamped1 = true;
-  } else if (bc == "clamped-natural") {
-    clamped0 = true;
-  } else {
-    throw usage_error("--bc: expected natural, clamped, natural-clamped or clamped-natural, got '" +
-                      bc + "'");
-  }
-  auto end_condition = [&](bool clamped, const char* option, const char* which) {
-    if (!clamped) {
-      if (opts.count(option) != 0) {
-        throw usage_error(std::string(option) + " is only valid with a clamped " + which +
-                          " (--bc " + bc + ")");
-      }
-      return rcubic::EndCondition::natural();
+  r.bc = &parse_boundary(bc);
+  auto end_condition = [&](EndKind kind, const char* option, const char* which) {
+    const bool clamped = kind == EndKind::clamped;
+    if (!clamped && opts.count(option) != 0) {
+      throw usage_error(std::string(option) + " is only valid with a clamped " + which + " (--bc " +
+                        bc + ")");
     }
-    if (opts.count(option) == 0) {
-      throw usage_error(std::string("--bc ") + bc + " needs " + option + " (V at the " + which +
-                        ")");
+    switch (kind) {
+      case EndKind::natural:
+        return rcubic::EndCondition::natural();
+      case EndKind::clamped:
+        if (opts.count(option) == 0) {
+          throw usage_error(std::string("--bc ") + bc + " needs " + option + " (V at the " + which +
+                            ")");
+        }
+        return rcubic::EndCondition::clamped(vec3(opts.at(option), option));
     }
-    return rcubic::EndCondition::clamped(vec3(opts.at(option), option));
+    throw usage_error("--bc: unhandled end condition");  // unreachable: every kind is a case
   };
-  const rcubic::EndCondition start = end_condition(clamped0, "--w0", "start");
-  const rcubic::EndCondition end = end_condition(clamped1, "--w1", "end");
+  r.ends.start = end_condition(r.bc->start, "--w0", "start");
+  r.ends.end = end_condition(r.bc->end, "--w1", "end");
   if ((opts.count("--samples") != 0) == (opts.count("--times") != 0)) {
     throw usage_error("give exactly one of --samples N and --times LIST");
   }
-  rcubic::SplineOptions options;
-  options.max_iterations = limits.max_newton_iterations;
-  if (opts.count("--tol") != 0) {
-    options.tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
-    if (!(options.tolerance > 0)) throw usage_error("--tol must be > 0");
-  }
-
-  const std::string& file = required(opts, "--keys");
-  std::vector<rcubic::Keyframe> keys;
-  if (file == "-") {
-    keys = read_keys(in, "stdin");
-  } else {
-    std::ifstream file_in(file);
-    if (!file_in) throw usage_error("--keys: cannot open '" + file + "'");
-    keys = read_keys(file_in, file);
-  }
-  // Sizes and times are checked by CubicSpline; --samples needs t_0 and t_n first.
-  if (keys.size() < 2) {
-    throw usage_error("--keys: need at least 2 keyframes, got " + std::to_string(keys.size()));
-  }
-  std::vector<double> times;
-  const double ta = keys.front().t, tb = keys.back().t;
   if (opts.count("--samples") != 0) {
-    const std::size_t n = parse_samples(opts.at("--samples"), limits.max_times);
-    times.reserve(n);
-    for (std::size_t i = 0; i + 1 < n; ++i)
-      times.push_back(ta + (tb - ta) * (static_cast<double>(i) / static_cast<double>(n - 1)));
-    times.push_back(tb);  // exactly t_n, whatever the rounding above
+    r.samples = parse_samples(opts.at("--samples"), limits.max_times);
   } else {
-    times = rcubic::cli::parse_times(opts.at("--times"));
-    if (times.size() > limits.max_times) {
+    r.times = rcubic::cli::parse_times(opts.at("--times"));
+    if (r.times.size() > limits.max_times) {
       throw usage_error("--times: more than " + std::to_string(limits.max_times) + " output times");
     }
   }
-
-  if (times.front() < ta || times.back() > tb) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "--times: outside the keyframe range [" << ta << ", " << tb << "]";
-    throw usage_error(os.str());
+  r.options.max_iterations = limits.max_newton_iterations;
+  if (opts.count("--tol") != 0) {
+    r.options.tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
+    if (!(r.options.tolerance > 0)) throw usage_error("--tol must be > 0");
   }
-  const rcubic::CubicSpline spline(keys, start, end, options);
+  r.normalize = opts.count("--normalize") != 0;
+  r.optimise_times = opts.count("--optimise-times") != 0;
+  rcubic::Limits l;
+  if (opts.count("--max-rate") != 0) l.max_rate = parse_limit(opts.at("--max-rate"), "--max-rate");
+  if (opts.count("--max-accel") != 0) {
+    l.max_acceleration = parse_limit(opts.at("--max-accel"), "--max-accel");
+  }
+  if (l.max_rate || l.max_acceleration) r.limits = l;
+  if (opts.count("--retime") != 0) {
+    const std::string& m = opts.at("--retime");
+    if (m != "uniform" && m != "segments") {
+      throw usage_error("--retime: expected uniform or segments, got '" + m + "'");
+    }
+    if (!r.limits) throw usage_error("--retime " + m + " needs --max-rate W or --max-accel A");
+    r.retime_uniform = m == "uniform";
+  }
+  if (opts.count("--frame") != 0) {
+    const std::string& f = opts.at("--frame");
+    if (f != "body" && f != "world") {
+      throw usage_error("--frame: expected body or world, got '" + f + "'");
+    }
+    r.world_frame = f == "world";
+  }
+  if (opts.count("--knots-out") != 0) {
+    r.knots_out = opts.at("--knots-out");
+    if (r.knots_out->empty()) throw usage_error("--knots-out: empty file name");
+  }
+  r.keys = required(opts, "--keys");
+  return r;
+}
 
+/// The spline the request asks for: fitted, then with optimised knot times, then retimed.
+inline rcubic::CubicSpline<> fit(const Request& r, const std::vector<rcubic::Keyframe>& keys,
+                                 const Limits& limits) {
+  rcubic::CubicSpline<> spline(keys, r.ends.start, r.ends.end, r.options);
+  if (r.optimise_times) {
+    rcubic::TimeOptimisationOptions o;
+    o.max_iterations = limits.max_time_iterations;
+    o.spline.max_iterations = limits.max_newton_iterations;
+    if (r.options.tolerance < o.spline.tolerance) o.spline.tolerance = r.options.tolerance;
+    auto result = rcubic::optimise_times(spline, r.ends, o);
+    if (!result.converged) {
+      throw usage_error("--optimise-times: did not converge in " +
+                        std::to_string(result.iterations) + " iterations (" +
+                        rcubic::detail::describe("relative gradient", result.relative_gradient) +
+                        " above " + rcubic::detail::describe("tolerance", o.gradient_tolerance) +
+                        ")");
+    }
+    spline = std::move(result.spline);
+  }
+  if (r.limits) {
+    // The retimed spline's end velocities are the clamped ones divided by the end intervals'
+    // factors (planning/retiming.hpp); `r.ends` stays the one the fitted spline was built with.
+    if (r.retime_uniform) {
+      spline = rcubic::retimed_uniform(spline, *r.limits, r.ends, r.options);
+    } else {
+      rcubic::RetimeOptions o;
+      o.max_iterations = limits.max_retime_iterations;
+      o.spline = r.options;
+      spline = rcubic::retimed(spline, *r.limits, r.ends, o).spline;
+    }
+  }
+  return spline;
+}
+
+/// The CSV table at `times` (inside the spline's range).
+inline std::string format_table(const rcubic::CubicSpline<>& spline,
+                                const std::vector<double>& times, bool world_frame) {
   std::string table = "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3\n";
   table.reserve(table.size() + times.size() * 14 * 25);
   std::array<double, 4> prev{1, 0, 0, 0};
   for (double t : times) {
     const rcubic::SplineSample s = spline.evaluate(t);
     std::array<double, 4> q = s.x.quaternion();  // w >= 0
-    const double d = q[0] * prev[0] + q[1] * prev[1] + q[2] * prev[2] + q[3] * prev[3];
-    if (d < 0) {
-      for (double& c : q)
-        c = -c;
-    }
+    continue_sign(q, prev);
     prev = q;
     put(table, t, true);
     for (double c : q)
       put(table, c);
-    for (const auto* v : {&s.V, &s.dV, &s.ddV}) {
+    std::array<rcubic::Vec3<double>, 3> rates{s.V, s.dV, s.ddV};
+    if (world_frame) {
+      const auto w = rcubic::world_rates(s);
+      rates = {w.omega, w.domega, w.ddomega};
+    }
+    for (const auto& v : rates) {
       for (std::size_t i = 0; i < 3; ++i)
-        put(table, (*v)[i]);
+        put(table, v[i]);
     }
     table += '\n';
   }
+  return table;
+}
+
+/// The tool without its error handling: returns 0 with the table in `out` and the summary line
+/// in `err`, or throws (usage_error, rcubic::error, or anything else that escapes).
+inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std::ostream& out,
+                        std::ostream& err, const Limits& limits) {
+  if (argc <= 1) {
+    err << kSynopsis << std::flush;
+    return 2;
+  }
+  const auto opts = rcubic::cli::parse_options(
+      argc, argv,
+      {"--keys", "--bc", "--w0", "--w1", "--samples", "--times", "--tol", "--max-rate",
+       "--max-accel", "--retime", "--frame", "--knots-out"},
+      {"--normalize", "--optimise-times"});
+  if (opts.count("--help") != 0) {
+    out << kUsage;  // as before: a failed write of the usage is not an error
+    return 0;
+  }
+  const Request r = parse_request(opts, limits);
+
+  std::vector<rcubic::Keyframe> keys;
+  if (r.keys == "-") {
+    keys = read_keys(in, "stdin", r.normalize);
+  } else {
+    std::ifstream file_in(r.keys);
+    if (!file_in) throw usage_error("--keys: cannot open '" + r.keys + "'");
+    keys = read_keys(file_in, r.keys, r.normalize);
+  }
+  // Sizes and times are checked by CubicSpline; --samples needs t_0 and t_n first.
+  if (keys.size() < 2) {
+    throw usage_error("--keys: need at least 2 keyframes, got " + std::to_string(keys.size()));
+  }
+  const rcubic::CubicSpline<> spline = fit(r, keys, limits);
+
+  // The output times, on the final spline's time axis.
+  const double ta = spline.times().front(), tb = spline.times().back();
+  std::vector<double> times = r.times;
+  if (r.samples) {
+    const std::size_t n = *r.samples;
+    times.reserve(n);
+    for (std::size_t i = 0; i + 1 < n; ++i)
+      times.push_back(ta + (tb - ta) * (static_cast<double>(i) / static_cast<double>(n - 1)));
+    times.push_back(tb);  // exactly t_n, whatever the rounding above
+  }
+  if (times.front() < ta || times.back() > tb) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "--times: outside the " << (r.limits || r.optimise_times ? "retimed " : "")
+       << "keyframe range [" << ta << ", " << tb << "]";
+    throw usage_error(os.str());
+  }
+
+  const std::string table = format_table(spline, times, r.world_frame);
+  const double rate = rcubic::max_rate(spline).value;
+  const double accel = rcubic::max_acceleration(spline).value;
+  if (r.knots_out) write_file(*r.knots_out, format_keys(spline));
   write_all(out, table);
-  char summary[128];
-  std::snprintf(summary, sizeof summary, "energy=%.17g iterations=%d residual=%.3g\n",
-                spline.energy(), spline.iterations(), spline.residual());
+  char summary[256];
+  std::snprintf(summary, sizeof summary,
+                "energy=%.17g iterations=%d residual=%.3g duration=%.17g max_rate=%.17g "
+                "max_accel=%.17g\n",
+                spline.energy(), spline.iterations(), spline.residual(), tb - ta, rate, accel);
   err << summary << std::flush;
   return 0;
 }

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # The command-line contract of rcubic-spline (see tools/rcubic_spline.cpp and the README):
 #  - success: CSV on stdout (header with at least t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3), exit 0 and
-#    exactly one stderr line "energy=<J> iterations=<k> residual=<r>";
+#    exactly one stderr line "energy=<J> iterations=<k> residual=<r> duration=<T>
+#    max_rate=<W> max_accel=<A>";
 #  - bad input or failure: exit 2, exactly one stderr line starting "rcubic-spline:", nothing
-#    on stdout.
+#    on stdout;
+#  - no arguments: the usage on stderr, exit 2, nothing on stdout.
+# The planning options (--max-rate, --optimise-times, --frame, ...) are tested by
+# test_rcubic_spline_planning.sh.
 # Expected values are independent of the library: keyframes, clamped velocities, natural
 # ends (V' = 0), and a uniform rotation, whose spline is the geodesic itself.
 # usage: test_rcubic_spline.sh <rcubic-spline>
@@ -25,7 +29,8 @@ EOF
 # The same rotations with q -> -q on rows 2 and 4, and spaces and CRLF line ends.
 printf 't, qw, qx, qy, qz\r\n0,1,0,0,0\r\n1,-0.8775825618903728,-0.479425538604203,0,0\r\n2,0.5,0.5,0.5,0.5\r\n3, 0, 0, -1, 0\r\n4.5,-0.5,0.5,0.5,-0.5\r\n\r\n' >"$tmp/flipped.csv"
 
-success_line='^energy=[0-9.e+-]+ iterations=[0-9]+ residual=[0-9.e+-]+$'
+num='[0-9.e+-]+'
+success_line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num\$"
 run_ok() {  # label, arguments...: runs, checks exit 0, header and the stderr line
   local label=$1
   shift
@@ -137,7 +142,14 @@ keys_with() {  # writes $tmp/bad.csv from the given rows after the header
   { echo "t,qw,qx,qy,qz"; printf '%s\n' "$@"; } >"$tmp/bad.csv"
 }
 
-expect_error "no arguments"
+# No arguments: the usage on stderr, exit status 2, nothing on stdout.
+"$tool" >"$tmp/out" 2>"$tmp/err" </dev/null
+rc=$?
+[ "$rc" -eq 2 ] || fail "no arguments: exit status $rc, expected 2"
+[ -s "$tmp/out" ] && fail "no arguments: wrote to stdout"
+head -n 1 "$tmp/err" | grep -q '^usage: rcubic-spline --keys FILE' ||
+  fail "no arguments: stderr is not the usage: $(head -n 1 "$tmp/err")"
+grep -q -- '--knots-out FILE' "$tmp/err" || fail "no arguments: the usage lacks --knots-out"
 expect_error "missing --keys" --bc natural --samples 3
 expect_error "missing --bc" "${k[@]}" --samples 3
 expect_error "unknown --bc" "${k[@]}" --bc free --samples 3
@@ -179,8 +191,11 @@ keys_with "0,1,0,0,0" "2,1,0,0,0" "1,0,1,0,0"
 expect_error "decreasing time" --keys "$tmp/bad.csv" --bc natural --samples 3
 keys_with "0,1,0,0,0" "1,1.00001,0,0,0"
 expect_error "non-unit quaternion (1e-5)" --keys "$tmp/bad.csv" --bc natural --samples 3
+grep -q -- 'line 3: .*pass --normalize' "$tmp/err" ||
+  fail "non-unit quaternion: the message names no line or does not suggest --normalize: $(cat "$tmp/err")"
 keys_with "0,1,0,0,0" "1,0,0,0,0"
 expect_error "zero quaternion" --keys "$tmp/bad.csv" --bc natural --samples 3
+expect_error "zero quaternion with --normalize" --keys "$tmp/bad.csv" --bc natural --samples 3 --normalize
 keys_with "0,1,0,0,0" "1,1,0,0"
 expect_error "4 fields" --keys "$tmp/bad.csv" --bc natural --samples 3
 keys_with "0,1,0,0,0" "1,1,0,0,0,0"

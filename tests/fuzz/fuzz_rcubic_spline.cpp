@@ -9,17 +9,21 @@
 //  - run() returns 0 or 2, never throws (the tool must turn every error into exit status 2),
 //    no crash, no sanitizer report;
 //  - status 2: nothing on stdout, exactly one stderr line starting "rcubic-spline:";
+//  - no arguments: status 2, the synopsis on stderr, nothing on stdout;
 //  - status 0: the usage (--help) and an empty stderr, or the CSV header followed by at least
 //    one row of 14 finite numbers with a unit quaternion (to 1e-6) on stdout and exactly one
-//    stderr line "energy=<J> iterations=<k> residual=<r>", J and r finite.
+//    stderr line "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W>
+//    max_accel=<A>", all finite, T, W and A >= 0.
 // The work per input is bounded so that libFuzzer's timeout cannot fire: inputs with more
 // than 16 lines in the CSV body (an upper bound on the keyframes) or whose --keys is not "-"
 // (a file: the fuzzer must not read the filesystem, e.g. /dev/zero) are skipped before the
-// call, and Limits caps the output times at 256 and the spline's Newton iterations at 8 (a
-// larger --samples or --times, or a solve that needs more iterations, is a rejection, exit
-// status 2, like every other bad input). Without the iteration cap, 5 keyframes with one long
-// interval took 5 s under ASan (50 iterations, each with up to 40 line-search trials); valid
-// keyframes converge in 2 to 5.
+// call; every --knots-out FILE is replaced by /dev/null (the fuzzer must not write files, but
+// the formatting and writing still run); and Limits caps the output times at 256, the Newton
+// iterations of every spline solve at 8, the iterations of --retime segments and of
+// --optimise-times at 8 (a larger --samples or --times, or a solve or optimisation that needs
+// more iterations, is a rejection, exit status 2, like every other bad input). Without the
+// iteration cap, 5 keyframes with one long interval took 5 s under ASan (50 iterations, each with
+// up to 40 line-search trials); valid keyframes converge in 2 to 5.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +45,7 @@ constexpr const char* kHeader = "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3";
 constexpr std::size_t kMaxBodyLines = 16;
 constexpr std::size_t kMaxTimes = 256;
 constexpr int kMaxNewtonIterations = 8;
+constexpr int kMaxPlanningIterations = 8;
 
 /// Parses a double at p (as printed with %.17g or %.3g), requiring it to be finite.
 double finite_number(const char*& p, const char* what) {
@@ -79,7 +84,16 @@ void check_table(const std::string& out) {
   require(rows >= 1, "table has no rows");
 }
 
-/// "energy=<J> iterations=<k> residual=<r>\n" and nothing else.
+/// " <name>=<finite number>" at p, advancing p past it.
+double field(const char*& p, const std::string& name, const char* what) {
+  const std::string key = " " + name + "=";
+  require(std::string(p).rfind(key, 0) == 0, what);
+  p += key.size();
+  return finite_number(p, what);
+}
+
+/// "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W> max_accel=<A>\n" and
+/// nothing else.
 void check_summary(const std::string& err) {
   require(!err.empty() && err.back() == '\n' && err.find('\n') == err.size() - 1,
           "success: stderr is not exactly one line");
@@ -94,10 +108,12 @@ void check_summary(const std::string& err) {
   const long k = std::strtol(p, &stop, 10);
   require(stop != p && k >= 0, "success: iterations is not a count", static_cast<double>(k));
   p = stop;
-  const std::string residual = " residual=";
-  require(std::string(p).rfind(residual, 0) == 0, "success: no residual=");
-  p += residual.size();
-  finite_number(p, "success: residual is not a finite number");
+  field(p, "residual", "success: no finite residual=");
+  const double T = field(p, "duration", "success: no finite duration=");
+  require(T > 0, "success: duration is not > 0", T);
+  const double W = field(p, "max_rate", "success: no finite max_rate=");
+  const double A = field(p, "max_accel", "success: no finite max_accel=");
+  require(W >= 0 && A >= 0, "success: a negative maximum", W < 0 ? W : A);
   require(*p == '\n', "success: trailing characters on the stderr line");
 }
 
@@ -132,6 +148,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!arg_bytes.empty()) args.push_back(current);
   if (args.size() > 64) return 0;  // not interesting, and keeps one input cheap
   if (keys_from_file(args)) return 0;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--knots-out" && i + 1 < args.size()) args[i + 1] = "/dev/null";
+    if (args[i].rfind("--knots-out=", 0) == 0) args[i] = "--knots-out=/dev/null";
+  }
   std::size_t lines = 0;
   for (char c : body)
     lines += c == '\n' ? 1 : 0;
@@ -144,6 +164,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   rcubic::spline_tool::Limits limits;
   limits.max_times = kMaxTimes;
   limits.max_newton_iterations = kMaxNewtonIterations;
+  limits.max_retime_iterations = kMaxPlanningIterations;
+  limits.max_time_iterations = kMaxPlanningIterations;
   std::istringstream in(body);
   std::ostringstream out, err;
   int status = -1;
@@ -158,6 +180,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::abort();
   }
   const std::string o = out.str(), e = err.str();
+  if (args.size() == 1) {
+    require(status == 2, "no arguments: exit status is not 2", status);
+    require(o.empty(), "no arguments: stdout is not empty");
+    require(e == rcubic::spline_tool::kSynopsis, "no arguments: stderr is not the synopsis");
+    return 0;
+  }
   if (status == 2) {
     require(o.empty(), "rejection: stdout is not empty");
     require(e.rfind("rcubic-spline:", 0) == 0, "rejection: stderr does not start rcubic-spline:");

@@ -115,6 +115,7 @@ for name, args in cli.items():
 # --- fuzz_rcubic_spline: the arguments, NUL-separated, then "\0\0", then the --keys CSV -------
 KEYS = ('t,qw,qx,qy,qz\n0,1,0,0,0\n1,0.8775825618903728,0.479425538604203,0,0\n'
         '2,0.5,0.5,0.5,0.5\n3,0,0,1,0\n4.5,-0.5,0.5,0.5,-0.5\n')
+KEYS3 = 't,qw,qx,qy,qz\n0,1,0,0,0\n1,0.8775825618903728,0.479425538604203,0,0\n2,0.5,0.5,0.5,0.5\n'
 # the same rotations with q -> -q on rows 2 and 4, spaces and CRLF line ends
 FLIPPED = ('t, qw, qx, qy, qz\r\n0,1,0,0,0\r\n1,-0.8775825618903728,-0.479425538604203,0,0\r\n'
            '2,0.5,0.5,0.5,0.5\r\n3, 0, 0, -1, 0\r\n4.5,-0.5,0.5,0.5,-0.5\r\n\r\n')
@@ -153,6 +154,27 @@ spline = {
     'too-many-samples': (NAT + ['--samples', '100000'], KEYS),
     'bad-tol': (NAT + ['--samples', '3', '--tol', '-1'], KEYS),
     'unknown-option': (NAT + ['--samples', '3', '--order', '2'], KEYS),
+    # no arguments: the synopsis on stderr, exit status 2
+    'no-arguments': ([], ''),
+    # the planning options (retiming, knot times, --knots-out, --frame, --normalize)
+    'max-rate-segments': (NAT + ['--samples', '9', '--max-rate', '0.8'], KEYS),
+    'max-accel-uniform': (NAT + ['--samples', '9', '--max-accel=0.5', '--retime', 'uniform'],
+                          KEYS),
+    'both-limits-clamped': (['--keys', '-', '--bc', 'clamped', '--w0', '0.4,-0.2,0.1', '--w1',
+                             '0,0,0.3', '--times', '0,1', '--max-rate', '0.8', '--max-accel',
+                             '0.5'], KEYS),
+    # 3 keys converge within the fuzzer's 8 iterations; the 5 of KEYS do not (a rejection)
+    'optimise-times': (NAT + ['--samples', '5', '--optimise-times'], KEYS3),
+    'optimise-and-retime': (NAT + ['--samples', '5', '--optimise-times', '--max-rate', '1',
+                                   '--retime', 'uniform', '--knots-out', 'knots.csv'], KEYS3),
+    'optimise-not-converged': (NAT + ['--samples', '5', '--optimise-times'], KEYS),
+    'frame-world': (NAT + ['--samples', '7', '--frame', 'world'], KEYS),
+    'normalize': (NAT + ['--samples', '3', '--normalize'],
+                  't,qw,qx,qy,qz\n0,2,0,0,0\n1,0,0.25,0,0\n2,1e-300,0,1e-300,0\n'),
+    'retime-without-limit': (NAT + ['--samples', '3', '--retime', 'segments'], KEYS),
+    'bad-max-rate': (NAT + ['--samples', '3', '--max-rate', '0'], KEYS),
+    'accel-limit-at-rest': (NAT + ['--samples', '3', '--max-accel', '1'],
+                            't,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n'),
 }
 for name, (args, body) in spline.items():
     write('fuzz_rcubic_spline', name, '\0'.join(args).encode() + b'\0\0' + body.encode())

@@ -1,0 +1,147 @@
+#pragma once
+// The keyframe CSV of rcubic-spline, "t,qw,qx,qy,qz" with scalar-first quaternions: read by
+// --keys and written by --knots-out (so that a written file read back is the same keyframes).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <istream>
+#include <string>
+#include <vector>
+
+#include <rcubic/error.hpp>
+#include <rcubic/spline.hpp>
+
+#include "cli_args.hpp"
+
+namespace rcubic::spline_tool {
+
+using rcubic::cli::usage_error;
+
+inline constexpr const char* kKeysHeader = "t,qw,qx,qy,qz";
+/// How far |q| may be from 1 without --normalize (the library's keyframe tolerance; the
+/// message below says 1e-6).
+inline constexpr double kUnitTolerance = 1e-6;
+
+inline std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+/// q off unit by more than kUnitTolerance: q / |q| with `normalize` (computed as
+/// (q / max|q_i|) / |q / max|q_i||, so that tiny and huge q do not under- or overflow), and
+/// otherwise an error that suggests --normalize. Other q are left to the library (which
+/// checks them and rejects non-finite ones).
+inline std::array<double, 4> unit_quaternion(std::array<double, 4> q, bool normalize,
+                                             const std::string& where) {
+  double n = 0;
+  for (double c : q)
+    n += c * c;
+  n = std::sqrt(n);
+  if (!std::isfinite(n) || std::abs(n - 1) <= kUnitTolerance) return q;
+  double m = 0;
+  for (double c : q)
+    m = std::max(m, std::abs(c));
+  if (!(m > 0)) throw usage_error(where + ": the zero quaternion is not a rotation");
+  if (!normalize) {
+    throw usage_error(where + ": " + rcubic::detail::describe("|q|", n) +
+                      " is not 1 within 1e-6 (pass --normalize to normalise it)");
+  }
+  for (double& c : q)
+    c /= m;
+  n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& c : q)
+    c /= n;
+  return q;
+}
+
+/// Reads "t,qw,qx,qy,qz" rows; blank lines are skipped, anything else malformed is an error
+/// naming the line. With `normalize`, quaternions off unit by more than 1e-6 are normalised.
+inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::string& name,
+                                               bool normalize) {
+  std::string line;
+  std::size_t line_no = 0;
+  bool header = false;
+  std::vector<double> times;
+  std::vector<std::array<double, 4>> quats;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string row = trim(line);
+    if (row.empty()) continue;
+    if (!header) {
+      std::string compact;
+      for (char c : row) {
+        if (c != ' ' && c != '\t') compact += c;
+      }
+      if (compact != kKeysHeader) {
+        throw usage_error(name + ": line " + std::to_string(line_no) + ": expected the header " +
+                          kKeysHeader + ", got '" + row + "'");
+      }
+      header = true;
+      continue;
+    }
+    std::vector<double> v;
+    std::size_t start = 0;
+    const std::string where = name + " line " + std::to_string(line_no);
+    while (true) {
+      const std::size_t comma = row.find(',', start);
+      v.push_back(rcubic::cli::parse_number(
+          trim(row.substr(start, comma == std::string::npos ? std::string::npos : comma - start)),
+          where));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (v.size() != 5) {
+      throw usage_error(where + ": expected 5 fields t,qw,qx,qy,qz, got " +
+                        std::to_string(v.size()));
+    }
+    times.push_back(v[0]);
+    quats.push_back(unit_quaternion({v[1], v[2], v[3], v[4]}, normalize, where));
+  }
+  if (in.bad()) throw usage_error(name + ": read error");
+  if (!header) throw usage_error(name + ": empty (expected the header t,qw,qx,qy,qz)");
+  return rcubic::keyframes_from_quaternions(times, quats);
+}
+
+/// Makes q the sign of the previous quaternion (q and -q are the same rotation), so that a
+/// printed stream is continuous; the first one (prev = 1) gets qw >= 0.
+inline void continue_sign(std::array<double, 4>& q, const std::array<double, 4>& prev) {
+  const double d = q[0] * prev[0] + q[1] * prev[1] + q[2] * prev[2] + q[3] * prev[3];
+  if (d < 0) {
+    for (double& c : q)
+      c = -c;
+  }
+}
+
+/// Appends v with 17 significant digits (enough to read back the same double), after a comma
+/// unless `first`.
+inline void put(std::string& out, double v, bool first = false) {
+  char buf[32];
+  if (!first) out += ',';
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  out += buf;
+}
+
+/// The spline's knots as the --keys CSV: its times and keyframe rotations, the quaternion
+/// signs continuous from row to row.
+template <class Spline>
+std::string format_keys(const Spline& spline) {
+  std::string text = std::string(kKeysHeader) + "\n";
+  const auto t = spline.times();
+  std::array<double, 4> prev{1, 0, 0, 0};
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    std::array<double, 4> q = spline.keyframe(i).quaternion();
+    continue_sign(q, prev);
+    prev = q;
+    put(text, t[i], true);
+    for (double c : q)
+      put(text, c);
+    text += '\n';
+  }
+  return text;
+}
+
+}  // namespace rcubic::spline_tool
