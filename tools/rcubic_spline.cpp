@@ -2,12 +2,16 @@
 //
 //   rcubic-spline --keys FILE --bc natural|clamped|natural-clamped|clamped-natural
 //                 [--w0 a,b,c] [--w1 a,b,c] (--samples N | --times LIST) [--tol R]
+//                 [--normalize] [--optimise-times] [--max-rate W] [--max-accel A]
+//                 [--retime uniform|segments] [--frame body|world] [--knots-out FILE]
 //   rcubic-spline --version   prints "rcubic-spline <version>" (rcubic::version), exit status 0
 //
 // On success: the table on stdout and exactly one line "energy=<J> iterations=<k>
-// residual=<r>" on stderr. On any bad input or failure: exit status 2, one line on stderr
-// starting "rcubic-spline:", nothing on stdout (the table is built in memory and printed only
-// when complete). The logic is in rcubic_spline_main.hpp (shared with the fuzzer).
+// residual=<r> duration=<T> max_rate=<max |V|> max_accel=<max |V'|>" on stderr. On any bad
+// input or failure: exit status 2, one line on stderr starting "rcubic-spline:", nothing on
+// stdout (the table is built in memory and printed only when complete) and no --knots-out
+// file; without arguments, the usage on stderr and exit status 2. The logic is in
+// rcubic_spline_main.hpp (shared with the fuzzer), the keyframe CSV in keys_csv.hpp.
 #include <cstdio>
 #include <cstring>
 #include <exception>

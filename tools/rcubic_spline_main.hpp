@@ -368,8 +368,8 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
   if (times.front() < ta || times.back() > tb) {
     std::ostringstream os;
     os.precision(17);
-    os << "--times: outside the " << (r.limits || r.optimise_times ? "retimed " : "")
-       << "keyframe range [" << ta << ", " << tb << "]";
+    os << "--times: outside the " << (r.limits ? "retimed " : "") << "keyframe range [" << ta
+       << ", " << tb << "]";
     throw usage_error(os.str());
   }
 

@@ -146,9 +146,7 @@ Tu=$(field "$tmp/u_rate" duration)
 end=$(awk -v t="$Tu" 'BEGIN { printf "%.17g", 2 + t }')
 run_ok "times on the new axis" "$tmp/t_new" "${k[@]}" --bc natural --max-rate $W --retime uniform \
   --times "2,6.5,$end"
-after=$(awk -v t="$Tu" 'BEGIN { printf "%.17g", 2 + t * 1.001 }')
-"$tool" "${k[@]}" --bc natural --max-rate $W --retime uniform --times "2,$after" >"$tmp/out" 2>"$tmp/err"
-[ $? -eq 2 ] && [ ! -s "$tmp/out" ] || fail "a time after the retimed t_n was accepted"
+after=$(awk -v t="$Tu" 'BEGIN { printf "%.17g", 2 + t * 1.001 }')  # rejected below
 
 # --- --knots-out: the keyframes used, fed back --------------------------------------------------
 for spec in "segments --max-rate $W --max-accel $A" "optimised --optimise-times" \
@@ -272,6 +270,9 @@ expect_error "--knots-out unwritable" "${k[@]}" --bc natural --samples 3 --knots
 expect_error "--knots-out a directory" "${k[@]}" --bc natural --samples 3 --knots-out "$tmp"
 expect_error "--knots-out and bad --times" "${k[@]}" --bc natural --times 3,2.5 --max-rate 1 \
   --knots-out "$tmp/k_out.csv"
+expect_error "a time after the retimed t_n" "${k[@]}" --bc natural --max-rate $W --retime uniform \
+  --times "2,$after" --knots-out "$tmp/k_out.csv"
+grep -q 'retimed keyframe range' "$tmp/err" || fail "a time after the retimed t_n: message $(cat "$tmp/err")"
 expect_error "--knots-out and times outside" "${k[@]}" --bc natural --times 2,7 --knots-out "$tmp/k_out.csv"
 awk -F, 'BEGIN { print "t,qw,qx,qy,qz" } NR > 1 { print $1 ",1,0,0,0" }' "$tmp/keys.csv" >"$tmp/rest.csv"
 expect_error "--max-accel on a spline at rest" --keys "$tmp/rest.csv" --bc natural --samples 3 \
