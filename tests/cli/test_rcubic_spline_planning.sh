@@ -58,6 +58,13 @@ max_diff() { paste -d, "$1" "$2" | awk -F, 'NR > 1 { for (i = 1; i <= 14; i++) {
   if (d < 0) d = -d; if (d > m) m = d } } END { printf "%.3g", m + 0 }'; }
 rel() { awk -v a="$1" -v b="$2" 'BEGIN { d = (a - b) / b; if (d < 0) d = -d; printf "%.3g", d }'; }
 
+# --help documents every option.
+"$tool" --help >"$tmp/help" 2>&1 || fail "--help: exit status $?"
+for opt in --normalize --optimise-times --max-rate --max-accel --retime --frame --knots-out \
+  duration= max_rate= max_accel=; do
+  grep -q -- "$opt" "$tmp/help" || fail "--help does not mention $opt"
+done
+
 # The spline as fitted: the exact maxima are >= every sample's and within sampling error of
 # the largest (4501 samples over 4.5 time units, so that the knots, where |V'| has corners,
 # are samples).
