@@ -144,6 +144,19 @@ for spec in "rate --max-rate $W" "accel --max-accel $A" "both --max-rate $W --ma
   awk -F, 'NR == 2 && $1 != 2 { exit 1 }' "$tmp/s_$name" || fail "segments $name: t_0 not kept"
   echo "segments $name: duration $Ts (uniform $Tu), $(cat "$tmp/s_$name.err")"
 done
+# Clamped ends under segment retiming: V(t_0) = w0 / f_0 and V(t_n) = w1 / f_{n-1}, f_i the
+# interval factors read from --knots-out.
+if run_ok "segments clamped" "$tmp/s_cl" "${k[@]}" --bc clamped --w0 0.4,-0.2,0.1 --w1 0,0,0.3 \
+  --samples 11 --max-rate $W --knots-out "$tmp/knots_cl.csv"; then
+  f=$(paste -d, "$tmp/keys.csv" "$tmp/knots_cl.csv" | awk -F, '{ t[NR] = $1; u[NR] = $6 }
+    END { printf "%.17g %.17g", (u[3] - u[2]) / (t[3] - t[2]), (u[NR] - u[NR - 1]) / (t[NR] - t[NR - 1]) }')
+  set -- $f
+  d=$(awk -F, -v f0="$1" -v fn="$2" 'NR == 2 { a = $6 - 0.4 / f0; b = $7 + 0.2 / f0; c = $8 - 0.1 / f0;
+      s = sqrt(a * a + b * b + c * c) } END { a = $6; b = $7; c = $8 - 0.3 / fn;
+      e = sqrt(a * a + b * b + c * c); printf "%.3g", (s > e ? s : e) }' "$tmp/s_cl")
+  le "$d" 1e-9 || fail "segments clamped: end velocities are not w / f (factors $f, off by $d)"
+  echo "segments clamped: interval factors at the ends $f"
+fi
 # --retime segments is the default.
 run_ok "segments explicit" "$tmp/s_explicit" "${k[@]}" --bc natural --samples 4501 --max-rate $W \
   --retime segments && { cmp -s "$tmp/s_explicit" "$tmp/s_rate" || fail "--retime segments is not the default"; }
