@@ -96,19 +96,28 @@ inline constexpr const char* kDetails =
 /// What --help prints.
 inline const std::string kUsage = std::string(kSynopsis) + kDetails;
 
-/// The --bc values: the kind of end condition at t_0 and at t_n. A new value is a new row (and,
-/// for a new kind, a case in end_condition below).
-enum class EndKind { natural, clamped };
+/// One end of a --bc value: whether it takes a velocity (--w0 at t_0, --w1 at t_n) and how
+/// the end condition is made from it (the velocity is zero when none is taken).
+struct EndChoice {
+  bool takes_velocity;
+  rcubic::EndCondition (*make)(const rcubic::Vec3<double>&);
+};
+inline constexpr EndChoice kNaturalEnd{
+    false, [](const rcubic::Vec3<double>&) { return rcubic::EndCondition::natural(); }};
+inline constexpr EndChoice kClampedEnd{
+    true, [](const rcubic::Vec3<double>& V) { return rcubic::EndCondition::clamped(V); }};
+
+/// The --bc values, the ends at t_0 and at t_n: a new value is a new row.
 struct BoundaryChoice {
   const char* name;
-  EndKind start;
-  EndKind end;
+  EndChoice start;
+  EndChoice end;
 };
 inline constexpr BoundaryChoice kBoundaryChoices[] = {
-    {"natural", EndKind::natural, EndKind::natural},
-    {"clamped", EndKind::clamped, EndKind::clamped},
-    {"natural-clamped", EndKind::natural, EndKind::clamped},
-    {"clamped-natural", EndKind::clamped, EndKind::natural},
+    {"natural", kNaturalEnd, kNaturalEnd},
+    {"clamped", kClampedEnd, kClampedEnd},
+    {"natural-clamped", kNaturalEnd, kClampedEnd},
+    {"clamped-natural", kClampedEnd, kNaturalEnd},
 };
 
 inline const BoundaryChoice& parse_boundary(const std::string& bc) {
@@ -194,23 +203,17 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
   Request r;
   const std::string& bc = required(opts, "--bc");
   r.bc = &parse_boundary(bc);
-  auto end_condition = [&](EndKind kind, const char* option, const char* which) {
-    const bool clamped = kind == EndKind::clamped;
-    if (!clamped && opts.count(option) != 0) {
+  auto end_condition = [&](const EndChoice& end, const char* option, const char* which) {
+    const bool given = opts.count(option) != 0;
+    if (!end.takes_velocity && given) {
       throw usage_error(std::string(option) + " is only valid with a clamped " + which + " (--bc " +
                         bc + ")");
     }
-    switch (kind) {
-      case EndKind::natural:
-        return rcubic::EndCondition::natural();
-      case EndKind::clamped:
-        if (opts.count(option) == 0) {
-          throw usage_error(std::string("--bc ") + bc + " needs " + option + " (V at the " + which +
-                            ")");
-        }
-        return rcubic::EndCondition::clamped(vec3(opts.at(option), option));
+    if (end.takes_velocity && !given) {
+      throw usage_error(std::string("--bc ") + bc + " needs " + option + " (V at the " + which +
+                        ")");
     }
-    throw usage_error("--bc: unhandled end condition");  // unreachable: every kind is a case
+    return end.make(given ? vec3(opts.at(option), option) : rcubic::Vec3<double>{});
   };
   r.ends.start = end_condition(r.bc->start, "--w0", "start");
   r.ends.end = end_condition(r.bc->end, "--w1", "end");
