@@ -6,8 +6,10 @@
 #  - the limits against the maxima of the printed samples (brute force), the exact maxima
 #    against the same samples (never below them, and within the sampling error of them);
 #  - uniform retiming against the time scaling it must be (x_new(t_0 + k s) = x(t_0 + s),
-#    V_new = V / k, V'_new = V' / k^2, clamped end V / k) and one limit attained;
-#  - segment retiming never longer than uniform;
+#    V_new = V / k, V'_new = V' / k^2, J_new = J / k^3, clamped end V / k) and one limit
+#    attained;
+#  - segment retiming never longer than uniform, the limits respected by the samples, clamped
+#    end velocities divided by the end intervals' factors;
 #  - --knots-out by feeding it back (same table, same J);
 #  - --optimise-times by perturbing each optimised interior knot by +-1e-3 of its interval
 #    (J rises) and by t_0, t_n and the keyframe rotations kept;
@@ -103,6 +105,9 @@ for spec in "rate --max-rate $W 6 max_rate $W" "accel --max-accel $A 9 max_accel
       t = 2 + k * ($1 - 2) - $15; if (t < 0) t = -t; if (t > m) m = t }
       END { printf "%.3g", m + 0 }')
   le "$d" 1e-8 || fail "uniform $name: not the time scaling by k = $kf of the fitted spline (off by $d)"
+  # J = int |V'|^2 dt scales by k^-4 k = k^-3.
+  Jk=$(awk -v j="$(field "$tmp/u_$name" energy)" -v k="$kf" 'BEGIN { printf "%.17g", j * k ^ 3 }')
+  le "$(rel "$Jk" "$(field "$tmp/plain" energy)")" 1e-8 || fail "uniform $name: J k^3 = $Jk, not the fitted J"
   echo "uniform $name: k = $kf, $(cat "$tmp/u_$name.err")"
 done
 # Both limits: one attained, the other respected.
