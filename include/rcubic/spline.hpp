@@ -6,13 +6,14 @@
 ///
 /// A spline is a track sum of Riemannian cubics, one per interval, with x, V and V' continuous
 /// at the knots (V'' jumps there), and at each end either natural (V' = 0) or clamped (V
-/// given). rcubic finds it by multiple shooting: Newton's method on the 9n unknowns V, V',
-/// V'' at the knots t_0..t_{n-1}, with the Jacobian from the variational equation (eq. 4,
-/// n = 1), reused across iterations while it serves (chord steps), a block-structured linear
-/// solve whose cost is linear in n, and a damped line search (spline/detail/shooting.hpp);
-/// where that stalls, continuation in the keyframe angles from the flat spline
-/// (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series method
-/// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
+/// given, in the body or the world frame), or periodic at both (a closed loop: x, V and V'
+/// continuous across the wrap t_n -> t_0; spline/options.hpp). rcubic finds it by multiple
+/// shooting: Newton's method on the 9n unknowns V, V', V'' at the knots t_0..t_{n-1}, with the
+/// Jacobian from the variational equation (eq. 4, n = 1), reused across iterations while it serves
+/// (chord steps), a block-structured linear solve whose cost is linear in n, and a damped line
+/// search (spline/detail/shooting.hpp); where that stalls, continuation in the keyframe angles from
+/// the flat spline (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series
+/// method (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
 /// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;
@@ -216,8 +217,11 @@ class HermiteSegment {
 template <class S = double>
 class CubicSpline {
  public:
+  /// Periodic ends: both `start` and `end` must be periodic, and the first and last keyframes
+  /// the same rotation to 1e-6 rad (q or -q); the last is then taken to be exactly the first.
   /// @throws rcubic::invalid_argument for fewer than 2 keyframes, non-finite or not strictly
-  ///         increasing times, a non-finite clamped velocity, or bad options.
+  ///         increasing times, a non-finite clamped velocity, one end periodic and the other
+  ///         not, periodic ends on keyframes that differ, or bad options.
   /// @throws rcubic::convergence_error if Newton's method does not reach the tolerance.
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
@@ -249,10 +253,9 @@ class CubicSpline {
       t.push_back(ti);
       R.push_back(keys[i].R);
     }
-    const bool c0 = start.kind == BasicEndCondition<S>::Kind::clamped;
-    const bool c1 = end.kind == BasicEndCondition<S>::Kind::clamped;
-    if (c0) detail::require_finite(who, "clamped start velocity", start.V);
-    if (c1) detail::require_finite(who, "clamped end velocity", end.V);
+    if (start.is_clamped()) detail::require_finite(who, "clamped start velocity", start.V);
+    if (end.is_clamped()) detail::require_finite(who, "clamped end velocity", end.V);
+    if (start.is_periodic() || end.is_periodic()) close_loop(who, start, end, R);
     const detail::ShootingProblem<S> pb(std::move(t), std::move(R), start, end);
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
@@ -262,7 +265,13 @@ class CubicSpline {
     knots_ = std::move(z);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
     detail::require_finite_energy(who, cubic_.energy());
+    start_ = start;
+    end_ = end;
   }
+
+  /// The end conditions the spline was built with, as given (a world-frame clamp stays one).
+  [[nodiscard]] const BasicEndCondition<S>& start_condition() const noexcept { return start_; }
+  [[nodiscard]] const BasicEndCondition<S>& end_condition() const noexcept { return end_; }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment). @throws rcubic::invalid_argument outside [t_0, t_n].
@@ -274,7 +283,7 @@ class CubicSpline {
   [[nodiscard]] std::size_t segments() const noexcept { return knots_.size(); }
   /// Knot times t_0..t_n.
   [[nodiscard]] std::span<const S> times() const noexcept { return times_; }
-  /// Keyframe i (i <= n).
+  /// Keyframe i (i <= n). With periodic ends keyframe n is keyframe 0.
   [[nodiscard]] const SO3<S>& keyframe(std::size_t i) const { return keys_.at(i); }
   /// The data (t_i, V, V', V'') of segment i at its start, i < n: the Riemannian cubic on
   /// [t_i, t_{i+1}] is the one with these initial data and x(t_i) = keyframe(i).
@@ -290,10 +299,30 @@ class CubicSpline {
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
+  /// Periodic ends: both, and R_n = R_0 to 1e-6 rad (then made exact).
+  static void close_loop(const char* who, const BasicEndCondition<S>& start,
+                         const BasicEndCondition<S>& end, std::vector<SO3<S>>& R) {
+    if (!(start.is_periodic() && end.is_periodic())) {
+      throw invalid_argument(std::string(who) +
+                             ": periodic ends must be periodic at both ends, got " + start.name() +
+                             " at the start and " + end.name() + " at the end");
+    }
+    const S gap = norm((R.front().inverse() * R.back()).log());
+    if (!(gap <= S(1e-6))) {
+      std::ostringstream os;
+      os.precision(17);
+      os << who << ": periodic ends need the first and last keyframes to be the same rotation "
+         << "(to 1e-6 rad, q or -q), but they differ by " << static_cast<double>(gap) << " rad";
+      throw invalid_argument(os.str());
+    }
+    R.back() = R.front();
+  }
+
   std::vector<S> times_;
   std::vector<SO3<S>> keys_;
   std::vector<detail::KnotData<S>> knots_;
   detail::PiecewiseCubic<S> cubic_;
+  BasicEndCondition<S> start_, end_;
   S residual_ = 0;
   int iterations_ = 0;
 };

@@ -4,16 +4,22 @@
 /// (namespace rcubic), in their own header so that the solver internals (spline/detail/) use
 /// them too instead of copies.
 
+#include "../so3.hpp"
 #include "../vec3.hpp"
 
 namespace rcubic {
 
 /// What a spline does at one end. `EndCondition` is the double one.
+///
+/// Frames: V is the body angular velocity (x' = x hat(V)), omega = x V the world one. At an end
+/// the attitude is the keyframe R there, so a world-frame clamp omega is the body clamp
+/// V = R^T omega (`body_velocity`).
 template <class S>
 struct BasicEndCondition {
-  enum class Kind { natural, clamped };
+  enum class Kind { natural, clamped, clamped_world, periodic };
   Kind kind = Kind::natural;
-  Vec3<S> V{};  ///< the body angular velocity, for clamped ends
+  /// The given angular velocity: body V for `clamped`, world omega for `clamped_world`.
+  Vec3<S> V{};
 
   /// V' = 0 there (the criticality condition of a free end, Example 3).
   static BasicEndCondition natural() noexcept { return BasicEndCondition{}; }
@@ -21,7 +27,39 @@ struct BasicEndCondition {
   static BasicEndCondition clamped(const Vec3<S>& velocity) noexcept {
     return BasicEndCondition{Kind::clamped, velocity};
   }
-  [[nodiscard]] bool is_clamped() const noexcept { return kind == Kind::clamped; }
+  /// omega = x V = `omega` there (world angular velocity, rad per time unit): V = R^T omega
+  /// with R the keyframe at that end.
+  static BasicEndCondition clamped_world(const Vec3<S>& omega) noexcept {
+    return BasicEndCondition{Kind::clamped_world, omega};
+  }
+  /// A closed loop: both ends must be periodic and the first and last keyframes the same
+  /// rotation (to 1e-6 rad, q or -q); x, V and V' are then continuous across the wrap
+  /// t_n -> t_0 (docs/architecture.md, "Periodic ends").
+  static BasicEndCondition periodic() noexcept { return BasicEndCondition{Kind::periodic, {}}; }
+
+  /// V is given there (in either frame).
+  [[nodiscard]] bool is_clamped() const noexcept {
+    return kind == Kind::clamped || kind == Kind::clamped_world;
+  }
+  [[nodiscard]] bool is_periodic() const noexcept { return kind == Kind::periodic; }
+  /// The clamped body velocity at an end whose keyframe is `R`: V, or R^T omega.
+  [[nodiscard]] Vec3<S> body_velocity(const SO3<S>& R) const noexcept {
+    return kind == Kind::clamped_world ? R.inverse() * V : V;
+  }
+  /// "natural", "clamped", "clamped_world" or "periodic" (for messages).
+  [[nodiscard]] const char* name() const noexcept {
+    switch (kind) {
+      case Kind::clamped:
+        return "clamped";
+      case Kind::clamped_world:
+        return "clamped_world";
+      case Kind::periodic:
+        return "periodic";
+      case Kind::natural:
+        break;
+    }
+    return "natural";
+  }
 };
 using EndCondition = BasicEndCondition<double>;
 

@@ -12,6 +12,12 @@
 /// knot data scaled by s_new / s_old (the solution is linear in the angles to first order);
 /// a stage that fails halves the step in s. The result is the spline reached by continuing
 /// the principal branch of each chord from the flat spline: the branch rcubic documents.
+///
+/// Periodic ends: a deformed loop does not close (R_n(s) != R_0 for s < 1), so each stage keeps
+/// its own R_n(s) and the wrap conditions (V, V' at t_n equal V_0, V'_0, in body coordinates)
+/// close it up to the constant rotation R_n(s) R_0^T, under which a cubic stays a cubic with
+/// the same body velocity (ShootingProblem). The family is continuous in s, its flat limit is
+/// the periodic flat spline of the chords, and at s = 1 the loop closes exactly.
 
 #include <algorithm>
 #include <sstream>

@@ -8,6 +8,7 @@
 ///   rotation     rho_k = log(R_{k+1}^T x_k(t_{k+1})) = 0                      3n
 ///   continuity   V, V' of segment k at t_{k+1} = V_{k+1}, V'_{k+1}, k < n-1     6(n-1)
 ///   ends         natural V' = 0, or clamped V = w, at t_0 and at t_n            3 + 3
+///   or periodic  V, V' of segment n-1 at t_n = V_0, V'_0 (the wrap)             6
 /// Residuals are scaled to radians: velocity conditions by a knot's time scale h, V'
 /// conditions by h^2, so that one tolerance fits every time unit.
 
@@ -27,6 +28,7 @@
 #include "../../error.hpp"
 #include "../../so3.hpp"
 #include "../options.hpp"
+#include "cyclic_blocks.hpp"
 #include "segment_flow.hpp"
 
 namespace rcubic::detail {
@@ -44,11 +46,20 @@ struct ShootingProblem {
   std::vector<Quat<S>> q;  ///< quaternions of R (segment start attitudes)
   std::vector<S> h;        ///< n interval lengths
   std::vector<S> hbar;     ///< n + 1 knot time scales: mean of the adjacent intervals
+  /// natural, clamped (body frame: a world-frame clamp is converted with its keyframe here) or
+  /// periodic (both). Periodic: the wrap conditions compare the body V, V' of segment n-1 at
+  /// t_n with V_0, V'_0, which is continuity of the curve continued past t_n as
+  /// (R_n R_0^T) x(t - t_n + t_0): a left-translated cubic has the same body velocity. The
+  /// spline's problem has R_n = R_0 (exact periodicity); the continuation's deformed stages keep
+  /// their own R_n(s) (a loop closed up to that constant rotation).
   BasicEndCondition<S> start, end;
 
   ShootingProblem(std::vector<S> times, std::vector<SO3<S>> keys, const BasicEndCondition<S>& s,
                   const BasicEndCondition<S>& e)
-      : t(std::move(times)), R(std::move(keys)), start(s), end(e) {
+      : t(std::move(times)),
+        R(std::move(keys)),
+        start(in_body_frame(s, R.front())),
+        end(in_body_frame(e, R.back())) {
     const std::size_t n = t.size() - 1;
     h.resize(n);
     hbar.resize(n + 1);
@@ -59,10 +70,17 @@ struct ShootingProblem {
       h[k] = t[k + 1] - t[k];
     hbar[0] = h[0];
     hbar[n] = h[n - 1];
+    if (periodic()) hbar[0] = hbar[n] = S(0.5) * (h[0] + h[n - 1]);  // the wrap is a knot
     for (std::size_t j = 1; j < n; ++j)
       hbar[j] = 0.5 * (h[j - 1] + h[j]);
   }
   [[nodiscard]] std::size_t segments() const noexcept { return h.size(); }
+  [[nodiscard]] bool periodic() const noexcept { return start.is_periodic(); }
+
+ private:
+  static BasicEndCondition<S> in_body_frame(const BasicEndCondition<S>& c, const SO3<S>& key) {
+    return c.is_clamped() ? BasicEndCondition<S>::clamped(c.body_velocity(key)) : c;
+  }
 };
 
 /// One integration of every segment from given knot data, with the scaled residual.
@@ -105,7 +123,9 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
     }
     sum += squared_norm(r);
   };
-  add(pb.start.is_clamped() ? (z[0].V - pb.start.V) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
+  if (!pb.periodic()) {
+    add(pb.start.is_clamped() ? (z[0].V - pb.start.V) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
+  }
   bool linearised = system != nullptr;
   SegmentJacobian<S> J;
   for (std::size_t k = 0; k < n; ++k) {
@@ -119,15 +139,18 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
     out.rho[k] = (pb.R[k + 1].inverse() * rotation_of(e.q)).log();
     if (system != nullptr && linearised) linearised = system->linearise(pb, z, out, k, J);
     add(out.rho[k]);
-    if (k + 1 < n) {
-      const S s = pb.hbar[k + 1];
-      add((e.V - z[k + 1].V) * s);
-      add((e.dV - z[k + 1].dV) * (s * s));
+    if (k + 1 < n || pb.periodic()) {  // continuity at t_{k+1}, or across the wrap to t_0
+      const std::size_t next = k + 1 < n ? k + 1 : 0;
+      const S s = pb.hbar[next];
+      add((e.V - z[next].V) * s);
+      add((e.dV - z[next].dV) * (s * s));
     }
   }
-  const S hn = pb.h[n - 1];
-  const SegmentEnd<S>& last = out.ends[n - 1];
-  add(pb.end.is_clamped() ? (last.V - pb.end.V) * hn : last.dV * (hn * hn));
+  if (!pb.periodic()) {
+    const S hn = pb.h[n - 1];
+    const SegmentEnd<S>& last = out.ends[n - 1];
+    add(pb.end.is_clamped() ? (last.V - pb.end.V) * hn : last.dV * (hn * hn));
+  }
   out.max_residual = worst;
   out.merit = sum;
   out.ok = std::isfinite(sum);
@@ -205,6 +228,8 @@ struct ScaledSegmentBlock {
 /// in the flat limit it is the classical cubic spline system, diagonally dominant by a factor
 /// of 2, and the rotations between knots perturb that by O(angle). Each diagonal block is
 /// factorised with partial pivoting and its condition checked. Work and memory are O(n).
+/// Periodic ends: dV_n is dV_0 (velocity continuity across the wrap), the V'-continuity at the
+/// wrap is row 0, and the system is cyclic in dV_0..dV_{n-1} (CyclicBlockTridiagonal).
 template <class S>
 class NewtonSystem {
  public:
@@ -231,10 +256,25 @@ class NewtonSystem {
     for (std::size_t k = 0; k < n; ++k) {
       Seg& g = seg_[k];
       Vec6e<S> rhs;
-      const Vec3<S> d = k + 1 < n ? shot.ends[k].V - z[k + 1].V : Vec3<S>{};
+      const Vec3<S> d = k + 1 < n       ? shot.ends[k].V - z[k + 1].V
+                        : pb.periodic() ? shot.ends[k].V - z[0].V
+                                        : Vec3<S>{};
       rhs << -to_e(shot.rho[k]), -to_e(d);
       g.a = g.block.solve(rhs);
       g.alpha = g.GAw * g.a;
+    }
+    if (pb.periodic()) {
+      periodic_rhs_.resize(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t l = j == 0 ? n - 1 : j - 1;  // the segment that ends at t_j
+        periodic_rhs_[j] =
+            (to_e(z[j].dV - shot.ends[l].dV) + seg_[j].a.template head<3>() - seg_[l].alpha) *
+            pb.hbar[j];
+      }
+      cyclic_.solve(periodic_rhs_);
+      dV_.assign(periodic_rhs_.begin(), periodic_rhs_.end());
+      dV_.push_back(dV_[0]);
+      return knot_steps(n, dz);
     }
     for (std::size_t j = 0; j <= n; ++j) {
       Row& r = rows_[j];
@@ -256,6 +296,12 @@ class NewtonSystem {
     dV_[n] = rows_[n].y;
     for (std::size_t j = n; j-- > 0;)
       dV_[j] = rows_[j].y - rows_[j].X * dV_[j + 1];
+    return knot_steps(n, dz);
+  }
+
+ private:
+  /// dz_k from the knot velocity steps dV_ (condense).
+  bool knot_steps(std::size_t n, std::vector<KnotData<S>>& dz) const {
     dz.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const Vec6e<S> dw = seg_[k].a + seg_[k].F * dV_[k] + seg_[k].G * dV_[k + 1];
@@ -266,7 +312,6 @@ class NewtonSystem {
     return true;
   }
 
- private:
   struct Seg {
     ScaledSegmentBlock<S> block;  ///< H^w, the columns of (V', V'')
     Mat63e<S> F, G;
@@ -290,6 +335,7 @@ class NewtonSystem {
   /// D'_j = D_j - L_j D'_{j-1}^{-1} U_{j-1}, X_j = D'_j^{-1} U_j.
   bool factorise(const ShootingProblem<S>& pb) {
     const std::size_t n = pb.segments();
+    if (pb.periodic()) return factorise_periodic(pb);
     rows_.resize(n + 1);
     for (std::size_t j = 0; j <= n; ++j) {
       Row& r = rows_[j];
@@ -332,6 +378,23 @@ class NewtonSystem {
     return true;
   }
 
+  /// Periodic: rows j = 0..n-1, V'(t_j^-) + its variation = V'_j + dV'_j, where the segment
+  /// ending at t_0 is segment n-1 (across the wrap), scaled by hbar_j; cyclic in dV_0..dV_{n-1}.
+  bool factorise_periodic(const ShootingProblem<S>& pb) {
+    const std::size_t n = pb.segments();
+    std::vector<Mat3e<S>> L(n), D(n), U(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const Seg& l = seg_[j == 0 ? n - 1 : j - 1];
+      const Seg& c = seg_[j];
+      const S hs = pb.hbar[j];
+      L[j] = hs * l.Sk;
+      D[j] = hs * (l.Tk - c.F.template topRows<3>());
+      U[j] = -hs * c.G.template topRows<3>();
+    }
+    factorised_ = cyclic_.factorise(L, D, U);
+    return factorised_;
+  }
+
   static bool condense(const ShootingProblem<S>& pb, const Shot<S>& shot, std::size_t k,
                        const SegmentJacobian<S>& G, Seg& out) {
     const S h = pb.h[k];
@@ -353,6 +416,8 @@ class NewtonSystem {
   std::vector<Seg> seg_;
   std::vector<Row> rows_;
   std::vector<Vec3e<S>> dV_;
+  CyclicBlockTridiagonal<S> cyclic_;  ///< periodic ends
+  std::vector<Vec3e<S>> periodic_rhs_;
   bool factorised_ = false;
 };
 
@@ -366,13 +431,14 @@ class NewtonSystem {
 /// V'' = (-12 theta/h + 6 v_k + 6 v_{k+1})/h^2. This is exact for keyframes on one geodesic
 /// traversed at constant speed (body velocity is constant along a geodesic, so the body
 /// coordinates of consecutive knots agree there) and first-order accurate in the angle
-/// otherwise.
+/// otherwise. Periodic ends: the same interior rows at every knot j = 0..n-1, the knot before
+/// t_0 being t_{n-1} across the wrap (v_n = v_0), a cyclic system (periodic_flat_velocities).
+///
+/// open_flat_velocities: the knot velocities v_0..v_n for natural or clamped ends.
 template <class S>
-std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
+std::vector<Vec3<S>> open_flat_velocities(const ShootingProblem<S>& pb,
+                                          const std::vector<Vec3<S>>& theta) {
   const std::size_t n = pb.segments();
-  std::vector<Vec3<S>> theta(n);
-  for (std::size_t k = 0; k < n; ++k)
-    theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
   // Tridiagonal a_j v_{j-1} + b_j v_j + c_j v_{j+1} = r_j, Thomas algorithm (diagonally
   // dominant, no pivoting needed).
   std::vector<S> a(n + 1, 0), b(n + 1, 0), c(n + 1, 0);
@@ -410,6 +476,43 @@ std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
   v[n] = r[n] / b[n];
   for (std::size_t j = n; j-- > 0;)
     v[j] = (r[j] - c[j] * v[j + 1]) / b[j];
+  return v;
+}
+
+template <class S>
+std::vector<Vec3<S>> periodic_flat_velocities(const ShootingProblem<S>& pb,
+                                              const std::vector<Vec3<S>>& theta) {
+  const std::size_t n = pb.segments();
+  using Block = typename CyclicBlockTridiagonal<S>::Block;
+  std::vector<Block> L(n), D(n), U(n);
+  std::vector<typename CyclicBlockTridiagonal<S>::Vector> r(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t l = j == 0 ? n - 1 : j - 1;
+    const S hl = pb.h[l], hr = pb.h[j];
+    L[j] = Block::Identity() * (2 / hl);
+    D[j] = Block::Identity() * (4 * (1 / hl + 1 / hr));
+    U[j] = Block::Identity() * (2 / hr);
+    r[j] = to_e((6 / (hl * hl)) * theta[l] + (6 / (hr * hr)) * theta[j]);
+  }
+  CyclicBlockTridiagonal<S> cyclic;
+  cyclic.factorise(L, D, U);  // diagonally dominant: never singular
+  cyclic.solve(r);
+  std::vector<Vec3<S>> v(n + 1);
+  for (std::size_t j = 0; j < n; ++j)
+    v[j] = from_e(r[j]);
+  v[n] = v[0];
+  return v;
+}
+
+/// The flat spline's knot data (the warm start described above).
+template <class S>
+std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
+  const std::size_t n = pb.segments();
+  std::vector<Vec3<S>> theta(n);
+  for (std::size_t k = 0; k < n; ++k)
+    theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
+  const std::vector<Vec3<S>> v =
+      pb.periodic() ? periodic_flat_velocities(pb, theta) : open_flat_velocities(pb, theta);
   std::vector<KnotData<S>> z(n);
   for (std::size_t k = 0; k < n; ++k) {
     const S h = pb.h[k];
