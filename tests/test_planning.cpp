@@ -105,12 +105,36 @@ CubicSpline fast_spin_spline() {
   return s;
 }
 
-/// J of the spline through the same rotations at times t (natural ends, tight solve).
-double energy_at(const CubicSpline& s, const std::vector<double>& t) {
+/// J of the spline through the same rotations at times t (natural ends unless told, tight solve).
+double energy_at(const CubicSpline& s, const std::vector<double>& t,
+                 const rcubic::SplineEnds& ends = {}) {
   std::vector<Keyframe> keys;
   for (std::size_t i = 0; i < t.size(); ++i)
     keys.push_back(Keyframe{t[i], s.keyframe(i)});
-  return CubicSpline(keys, EndCondition::natural(), EndCondition::natural(), {1e-12, 50}).energy();
+  return CubicSpline(keys, ends.start, ends.end, {1e-12, 50}).energy();
+}
+
+/// A closed loop of n keyframes (keyframe n is keyframe 0) around the rotation vectors
+/// 0.9 (cos phi, sin phi, 0.3 sin 2 phi), perturbed, at uneven times.
+std::vector<Keyframe> loop_keys(int n, std::uint32_t seed) {
+  rcubic::test::Random rng(seed);
+  const SO3<double> base = SO3<double>::exp(rng.vec(2.0));
+  std::vector<Keyframe> keys;
+  double t = 0.2;
+  for (int k = 0; k <= n; ++k) {
+    const double phi = 2 * M_PI * k / n;
+    const V3 r = V3{0.9 * std::cos(phi), 0.9 * std::sin(phi), 0.3 * std::sin(2 * phi)} +
+                 (k % n == 0 ? V3{} : rng.vec(0.15));
+    keys.push_back(Keyframe{t, k == n ? keys.front().R : base * SO3<double>::exp(r)});
+    t += rng.uniform(0.4, 2.0);
+  }
+  return keys;
+}
+
+/// The largest jump of x, V or V' across the wrap of a periodic spline (t_n against t_0).
+double wrap_jump(const CubicSpline& s) {
+  const auto a = s.evaluate(s.times().front()), b = s.evaluate(s.times().back());
+  return std::max({dist(a.x, b.x), rcubic::norm(a.V - b.V), rcubic::norm(a.dV - b.dV)});
 }
 
 }  // namespace
@@ -531,6 +555,63 @@ TEST_CASE("batch and uniform sampling and sign-continuous quaternion streams",
   CHECK(q.back()[0] < -0.99);  // a full turn ends at -identity in the continuous stream
 }
 
+TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's own)",
+          "[planning][ends]") {
+  const auto periodic = EndCondition::periodic();
+  const rcubic::SplineEnds loop_ends{periodic, periodic};
+  const auto keys = loop_keys(6, 17);
+  const CubicSpline s(keys, periodic, periodic, {1e-12, 50});
+  // The gradient at the interior knots is the same jump of H, against central differences of
+  // periodic solves.
+  const auto g = rcubic::energy_gradient(s);
+  double gmax = 0;
+  for (double v : g)
+    gmax = std::max(gmax, std::abs(v));
+  for (std::size_t i = 1; i < s.segments(); ++i) {
+    const double h = 1e-4 * (s.times()[i + 1] - s.times()[i - 1]);
+    std::vector<double> tp(s.times().begin(), s.times().end()), tm = tp;
+    tp[i] += h;
+    tm[i] -= h;
+    const double fd = (energy_at(s, tp, loop_ends) - energy_at(s, tm, loop_ends)) / (2 * h);
+    CAPTURE(i, g[i - 1], fd);
+    CHECK(std::abs(fd - g[i - 1]) <= 1e-6 * gmax);
+  }
+  // Retiming and time optimisation without ends given: the results are periodic splines.
+  const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value,
+                              0.5 * rcubic::max_acceleration(s).value};
+  const auto r = rcubic::retimed(s, limits);
+  const CubicSpline u = rcubic::retimed_uniform(s, limits);
+  const auto o = rcubic::optimise_times(s);
+  CAPTURE(wrap_jump(r.spline), wrap_jump(u), wrap_jump(o.spline), o.relative_gradient);
+  for (const CubicSpline* p : {&r.spline, &u, &o.spline}) {
+    CHECK(p->start_condition().is_periodic());
+    CHECK(p->end_condition().is_periodic());
+    CHECK(wrap_jump(*p) <= 1e-9);
+  }
+  CHECK(rcubic::max_rate(r.spline).value <= *limits.max_rate * (1 + 1e-12));
+  CHECK(rcubic::max_acceleration(r.spline).value <= *limits.max_acceleration * (1 + 1e-12));
+  CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
+  CHECK(o.converged);
+  CHECK(o.relative_gradient <= 1e-8);
+  CHECK(o.energy_after < o.energy_before);
+  // A world-frame clamp stays one, divided by the factor: omega = x V at the retimed ends.
+  const auto open = random_keys(4, 0.8, 23);
+  const V3 w0{0.3, -0.4, 0.2}, w1{-0.2, 0.1, 0.5};
+  const CubicSpline c(open, EndCondition::clamped_world(w0), EndCondition::clamped_world(w1));
+  const rcubic::Limits rate_only{0.5 * rcubic::max_rate(c).value, std::nullopt};
+  const double k = rcubic::uniform_time_scale(c, rate_only);
+  const CubicSpline cu = rcubic::retimed_uniform(c, rate_only);
+  CHECK(cu.start_condition().kind == EndCondition::Kind::clamped_world);
+  const auto a = cu.evaluate(cu.times().front());
+  CHECK(rcubic::norm(a.x * a.V - w0 / k) <= 1e-9 * rcubic::norm(w0));
+  const auto cr = rcubic::retimed(c, rate_only);
+  const auto b = cr.spline.evaluate(cr.spline.times().back());
+  CHECK(rcubic::norm(b.x * b.V - w1 / cr.factors.back()) <= 1e-9 * rcubic::norm(w1));
+  // The same ends given explicitly are accepted (checked against the spline).
+  const rcubic::SplineEnds world{EndCondition::clamped_world(w0), EndCondition::clamped_world(w1)};
+  CHECK(rcubic::retimed_uniform(c, rate_only, world).energy() == cu.energy());
+}
+
 TEST_CASE("planning rejects bad limits and end conditions that do not match the spline",
           "[planning][errors]") {
   const auto keys = random_keys(3, 0.7, 4);
@@ -544,7 +625,16 @@ TEST_CASE("planning rejects bad limits and end conditions that do not match the 
   CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{1.0, std::nullopt}, wrong),
                     Catch::Matchers::Contains("start end condition"));
   const CubicSpline c(keys, EndCondition::clamped(V3{0.1, 0.2, 0.3}), EndCondition::natural());
-  CHECK_THROWS_AS(rcubic::optimise_times(c), rcubic::invalid_argument);
+  CHECK_THROWS_AS(rcubic::optimise_times(c, rcubic::SplineEnds{}), rcubic::invalid_argument);
+  const auto periodic = EndCondition::periodic();
+  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{1.0, std::nullopt},
+                                            rcubic::SplineEnds{periodic, periodic}),
+                    Catch::Matchers::Contains("(periodic) is not the one"));
+  const auto loop = loop_keys(4, 8);
+  const CubicSpline closed(loop, periodic, periodic);
+  CHECK_THROWS_WITH(
+      rcubic::retimed_uniform(closed, rcubic::Limits{1.0, std::nullopt}, rcubic::SplineEnds{}),
+      Catch::Matchers::Contains("(natural) is not the one"));
   // A spline at rest has no time scale that attains a limit.
   const std::vector<Keyframe> still{{0.0, SO3<double>::identity()}, {1.0, SO3<double>::identity()}};
   const CubicSpline rest(still, EndCondition::natural(), EndCondition::natural());

@@ -73,7 +73,8 @@ struct TimeOptimisation {
   bool converged = false;        ///< relative_gradient <= gradient_tolerance
 };
 
-/// Keeps t_0, t_n, the keyframes and `ends`, and moves t_1..t_{n-1} to minimise J.
+/// Keeps t_0, t_n, the keyframes and the end conditions (the spline's own; `given_ends`, if
+/// given, must be those), and moves t_1..t_{n-1} to minimise J.
 ///
 /// BFGS on the interior times with the exact gradient (energy_gradient). The first step
 /// moves knots by at most a tenth of the shortest interval; every step is cut so that no
@@ -84,10 +85,11 @@ struct TimeOptimisation {
 /// twice in a row (the second time after restarting from a multiple of I), or after
 /// `max_iterations`; `converged` says which. Each trial is a full solve (the warm start is not
 /// exposed). J has an interior minimum: it grows without bound as an interval shrinks to 0.
-/// @throws rcubic::invalid_argument for bad options or `ends` that do not match the spline;
+/// @throws rcubic::invalid_argument for bad options or `given_ends` that do not match the spline;
 ///         what the spline's constructor throws for the given spline's own times.
 template <class Spline>
-TimeOptimisation<Spline> optimise_times(const Spline& spline, const SplineEnds& ends = {},
+TimeOptimisation<Spline> optimise_times(const Spline& spline,
+                                        const std::optional<SplineEnds>& given_ends = std::nullopt,
                                         const TimeOptimisationOptions& options = {}) {
   constexpr const char* who = "optimise_times";
   if (!(options.gradient_tolerance > 0) || options.max_iterations < 1) {
@@ -95,7 +97,7 @@ TimeOptimisation<Spline> optimise_times(const Spline& spline, const SplineEnds& 
                            ": TimeOptimisationOptions needs gradient_tolerance > 0 and "
                            "max_iterations >= 1");
   }
-  detail::check_ends(who, spline, ends);
+  const SplineEnds ends = detail::resolve_ends(who, spline, given_ends);
   const std::size_t n = spline.segments();
   std::vector<double> t = detail::knot_times(spline);
   Spline cur = detail::rebuild(spline, t, ends, options.spline);

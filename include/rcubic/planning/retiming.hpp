@@ -94,8 +94,8 @@ std::vector<double> scaled_times(const Spline& s, const std::vector<double>& fac
 }
 inline SplineEnds scaled_ends(const SplineEnds& e, double first, double last) {
   SplineEnds r = e;
-  if (r.start.kind == EndCondition::Kind::clamped) r.start.V = r.start.V / first;
-  if (r.end.kind == EndCondition::Kind::clamped) r.end.V = r.end.V / last;
+  if (r.start.is_clamped()) r.start.V = r.start.V / first;  // body or world frame alike
+  if (r.end.is_clamped()) r.end.V = r.end.V / last;
   return r;
 }
 
@@ -122,14 +122,16 @@ double uniform_time_scale(const Spline& spline, const Limits& limits) {
 }
 
 /// The spline retimed by one factor k on all intervals (see the file comment): the same
-/// rotations at t_0 + k (t_i - t_0), natural ends natural, clamped velocities V / k. One limit
-/// is attained. `ends` must be the end conditions `spline` was built with.
+/// rotations at t_0 + k (t_i - t_0), natural ends natural, periodic ends periodic, clamped
+/// velocities (body or world) V / k. One limit is attained. The end conditions are the
+/// spline's own; `given_ends`, if given, must be the ones it was built with.
 /// @throws rcubic::invalid_argument for bad limits, a spline at rest, or ends that do not
 ///         match the spline; what the spline's constructor throws.
 template <class Spline>
-Spline retimed_uniform(const Spline& spline, const Limits& limits, const SplineEnds& ends = {},
+Spline retimed_uniform(const Spline& spline, const Limits& limits,
+                       const std::optional<SplineEnds>& given_ends = std::nullopt,
                        const SplineOptions& options = {}) {
-  detail::check_ends("retimed_uniform", spline, ends);
+  const SplineEnds ends = detail::resolve_ends("retimed_uniform", spline, given_ends);
   const double k = uniform_time_scale(spline, limits);
   const std::vector<double> f(spline.segments(), k);
   return detail::rebuild(spline, detail::scaled_times(spline, f), detail::scaled_ends(ends, k, k),
@@ -155,10 +157,12 @@ Spline retimed_uniform(const Spline& spline, const Limits& limits, const SplineE
 /// the exact extrema. The first candidate is the uniform retiming, so the result is never
 /// longer than it (if no iteration improves on it, the uniform spline is returned).
 /// Clamped ends: the end velocity is divided by its interval's factor, as under uniform
-/// scaling. The solver's warm start is not exposed, so each iteration is a full solve.
+/// scaling; periodic ends stay periodic (the wrap joins the first and last intervals, whose
+/// factors may differ). The solver's warm start is not exposed, so each iteration is a full solve.
 /// @throws as retimed_uniform, and rcubic::invalid_argument for bad options.
 template <class Spline>
-Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const SplineEnds& ends = {},
+Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
+                         const std::optional<SplineEnds>& given_ends = std::nullopt,
                          const RetimeOptions& options = {}) {
   constexpr const char* who = "retimed";
   detail::validate_limits(who, limits);
@@ -166,7 +170,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const Splin
     throw invalid_argument(std::string(who) +
                            ": RetimeOptions needs 0 < tolerance < 1 and max_iterations >= 1");
   }
-  detail::check_ends(who, spline, ends);
+  const SplineEnds ends = detail::resolve_ends(who, spline, given_ends);
   const std::size_t n = spline.segments();
   auto ratios = [&](const Spline& s) {
     const auto rates = limits.max_rate ? segment_max_rates(s) : std::vector<Extremum>(n);

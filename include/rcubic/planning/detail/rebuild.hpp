@@ -2,10 +2,13 @@
 /// @file rebuild.hpp
 /// A spline of the same type through the same rotations at new knot times: the one place
 /// where planning constructs splines (the constructor is the only public way; the solver's
-/// warm start is not exposed, so every rebuild is a full solve from the flat start).
+/// warm start is not exposed, so every rebuild is a full solve from the flat start). The end
+/// conditions are the spline's own (`start_condition()`, `end_condition()`), so periodic and
+/// world-frame clamped ends survive a rebuild.
 
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <string>
@@ -16,9 +19,10 @@
 
 namespace rcubic {
 
-/// The end conditions a spline was built with. A spline does not report them, so planning
-/// functions that rebuild a spline take them (natural at both ends unless told otherwise)
-/// and check them against the spline (detail::check_ends).
+/// End conditions for a rebuild. The spline reports its own (`start_condition()`,
+/// `end_condition()`), which planning uses by default; planning functions still accept them
+/// explicitly (an optional argument, for callers written before splines remembered them),
+/// and check what they are given against the spline (detail::check_ends).
 struct SplineEnds {
   EndCondition start = EndCondition::natural();
   EndCondition end = EndCondition::natural();
@@ -33,7 +37,13 @@ std::vector<double> knot_times(const Spline& s) {
   return std::vector<double>(t.begin(), t.end());
 }
 
-/// The same rotations at times `t` (t.size() == segments() + 1), same end conditions.
+/// The spline's own end conditions.
+template <class Spline>
+SplineEnds ends_of(const Spline& s) {
+  return SplineEnds{s.start_condition(), s.end_condition()};
+}
+
+/// The same rotations at times `t` (t.size() == segments() + 1), with end conditions `ends`.
 template <class Spline>
 Spline rebuild(const Spline& s, std::span<const double> t, const SplineEnds& ends,
                const SplineOptions& options) {
@@ -45,8 +55,10 @@ Spline rebuild(const Spline& s, std::span<const double> t, const SplineEnds& end
 }
 
 /// Throws invalid_argument if `ends` cannot be the end conditions `s` was built with: a
-/// clamped V must match V at that end (to 1e-6 relative to the rate scale), a natural end
-/// must have V' = 0 there (to 1e-6 relative to the acceleration scale of its segment).
+/// clamped V must match V at that end (a world-frame clamp omega must match x V; to 1e-6
+/// relative to the rate scale), a natural end must have V' = 0 there (to 1e-6 relative to the
+/// acceleration scale of its segment), and periodic ends must be given for a periodic spline
+/// and only for one.
 template <class Spline>
 void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
   const auto t = s.times();
@@ -58,16 +70,18 @@ void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
     const double accel_scale =
         std::max({norm(d.dV0()), norm(d.ddV0()) * h, rate_scale / h}) + 1e-300;
     bool ok = true;
-    if (e.kind == EndCondition::Kind::clamped) {
-      ok = norm(p.V - e.V) <= 1e-6 * std::max(rate_scale, norm(e.V));
+    if (e.is_periodic() || s.start_condition().is_periodic()) {
+      ok = e.is_periodic() && s.start_condition().is_periodic();
+    } else if (e.is_clamped()) {
+      const auto V = e.kind == EndCondition::Kind::clamped_world ? p.x * p.V : p.V;
+      ok = norm(V - e.V) <= 1e-6 * std::max(rate_scale, norm(e.V));
     } else {
       ok = norm(p.dV) <= 1e-6 * accel_scale;
     }
     if (!ok) {
       std::ostringstream os;
       os.precision(17);
-      os << who << ": the " << which << " end condition given ("
-         << (e.kind == EndCondition::Kind::clamped ? "clamped" : "natural")
+      os << who << ": the " << which << " end condition given (" << e.name()
          << ") is not the one the spline was built with (V = (" << p.V[0] << ", " << p.V[1] << ", "
          << p.V[2] << "), V' = (" << p.dV[0] << ", " << p.dV[1] << ", " << p.dV[2] << ") there)";
       throw invalid_argument(os.str());
@@ -75,6 +89,14 @@ void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
   };
   check(ends.start, t.front(), 0, "start");
   check(ends.end, t.back(), s.segments() - 1, "end");
+}
+
+/// The end conditions to rebuild with: `given` (checked against the spline), or the spline's own.
+template <class Spline>
+SplineEnds resolve_ends(const char* who, const Spline& s, const std::optional<SplineEnds>& given) {
+  if (!given) return ends_of(s);
+  check_ends(who, s, *given);
+  return *given;
 }
 
 }  // namespace detail
