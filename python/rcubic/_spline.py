@@ -9,15 +9,13 @@ from scipy.spatial.transform import Rotation
 from . import _core
 from ._arrays import as_float_array, as_matrices, as_times
 
-_KINDS = ("natural", "clamped")
+_KINDS = ("natural", "clamped", "periodic")
 
 
 def _end_kinds(bc):
-    """(start, end) kinds from bc: 'natural', 'clamped', 'natural-clamped', 'clamped-natural'
-    or a pair such as ('natural', 'clamped')."""
+    """(start, end) kinds from bc: 'natural', 'clamped', 'periodic', 'natural-clamped',
+    'clamped-natural' or a pair such as ('natural', 'clamped')."""
     if isinstance(bc, str):
-        if bc == "periodic":
-            raise ValueError("periodic ends are not supported yet (rcubic has natural and clamped ends)")
         kinds = tuple(bc.split("-")) if "-" in bc else (bc, bc)
     else:
         try:
@@ -25,18 +23,18 @@ def _end_kinds(bc):
         except TypeError:
             raise ValueError(f"bc must be a string or a pair of strings, got {bc!r}") from None
     if len(kinds) != 2 or any(not isinstance(k, str) or k not in _KINDS for k in kinds):
-        if any(k == "periodic" for k in kinds if isinstance(k, str)):
-            raise ValueError("periodic ends are not supported yet (rcubic has natural and clamped ends)")
         raise ValueError(
-            "bc must be 'natural', 'clamped', 'natural-clamped', 'clamped-natural' or a pair of "
-            f"'natural' / 'clamped', got {bc!r}")
+            "bc must be 'natural', 'clamped', 'periodic', 'natural-clamped', 'clamped-natural' or "
+            f"a pair of 'natural' / 'clamped', got {bc!r}")
+    if "periodic" in kinds and kinds != ("periodic", "periodic"):
+        raise ValueError(f"periodic ends must be periodic at both ends, got bc={bc!r}")
     return kinds
 
 
 def _end_velocity(kind, w, name, which):
-    if kind == "natural":
+    if kind != "clamped":
         if w is not None:
-            raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a natural one)")
+            raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a {kind} one)")
         return None
     if w is None:
         raise ValueError(f"a clamped {which} needs {name} (the body angular velocity there)")
@@ -84,9 +82,10 @@ class RotationSpline:
 
     Called as scipy.spatial.transform.RotationSpline(times, rotations); rotations is a scipy
     Rotation or an (n, 3, 3) array of rotation matrices. bc: 'natural' (V' = 0 at both ends),
-    'clamped' (V = w0 at t_0, V = w1 at t_n: body angular velocities), or a mix
-    ('natural', 'clamped') / 'natural-clamped' and the reverse. Periodic ends are not supported
-    yet (ValueError).
+    'clamped' (V = w0 at t_0, V = w1 at t_n: body angular velocities), a mix
+    ('natural', 'clamped') / 'natural-clamped' and the reverse, or 'periodic' (a closed loop:
+    the first and last rotations must be the same to 1e-6 rad, else ValueError; x, V and V'
+    are continuous across the wrap).
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, tolerance=1e-10,
@@ -96,7 +95,8 @@ class RotationSpline:
         start, end = _end_kinds(bc)
         v0 = _end_velocity(start, w0, "w0", "start")
         v1 = _end_velocity(end, w1, "w1", "end")
-        self._spline = _core.Spline(times, matrices, v0, v1, float(tolerance), int(max_iterations))
+        self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic", float(tolerance),
+                                    int(max_iterations))
         self.optimisation = None
 
     @classmethod

@@ -54,9 +54,10 @@ struct TimeOptimisationReport {
 class SplineBinding {
  public:
   /// `times` (n,), `matrices` (n, 3, 3); a given `w0` / `w1` (3,) clamps that end, None leaves
-  /// it natural.
+  /// it natural; `periodic` makes both ends periodic (then w0 and w1 must be None).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
-                const std::optional<Array>& w1, double tolerance, int max_iterations) {
+                const std::optional<Array>& w1, bool periodic, double tolerance,
+                int max_iterations) {
     const std::vector<double> t = times(times_in, "times");
     require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
     std::vector<Keyframe> keys(t.size());
@@ -70,16 +71,23 @@ class SplineBinding {
         throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
       }
     }
-    ends_.start = w0 ? EndCondition::clamped(vec3(*w0, "w0")) : EndCondition::natural();
-    ends_.end = w1 ? EndCondition::clamped(vec3(*w1, "w1")) : EndCondition::natural();
+    if (periodic && (w0 || w1)) {
+      throw invalid_argument("periodic ends take no end velocities (w0, w1 must be None)");
+    }
+    const EndCondition start = periodic ? EndCondition::periodic()
+                               : w0     ? EndCondition::clamped(vec3(*w0, "w0"))
+                                        : EndCondition::natural();
+    const EndCondition end = periodic ? EndCondition::periodic()
+                             : w1     ? EndCondition::clamped(vec3(*w1, "w1"))
+                                      : EndCondition::natural();
     options_ = SplineOptions{tolerance, max_iterations};
     py::gil_scoped_release release;
-    spline_.emplace(keys, ends_.start, ends_.end, options_);
+    spline_.emplace(keys, start, end, options_);
   }
 
-  /// A spline made by a planning function from this one's keyframes and end conditions.
-  SplineBinding(Spline&& spline, const SplineEnds& ends, const SplineOptions& options)
-      : spline_(std::move(spline)), ends_(ends), options_(options) {}
+  /// A spline made by a planning function (it keeps its end conditions itself).
+  SplineBinding(Spline&& spline, const SplineOptions& options)
+      : spline_(std::move(spline)), options_(options) {}
 
   [[nodiscard]] const Spline& spline() const { return *spline_; }
 
@@ -126,20 +134,17 @@ class SplineBinding {
   }
 
   /// The spline retimed to the limits: one factor for all intervals (`uniform`) or one per
-  /// interval (planning/retiming.hpp), with this spline's end conditions (a clamped velocity
-  /// divided by its interval's factor) and solver options.
+  /// interval (planning/retiming.hpp), with this spline's end conditions (planning takes the
+  /// spline's own; a clamped velocity is divided by its interval's factor) and solver options.
   [[nodiscard]] SplineBinding retimed(std::optional<double> rate, std::optional<double> accel,
                                       bool uniform) const {
     const Limits limits{rate, accel};
     py::gil_scoped_release release;
-    if (uniform) {
-      const double k = uniform_time_scale(*spline_, limits);
-      return scaled(retimed_uniform(*spline_, limits, ends_, options_), k, k);
-    }
+    if (uniform)
+      return SplineBinding(retimed_uniform(*spline_, limits, std::nullopt, options_), options_);
     RetimeOptions options;
     options.spline = options_;
-    auto r = rcubic::retimed(*spline_, limits, ends_, options);
-    return scaled(std::move(r.spline), r.factors.front(), r.factors.back());
+    return SplineBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
   }
 
   /// Interior knot times moved to minimise J (planning/knot_times.hpp); t_0, t_n, the
@@ -150,10 +155,10 @@ class SplineBinding {
     options.gradient_tolerance = gradient_tolerance;
     options.max_iterations = max_iterations;
     py::gil_scoped_release release;
-    auto r = rcubic::optimise_times(*spline_, ends_, options);
+    auto r = rcubic::optimise_times(*spline_, std::nullopt, options);
     TimeOptimisationReport report{r.energy_before,     r.energy_after, std::move(r.gradient),
                                   r.relative_gradient, r.iterations,   r.converged};
-    return {SplineBinding(std::move(r.spline), ends_, options.spline), std::move(report)};
+    return {SplineBinding(std::move(r.spline), options.spline), std::move(report)};
   }
 
   /// dJ/dt_i at the interior knots i = 1..n-1 (planning/knot_times.hpp).
@@ -182,17 +187,7 @@ class SplineBinding {
     return out;
   }
 
-  /// A retimed spline with this one's end conditions, a clamped velocity divided by the factor
-  /// of its interval (new length / old length), as `retimed` rebuilt it.
-  [[nodiscard]] SplineBinding scaled(Spline&& s, double first, double last) const {
-    SplineEnds ends = ends_;
-    if (ends.start.kind == EndCondition::Kind::clamped) ends.start.V = ends.start.V / first;
-    if (ends.end.kind == EndCondition::Kind::clamped) ends.end.V = ends.end.V / last;
-    return SplineBinding(std::move(s), ends, options_);
-  }
-
   std::optional<Spline> spline_;
-  SplineEnds ends_;          ///< the end conditions the spline was built with
   SplineOptions options_{};  ///< the options of its solve, reused by planning rebuilds
 };
 
@@ -208,9 +203,10 @@ inline void bind_spline(py::module_& m) {
                             "The Riemannian cubic spline through keyframes (rcubic::CubicSpline); "
                             "use rcubic.RotationSpline.")
       .def(py::init<const Array&, const Array&, const std::optional<Array>&,
-                    const std::optional<Array>&, double, int>(),
+                    const std::optional<Array>&, bool, double, int>(),
            py::arg("times"), py::arg("matrices"), py::arg("w0") = py::none(),
-           py::arg("w1") = py::none(), py::arg("tolerance") = SplineOptions{}.tolerance,
+           py::arg("w1") = py::none(), py::arg("periodic") = false,
+           py::arg("tolerance") = SplineOptions{}.tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations)
       .def("quaternions", &SplineBinding::quaternions, py::arg("times"))
       .def("matrices", &SplineBinding::matrices, py::arg("times"))

@@ -45,10 +45,12 @@ def test_invalid_arguments_are_value_errors_with_the_cpp_message():
 
 def test_end_conditions_are_checked():
     t, keys = random_walk(4, 0.5, 1)
-    with pytest.raises(ValueError, match="periodic ends are not supported yet"):
+    with pytest.raises(ValueError, match="first and last keyframes to be the same rotation"):
         rcubic.RotationSpline(t, keys, bc="periodic")
-    with pytest.raises(ValueError, match="periodic ends are not supported yet"):
+    with pytest.raises(ValueError, match="periodic at both ends"):
         rcubic.RotationSpline(t, keys, bc=("periodic", "natural"))
+    with pytest.raises(ValueError, match="w0 is only valid with a clamped start"):
+        rcubic.RotationSpline(t, keys, bc="periodic", w0=[0, 0, 0])
     with pytest.raises(ValueError, match="a clamped start needs w0"):
         rcubic.RotationSpline(t, keys, bc="clamped", w1=[0, 0, 0])
     with pytest.raises(ValueError, match="w1 is only valid with a clamped end"):
