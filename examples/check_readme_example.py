@@ -39,6 +39,15 @@ Line formats (one rule each):
                                               ends: angle 2t, so omega = (0, 0, 2) and the
                                               sign-continuous last q is (cos 2, 0, 0, sin 2)),
                                               to the printed 3 decimals.
+  periodic: t = <t>: V = (a, b, c), V' = (a, b, c)
+                                              periodic ends on one turn about z (angles 0, 1.2,
+                                              3, 4.5, 2 pi at t = 0, 1, 2.5, 3.5, 5): the
+                                              Euclidean periodic cubic spline of the angle
+                                              (computed here), to 1e-8.
+  world clamp: omega(0) = (a, b, c), V(0) = (a, b, c)
+                                              omega = (0, 0, 0.7) as given, and V = R_0^T omega
+                                              = (0, 0.7 sin 1.2, 0.7 cos 1.2) for R_0 = exp(1.2
+                                              e_x), to 2e-12 (12 printed decimals).
 """
 import csv
 import math
@@ -103,6 +112,41 @@ def spline_rate(t, y, M, s):
     h = t[i + 1] - t[i]
     A, B = (t[i + 1] - s) / h, (s - t[i]) / h
     return (y[i + 1] - y[i]) / h - (3 * A * A - 1) / 6 * h * M[i] + (3 * B * B - 1) / 6 * h * M[i + 1]
+
+
+def periodic_cubic_spline(t, y):
+    """Second derivatives M_0..M_n (M_n = M_0) of the Euclidean cubic spline through (t_i, y_i)
+    whose first and second derivatives are periodic (y_n - y_0 may be a full turn): the cyclic
+    moment equations, solved densely by Gaussian elimination with partial pivoting."""
+    n = len(t) - 1
+    h = [t[i + 1] - t[i] for i in range(n)]
+    slope = [(y[i + 1] - y[i]) / h[i] for i in range(n)]
+    A = [[0.0] * n for _ in range(n)]
+    d = [0.0] * n
+    for i in range(n):
+        hl, hr = h[i - 1], h[i]  # h[-1] is the last interval: across the wrap
+        A[i][(i - 1) % n] += hl
+        A[i][i] += 2 * (hl + hr)
+        A[i][(i + 1) % n] += hr
+        d[i] = 6 * (slope[i] - slope[i - 1])
+    for c in range(n):
+        p = max(range(c, n), key=lambda r: abs(A[r][c]))
+        A[c], A[p], d[c], d[p] = A[p], A[c], d[p], d[c]
+        for r in range(c + 1, n):
+            f = A[r][c] / A[c][c]
+            A[r] = [a - f * b for a, b in zip(A[r], A[c])]
+            d[r] -= f * d[c]
+    m = [0.0] * n
+    for r in range(n - 1, -1, -1):
+        m[r] = (d[r] - sum(A[r][k] * m[k] for k in range(r + 1, n))) / A[r][r]
+    return m + [m[0]]
+
+
+def spline_acceleration(t, M, s):
+    """Second derivative of the spline with moments M at s."""
+    i = max(k for k in range(len(t) - 1) if t[k] <= s) if s < t[-1] else len(t) - 2
+    h = t[i + 1] - t[i]
+    return ((t[i + 1] - s) * M[i] + (s - t[i]) * M[i + 1]) / h
 
 
 def check_planar_extrema(w, tw, a, ta, line):
@@ -206,6 +250,26 @@ def check(lines, rows):
             assert int(g[0]) == 201, line
             assert dist(g[1:5], [math.cos(2), 0, 0, math.sin(2)]) <= 1.5e-3, line
             assert dist(g[5:8], [0, 0, 2]) <= 1.5e-3, line
+            checked += 1
+            continue
+        m = re.fullmatch(r"periodic: t = (\S+): V = \((\S+), (\S+), (\S+)\), "
+                         r"V' = \((\S+), (\S+), (\S+)\)", line)
+        if m:
+            g = [float(v) for v in m.groups()]
+            t, y = [0.0, 1.0, 2.5, 3.5, 5.0], [0.0, 1.2, 3.0, 4.5, 2 * math.pi]
+            M = periodic_cubic_spline(t, y)
+            rate, accel = spline_rate(t, y, M, g[0]), spline_acceleration(t, M, g[0])
+            assert dist(g[1:4], [0, 0, rate]) <= 1e-8, f"{line}: V = (0, 0, {rate!r})"
+            assert dist(g[4:7], [0, 0, accel]) <= 1e-8, f"{line}: V' = (0, 0, {accel!r})"
+            checked += 1
+            continue
+        m = re.fullmatch(r"world clamp: omega\(0\) = \((\S+), (\S+), (\S+)\), "
+                         r"V\(0\) = \((\S+), (\S+), (\S+)\)", line)
+        if m:
+            g = [float(v) for v in m.groups()]
+            assert dist(g[0:3], [0, 0, 0.7]) <= 2e-12, f"{line}: omega(0) = (0, 0, 0.7)"
+            V_ref = [0, 0.7 * math.sin(1.2), 0.7 * math.cos(1.2)]
+            assert dist(g[3:6], V_ref) <= 2e-12, f"{line}: V(0) = R_0^T omega = {V_ref!r}"
             checked += 1
             continue
         raise AssertionError(f"unrecognised output line: {line!r}")
