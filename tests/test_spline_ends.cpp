@@ -74,6 +74,61 @@ rcubic::CvodeSolution cvode_segment(const CubicSpline<>& s, std::size_t i, int m
   return rcubic::solve_cvode(lq, s.keyframe(i), times, rcubic::test::reference_cvode_options());
 }
 
+/// The periodic spline `s` through `keys` against CVODE from each segment's knot data: the
+/// keyframes, V and V' continuous at every knot and across the wrap, the evaluation, and the
+/// wrap through the public evaluation.
+void check_periodic_spline(const char* name, const std::vector<Keyframe>& keys,
+                           const CubicSpline<>& s) {
+  const std::size_t n = s.segments();
+  double interp = 0, jump = 0, eval = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto sol = cvode_segment(s, i, 5);
+    const auto& e = sol.samples.back();
+    interp = std::max(interp, dist(e.x, keys[i + 1].R));
+    // V, V' at t_{i+1}^- (CVODE) against the next segment's data; across the wrap, segment 0's.
+    const auto next = s.segment_data((i + 1) % n);
+    jump = std::max({jump, rcubic::norm(e.V - next.V0()), rcubic::norm(e.dV - next.dV0())});
+    for (std::size_t j = 0; j + 1 < sol.samples.size(); ++j) {
+      const auto& r = sol.samples[j];
+      const auto p = s.evaluate(r.t);
+      eval = std::max({eval, dist(p.x, r.x), rcubic::norm(p.V - r.V), rcubic::norm(p.dV - r.dV)});
+    }
+  }
+  // The wrap through the public evaluation: the two ends are the same state up to V''.
+  const auto a = s.evaluate(s.times().front()), b = s.evaluate(s.times().back());
+  const double wrap =
+      std::max({dist(a.x, b.x), rcubic::norm(a.V - b.V), rcubic::norm(a.dV - b.dV)});
+  INFO(name << ": " << s.iterations() << " iterations, residual " << s.residual()
+            << "; keyframe error " << interp << ", V/V' jump " << jump << ", evaluate vs CVODE "
+            << eval << ", wrap " << wrap << ", |V'(t_0)| " << rcubic::norm(a.dV));
+  CHECK(s.residual() <= 1e-12);
+  CHECK(interp <= 1e-10);
+  CHECK(jump <= 1e-9);
+  CHECK(eval <= 1e-9);
+  CHECK(wrap <= 1e-10);
+  CHECK(rcubic::norm(a.dV) > 1e-3);  // not a natural end in disguise
+  CHECK(s.start_condition().kind == EndCondition::Kind::periodic);
+  CHECK(s.end_condition().kind == EndCondition::Kind::periodic);
+}
+
+/// A wide loop: rotation vectors 2.6 (cos phi, sin phi) + 1.5 sin 3 phi e_3, perturbed, at
+/// intervals in [0.3, 3]: Newton from the flat start stalls on some, the continuation solves
+/// them.
+std::vector<Keyframe> wide_loop(int n, std::uint32_t seed) {
+  rcubic::test::Random rng(seed);
+  const SO3<double> base = SO3<double>::exp(rng.vec(1.0));
+  std::vector<Keyframe> keys;
+  double t = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double phi = 2 * M_PI * k / n;
+    V3 r{2.6 * std::cos(phi), 2.6 * std::sin(phi), 1.5 * std::sin(3 * phi)};
+    if (k % n != 0) r = r + rng.vec(0.4);
+    keys.push_back(Keyframe{t, k == n ? keys.front().R : base * SO3<double>::exp(r)});
+    t += rng.uniform(0.3, 3.0);
+  }
+  return keys;
+}
+
 }  // namespace
 
 TEST_CASE("periodic splines are C^2 across the wrap (CVODE on the knot data)", "[spline][ends]") {
@@ -86,38 +141,39 @@ TEST_CASE("periodic splines are C^2 across the wrap (CVODE on the knot data)", "
                                 {"loop of 4", closed_loop(4, 12)},
                                 {"coning loop of 7", coning_loop(7, 13)},
                                 {"coning loop of 3", coning_loop(3, 14)}};
-  for (const Case& c : cases) {
-    const CubicSpline s(c.keys, periodic, periodic, kTight);
-    const std::size_t n = s.segments();
-    double interp = 0, jump = 0, eval = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto sol = cvode_segment(s, i, 5);
-      const auto& e = sol.samples.back();
-      interp = std::max(interp, dist(e.x, c.keys[i + 1].R));
-      // V, V' at t_{i+1}^- (CVODE) against the next segment's data; across the wrap, segment 0's.
-      const auto next = s.segment_data((i + 1) % n);
-      jump = std::max({jump, rcubic::norm(e.V - next.V0()), rcubic::norm(e.dV - next.dV0())});
-      for (std::size_t j = 0; j + 1 < sol.samples.size(); ++j) {
-        const auto& r = sol.samples[j];
-        const auto p = s.evaluate(r.t);
-        eval = std::max({eval, dist(p.x, r.x), rcubic::norm(p.V - r.V), rcubic::norm(p.dV - r.dV)});
-      }
+  for (const Case& c : cases)
+    check_periodic_spline(c.name, c.keys, CubicSpline(c.keys, periodic, periodic, kTight));
+}
+
+TEST_CASE("periodic loops on which Newton stalls are solved by the continuation",
+          "[spline][ends][continuation]") {
+  const auto periodic = EndCondition::periodic();
+  for (const std::uint32_t seed : {9u, 10u}) {
+    const auto keys = wide_loop(12, seed);
+    // Newton from the flat start alone stops far from the solution on these (what sends
+    // solve_spline to the continuation).
+    std::vector<double> t;
+    std::vector<SO3<double>> R;
+    for (const Keyframe& k : keys) {
+      t.push_back(k.t);
+      R.push_back(k.R);
     }
-    // The wrap through the public evaluation: the two ends are the same state up to V''.
-    const auto a = s.evaluate(s.times().front()), b = s.evaluate(s.times().back());
-    const double wrap =
-        std::max({dist(a.x, b.x), rcubic::norm(a.V - b.V), rcubic::norm(a.dV - b.dV)});
-    INFO(c.name << ": " << s.iterations() << " iterations, residual " << s.residual()
-                << "; keyframe error " << interp << ", V/V' jump " << jump << ", evaluate vs CVODE "
-                << eval << ", wrap " << wrap << ", |V'(t_0)| " << rcubic::norm(a.dV));
-    CHECK(s.residual() <= 1e-12);
-    CHECK(interp <= 1e-10);
-    CHECK(jump <= 1e-9);
-    CHECK(eval <= 1e-9);
-    CHECK(wrap <= 1e-10);
-    CHECK(rcubic::norm(a.dV) > 1e-3);  // not a natural end in disguise
-    CHECK(s.start_condition().kind == EndCondition::Kind::periodic);
-    CHECK(s.end_condition().kind == EndCondition::Kind::periodic);
+    const rcubic::detail::ShootingProblem<double> pb(t, R, periodic, periodic);
+    auto z = rcubic::detail::flat_warm_start(pb);
+    rcubic::detail::StepStore<double> dense;
+    rcubic::detail::NewtonSystem<double> system;
+    double residual = 0;
+    double direct_residual = 0;
+    try {
+      rcubic::detail::damped_newton("direct", pb, z, rcubic::SplineOptions{}, dense, system,
+                                    residual);
+    } catch (const rcubic::convergence_error& e) {
+      direct_residual = e.residual();
+    }
+    CAPTURE(seed, direct_residual);
+    CHECK(direct_residual > 1e-6);
+    check_periodic_spline(seed == 9 ? "wide loop 9" : "wide loop 10", keys,
+                          CubicSpline(keys, periodic, periodic, kTight));
   }
 }
 
