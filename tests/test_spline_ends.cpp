@@ -306,3 +306,34 @@ TEST_CASE("a periodic spline through two equal keyframes stays at rest", "[splin
   CHECK(rcubic::norm(p.V) <= 1e-15);
   CHECK(s.energy() <= 1e-30);
 }
+
+TEST_CASE("a long double periodic spline reproduces the double one", "[spline][ends]") {
+  using L = long double;
+  const auto keys = closed_loop(6, 51);
+  std::vector<rcubic::BasicKeyframe<L>> keys_l;
+  for (const Keyframe& k : keys)
+    keys_l.push_back({static_cast<L>(k.t), SO3<L>::cast(k.R)});
+  const auto periodic_l = rcubic::BasicEndCondition<L>::periodic();
+  rcubic::SplineOptions double_options, long_options;
+  double_options.tolerance = 1e-13;  // the double spline is accurate to about its tolerance
+  long_options.tolerance = 1e-15;
+  const CubicSpline s(keys, EndCondition::periodic(), EndCondition::periodic(), double_options);
+  const CubicSpline sl(keys_l, periodic_l, periodic_l, long_options);
+  double diff = 0;
+  const double t0 = keys.front().t, t1 = keys.back().t;
+  for (int j = 0; j <= 120; ++j) {
+    const double t = t0 + (t1 - t0) * j / 120;
+    const auto p = s.evaluate(t);
+    const auto q = sl.evaluate(static_cast<L>(t));
+    diff = std::max(
+        {diff, rcubic::frobenius_norm(p.x.matrix() - rcubic::Mat3<double>::cast(q.x.matrix())),
+         rcubic::norm(p.V - V3::cast(q.V)), rcubic::norm(p.dV - V3::cast(q.dV))});
+  }
+  const auto a = sl.evaluate(sl.times().front()), b = sl.evaluate(sl.times().back());
+  INFO("long double: " << sl.iterations() << " iterations, residual "
+                       << static_cast<double>(sl.residual()) << ", difference from double "
+                       << diff);
+  CHECK(sl.residual() <= 1e-15L);
+  CHECK(diff <= 1e-12);
+  CHECK(static_cast<double>(rcubic::norm(a.dV - b.dV)) <= 1e-14);
+}
