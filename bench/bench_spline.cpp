@@ -2,7 +2,8 @@
 // walks with 0.1, 0.5 and 1 rad steps (natural ends, unit time steps), cost per evaluation,
 // and, as counters, the Newton iterations, final residual, J, and the ratios of J and of the
 // peak |V'| of the C^2 rotation-vector baseline (tests/support/rotvec_spline_baseline.hpp, scipy's
-// RotationSpline construction with natural ends) to those of the true spline.
+// RotationSpline construction with natural ends) to those of the true spline. Closed loops
+// (issue 11): the build with periodic ends against natural ends on the same keyframes.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -143,6 +144,35 @@ void BM_spline_irregular_family(benchmark::State& state) {
                  std::to_string(static_cast<int>(row[1])));
 }
 
+/// n keyframes around the closed curve of rotation vectors r(phi) = a (cos phi, sin phi,
+/// 0.3 sin 2 phi), a = 0.5 n / (2 pi), so that chords are at most about 0.5 rad; keyframe n is
+/// keyframe 0; unit time steps.
+std::vector<rcubic::Keyframe> loop_keys(int n) {
+  const double a = 0.5 * n / (2 * M_PI);
+  std::vector<rcubic::Keyframe> keys;
+  for (int k = 0; k <= n; ++k) {
+    const double phi = 2 * M_PI * k / n;
+    const V3 r{a * std::cos(phi), a * std::sin(phi), 0.3 * a * std::sin(2 * phi)};
+    keys.push_back({static_cast<double>(k), k == n ? keys.front().R : SO3<double>::exp(r)});
+  }
+  return keys;
+}
+
+/// args: n (segments), ends (0 natural, 1 periodic) on loop_keys(n).
+void BM_spline_build_loop(benchmark::State& state) {
+  const auto keys = loop_keys(static_cast<int>(state.range(0)));
+  const bool periodic = state.range(1) == 1;
+  const auto ends = periodic ? rcubic::EndCondition::periodic() : rcubic::EndCondition::natural();
+  for (auto _ : state) {
+    const rcubic::CubicSpline s(keys, ends, ends);
+    benchmark::DoNotOptimize(s.energy());
+  }
+  const rcubic::CubicSpline s(keys, ends, ends);
+  state.counters["newton_iterations"] = s.iterations();
+  state.counters["residual"] = s.residual();
+  state.SetLabel(periodic ? "periodic" : "natural");
+}
+
 void spline_args(benchmark::internal::Benchmark* b) {
   for (int n : {10, 100, 1000}) {
     for (int step = 0; step < 3; ++step)
@@ -155,6 +185,9 @@ void spline_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_spline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_evaluate)->Apply(spline_args);
+BENCHMARK(BM_spline_build_loop)
+    ->ArgsProduct({{10, 100, 1000}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_irregular_family)
     ->DenseRange(0, 4)
     ->Iterations(1)
