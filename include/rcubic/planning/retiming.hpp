@@ -7,8 +7,8 @@
 /// k > 0: its body velocity is V/k, V' becomes V'/k^2 and V'' becomes V''/k^3, and eq. (2)
 /// V'' = V' x V + C holds with C/k^3. So stretching every interval by k maps the spline
 /// through (t_i, R_i) to the spline through (t_0 + k (t_i - t_0), R_i), with natural ends
-/// natural and a clamped end velocity V scaled to V/k; max |V| scales by 1/k and max |V'| by
-/// 1/k^2. The smallest k meeting both limits is therefore exact:
+/// natural, periodic ends periodic and a clamped end velocity V (either frame) scaled to V/k; max
+/// |V| scales by 1/k and max |V'| by 1/k^2. The smallest k meeting both limits is therefore exact:
 ///   k = max(max|V| / max_rate, sqrt(max|V'| / max_acceleration)),
 /// and one limit is attained (to the rounding of the exact extrema, planning/extrema.hpp).
 /// The new spline is built by a full solve from the scaled keyframes (the constructor is
