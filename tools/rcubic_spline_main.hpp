@@ -47,7 +47,8 @@ struct Limits {
 using rcubic::cli::usage_error;
 
 inline constexpr const char* kSynopsis =
-    "usage: rcubic-spline --keys FILE --bc natural|clamped|natural-clamped|clamped-natural\n"
+    "usage: rcubic-spline --keys FILE\n"
+    "                     --bc natural|clamped|natural-clamped|clamped-natural|periodic\n"
     "                     [--w0 a,b,c] [--w1 a,b,c] (--samples N | --times LIST) [--tol R]\n"
     "                     [--normalize] [--optimise-times] [--max-rate W] [--max-accel A]\n"
     "                     [--retime uniform|segments] [--frame body|world] [--knots-out FILE]\n"
@@ -66,7 +67,9 @@ inline constexpr const char* kDetails =
     "                Times strictly increasing; quaternions of norm 1 to 1e-6 (q and -q are\n"
     "                the same keyframe). Between keys the spline turns by the principal angle\n"
     "                (<= pi) of R_i^T R_{i+1}.\n"
-    "  --bc KIND     end conditions at t_0 and t_n: natural (V' = 0) or clamped (V given)\n"
+    "  --bc KIND     end conditions at t_0 and t_n: natural (V' = 0) or clamped (V given);\n"
+    "                periodic closes a loop (first and last keyframes the same rotation to\n"
+    "                1e-6 rad; x, V, V' continuous across the wrap)\n"
     "  --w0 a,b,c    V at t_0, required for a clamped start and only then\n"
     "  --w1 a,b,c    V at t_n, required for a clamped end and only then\n"
     "  --samples N   N >= 2 uniform times over [t_0, t_n], both ends included\n"
@@ -106,6 +109,9 @@ inline constexpr EndChoice kNaturalEnd{
     false, [](const rcubic::Vec3<double>&) { return rcubic::EndCondition::natural(); }};
 inline constexpr EndChoice kClampedEnd{
     true, [](const rcubic::Vec3<double>& V) { return rcubic::EndCondition::clamped(V); }};
+/// Both ends of a closed loop (the library checks that the first and last keyframes agree).
+inline constexpr EndChoice kPeriodicEnd{
+    false, [](const rcubic::Vec3<double>&) { return rcubic::EndCondition::periodic(); }};
 
 /// The --bc values, the ends at t_0 and at t_n: a new value is a new row.
 struct BoundaryChoice {
@@ -114,10 +120,9 @@ struct BoundaryChoice {
   EndChoice end;
 };
 inline constexpr BoundaryChoice kBoundaryChoices[] = {
-    {"natural", kNaturalEnd, kNaturalEnd},
-    {"clamped", kClampedEnd, kClampedEnd},
-    {"natural-clamped", kNaturalEnd, kClampedEnd},
-    {"clamped-natural", kClampedEnd, kNaturalEnd},
+    {"natural", kNaturalEnd, kNaturalEnd},         {"clamped", kClampedEnd, kClampedEnd},
+    {"natural-clamped", kNaturalEnd, kClampedEnd}, {"clamped-natural", kClampedEnd, kNaturalEnd},
+    {"periodic", kPeriodicEnd, kPeriodicEnd},
 };
 
 inline const BoundaryChoice& parse_boundary(const std::string& bc) {

@@ -103,6 +103,25 @@ if run_ok "clamped-natural" --keys "$tmp/keys.csv" --bc clamped-natural --w0 0,1
   le "$d" 1e-9 && le "$e" 1e-9 || fail "clamped-natural: ends off by $d and $e"
 fi
 
+# Periodic ends. Keyframes a third of a turn apart about e3, closing the loop (the last is
+# q = -q_0): the loop is the uniform rotation V = (2 pi / 3) e3, V' = 0 (J = 0, a critical
+# and periodic motion).
+awk 'BEGIN { pi = atan2(0, -1); print "t,qw,qx,qy,qz"; for (i = 0; i <= 3; i++) printf "%d,%.17g,0,0,%.17g\n", i, cos(i * pi / 3), sin(i * pi / 3) }' >"$tmp/loop.csv"
+if run_ok "periodic circle" --keys "$tmp/loop.csv" --bc periodic --times 0:0.25:3; then
+  d=$(max_dev "$tmp/out" 'NR > 1' 6 0 7 0 8 2.0943951023931957 9 0 10 0 11 0)
+  le "$d" 1e-9 || fail "periodic circle: V, V' off the uniform rotation by $d"
+fi
+# An irregular loop (the keys of keys.csv with the first repeated at the end): x, V and V'
+# continuous across the wrap, i.e. the rows at t_0 and t_n agree (q up to sign).
+{ cat "$tmp/keys.csv"; echo "6,-1,0,0,0"; } >"$tmp/loop2.csv"
+if run_ok "periodic loop" --keys "$tmp/loop2.csv" --bc periodic --samples 13; then
+  w=$(awk -F, 'NR == 2 { for (i = 2; i <= 11; i++) a[i] = $i }
+    NR == 14 { s = ($2 * a[2] + $3 * a[3] + $4 * a[4] + $5 * a[5] < 0) ? -1 : 1;
+      for (i = 2; i <= 11; i++) { d = (i <= 5 ? s * $i : $i) - a[i]; if (d < 0) d = -d; if (d > w) w = d } }
+    END { printf "%.3g", w + 0 }' "$tmp/out")
+  le "$w" 1e-9 || fail "periodic loop: x, V, V' jump by $w across the wrap"
+fi
+
 # A uniform rotation about e3 at 0.5 rad/s: the natural spline is that geodesic, V = 0.5 e3,
 # V' = 0, J = 0 everywhere (quaternion (cos(t/4), 0, 0, sin(t/4))).
 awk 'BEGIN { print "t,qw,qx,qy,qz"; for (i = 0; i <= 6; i++) printf "%d,%.17g,0,0,%.17g\n", i, cos(i / 4), sin(i / 4) }' >"$tmp/geodesic.csv"
@@ -160,6 +179,8 @@ expect_error "clamped without --w1" "${k[@]}" --bc clamped --w0 0,0,0 --samples 
 expect_error "natural with --w0" "${k[@]}" --bc natural --w0 0,0,0 --samples 3
 expect_error "natural-clamped with --w0" "${k[@]}" --bc natural-clamped --w0 0,0,0 --w1 0,0,0 --samples 3
 expect_error "clamped-natural with --w1" "${k[@]}" --bc clamped-natural --w0 0,0,0 --w1 0,0,0 --samples 3
+expect_error "periodic with --w0" --keys "$tmp/loop.csv" --bc periodic --w0 0,0,0 --samples 3
+expect_error "periodic, first and last keyframes differ" "${k[@]}" --bc periodic --samples 3
 expect_error "--w0 count" "${k[@]}" --bc clamped --w0 0,0 --w1 0,0,0 --samples 3
 expect_error "--w0 nan" "${k[@]}" --bc clamped --w0 0,nan,0 --w1 0,0,0 --samples 3
 for bad in 0 1 -3 2.5 abc '' 1e3 99999999999999999999999; do

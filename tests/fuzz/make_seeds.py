@@ -175,6 +175,10 @@ spline = {
     'bad-max-rate': (NAT + ['--samples', '3', '--max-rate', '0'], KEYS),
     'accel-limit-at-rest': (NAT + ['--samples', '3', '--max-accel', '1'],
                             't,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n'),
+    # periodic ends: a closed loop (the last key is -q_0), and one that does not close
+    'periodic-loop': (['--keys', '-', '--bc', 'periodic', '--samples', '7'],
+                      KEYS + '6,-1,0,0,0\n'),
+    'periodic-open': (['--keys', '-', '--bc', 'periodic', '--samples', '3'], KEYS),
 }
 for name, (args, body) in spline.items():
     write('fuzz_rcubic_spline', name, '\0'.join(args).encode() + b'\0\0' + body.encode())
