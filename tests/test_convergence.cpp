@@ -1,11 +1,20 @@
 // Convergence orders of Theorems 2, 3 and 4 from least-squares slopes of log(error) against
-// log(delta), errors against CVODE at rtol 1e-12; and the error indicator on the same ladder.
+// log(delta), errors against CVODE at rtol 1e-12; the error indicator on the same ladder; and
+// the global convergence of the spline solve (issue 10): the hard keyframe families, smooth
+// motions at irregular times, and the fold where the continuation stops.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <rcubic/approx.hpp>
 #include <rcubic/cvode.hpp>
+#include <rcubic/spline.hpp>
+#include <string>
 #include <vector>
+
+#include "support/cvode_reference.hpp"
+#include "support/irregular_keyframes.hpp"
 
 using rcubic::LieQuadratic;
 using rcubic::NearlyGeodesic;
@@ -152,4 +161,209 @@ TEST_CASE("the V^2 error estimate tracks |V - V^2| within a factor of 10", "[app
     }
     WARN(f.name << ": velocity2 / |V - V^2| in [" << lo << ", " << hi << "]");
   }
+}
+
+namespace {
+
+using rcubic::CubicSpline;
+using rcubic::EndCondition;
+
+/// The worst independent check of a natural spline through `keys`: CVODE from each segment's
+/// knot data must reach the next keyframe (Frobenius distance) with the next knot's V and V'
+/// (scaled to radians by the interval), and V' must vanish at both ends (scaled likewise).
+struct SplineCheck {
+  double keyframe = 0, jump = 0, ends = 0;
+};
+
+SplineCheck check_natural_spline(const CubicSpline<>& s,
+                                 const std::vector<rcubic::Keyframe>& keys) {
+  SplineCheck c;
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const double a = keys[i].t, b = keys[i + 1].t, h = b - a;
+    const auto end = rcubic::solve_cvode(s.segment_data(i), keys[i].R, std::vector<double>{b},
+                                         rcubic::test::reference_cvode_options())
+                         .samples.back();
+    c.keyframe =
+        std::max(c.keyframe, rcubic::frobenius_norm(end.x.matrix() - keys[i + 1].R.matrix()));
+    if (i + 1 < s.segments()) {
+      const auto next = s.segment_data(i + 1);
+      c.jump = std::max(
+          {c.jump, rcubic::norm(end.V - next.V0()) * h, rcubic::norm(end.dV - next.dV0()) * h * h});
+    } else {
+      c.ends = std::max(c.ends, rcubic::norm(end.dV) * h * h);
+    }
+  }
+  const double h0 = keys[1].t - keys[0].t;
+  c.ends = std::max(c.ends, rcubic::norm(s.segment_data(0).dV0()) * h0 * h0);
+  return c;
+}
+
+/// The keyframes deformed toward the flat limit as the continuation does
+/// (docs/architecture.md, "Globalisation"): R_0(s) = R_0, R_{k+1}(s) = R_k(s) exp(s theta_k).
+std::vector<rcubic::Keyframe> deformed(const std::vector<rcubic::Keyframe>& keys, double s) {
+  std::vector<rcubic::Keyframe> out{keys[0]};
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    const auto theta = (keys[k].R.inverse() * keys[k + 1].R).log();
+    out.push_back({keys[k + 1].t, out.back().R * SO3<double>::exp(s * theta)});
+  }
+  return out;
+}
+
+/// The smallest singular value of the 9n x 9n Jacobian of the shooting residual at the
+/// spline's knot data, by central differences of the residual (independent of the solver's
+/// analytic Jacobian), in unknowns scaled to radians (V h, V' h^2, V'' h^3).
+double smallest_singular_value(const CubicSpline<>& s, const std::vector<rcubic::Keyframe>& keys) {
+  namespace d = rcubic::detail;
+  std::vector<double> t;
+  std::vector<SO3<double>> R;
+  for (const auto& k : keys) {
+    t.push_back(k.t);
+    R.push_back(k.R);
+  }
+  const auto nat = rcubic::BasicEndCondition<double>::natural();
+  const d::ShootingProblem<double> pb(t, R, nat, nat);
+  const std::size_t n = pb.segments();
+  std::vector<d::KnotData<double>> z(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto lq = s.segment_data(k);
+    z[k] = d::KnotData<double>{lq.V0(), lq.dV0(), lq.ddV0()};
+  }
+  auto residual = [&](const std::vector<d::KnotData<double>>& y) {
+    d::Shot<double> shot;
+    d::NewtonSystem<double>* none = nullptr;
+    d::shoot(pb, std::span<const d::KnotData<double>>(y), shot, none);
+    Eigen::VectorXd r(static_cast<Eigen::Index>(9 * n));
+    Eigen::Index i = 0;
+    auto put = [&](const V3& v) {
+      for (int c = 0; c < 3; ++c)
+        r(i++) = v[c];
+    };
+    put(y[0].dV * (pb.h[0] * pb.h[0]));
+    for (std::size_t k = 0; k < n; ++k) {
+      put(shot.rho[k]);
+      if (k + 1 < n) {
+        const double hb = pb.hbar[k + 1];
+        put((shot.ends[k].V - y[k + 1].V) * hb);
+        put((shot.ends[k].dV - y[k + 1].dV) * (hb * hb));
+      }
+    }
+    put(shot.ends[n - 1].dV * (pb.h[n - 1] * pb.h[n - 1]));
+    return r;
+  };
+  const Eigen::Index N = static_cast<Eigen::Index>(9 * n);
+  Eigen::MatrixXd J(N, N);
+  constexpr double eps = 1e-6;
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int c = 0; c < 9; ++c) {
+      const double h = pb.h[k], scale = c < 3 ? h : c < 6 ? h * h : h * h * h;
+      auto moved = [&](double by) {
+        auto y = z;
+        V3& v = c < 3 ? y[k].V : c < 6 ? y[k].dV : y[k].ddV;
+        v[c % 3] += by / scale;
+        return residual(y);
+      };
+      J.col(static_cast<Eigen::Index>(9 * k) + c) = (moved(eps) - moved(-eps)) / (2 * eps);
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  return svd.singularValues()(N - 1);
+}
+
+}  // namespace
+
+TEST_CASE("hard irregular keyframes give independently checked splines or fail fast at a fold",
+          "[spline][hard][cvode][convergence_error]") {
+  // Issue 10's hard rows (50 keyframes, natural ends, speed ratios up to 10, 8 seeds). Each
+  // converged result is checked by CVODE from its knot data; each failure must be the
+  // continuation's error (no spline on the branch from the flat spline: a fold,
+  // docs/architecture.md) naming a segment and the remedies, and must cost at most 10 times
+  // the Newton steps of the converged solves of the same size in the same rows (their median):
+  // the time bound, counted instead of timed (wall times: docs/benchmarks.md).
+  std::vector<int> converged_steps, failed_steps;
+  for (const double amax : {1.5, 2.5}) {
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+      const auto keys = rcubic::test::irregular_walk(amax, 10, seed);
+      try {
+        const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+        const SplineCheck c = check_natural_spline(s, keys);
+        INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps, residual "
+                  << s.residual() << "; CVODE keyframe error " << c.keyframe
+                  << ", scaled V/V' jumps " << c.jump << ", end V' " << c.ends);
+        CHECK(s.residual() <= 1e-10);
+        CHECK(c.keyframe <= 1e-8);
+        CHECK(c.jump <= 1e-8);
+        CHECK(c.ends <= 1e-8);
+        converged_steps.push_back(s.iterations());
+      } catch (const rcubic::convergence_error& e) {
+        const std::string what = e.what();
+        INFO(amax << " rad, seed " << seed << ": " << what);
+        CHECK(what.find("CubicSpline: no spline found on the branch continued from the flat "
+                        "spline") == 0);
+        CHECK(what.find("] blocks it") != std::string::npos);
+        CHECK(what.find("insert a keyframe") != std::string::npos);
+        CHECK(what.find("respace the times") != std::string::npos);
+        CHECK(e.residual() > 1e-10);
+        failed_steps.push_back(e.iterations());
+      }
+    }
+  }
+  REQUIRE(!converged_steps.empty());
+  std::sort(converged_steps.begin(), converged_steps.end());
+  const int median = converged_steps[converged_steps.size() / 2];
+  const int slowest_failure =
+      failed_steps.empty() ? 0 : *std::max_element(failed_steps.begin(), failed_steps.end());
+  WARN(converged_steps.size() << " of 16 converged (median " << median << " Newton steps); "
+                              << failed_steps.size() << " failed, the slowest after "
+                              << slowest_failure << " steps");
+  CHECK(slowest_failure <= 10 * median);
+}
+
+TEST_CASE("smooth motions up to 6 rad/s sampled at irregular times converge",
+          "[spline][hard][cvode]") {
+  // Intervals spread over one (even seeds) or two (odd seeds) decades, the longest up to
+  // 0.4 s and 0.8 s (up to about 1.7 and 2.9 rad per interval); CVODE checks each spline.
+  for (const double hmax : {0.4, 0.8}) {
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      const auto keys = rcubic::test::smooth_irregular_motion(hmax, seed);
+      const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+      const SplineCheck c = check_natural_spline(s, keys);
+      INFO("hmax " << hmax << ", seed " << seed << ": " << s.iterations() << " steps; CVODE "
+                   << "keyframe error " << c.keyframe << ", jumps " << c.jump << ", end V' "
+                   << c.ends);
+      CHECK(s.residual() <= 1e-10);
+      CHECK(c.keyframe <= 1e-8);
+      CHECK(c.jump <= 1e-8);
+      CHECK(c.ends <= 1e-8);
+    }
+  }
+}
+
+TEST_CASE("where the continuation stops the branch folds: the Jacobian becomes singular",
+          "[spline][hard][convergence_error]") {
+  // 0.2-1.0 rad, ratio 10, seed 8: the continuation stops short of s = 1. Independently of the
+  // solver's Newton system (a finite-difference Jacobian of the residual), its smallest
+  // singular value along the branch falls toward zero as s approaches where it stopped: the
+  // curve of solutions turns back there (a fold), so the data have no spline on it.
+  const auto keys = rcubic::test::irregular_walk(1.0, 10, 8);
+  double stopped = 0;
+  try {
+    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+    FAIL("expected convergence_error, got a spline with residual " << s.residual());
+  } catch (const rcubic::convergence_error& e) {
+    const std::string what = e.what();
+    INFO(what);
+    const auto at = what.find("stopped at s = ");
+    REQUIRE(at != std::string::npos);
+    stopped = std::stod(what.substr(at + 15));
+    CHECK(what.find("a fold") != std::string::npos);
+  }
+  REQUIRE(stopped > 0.3);
+  const auto early = deformed(keys, 0.25), late = deformed(keys, stopped);
+  const CubicSpline s_early(early, EndCondition::natural(), EndCondition::natural());
+  const CubicSpline s_late(late, EndCondition::natural(), EndCondition::natural());
+  const double sigma_early = smallest_singular_value(s_early, early);
+  const double sigma_late = smallest_singular_value(s_late, late);
+  INFO("stopped at s = " << stopped << "; smallest singular value " << sigma_early
+                         << " at s = 0.25, " << sigma_late << " there");
+  CHECK(sigma_late <= 0.2 * sigma_early);
 }

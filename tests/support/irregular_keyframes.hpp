@@ -1,6 +1,7 @@
 #pragma once
 // The hard keyframe families of the spline solver's convergence tests and benchmark (one
-// generator, seeded): used by tests/test_spline.cpp and bench/bench_spline.cpp.
+// generator per family, seeded): used by tests/test_spline.cpp, tests/test_convergence.cpp and
+// bench/bench_spline.cpp.
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +33,54 @@ inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, u
     log_speed = std::clamp(log_speed, -std::log(ratio), std::log(ratio));
     R = R * rcubic::SO3<double>::exp(a * unit());
     t += a / std::exp(log_speed);
+  }
+  return keys;
+}
+
+/// Issue 10's smooth motions sampled at irregular times: 50 keyframes of the rotation x' =
+/// x hat(w(t)), w(t) a sum of three random sinusoids per axis scaled so that max |w| = 6 rad/s
+/// on the samples of the integration, sampled at intervals h = hmax 10^(-d u), u uniform in
+/// [0, 1] and d = 1 + (seed % 2) decades (odd seeds: two decades, even seeds: one). The motion
+/// is integrated by the exponential midpoint rule with steps of at most 1e-3 s (how accurately
+/// does not matter: the keyframes are the data).
+inline std::vector<rcubic::Keyframe> smooth_irregular_motion(double hmax, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  const double decades = 1 + (seed % 2);
+  std::vector<double> t{0};
+  for (int i = 1; i < 50; ++i)
+    t.push_back(t.back() + hmax * std::pow(10.0, -decades * U(rng)));
+  double amp[3][3], freq[3][3], phase[3][3];
+  for (int a = 0; a < 3; ++a) {
+    for (int j = 0; j < 3; ++j) {
+      amp[a][j] = 2 * U(rng) - 1;
+      freq[a][j] = 0.5 + 2.5 * U(rng);
+      phase[a][j] = 6.283185307179586 * U(rng);
+    }
+  }
+  auto raw = [&](double tt) {
+    rcubic::Vec3<double> w{};
+    for (int a = 0; a < 3; ++a) {
+      for (int j = 0; j < 3; ++j)
+        w[a] += amp[a][j] * std::sin(freq[a][j] * tt + phase[a][j]);
+    }
+    return w;
+  };
+  const int steps_per_unit = 1000;
+  const int total = static_cast<int>(std::ceil(t.back() * steps_per_unit));
+  double peak = 0;
+  for (int i = 0; i <= total; ++i)
+    peak = std::max(peak, rcubic::norm(raw(t.back() * i / total)));
+  const double scale = 6.0 / peak;
+  std::vector<rcubic::Keyframe> keys;
+  rcubic::SO3<double> R = rcubic::SO3<double>::exp(rcubic::Vec3<double>{0.3, -0.5, 0.2});
+  keys.push_back({t[0], R});
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    const int m = static_cast<int>(std::ceil((t[k] - t[k - 1]) * steps_per_unit));
+    const double dt = (t[k] - t[k - 1]) / m;
+    for (int i = 0; i < m; ++i)
+      R = R * rcubic::SO3<double>::exp((scale * dt) * raw(t[k - 1] + (i + 0.5) * dt));
+    keys.push_back({t[k], R});
   }
   return keys;
 }

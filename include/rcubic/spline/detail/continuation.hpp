@@ -8,10 +8,20 @@
 /// theta_k = log(R_k^T R_{k+1}),
 ///   R_0(s) = R_0,   R_{k+1}(s) = R_k(s) exp(s theta_k),   0 < s <= 1,
 /// so s -> 0 is the flat (nearly geodesic) limit where the flat start is accurate, and s = 1
-/// is the data. Each stage is solved by damped_newton warm-started from the previous stage's
-/// knot data scaled by s_new / s_old (the solution is linear in the angles to first order);
-/// a stage that fails halves the step in s. The result is the spline reached by continuing
-/// the principal branch of each chord from the flat spline: the branch rcubic documents.
+/// is the data. The solutions z(s) form a curve (the branch) that starts at z = 0 (the knot
+/// data vanish with the angles). It is followed by stages s_1 < s_2 < ... : the first is
+/// solved from the flat start, each later one by damped_newton from the tangent predictor
+/// z(s_done) + ds dz/ds (branch_tangent: one extra residual and back substitution with the
+/// factorised Newton system of the stage just solved), and accepted only if Newton's
+/// correction is small against the predicted step: on the branch it is second order in ds,
+/// so a correction comparable to the step means Newton converged to a point off the curve (it
+/// jumped to another branch) or the curve bends faster than the step resolves; both count as
+/// a failed stage. A failed stage halves ds; an accepted one rescales it so that the ratio of
+/// correction to step aims at kBranchGuard / 2. The result is the spline reached by
+/// continuing the principal branch of each chord from the flat spline: the branch rcubic
+/// documents. Where that curve turns back (a fold in s: the Jacobian is singular there, so
+/// the tangent grows without bound and the step collapses), the data have no spline on the
+/// branch, and the error says so (docs/architecture.md, "Globalisation").
 
 #include <algorithm>
 #include <sstream>
@@ -24,33 +34,89 @@
 namespace rcubic::detail {
 
 /// Smallest step in s before the continuation gives up.
-inline constexpr double kMinContinuationStep = 1.0 / 64;
-/// Newton steps allowed per intermediate stage, solved to kStageTolerance.
-inline constexpr int kStageIterations = 30;
+inline constexpr double kMinContinuationStep = 1.0 / 256;
+/// Newton steps allowed per intermediate stage, solved to kStageTolerance. From the tangent
+/// predictor a stage on the branch converges in a few steps; one that needs more has a step
+/// in s too long for the curve's bend, and halving it is cheaper than insisting.
+inline constexpr int kStageIterations = 8;
 inline constexpr double kStageTolerance = 1e-6;
+/// A stage is accepted if Newton's correction |z - z_pred| is at most this fraction of the
+/// predicted step |z_pred - z_last| (scaled max-norms, see scaled_distance).
+inline constexpr double kBranchGuard = 0.5;
 /// SplineOptions::max_iterations's default: a smaller budget disables the continuation.
 inline constexpr int kDefaultIterations = 50;
 
+/// The max-norm distance of two sets of knot data in radians (V h, V' h^2, V'' h^3 with h the
+/// segment's length, as the residuals are scaled); `where` receives the knot that attains it.
+template <class S>
+S scaled_distance(const ShootingProblem<S>& pb, const std::vector<KnotData<S>>& a,
+                  const std::vector<KnotData<S>>& b, std::size_t* where = nullptr) {
+  S worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const S h = pb.h[k];
+    const S d = std::max({max_abs(a[k].V - b[k].V) * h, max_abs(a[k].dV - b[k].dV) * (h * h),
+                          max_abs(a[k].ddV - b[k].ddV) * (h * h * h)});
+    if (d > worst) {
+      worst = d;
+      if (where != nullptr) *where = k;
+    }
+  }
+  return worst;
+}
+
+/// The tangent dz/ds of the branch at a solution z of `at` (stage s), into `tangent`: with
+/// `system` linearised near z, the Newton steps for the residuals of z at s + eps (`ahead`)
+/// and at s differ by -J^{-1} (F(s + eps) - F(s)) = eps dz/ds to first order (J dz/ds =
+/// -dF/ds). Two plain integrations and two back substitutions; false if either fails.
+template <class S>
+bool branch_tangent(const ShootingProblem<S>& at, const ShootingProblem<S>& ahead, S eps,
+                    const std::vector<KnotData<S>>& z, NewtonSystem<S>& system,
+                    std::vector<KnotData<S>>& tangent) {
+  NewtonSystem<S>* none = nullptr;
+  Shot<S> here, there;
+  shoot(at, z, here, none);
+  shoot(ahead, z, there, none);
+  std::vector<KnotData<S>> d_here, d_there;
+  if (!here.ok || !there.ok || !system.direction(at, z, here, d_here) ||
+      !system.direction(ahead, z, there, d_there)) {
+    return false;
+  }
+  tangent.resize(z.size());
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    tangent[k] =
+        KnotData<S>{(d_there[k].V - d_here[k].V) / eps, (d_there[k].dV - d_here[k].dV) / eps,
+                    (d_there[k].ddV - d_here[k].ddV) / eps};
+  }
+  return true;
+}
+
 /// Solves `pb` (the data, s = 1). First damped_newton from the flat start; if that stops far
 /// from the solution (residual above kStageTolerance, and not on an iteration budget below the
-/// default), the continuation above, each stage allowed min(max_iterations, 30) steps. `z` receives
-/// the knot data, `dense` the final integration's steps; returns the Newton steps taken in all.
-/// @throws rcubic::convergence_error naming the segment with the largest residual at the
-///         stage where the continuation stopped, and what the user can do.
+/// default), the continuation above, each stage allowed min(max_iterations, kStageIterations)
+/// steps. `z` receives the knot data, `dense` the final integration's steps; returns the Newton
+/// steps taken in all.
+/// @throws rcubic::convergence_error (iterations(): every Newton step taken, direct and
+///         continued) naming the segment whose knot data changed fastest along the branch at
+///         the stage where the continuation stopped, and what the user can do.
 template <class S>
 int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
                  const SplineOptions& opt, StepStore<S>& dense, S& residual) {
+  int total = 0;
+  std::size_t blocking = 0;    // the direct attempt's worst segment, until the branch says more
+  double direct_residual = 0;  // the smallest residual reached on the data (s = 1)
   {
     NewtonSystem<S> system;
     z = flat_warm_start(pb);
     try {
-      return damped_newton(who, pb, z, opt, dense, system, residual);
+      return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
     } catch (const convergence_error& e) {
       // Near the solution the failure is one of precision (a tolerance below what the scalar
       // resolves), and a small iteration budget is the caller's choice: both are reported as
       // they are. Otherwise Newton stalled far away: fall through to the continuation.
       if (e.residual() <= kStageTolerance) throw;
       if (e.iterations() >= opt.max_iterations && opt.max_iterations < kDefaultIterations) throw;
+      total = e.iterations();
+      direct_residual = e.residual();
     }
   }
   const std::size_t n = pb.segments();
@@ -68,58 +134,88 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
     b.V = b.V * s;
     return ShootingProblem<S>(pb.t, std::move(R), a, b);
   };
-  int total = 0;
+  // The last point on the branch, (s_done, z_done), and the tangent dz/ds there; the branch
+  // starts at (0, 0).
   S s_done = 0, ds = S(0.25);
-  std::vector<KnotData<S>> z_done;  // the solution at s_done (empty: none yet)
+  std::vector<KnotData<S>> z_done, tangent;
+  S first_slope = 0, last_slope = 0;  // |dz/ds| (scaled) at the first and the last stage
   StepStore<S> scratch;
-  std::size_t blocking = 0;
-  S blocking_residual = 0;
   while (true) {
     const S s = std::min(S(1), s_done + ds);
     const bool final_stage = s == S(1);
     const ShootingProblem<S> stage = final_stage ? pb : deformed(s);
-    std::vector<KnotData<S>> trial_z;
+    std::vector<KnotData<S>> predicted;
     if (z_done.empty()) {
-      trial_z = flat_warm_start(stage);
+      predicted = flat_warm_start(stage);
     } else {
-      trial_z = z_done;
-      const S f = s / s_done;
-      for (KnotData<S>& k : trial_z)
-        k = KnotData<S>{k.V * f, k.dV * f, k.ddV * f};
+      predicted = z_done;
+      for (std::size_t k = 0; k < n; ++k) {
+        predicted[k] =
+            KnotData<S>{z_done[k].V + ds * tangent[k].V, z_done[k].dV + ds * tangent[k].dV,
+                        z_done[k].ddV + ds * tangent[k].ddV};
+      }
     }
+    std::vector<KnotData<S>> trial_z = predicted;
     NewtonSystem<S> system;
     const SplineOptions stage_opt =
         final_stage ? opt
                     : SplineOptions{std::max(opt.tolerance, kStageTolerance),
                                     std::min(opt.max_iterations, kStageIterations)};
     S stage_residual = 0;
+    bool accepted = false;
+    S ratio = 0;  // Newton's correction / the predicted step (from the second stage on)
     try {
       total += damped_newton(who, stage, trial_z, stage_opt, final_stage ? dense : scratch, system,
                              stage_residual, &blocking);
-      z_done = std::move(trial_z);
-      s_done = s;
-      if (final_stage) {
-        z = std::move(z_done);
-        residual = stage_residual;
-        return total;
+      // On the branch, the correction is second order in the step (the tangent's error), so
+      // a correction comparable to the step means Newton left the branch. The first stage,
+      // from the flat spline (on the branch to first order in s), is not guarded.
+      if (!z_done.empty()) {
+        ratio = scaled_distance(pb, trial_z, predicted) / scaled_distance(pb, predicted, z_done);
       }
-      ds = std::min(S(2) * ds, S(0.5));
+      accepted = ratio <= S(kBranchGuard);
     } catch (const convergence_error& e) {
       total += e.iterations();
-      blocking_residual = static_cast<S>(e.residual());
-      ds /= 2;
-      if (ds < S(kMinContinuationStep)) {
-        std::ostringstream os;
-        os.precision(3);
-        os << who << ": no spline found: continuation from the flat spline in the keyframe "
-           << "angles stopped at s = " << static_cast<double>(s_done) << " of 1 (step below "
-           << kMinContinuationStep << "); segment " << blocking << " [t = " << pb.t[blocking]
-           << ", " << pb.t[blocking + 1] << "] blocks it (residual "
-           << static_cast<double>(blocking_residual)
-           << "): insert a keyframe inside it or respace the times around it";
-        throw convergence_error(os.str(), total, static_cast<double>(blocking_residual));
-      }
     }
+    if (accepted && final_stage) {
+      z = std::move(trial_z);
+      residual = stage_residual;
+      return total;
+    }
+    std::vector<KnotData<S>> new_tangent;
+    if (accepted) {
+      S eps = S(1e-4);
+      accepted = branch_tangent(stage, deformed(s + eps), eps, trial_z, system, new_tangent);
+    }
+    if (accepted) {
+      last_slope = scaled_distance(pb, new_tangent, std::vector<KnotData<S>>(n, KnotData<S>{}));
+      if (z_done.empty()) first_slope = last_slope;
+      z_done = std::move(trial_z);
+      tangent = std::move(new_tangent);
+      s_done = s;
+      // The ratio is proportional to the step: aim the next one at kBranchGuard / 2.
+      const S grow = ratio > 0 ? std::clamp(S(kBranchGuard / 2) / ratio, S(0.5), S(2)) : S(2);
+      ds = std::min(ds * grow, S(0.5));
+      continue;
+    }
+    ds /= 2;
+    if (ds >= S(kMinContinuationStep)) continue;
+    // The step collapsed: name the knot whose data move fastest along the branch (near a
+    // fold the tangent is the Jacobian's null vector).
+    if (!z_done.empty()) {
+      scaled_distance(pb, tangent, std::vector<KnotData<S>>(n, KnotData<S>{}), &blocking);
+    }
+    const S speedup = first_slope > 0 ? last_slope / first_slope : S(0);
+    std::ostringstream os;
+    os.precision(3);
+    os << who << ": no spline found on the branch continued from the flat spline: "
+       << "continuation in the keyframe angles stopped at s = " << static_cast<double>(s_done)
+       << " of 1 (step below " << kMinContinuationStep << "), where the solutions change "
+       << static_cast<double>(speedup) << " times faster with s than at the start"
+       << (speedup > S(3) ? " (as where the branch turns back, a fold)" : "") << "; segment "
+       << blocking << " [t = " << pb.t[blocking] << ", " << pb.t[blocking + 1]
+       << "] blocks it: insert a keyframe inside it or respace the times around it";
+    throw convergence_error(os.str(), total, direct_residual);
   }
 }
 
