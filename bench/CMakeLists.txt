@@ -62,3 +62,10 @@ if(Python3_Interpreter_FOUND AND RCUBIC_VALGRIND_BENCH)
     VERBATIM
     COMMENT "flops and instructions per closed-form evaluation (callgrind)")
 endif()
+
+# `cmake --build --preset bench --target rcubic-fold-diagnosis`: is there a fold where the
+# spline continuation stops? (dense finite-difference Jacobians; docs/architecture.md,
+# "Globalisation"). Usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps].
+add_executable(rcubic-fold-diagnosis fold_diagnosis.cpp)
+target_link_libraries(rcubic-fold-diagnosis PRIVATE rcubic::rcubic rcubic_warnings)
+target_include_directories(rcubic-fold-diagnosis PRIVATE ${PROJECT_SOURCE_DIR}/tests)

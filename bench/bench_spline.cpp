@@ -143,6 +143,37 @@ void BM_spline_irregular_family(benchmark::State& state) {
                  std::to_string(static_cast<int>(row[1])));
 }
 
+/// Smooth motions up to 6 rad/s at irregular times (the tests' smooth_irregular_motion), the
+/// longest interval 0.4 s (row 0) or 0.8 s (row 1), 6 seeds; counters as above.
+void BM_spline_smooth_irregular(benchmark::State& state) {
+  const double hmax = state.range(0) == 0 ? 0.4 : 0.8;
+  int converged = 0;
+  double slowest_ok = 0, slowest_fail = 0;
+  for (auto _ : state) {
+    converged = 0;
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      const auto keys = rcubic::test::smooth_irregular_motion(hmax, seed);
+      const auto nat = rcubic::EndCondition::natural();
+      const auto t0 = std::chrono::steady_clock::now();
+      bool ok = true;
+      try {
+        const rcubic::CubicSpline s(keys, nat, nat);
+        benchmark::DoNotOptimize(s.energy());
+      } catch (const rcubic::convergence_error&) {
+        ok = false;
+      }
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      (ok ? slowest_ok : slowest_fail) = std::max(ok ? slowest_ok : slowest_fail, ms);
+      converged += ok ? 1 : 0;
+    }
+  }
+  state.counters["converged_of_6"] = converged;
+  state.counters["slowest_converged_ms"] = slowest_ok;
+  state.counters["slowest_failure_ms"] = slowest_fail;
+  state.SetLabel("hmax " + std::to_string(hmax).substr(0, 3) + " s");
+}
+
 void spline_args(benchmark::internal::Benchmark* b) {
   for (int n : {10, 100, 1000}) {
     for (int step = 0; step < 3; ++step)
@@ -157,5 +188,9 @@ BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicros
 BENCHMARK(BM_spline_evaluate)->Apply(spline_args);
 BENCHMARK(BM_spline_irregular_family)
     ->DenseRange(0, 4)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_spline_smooth_irregular)
+    ->DenseRange(0, 1)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);

@@ -15,6 +15,7 @@
 
 #include "support/cvode_reference.hpp"
 #include "support/irregular_keyframes.hpp"
+#include "support/shooting_jacobian.hpp"
 
 using rcubic::LieQuadratic;
 using rcubic::NearlyGeodesic;
@@ -198,75 +199,14 @@ SplineCheck check_natural_spline(const CubicSpline<>& s,
   return c;
 }
 
-/// The keyframes deformed toward the flat limit as the continuation does
-/// (docs/architecture.md, "Globalisation"): R_0(s) = R_0, R_{k+1}(s) = R_k(s) exp(s theta_k).
-std::vector<rcubic::Keyframe> deformed(const std::vector<rcubic::Keyframe>& keys, double s) {
-  std::vector<rcubic::Keyframe> out{keys[0]};
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-    const auto theta = (keys[k].R.inverse() * keys[k + 1].R).log();
-    out.push_back({keys[k + 1].t, out.back().R * SO3<double>::exp(s * theta)});
-  }
-  return out;
-}
-
 /// The smallest singular value of the 9n x 9n Jacobian of the shooting residual at the
-/// spline's knot data, by central differences of the residual (independent of the solver's
-/// analytic Jacobian), in unknowns scaled to radians (V h, V' h^2, V'' h^3).
+/// spline's knot data (tests/support/shooting_jacobian.hpp: central differences, independent
+/// of the solver's analytic Jacobian), in unknowns scaled to radians.
 double smallest_singular_value(const CubicSpline<>& s, const std::vector<rcubic::Keyframe>& keys) {
-  namespace d = rcubic::detail;
-  std::vector<double> t;
-  std::vector<SO3<double>> R;
-  for (const auto& k : keys) {
-    t.push_back(k.t);
-    R.push_back(k.R);
-  }
-  const auto nat = rcubic::BasicEndCondition<double>::natural();
-  const d::ShootingProblem<double> pb(t, R, nat, nat);
-  const std::size_t n = pb.segments();
-  std::vector<d::KnotData<double>> z(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto lq = s.segment_data(k);
-    z[k] = d::KnotData<double>{lq.V0(), lq.dV0(), lq.ddV0()};
-  }
-  auto residual = [&](const std::vector<d::KnotData<double>>& y) {
-    d::Shot<double> shot;
-    d::NewtonSystem<double>* none = nullptr;
-    d::shoot(pb, std::span<const d::KnotData<double>>(y), shot, none);
-    Eigen::VectorXd r(static_cast<Eigen::Index>(9 * n));
-    Eigen::Index i = 0;
-    auto put = [&](const V3& v) {
-      for (int c = 0; c < 3; ++c)
-        r(i++) = v[c];
-    };
-    put(y[0].dV * (pb.h[0] * pb.h[0]));
-    for (std::size_t k = 0; k < n; ++k) {
-      put(shot.rho[k]);
-      if (k + 1 < n) {
-        const double hb = pb.hbar[k + 1];
-        put((shot.ends[k].V - y[k + 1].V) * hb);
-        put((shot.ends[k].dV - y[k + 1].dV) * (hb * hb));
-      }
-    }
-    put(shot.ends[n - 1].dV * (pb.h[n - 1] * pb.h[n - 1]));
-    return r;
-  };
-  const Eigen::Index N = static_cast<Eigen::Index>(9 * n);
-  Eigen::MatrixXd J(N, N);
-  constexpr double eps = 1e-6;
-  for (std::size_t k = 0; k < n; ++k) {
-    for (int c = 0; c < 9; ++c) {
-      const double h = pb.h[k], scale = c < 3 ? h : c < 6 ? h * h : h * h * h;
-      auto moved = [&](double by) {
-        auto y = z;
-        V3& v = c < 3 ? y[k].V : c < 6 ? y[k].dV : y[k].ddV;
-        v[c % 3] += by / scale;
-        return residual(y);
-      };
-      J.col(static_cast<Eigen::Index>(9 * k) + c) = (moved(eps) - moved(-eps)) / (2 * eps);
-    }
-  }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
-  return svd.singularValues()(N - 1);
+  const auto pb = rcubic::test::natural_problem(keys);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
+      rcubic::test::shooting_jacobian(pb, rcubic::test::knot_data(s)));
+  return svd.singularValues()(svd.singularValues().size() - 1);
 }
 
 }  // namespace
@@ -358,7 +298,8 @@ TEST_CASE("where the continuation stops the branch folds: the Jacobian becomes s
     CHECK(what.find("a fold") != std::string::npos);
   }
   REQUIRE(stopped > 0.3);
-  const auto early = deformed(keys, 0.25), late = deformed(keys, stopped);
+  const auto early = rcubic::test::deformed_keyframes(keys, 0.25);
+  const auto late = rcubic::test::deformed_keyframes(keys, stopped);
   const CubicSpline s_early(early, EndCondition::natural(), EndCondition::natural());
   const CubicSpline s_late(late, EndCondition::natural(), EndCondition::natural());
   const double sigma_early = smallest_singular_value(s_early, early);

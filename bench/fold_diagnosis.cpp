@@ -1,0 +1,181 @@
+// Where the spline solver's continuation stops, is there a fold? (docs/architecture.md,
+// "Globalisation"). For one of the hard keyframe sets (tests/support/irregular_keyframes.hpp),
+// follows the branch of solutions z(s) of the deformed keyframes (s = 0 flat, s = 1 the data)
+// with small steps in s (secant predictor, Newton to 1e-8), printing the smallest singular
+// values of the finite-difference Jacobian (tests/support/shooting_jacobian.hpp) on the way;
+// where the steps collapse it switches to pseudo-arclength continuation (the bordered system
+// [J, dF/ds; tangent'] by dense LU) and prints s along the curve: a fold shows as sigma_min -> 0
+// and s turning back. Dense and slow (seconds per Jacobian at 50 keyframes): a diagnosis, not a
+// benchmark.
+//
+// Usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps, default 30]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <rcubic/spline.hpp>
+
+#include "support/irregular_keyframes.hpp"
+#include "support/shooting_jacobian.hpp"
+
+namespace {
+
+using rcubic::test::KnotDataD;
+using rcubic::test::ShootingProblemD;
+using Knots = std::vector<KnotDataD>;
+
+Eigen::VectorXd scaled(const ShootingProblemD& pb, const Knots& z) {
+  Eigen::VectorXd u(static_cast<Eigen::Index>(9 * z.size()));
+  Knots zero(z.size(), KnotDataD{});
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    Knots one = zero;
+    rcubic::test::move_unknown(pb, one, i, 1.0);  // the scale of unknown i
+    const std::size_t k = static_cast<std::size_t>(i / 9);
+    const int c = static_cast<int>(i % 9);
+    const auto& v = c < 3 ? z[k].V : c < 6 ? z[k].dV : z[k].ddV;
+    const auto& w = c < 3 ? one[k].V : c < 6 ? one[k].dV : one[k].ddV;
+    u(i) = v[c % 3] / w[c % 3];
+  }
+  return u;
+}
+
+Knots unscaled(const ShootingProblemD& pb, const Eigen::VectorXd& u) {
+  Knots z(pb.segments(), KnotDataD{});
+  for (Eigen::Index i = 0; i < u.size(); ++i)
+    rcubic::test::move_unknown(pb, z, i, u(i));
+  return z;
+}
+
+double sigma_min(const Eigen::MatrixXd& J) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  return svd.singularValues()(svd.singularValues().size() - 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps]\n");
+    return 2;
+  }
+  const double amax = std::atof(argv[1]), ratio = std::atof(argv[2]);
+  const unsigned seed = static_cast<unsigned>(std::atoi(argv[3]));
+  const int arc_steps = argc > 4 ? std::atoi(argv[4]) : 30;
+  const auto keys = rcubic::test::irregular_walk(amax, ratio, seed);
+  auto problem = [&](double s) {
+    return rcubic::test::natural_problem(rcubic::test::deformed_keyframes(keys, s));
+  };
+  const ShootingProblemD data = problem(1);
+  const Eigen::Index N = static_cast<Eigen::Index>(9 * data.segments());
+  const rcubic::SplineOptions opt{1e-8, 50};
+
+  // Natural-parameter continuation with small steps.
+  Knots z0, z1;
+  double s0 = 0, s1 = 0, ds = 0.02;
+  int stages = 0;
+  while (s1 < 1 && ds >= 1e-5) {
+    const double s = std::min(1.0, s1 + ds);
+    const ShootingProblemD pb = problem(s);
+    Knots z = z1.empty() ? rcubic::detail::flat_warm_start(pb) : z1;
+    if (!z1.empty()) {  // secant through (s0, z0) and (s1, z1); (0, 0) at first
+      const double f = (s - s1) / (s1 - s0);
+      for (std::size_t k = 0; k < z.size(); ++k) {
+        const KnotDataD prev = z0.empty() ? KnotDataD{} : z0[k];
+        z[k] = KnotDataD{z1[k].V + f * (z1[k].V - prev.V), z1[k].dV + f * (z1[k].dV - prev.dV),
+                         z1[k].ddV + f * (z1[k].ddV - prev.ddV)};
+      }
+    }
+    rcubic::detail::NewtonSystem<double> system;
+    rcubic::detail::StepStore<double> dense;
+    double residual = 0;
+    try {
+      rcubic::detail::damped_newton("diagnosis", pb, z, opt, dense, system, residual);
+    } catch (const rcubic::convergence_error&) {
+      ds /= 2;
+      continue;
+    }
+    z0 = std::move(z1);
+    z1 = std::move(z);
+    s0 = s1;
+    s1 = s;
+    if (++stages % 10 == 0 || ds < 0.005) {
+      std::printf("s = %.6f  sigma_min(J) = %.3e\n", s1,
+                  sigma_min(rcubic::test::shooting_jacobian(pb, z1)));
+      std::fflush(stdout);
+    }
+    ds = std::min(1.5 * ds, 0.02);
+  }
+  if (s1 >= 1) {
+    std::printf("reached s = 1 with steps in s: no fold on the way\n");
+    return 0;
+  }
+  std::printf("steps in s collapsed at s = %.6f: pseudo-arclength from there\n", s1);
+
+  // Pseudo-arclength in y = (scaled z, s), starting from the last two points.
+  const ShootingProblemD pb_scale = problem(s1);  // the scaling depends only on the times
+  Eigen::VectorXd y(N + 1), y_prev(N + 1);
+  y << scaled(pb_scale, z1), s1;
+  y_prev << scaled(pb_scale, z0), s0;
+  Eigen::VectorXd tangent = (y - y_prev).normalized();
+  double step = (y - y_prev).norm();
+  auto residual_at = [&](const Eigen::VectorXd& yy) {
+    const ShootingProblemD pb = problem(yy(N));
+    return rcubic::test::shooting_residual(pb, unscaled(pb, yy.head(N)));
+  };
+  for (int i = 0; i < arc_steps; ++i) {
+    const ShootingProblemD pb = problem(y(N));
+    const Knots z = unscaled(pb, y.head(N));
+    Eigen::MatrixXd A(N + 1, N + 1);
+    A.topLeftCorner(N, N) = rcubic::test::shooting_jacobian(pb, z);
+    A.col(N).head(N) = (rcubic::test::shooting_residual(problem(y(N) + 1e-6), z) -
+                        rcubic::test::shooting_residual(problem(y(N) - 1e-6), z)) /
+                       2e-6;
+    A.row(N) = tangent.transpose();
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(N + 1);
+    e(N) = 1;
+    Eigen::VectorXd t_new = A.partialPivLu().solve(e).normalized();
+    if (t_new.dot(tangent) < 0) t_new = -t_new;
+    tangent = t_new;
+    const double sigma = sigma_min(A.topLeftCorner(N, N));
+    A.row(N) = tangent.transpose();
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+    bool ok = false;
+    for (int tries = 0; tries < 6 && !ok; ++tries) {
+      Eigen::VectorXd yc = y + step * tangent;
+      for (int it = 0; it < 8; ++it) {
+        Eigen::VectorXd g(N + 1);
+        g.head(N) = residual_at(yc);
+        g(N) = tangent.dot(yc - y) - step;
+        const double r = g.head(N).lpNorm<Eigen::Infinity>();
+        if (!std::isfinite(r)) break;
+        if (r < 1e-7) {
+          ok = true;
+          break;
+        }
+        yc -= lu.solve(g);
+      }
+      if (ok) {
+        y = yc;
+        step *= 1.3;
+      } else {
+        step /= 2;
+      }
+    }
+    if (!ok) {
+      std::printf("arclength corrector failed at s = %.6f\n", y(N));
+      return 1;
+    }
+    std::printf("arclength %2d: s = %.6f  ds/darc = %+.3e  sigma_min(J) = %.3e\n", i, y(N),
+                tangent(N), sigma);
+    std::fflush(stdout);
+    if (y(N) >= 1) {
+      std::printf("the curve reaches s = 1 after the fold\n");
+      return 0;
+    }
+  }
+  return 0;
+}
