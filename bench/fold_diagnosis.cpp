@@ -113,7 +113,17 @@ int main(int argc, char** argv) {
     std::printf("reached s = 1 with steps in s: no fold on the way\n");
     return 0;
   }
-  std::printf("steps in s collapsed at s = %.6f: pseudo-arclength from there\n", s1);
+  {
+    // The knot where the null vector of J is largest: the segment a fold blocks, to compare
+    // with the one the solver's error names.
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rcubic::test::shooting_jacobian(problem(s1), z1),
+                                                Eigen::ComputeFullV);
+    Eigen::Index knot = 0;
+    svd.matrixV().col(N - 1).cwiseAbs().maxCoeff(&knot);
+    std::printf("steps in s collapsed at s = %.6f; the null vector is largest at knot %ld\n", s1,
+                static_cast<long>(knot / 9));
+  }
+  std::printf("pseudo-arclength from there\n");
 
   // Pseudo-arclength in y = (scaled z, s), starting from the last two points.
   const ShootingProblemD pb_scale = problem(s1);  // the scaling depends only on the times
