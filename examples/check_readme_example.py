@@ -39,6 +39,11 @@ Line formats (one rule each):
                                               ends: angle 2t, so omega = (0, 0, 2) and the
                                               sign-continuous last q is (cos 2, 0, 0, sin 2)),
                                               to the printed 3 decimals.
+  batch: <N> samples, last t = <t>, max |V - (0, 0, 2)| = <e>
+                                              a 1 kHz clock over the steady turn at 2 rad/s
+                                              about z ending at t_n = 2.3: 2301 samples, the
+                                              last tick (one ulp past 2.3) clamped to 2.3
+                                              exactly, and the exact V = (0, 0, 2) to 1e-8.
 """
 import csv
 import math
@@ -206,6 +211,14 @@ def check(lines, rows):
             assert int(g[0]) == 201, line
             assert dist(g[1:5], [math.cos(2), 0, 0, math.sin(2)]) <= 1.5e-3, line
             assert dist(g[5:8], [0, 0, 2]) <= 1.5e-3, line
+            checked += 1
+            continue
+        m = re.fullmatch(r"batch: (\d+) samples, last t = (\S+), "
+                         r"max \|V - \(0, 0, 2\)\| = (\S+)", line)
+        if m:
+            assert int(m.group(1)) == 2301, line
+            assert float(m.group(2)) == 2.3, line
+            assert float(m.group(3)) <= 1e-8, line
             checked += 1
             continue
         raise AssertionError(f"unrecognised output line: {line!r}")

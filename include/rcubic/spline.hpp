@@ -117,6 +117,37 @@ BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p) {
   return make_cubic_state(t, rotation_of(p.q), p.V, p.dV, p.ddV);
 }
 
+/// The sample at t, or at the end t is within the end slack of (its t is then that end's;
+/// spline/detail/piecewise_cubic.hpp states the rule).
+/// @throws rcubic::invalid_argument for t not finite or farther outside.
+template <class S>
+BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, S t, const char* who) {
+  const S tc = c.checked_time(t, who);
+  return make_sample(tc, c.evaluate_in(c.step_at(tc), tc));
+}
+
+/// out[k] = sample_at(c, t[k], who) for every k, bitwise: the same step and the same
+/// arithmetic. Every time is checked before anything is written (no partial result); the step
+/// of each time is found by walking from the previous time's, so non-decreasing times cost
+/// O(1) a point, and times in any other order a binary search each.
+/// @throws rcubic::invalid_argument if the sizes differ or a time is rejected by sample_at.
+template <class S>
+void sample_all(const PiecewiseCubic<S>& c, std::span<const S> t,
+                std::span<BasicSplineSample<S>> out, const char* who) {
+  if (t.size() != out.size()) {
+    throw invalid_argument(std::string(who) + ": " + std::to_string(t.size()) +
+                           " times but room for " + std::to_string(out.size()) + " samples");
+  }
+  for (const S tk : t)
+    (void)c.checked_time(tk, who);
+  std::size_t step = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const S tk = c.checked_time(t[k], who);
+    step = c.step_at(tk, step);
+    out[k] = make_sample(tk, c.evaluate_in(step, tk));
+  }
+}
+
 }  // namespace detail
 
 /// The Riemannian cubic on [t0, t1] with x(t0) = x0, V(t0) = V0, x(t1) = x1, V(t1) = V1.
@@ -156,9 +187,15 @@ class HermiteSegment {
     detail::require_finite_energy(who, cubic_.energy());
   }
 
-  /// The cubic at t in [t0, t1]. @throws rcubic::invalid_argument outside [t0, t1].
+  /// The cubic at t in [t0, t1]; a t within 4 epsilon max(|t0|, |t1|) outside is evaluated
+  /// at that end (CubicSpline::evaluate).
+  /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1].
   [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::make_sample(t, cubic_.evaluate(t, "HermiteSegment::evaluate"));
+    return detail::sample_at(cubic_, t, "HermiteSegment::evaluate");
+  }
+  /// out[k] = evaluate(t[k]) for every k, bitwise (CubicSpline's batch evaluate).
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
+    detail::sample_all(cubic_, t, out, "HermiteSegment::evaluate");
   }
   /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
   [[nodiscard]] LieQuadratic<S> initial_data() const {
@@ -265,9 +302,26 @@ class CubicSpline {
   }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
-  /// (at t_n, of the last segment). @throws rcubic::invalid_argument outside [t_0, t_n].
+  /// (at t_n, of the last segment).
+  ///
+  /// End clamping: a t outside [t_0, t_n] by at most 4 epsilon max(|t_0|, |t_n|) (4 to 8 ulps
+  /// of the larger end, the rounding of a computed time such as t_0 + k dt; epsilon of S) is
+  /// evaluated at that end, and the sample's t is the end's. Decided exactly.
+  /// @throws rcubic::invalid_argument for t not finite or farther outside [t_0, t_n] (no
+  ///         extrapolation).
   [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::make_sample(t, cubic_.evaluate(t, "CubicSpline::evaluate"));
+    return detail::sample_at(cubic_, t, "CubicSpline::evaluate");
+  }
+
+  /// Batch evaluation: out[k] = evaluate(t[k]) for every k, bitwise equal (the same step of
+  /// the dense output and the same arithmetic). Non-decreasing times cost O(1) a point: each
+  /// one's step is found by walking forward from the previous one's, instead of a binary
+  /// search; times in any order work (a search for each time behind its predecessor). All
+  /// times are checked before anything is written, so on a throw `out` is untouched.
+  /// @throws rcubic::invalid_argument if t.size() != out.size(), or for a time evaluate(t)
+  ///         rejects.
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
+    detail::sample_all(cubic_, t, out, "CubicSpline::evaluate");
   }
 
   /// Number of segments n (keyframes - 1).

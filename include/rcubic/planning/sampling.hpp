@@ -1,11 +1,13 @@
 #pragma once
 /// @file sampling.hpp
-/// Batch and uniform sampling through a spline's public `evaluate(t)`, and sign-continuous
-/// quaternion streams.
+/// Batch and uniform sampling through a spline's public batch `evaluate(t, out)`, and
+/// sign-continuous quaternion streams.
 ///
-/// Each point costs one `evaluate` (a binary search over the dense output's steps, then the
-/// step polynomials): O(log steps) per point. Walking the steps for sorted input (O(1) a
-/// point) needs the spline's internals and is not done here.
+/// The batch member walks the dense output's steps for non-decreasing times, so the uniform
+/// and fixed-rate samplers (whose times are sorted) cost O(1) a point: the step polynomials,
+/// and no binary search. A spline type without a batch member is sampled one `evaluate(t)` at
+/// a time. Times within a few ulps outside [t_0, t_n] are clamped to the end as by
+/// `CubicSpline::evaluate`.
 
 #include <array>
 #include <cmath>
@@ -18,17 +20,22 @@
 
 namespace rcubic {
 
-/// out[k] = spline.evaluate(t[k]). Any order of t.
+/// out[k] = spline.evaluate(t[k]). Any order of t; non-decreasing t costs O(1) a point.
 /// @throws rcubic::invalid_argument if the sizes differ, and what evaluate throws (a time
-///         outside [t_0, t_n]); out is then partly written.
+///         outside [t_0, t_n]). Through the batch member, nothing is written then; a spline
+///         type without one has `out` written up to the failing time.
 template <class Spline, class Sample>
 void sample(const Spline& spline, std::span<const double> t, std::span<Sample> out) {
   if (t.size() != out.size()) {
     throw invalid_argument("sample: " + std::to_string(t.size()) + " times but room for " +
                            std::to_string(out.size()) + " samples");
   }
-  for (std::size_t k = 0; k < t.size(); ++k)
-    out[k] = spline.evaluate(t[k]);
+  if constexpr (requires { spline.evaluate(t, out); }) {
+    spline.evaluate(t, out);
+  } else {
+    for (std::size_t k = 0; k < t.size(); ++k)
+      out[k] = spline.evaluate(t[k]);
+  }
 }
 
 /// `count` >= 2 times spread evenly over [t_0, t_n], both ends included (the last is t_n
