@@ -53,6 +53,7 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_segment_flow SOURCES test_segment_flow.cpp CVODE)
   rcubic_add_test(test_spline SOURCES test_spline.cpp CVODE)
   rcubic_add_test(test_spline_batch SOURCES test_spline_batch.cpp)
+  rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
   rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE)
 
   # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).

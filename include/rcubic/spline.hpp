@@ -259,7 +259,35 @@ class CubicSpline {
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end,
-              const SplineOptions& options = {}) {
+              const SplineOptions& options = {})
+      : CubicSpline(keys, start, end, options, nullptr) {}
+
+  /// The same spline, warm-started from `warm_start`: a spline through the same rotations
+  /// (keyframe i of `keys` is `warm_start.keyframe(i)`) at other times, such as the spline
+  /// being retimed or the last iterate of a knot-time optimisation.
+  ///
+  /// A Riemannian cubic keeps its shape under t -> k t with V -> V/k, V' -> V'/k^2 and
+  /// V'' -> V''/k^3 (planning/retiming.hpp), so the knot data of `warm_start`'s segment i,
+  /// scaled with k_i = h_i (new) / h_i (old), start Newton's method (exact when every k_i is
+  /// the same: no Newton step is taken then); a clamped start velocity is the one given. If
+  /// Newton from there fails, the solve starts again from the flat start as the other
+  /// constructor does. The result is the spline the other constructor finds, to the solver's
+  /// tolerance (tests/test_spline_warm_start.cpp); only the cost differs.
+  /// @throws as the other constructor, and rcubic::invalid_argument if `warm_start` has
+  ///         another number of keyframes or a keyframe farther than 1e-6 (Frobenius norm of the
+  ///         difference) from that of `keys`.
+  CubicSpline(std::span<const BasicKeyframe<S>> keys,
+              const BasicEndCondition<std::type_identity_t<S>>& start,
+              const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
+              const CubicSpline& warm_start)
+      : CubicSpline(keys, start, end, options, &warm_start) {}
+
+ private:
+  /// The solve behind both public constructors (warm_start may be null).
+  CubicSpline(std::span<const BasicKeyframe<S>> keys,
+              const BasicEndCondition<std::type_identity_t<S>>& start,
+              const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
+              const CubicSpline* warm_start) {
     constexpr const char* who = "CubicSpline";
     detail::validate_options(who, options);
     if (keys.size() < 2) {
@@ -293,7 +321,12 @@ class CubicSpline {
     const detail::ShootingProblem<S> pb(std::move(t), std::move(R), start, end);
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
-    iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_);
+    if (warm_start == nullptr) {
+      iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_);
+    } else {
+      iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_,
+                                         scaled_knot_data(who, pb, *warm_start));
+    }
     times_ = pb.t;
     keys_ = pb.R;
     knots_ = std::move(z);
@@ -301,6 +334,33 @@ class CubicSpline {
     detail::require_finite_energy(who, cubic_.energy());
   }
 
+  /// warm_start's knot data rescaled to pb's intervals (the warm-start constructor's comment).
+  static std::vector<detail::KnotData<S>> scaled_knot_data(const char* who,
+                                                           const detail::ShootingProblem<S>& pb,
+                                                           const CubicSpline& w) {
+    if (w.times_.size() != pb.t.size()) {
+      throw invalid_argument(std::string(who) + ": the warm start has " +
+                             std::to_string(w.times_.size()) + " keyframes, not " +
+                             std::to_string(pb.t.size()));
+    }
+    for (std::size_t i = 0; i < pb.R.size(); ++i) {
+      if (!(frobenius_norm(w.keys_[i].matrix() - pb.R[i].matrix()) <= S(1e-6))) {
+        throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) +
+                               " is not the warm start's (a warm start must go through the "
+                               "same rotations)");
+      }
+    }
+    std::vector<detail::KnotData<S>> z(w.knots_.size());
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const S k = pb.h[i] / (w.times_[i + 1] - w.times_[i]);
+      const detail::KnotData<S>& d = w.knots_[i];
+      z[i] = detail::KnotData<S>{d.V / k, d.dV / (k * k), d.ddV / (k * k * k)};
+    }
+    if (pb.start.is_clamped()) z[0].V = pb.start.V;
+    return z;
+  }
+
+ public:
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment).
   ///

@@ -82,8 +82,9 @@ struct TimeOptimisation {
 /// (1e-12 relative), until the gradient's max-norm decreases. Stops when the relative
 /// gradient is <= `gradient_tolerance` (converged), when 30 halvings find no acceptable step
 /// twice in a row (the second time after restarting from a multiple of I), or after
-/// `max_iterations`; `converged` says which. Each trial is a full solve (the warm start is not
-/// exposed). J has an interior minimum: it grows without bound as an interval shrinks to 0.
+/// `max_iterations`; `converged` says which. Each trial is a solve warm-started from the current
+/// iterate rescaled to the trial's intervals. J has an interior minimum: it grows without bound as
+/// an interval shrinks to 0.
 /// @throws rcubic::invalid_argument for bad options or `ends` that do not match the spline;
 ///         what the spline's constructor throws for the given spline's own times.
 template <class Spline>
@@ -162,7 +163,7 @@ TimeOptimisation<Spline> optimise_times(const Spline& spline, const SplineEnds& 
         tn[i + 1] = t[i + 1] + alpha * d[i];
       std::optional<Spline> trial;
       try {
-        trial.emplace(detail::rebuild(spline, tn, ends, options.spline));
+        trial.emplace(detail::rebuild(spline, tn, ends, options.spline, &cur));
       } catch (const rcubic::error&) {
         continue;
       }

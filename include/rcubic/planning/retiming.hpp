@@ -11,9 +11,9 @@
 /// 1/k^2. The smallest k meeting both limits is therefore exact:
 ///   k = max(max|V| / max_rate, sqrt(max|V'| / max_acceleration)),
 /// and one limit is attained (to the rounding of the exact extrema, planning/extrema.hpp).
-/// The new spline is built by a full solve from the scaled keyframes (the constructor is
-/// the only public way to make one); it equals the scaled original to the solve's tolerance
-/// (tests/test_planning.cpp, "uniform retiming").
+/// The new spline is solved from the scaled keyframes, warm-started from the original
+/// rescaled (an exact start: no Newton step beyond the tolerance's); it equals the scaled
+/// original to the solve's tolerance (tests/test_planning.cpp, "uniform retiming").
 
 #include <algorithm>
 #include <cmath>
@@ -151,11 +151,12 @@ Spline retimed_uniform(const Spline& spline, const Limits& limits, const SplineE
 /// `options.tolerance` (relative), when every r_i >= (1 - tolerance) r, or after
 /// `options.max_iterations` solves. The best candidate is then solved once more; if its
 /// exact peaks exceed a limit (by the solve's tolerance) it is stretched uniformly by that
-/// ratio and solved again, so the returned spline respects the limits to the rounding of
-/// the exact extrema. The first candidate is the uniform retiming, so the result is never
-/// longer than it (if no iteration improves on it, the uniform spline is returned).
-/// Clamped ends: the end velocity is divided by its interval's factor, as under uniform
-/// scaling. The solver's warm start is not exposed, so each iteration is a full solve.
+/// ratio (and 1e-12 more) and solved again, so the returned spline respects the limits to the
+/// rounding of the exact extrema. The first candidate is the uniform retiming, so the result is
+/// never longer than it (if no iteration improves on it, the uniform spline is returned). Clamped
+/// ends: the end velocity is divided by its interval's factor, as under uniform scaling. Each solve
+/// is warm-started from the latest solved iterate rescaled to the new intervals (CubicSpline's
+/// warm-start constructor).
 /// @throws as retimed_uniform, and rcubic::invalid_argument for bad options.
 template <class Spline>
 Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const SplineEnds& ends = {},
@@ -202,7 +203,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const Splin
     if (m > 0) {
       current.emplace(detail::rebuild(spline, detail::scaled_times(spline, f),
                                       detail::scaled_ends(ends, f.front(), f.back()),
-                                      options.spline));
+                                      options.spline, current ? &*current : &spline));
       ++iterations;
     }
     const std::vector<double> r = ratios(current ? *current : spline);
@@ -232,17 +233,21 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits, const Splin
   // Solve the best candidate; stretch uniformly while rounding in the solve leaves a limit
   // exceeded.
   for (int pass = 0; pass < 3; ++pass) {
-    Spline s =
-        detail::rebuild(spline, detail::scaled_times(spline, best),
-                        detail::scaled_ends(ends, best.front(), best.back()), options.spline);
+    Spline s = detail::rebuild(spline, detail::scaled_times(spline, best),
+                               detail::scaled_ends(ends, best.front(), best.back()), options.spline,
+                               current ? &*current : &spline);
     const std::vector<double> r = ratios(s);
     const double k = *std::max_element(r.begin(), r.end());
     if (k <= 1) {
       if (duration(best, h0) > uniform_T) break;  // never longer than uniform
       return Retiming<Spline>{std::move(s), best, uniform_T, iterations};
     }
+    // The next solve, warm-started from this one uniformly stretched, reproduces its peaks
+    // divided by the stretch to rounding, so a stretch of exactly k would leave the ratio at
+    // 1 +- an ulp; 1e-12 more (the extrema's accuracy) makes the next pass meet the limits.
     for (auto& v : best)
-      v *= k;
+      v *= k * (1 + 1e-12);
+    current.emplace(std::move(s));
   }
   const double k = uniform_time_scale(spline, limits);
   std::vector<double> uf(n, k);

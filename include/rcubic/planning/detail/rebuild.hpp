@@ -1,8 +1,9 @@
 #pragma once
 /// @file rebuild.hpp
 /// A spline of the same type through the same rotations at new knot times: the one place
-/// where planning constructs splines (the constructor is the only public way; the solver's
-/// warm start is not exposed, so every rebuild is a full solve from the flat start).
+/// where planning constructs splines. Each rebuild is warm-started (the spline's warm-start
+/// constructor) from a spline through the same rotations: the given one, or the caller's
+/// latest iterate, rescaled per interval to the new times.
 
 #include <cmath>
 #include <cstddef>
@@ -33,15 +34,17 @@ std::vector<double> knot_times(const Spline& s) {
   return std::vector<double>(t.begin(), t.end());
 }
 
-/// The same rotations at times `t` (t.size() == segments() + 1), same end conditions.
+/// The same rotations at times `t` (t.size() == segments() + 1), same end conditions,
+/// warm-started from `warm` (a spline through the same rotations; `s` itself by default). The
+/// warm start changes the cost, not the spline (to the solve's tolerance).
 template <class Spline>
 Spline rebuild(const Spline& s, std::span<const double> t, const SplineEnds& ends,
-               const SplineOptions& options) {
+               const SplineOptions& options, const Spline* warm = nullptr) {
   std::vector<Keyframe> keys;
   keys.reserve(t.size());
   for (std::size_t i = 0; i < t.size(); ++i)
     keys.push_back(Keyframe{t[i], s.keyframe(i)});
-  return Spline(keys, ends.start, ends.end, options);
+  return Spline(keys, ends.start, ends.end, options, warm != nullptr ? *warm : s);
 }
 
 /// Throws invalid_argument if `ends` cannot be the end conditions `s` was built with: a

@@ -123,4 +123,34 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
   }
 }
 
+/// Newton steps a warm start is given before it is abandoned for the flat start: a start near
+/// the solution takes fewer than the flat start's 5-8 (n = 100); one that needs more is far
+/// away, and Newton from there can reach another critical spline (a warm start clamped to a
+/// 10 rad/s spin did, in 23 steps: tests/test_spline_warm_start.cpp).
+inline constexpr int kWarmStartIterations = 10;
+
+/// Solves `pb` from `guess` (knot data near the solution: CubicSpline's warm start, a solved
+/// spline through the same keyframes rescaled per interval) by damped_newton with at most
+/// kWarmStartIterations steps; if that fails, by solve_spline above from the flat start, so a
+/// poor guess costs time, not the solution. Returns the Newton steps taken in all (the
+/// abandoned ones included).
+template <class S>
+int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
+                 const SplineOptions& opt, StepStore<S>& dense, S& residual,
+                 const std::vector<KnotData<S>>& guess) {
+  int spent = 0;
+  {
+    NewtonSystem<S> system;
+    SplineOptions warm_opt = opt;
+    warm_opt.max_iterations = std::min(opt.max_iterations, kWarmStartIterations);
+    z = guess;
+    try {
+      return damped_newton(who, pb, z, warm_opt, dense, system, residual);
+    } catch (const convergence_error& e) {
+      spent = e.iterations();
+    }
+  }
+  return spent + solve_spline(who, pb, z, opt, dense, residual);
+}
+
 }  // namespace rcubic::detail
