@@ -1,9 +1,11 @@
 // Planning on splines (issue 11), 100 keyframes: the exact extrema, retimed_uniform, retimed,
-// optimise_times, and sampling per point through the public evaluate. Counters give what
+// optimise_times, and sampling per point: through `sample`, and the spline's batch evaluate
+// on sorted and shuffled times against one evaluate(t) per point. Counters give what
 // each call achieved (duration ratios, J before and after, iterations), so that the cost is
 // read next to the result.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <rcubic/planning.hpp>
@@ -115,6 +117,55 @@ void BM_planning_sample_per_point_100(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(t.size()));
 }
 
+/// `points` times spread evenly over [t_0, t_n] (sorted), or the same times shuffled.
+std::vector<double> sampling_times(std::int64_t points, bool sorted) {
+  std::vector<double> t =
+      rcubic::uniform_times(planning_spline(), static_cast<std::size_t>(points));
+  if (!sorted) std::shuffle(t.begin(), t.end(), std::mt19937_64(7));
+  return t;
+}
+
+/// The batch member on sorted times: each step found by walking from the previous time's.
+void BM_sampling_batch_sorted_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  const auto t = sampling_times(state.range(0), true);
+  std::vector<rcubic::SplineSample> out(t.size());
+  for (auto _ : state) {
+    s.evaluate(t, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+/// The same sorted times, one evaluate(t) (binary search) per point.
+void BM_sampling_evaluate_per_point_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  const auto t = sampling_times(state.range(0), true);
+  std::vector<rcubic::SplineSample> out(t.size());
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < t.size(); ++k)
+      out[k] = s.evaluate(t[k]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+/// The batch member on the same times shuffled: a search for every time behind its
+/// predecessor (about half), and cache misses on the step table for all.
+void BM_sampling_batch_unsorted_100(benchmark::State& state) {
+  const auto& s = planning_spline();
+  const auto t = sampling_times(state.range(0), false);
+  std::vector<rcubic::SplineSample> out(t.size());
+  for (auto _ : state) {
+    s.evaluate(t, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
 }  // namespace
 
 BENCHMARK(BM_planning_solve_100)->Unit(benchmark::kMillisecond);
@@ -123,3 +174,9 @@ BENCHMARK(BM_planning_retimed_uniform_100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_planning_retimed_100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_planning_optimise_times_100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_planning_sample_per_point_100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_sampling_batch_sorted_100)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_sampling_evaluate_per_point_100)
+    ->Arg(10000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_sampling_batch_unsorted_100)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
