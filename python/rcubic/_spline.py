@@ -109,7 +109,8 @@ class RotationSpline:
     def __call__(self, times, order=0, frame="body"):
         """As scipy's: order 0 gives a Rotation (a single one for a scalar time); orders 1 and 2
         the angular velocity and acceleration, shape (n, 3) or (3,). frame 'body' (default, as
-        scipy's): V and V'; 'world': x V and x V'. Times outside [t_0, t_n] raise ValueError."""
+        scipy's): V and V'; 'world': x V and x V'. A time within 4 eps max(|t_0|, |t_n|) outside
+        [t_0, t_n] is taken as that end; farther outside, ValueError."""
         if frame not in ("body", "world"):
             raise ValueError(f"frame must be 'body' or 'world', got {frame!r}")
         if order not in (0, 1, 2) or isinstance(order, bool):
