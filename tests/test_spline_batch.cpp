@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -46,8 +47,8 @@ bool same_bits(const V3& a, const V3& b) {
 /// Every number of the two samples is equal (== on doubles: the same value, bit for bit up
 /// to the sign of zero).
 bool same_bits(const SplineSample& a, const SplineSample& b) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j) {
       if (!(a.x.matrix()(i, j) == b.x.matrix()(i, j))) return false;
     }
   }
