@@ -269,10 +269,14 @@ class CubicSpline {
   /// A Riemannian cubic keeps its shape under t -> k t with V -> V/k, V' -> V'/k^2 and
   /// V'' -> V''/k^3 (planning/retiming.hpp), so the knot data of `warm_start`'s segment i,
   /// scaled with k_i = h_i (new) / h_i (old), start Newton's method (exact when every k_i is
-  /// the same: no Newton step is taken then); a clamped start velocity is the one given. If
-  /// Newton from there fails, the solve starts again from the flat start as the other
-  /// constructor does. The result is the spline the other constructor finds, to the solver's
-  /// tolerance (tests/test_spline_warm_start.cpp); only the cost differs.
+  /// the same: no Newton step is taken then); a clamped start velocity is the one given.
+  /// Newton gets at most 10 steps from there (detail::kWarmStartIterations); if it has not
+  /// converged, the solve starts again from the flat start as the other constructor does. The
+  /// result is then the spline the other constructor finds, to the solver's tolerance
+  /// (tests/test_spline_warm_start.cpp), and only the cost differs. The step budget is a
+  /// guard, not a proof: a start far from that spline (another end condition, very different
+  /// times) that converges within 10 steps to another critical spline is not detected, so
+  /// the warm start should be a spline with the same end conditions at nearby times.
   /// @throws as the other constructor, and rcubic::invalid_argument if `warm_start` has
   ///         another number of keyframes or a keyframe farther than 1e-6 (Frobenius norm of the
   ///         difference) from that of `keys`.
