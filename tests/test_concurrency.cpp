@@ -161,6 +161,13 @@ TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency
       append(out, p.dV);
       append(out, p.ddV);
     }
+    // The batch member too (it keeps its walking position on the stack, not in the spline).
+    std::vector<rcubic::SplineSample> batch(ts.size());
+    shared.evaluate(ts, batch);
+    for (const auto& p : batch) {
+      append(out, p.x);
+      append(out, p.V);
+    }
     out.push_back(shared.energy());
     return out;
   });
