@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -176,8 +177,16 @@ class SplineBinding {
     double* p = out.mutable_data();
     {
       py::gil_scoped_release release;
-      for (std::size_t i = 0; i < t.size(); ++i)
-        write(spline_->evaluate(t[i]), p + static_cast<std::size_t>(item) * i);
+      // Through the batch member in chunks, so that sorted times walk the steps (O(1) a
+      // point) without a sample buffer as long as the array.
+      constexpr std::size_t kChunk = 256;
+      std::vector<Sample> chunk(std::min(kChunk, t.size()));
+      for (std::size_t i = 0; i < t.size(); i += kChunk) {
+        const std::size_t m = std::min(kChunk, t.size() - i);
+        spline_->evaluate(std::span<const double>(t).subspan(i, m), std::span(chunk).first(m));
+        for (std::size_t k = 0; k < m; ++k)
+          write(chunk[k], p + static_cast<std::size_t>(item) * (i + k));
+      }
     }
     return out;
   }
