@@ -48,6 +48,11 @@ Line formats (one rule each):
                                               omega = (0, 0, 0.7) as given, and V = R_0^T omega
                                               = (0, 0.7 sin 1.2, 0.7 cos 1.2) for R_0 = exp(1.2
                                               e_x), to 2e-12 (12 printed decimals).
+  batch: <N> samples, last t = <t>, max |V - (0, 0, 2)| = <e>
+                                              a 1 kHz clock over the steady turn at 2 rad/s
+                                              about z ending at t_n = 2.3: 2301 samples, the
+                                              last tick (one ulp past 2.3) clamped to 2.3
+                                              exactly, and the exact V = (0, 0, 2) to 1e-8.
 """
 import csv
 import math
@@ -270,6 +275,14 @@ def check(lines, rows):
             assert dist(g[0:3], [0, 0, 0.7]) <= 2e-12, f"{line}: omega(0) = (0, 0, 0.7)"
             V_ref = [0, 0.7 * math.sin(1.2), 0.7 * math.cos(1.2)]
             assert dist(g[3:6], V_ref) <= 2e-12, f"{line}: V(0) = R_0^T omega = {V_ref!r}"
+            checked += 1
+            continue
+        m = re.fullmatch(r"batch: (\d+) samples, last t = (\S+), "
+                         r"max \|V - \(0, 0, 2\)\| = (\S+)", line)
+        if m:
+            assert int(m.group(1)) == 2301, line
+            assert float(m.group(2)) == 2.3, line
+            assert float(m.group(3)) <= 1e-8, line
             checked += 1
             continue
         raise AssertionError(f"unrecognised output line: {line!r}")

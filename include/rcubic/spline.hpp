@@ -118,6 +118,37 @@ BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p) {
   return make_cubic_state(t, rotation_of(p.q), p.V, p.dV, p.ddV);
 }
 
+/// The sample at t, or at the end t is within the end slack of (its t is then that end's;
+/// spline/detail/piecewise_cubic.hpp states the rule).
+/// @throws rcubic::invalid_argument for t not finite or farther outside.
+template <class S>
+BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, S t, const char* who) {
+  const S tc = c.checked_time(t, who);
+  return make_sample(tc, c.evaluate_in(c.step_at(tc), tc));
+}
+
+/// out[k] = sample_at(c, t[k], who) for every k, bitwise: the same step and the same
+/// arithmetic. Every time is checked before anything is written (no partial result); the step
+/// of each time is found by walking from the previous time's, so non-decreasing times cost
+/// O(1) a point, and times in any other order a binary search each.
+/// @throws rcubic::invalid_argument if the sizes differ or a time is rejected by sample_at.
+template <class S>
+void sample_all(const PiecewiseCubic<S>& c, std::span<const S> t,
+                std::span<BasicSplineSample<S>> out, const char* who) {
+  if (t.size() != out.size()) {
+    throw invalid_argument(std::string(who) + ": " + std::to_string(t.size()) +
+                           " times but room for " + std::to_string(out.size()) + " samples");
+  }
+  for (const S tk : t)
+    (void)c.checked_time(tk, who);
+  std::size_t step = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const S tk = c.checked_time(t[k], who);
+    step = c.step_at(tk, step);
+    out[k] = make_sample(tk, c.evaluate_in(step, tk));
+  }
+}
+
 }  // namespace detail
 
 /// The Riemannian cubic on [t0, t1] with x(t0) = x0, V(t0) = V0, x(t1) = x1, V(t1) = V1.
@@ -157,9 +188,15 @@ class HermiteSegment {
     detail::require_finite_energy(who, cubic_.energy());
   }
 
-  /// The cubic at t in [t0, t1]. @throws rcubic::invalid_argument outside [t0, t1].
+  /// The cubic at t in [t0, t1]; a t within 4 epsilon max(|t0|, |t1|) outside is evaluated
+  /// at that end (CubicSpline::evaluate).
+  /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1].
   [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::make_sample(t, cubic_.evaluate(t, "HermiteSegment::evaluate"));
+    return detail::sample_at(cubic_, t, "HermiteSegment::evaluate");
+  }
+  /// out[k] = evaluate(t[k]) for every k, bitwise (CubicSpline's batch evaluate).
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
+    detail::sample_all(cubic_, t, out, "HermiteSegment::evaluate");
   }
   /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
   [[nodiscard]] LieQuadratic<S> initial_data() const {
@@ -226,7 +263,39 @@ class CubicSpline {
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end,
-              const SplineOptions& options = {}) {
+              const SplineOptions& options = {})
+      : CubicSpline(keys, start, end, options, nullptr) {}
+
+  /// The same spline, warm-started from `warm_start`: a spline through the same rotations
+  /// (keyframe i of `keys` is `warm_start.keyframe(i)`) at other times, such as the spline
+  /// being retimed or the last iterate of a knot-time optimisation.
+  ///
+  /// A Riemannian cubic keeps its shape under t -> k t with V -> V/k, V' -> V'/k^2 and
+  /// V'' -> V''/k^3 (planning/retiming.hpp), so the knot data of `warm_start`'s segment i,
+  /// scaled with k_i = h_i (new) / h_i (old), start Newton's method (exact when every k_i is
+  /// the same: no Newton step is taken then); a clamped start velocity is the one given.
+  /// Newton gets at most 10 steps from there (detail::kWarmStartIterations); if it has not
+  /// converged, the solve starts again from the flat start as the other constructor does. The
+  /// result is then the spline the other constructor finds, to the solver's tolerance
+  /// (tests/test_spline_warm_start.cpp), and only the cost differs. The step budget is a
+  /// guard, not a proof: a start far from that spline (another end condition, very different
+  /// times) that converges within 10 steps to another critical spline is not detected, so
+  /// the warm start should be a spline with the same end conditions at nearby times.
+  /// @throws as the other constructor, and rcubic::invalid_argument if `warm_start` has
+  ///         another number of keyframes or a keyframe farther than 1e-6 (Frobenius norm of the
+  ///         difference) from that of `keys`.
+  CubicSpline(std::span<const BasicKeyframe<S>> keys,
+              const BasicEndCondition<std::type_identity_t<S>>& start,
+              const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
+              const CubicSpline& warm_start)
+      : CubicSpline(keys, start, end, options, &warm_start) {}
+
+ private:
+  /// The solve behind both public constructors (warm_start may be null).
+  CubicSpline(std::span<const BasicKeyframe<S>> keys,
+              const BasicEndCondition<std::type_identity_t<S>>& start,
+              const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
+              const CubicSpline* warm_start) {
     constexpr const char* who = "CubicSpline";
     detail::validate_options(who, options);
     if (keys.size() < 2) {
@@ -259,7 +328,12 @@ class CubicSpline {
     const detail::ShootingProblem<S> pb(std::move(t), std::move(R), start, end);
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
-    iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_);
+    if (warm_start == nullptr) {
+      iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_);
+    } else {
+      iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_,
+                                         scaled_knot_data(who, pb, *warm_start));
+    }
     times_ = pb.t;
     keys_ = pb.R;
     knots_ = std::move(z);
@@ -269,14 +343,58 @@ class CubicSpline {
     end_ = end;
   }
 
+  /// warm_start's knot data rescaled to pb's intervals (the warm-start constructor's comment).
+  static std::vector<detail::KnotData<S>> scaled_knot_data(const char* who,
+                                                           const detail::ShootingProblem<S>& pb,
+                                                           const CubicSpline& w) {
+    if (w.times_.size() != pb.t.size()) {
+      throw invalid_argument(std::string(who) + ": the warm start has " +
+                             std::to_string(w.times_.size()) + " keyframes, not " +
+                             std::to_string(pb.t.size()));
+    }
+    for (std::size_t i = 0; i < pb.R.size(); ++i) {
+      if (!(frobenius_norm(w.keys_[i].matrix() - pb.R[i].matrix()) <= S(1e-6))) {
+        throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) +
+                               " is not the warm start's (a warm start must go through the "
+                               "same rotations)");
+      }
+    }
+    std::vector<detail::KnotData<S>> z(w.knots_.size());
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const S k = pb.h[i] / (w.times_[i + 1] - w.times_[i]);
+      const detail::KnotData<S>& d = w.knots_[i];
+      z[i] = detail::KnotData<S>{d.V / k, d.dV / (k * k), d.ddV / (k * k * k)};
+    }
+    if (pb.start.is_clamped()) z[0].V = pb.start.V;
+    return z;
+  }
+
+ public:
   /// The end conditions the spline was built with, as given (a world-frame clamp stays one).
   [[nodiscard]] const BasicEndCondition<S>& start_condition() const noexcept { return start_; }
   [[nodiscard]] const BasicEndCondition<S>& end_condition() const noexcept { return end_; }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
-  /// (at t_n, of the last segment). @throws rcubic::invalid_argument outside [t_0, t_n].
+  /// (at t_n, of the last segment).
+  ///
+  /// End clamping: a t outside [t_0, t_n] by at most 4 epsilon max(|t_0|, |t_n|) (4 to 8 ulps
+  /// of the larger end, the rounding of a computed time such as t_0 + k dt; epsilon of S) is
+  /// evaluated at that end, and the sample's t is the end's. Decided exactly.
+  /// @throws rcubic::invalid_argument for t not finite or farther outside [t_0, t_n] (no
+  ///         extrapolation).
   [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::make_sample(t, cubic_.evaluate(t, "CubicSpline::evaluate"));
+    return detail::sample_at(cubic_, t, "CubicSpline::evaluate");
+  }
+
+  /// Batch evaluation: out[k] = evaluate(t[k]) for every k, bitwise equal (the same step of
+  /// the dense output and the same arithmetic). Non-decreasing times cost O(1) a point: each
+  /// one's step is found by walking forward from the previous one's, instead of a binary
+  /// search; times in any order work (a search for each time behind its predecessor). All
+  /// times are checked before anything is written, so on a throw `out` is untouched.
+  /// @throws rcubic::invalid_argument if t.size() != out.size(), or for a time evaluate(t)
+  ///         rejects.
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
+    detail::sample_all(cubic_, t, out, "CubicSpline::evaluate");
   }
 
   /// Number of segments n (keyframes - 1).
