@@ -258,12 +258,16 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
   S Lk = 1;  // max_length^k
   for (int k = 1; k <= kTaylorMaxOrder; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    if (k >= 3) {  // eq. (3), m = k - 3
+    if (k >= 3) {
+      // eq. (3), m = k - 3: sum_{a+b=m+2, a>=2} a (a-1) v_a x v_b. The terms (a, b) and
+      // (b, a) pair up (v_b x v_a = -v_a x v_b), so it is the sum over a > b of
+      // (a (a-1) - b (b-1)) v_a x v_b: half the cross products.
       const int m = k - 3;
       Vec3<S> acc{};
-      for (int j = 0; j <= m; ++j) {
-        acc += static_cast<S>((j + 1) * (j + 2)) *
-               cross(v[static_cast<std::size_t>(j) + 2], v[static_cast<std::size_t>(m - j)]);
+      for (int a = m + 2; 2 * a > m + 2; --a) {
+        const int b = m + 2 - a;
+        acc += static_cast<S>(a * (a - 1) - b * (b - 1)) *
+               cross(v[static_cast<std::size_t>(a)], v[static_cast<std::size_t>(b)]);
       }
       v[uk] = acc / static_cast<S>((m + 1) * (m + 2) * (m + 3));
     }
@@ -307,28 +311,27 @@ struct SegmentEnd {
   std::size_t coefs = 0;  ///< sum of (order + 1) over them: the dense output's size
 };
 
-/// 3 x 9 block: component c of column j at [c][j]. The 9 columns are the derivatives with
-/// respect to (V, V', V'') at the segment start; columns are contiguous so that the loops
-/// over them vectorise.
-template <class S>
-using Cols = std::array<std::array<S, 9>, 3>;
+/// The 9 columns of a variation: derivatives with respect to (V, V', V'') at the segment start.
+inline constexpr std::size_t kColumns = 9;
+/// Columns stored: one zero column of padding, so that the loops over columns have an even
+/// trip count, which GCC -O2 (its "very cheap" vectoriser) vectorises without an epilogue.
+inline constexpr std::size_t kPaddedColumns = 10;
 
-/// acc += f (a x b) with a a 3 x 9 block, b a vector.
+/// 3 x 9 block (plus the padding column, kept zero): component c of column j at [c][j];
+/// columns are contiguous so that the loops over them vectorise.
 template <class S>
-void add_cross(Cols<S>& acc, S f, const Cols<S>& a, const Vec3<S>& b) noexcept {
-  for (std::size_t j = 0; j < 9; ++j) {
-    acc[0][j] += f * (a[1][j] * b[2] - a[2][j] * b[1]);
-    acc[1][j] += f * (a[2][j] * b[0] - a[0][j] * b[2]);
-    acc[2][j] += f * (a[0][j] * b[1] - a[1][j] * b[0]);
-  }
-}
-/// acc += f (a x b) with a a vector, b a 3 x 9 block.
+using Cols = std::array<std::array<S, kPaddedColumns>, 3>;
+
+/// acc += a x b with a a 3 x 9 block, b a vector (callers fold their scalar factors into b,
+/// which is cheaper than scaling the 27 products). The blocks never alias (`__restrict`, which
+/// GCC, Clang and MSVC accept, lets -O2 vectorise the loop without a runtime alias check).
 template <class S>
-void add_cross(Cols<S>& acc, S f, const Vec3<S>& a, const Cols<S>& b) noexcept {
-  for (std::size_t j = 0; j < 9; ++j) {
-    acc[0][j] += f * (a[1] * b[2][j] - a[2] * b[1][j]);
-    acc[1][j] += f * (a[2] * b[0][j] - a[0] * b[2][j]);
-    acc[2][j] += f * (a[0] * b[1][j] - a[1] * b[0][j]);
+void add_cross(Cols<S>& __restrict acc, const Cols<S>& __restrict a, const Vec3<S>& b) noexcept {
+  const S b0 = b[0], b1 = b[1], b2 = b[2];
+  for (std::size_t j = 0; j < kPaddedColumns; ++j) {
+    acc[0][j] += a[1][j] * b2 - a[2][j] * b1;
+    acc[1][j] += a[2][j] * b0 - a[0][j] * b2;
+    acc[2][j] += a[0][j] * b1 - a[1][j] * b0;
   }
 }
 
@@ -358,34 +361,34 @@ struct Variation {
     y[0] = Y;
     y[1] = dY;
     for (std::size_t c = 0; c < 3; ++c) {
-      for (std::size_t j = 0; j < 9; ++j)
+      for (std::size_t j = 0; j < kPaddedColumns; ++j)
         y[2][c][j] = 0.5 * ddY[c][j];
     }
     eta[0] = E;
-    for (std::size_t k = 3; k <= p; ++k) {  // eq. (4), m = k - 3
+    // eq. (4), m = k - 3: sum_j (j+1)(j+2) (y_{j+2} x v_{m-j} + v_{j+2} x y_{m-j}) has, for
+    // each i, y_i against the one vector v_{m+2-i} (from the first sum with j = i - 2, from
+    // the second with j = m - i), so it is sum_i y_i x (c_i v_{m+2-i}) with
+    // c_i = i (i-1) - (m+2-i)(m+1-i): m + 3 block cross products instead of 2 (m + 1).
+    for (std::size_t k = 3; k <= p; ++k) {
       const std::size_t m = k - 3;
-      Cols<S> acc{};
-      for (std::size_t j = 0; j <= m; ++j) {
-        const auto f = static_cast<S>((j + 1) * (j + 2));
-        add_cross(acc, f, y[j + 2], v[m - j]);
-        add_cross(acc, f, v[j + 2], y[m - j]);
-      }
       const S inv = S(1) / static_cast<S>((m + 1) * (m + 2) * (m + 3));
-      for (auto& row : acc) {
-        for (S& x : row)
-          x *= inv;
+      Cols<S> acc{};
+      for (std::size_t i = 0; i <= m + 2; ++i) {
+        const auto a = static_cast<long>(i), b = static_cast<long>(m + 2 - i);
+        const long c = a * (a - 1) - b * (b - 1);
+        if (c != 0) add_cross(acc, y[i], (static_cast<S>(c) * inv) * v[m + 2 - i]);
       }
       y[k] = acc;
     }
-    for (std::size_t k = 1; k <= p; ++k) {  // eta' = Y - V x eta
-      Cols<S> acc = y[k - 1];
-      for (std::size_t j = 0; j < k; ++j)
-        add_cross(acc, S(-1), v[j], eta[k - 1 - j]);
+    for (std::size_t k = 1; k <= p; ++k) {  // eta' = Y - V x eta = Y + eta x V
       const S inv = S(1) / static_cast<S>(k);
-      for (auto& row : acc) {
-        for (S& x : row)
-          x *= inv;
+      Cols<S> acc;
+      for (std::size_t c = 0; c < 3; ++c) {
+        for (std::size_t j = 0; j < kPaddedColumns; ++j)
+          acc[c][j] = inv * y[k - 1][c][j];
       }
+      for (std::size_t j = 0; j < k; ++j)
+        add_cross(acc, eta[k - 1 - j], inv * v[j]);
       eta[k] = acc;
     }
     // Horner at s = length for Y, Y', Y'' and eta.
@@ -393,7 +396,7 @@ struct Variation {
     Cols<S> b0 = y[p], b1{}, b2{}, e = eta[p];
     for (std::size_t k = p; k-- > 0;) {
       for (std::size_t c = 0; c < 3; ++c) {
-        for (std::size_t j = 0; j < 9; ++j) {
+        for (std::size_t j = 0; j < kPaddedColumns; ++j) {
           b2[c][j] = b2[c][j] * s + b1[c][j];
           b1[c][j] = b1[c][j] * s + b0[c][j];
           b0[c][j] = b0[c][j] * s + y[k][c][j];
@@ -404,7 +407,7 @@ struct Variation {
     Y = b0;
     dY = b1;
     for (std::size_t c = 0; c < 3; ++c) {
-      for (std::size_t j = 0; j < 9; ++j)
+      for (std::size_t j = 0; j < kPaddedColumns; ++j)
         ddY[c][j] = S(2) * b2[c][j];
     }
     E = e;
@@ -468,7 +471,7 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
       end = SegmentEnd<S>{V, dV, ddV, q0, static_cast<std::size_t>(n) + 1, coefs};
       if (jacobian != nullptr) {
         for (std::size_t c = 0; c < 3; ++c) {
-          for (std::size_t j = 0; j < 9; ++j) {
+          for (std::size_t j = 0; j < kColumns; ++j) {
             const auto r = static_cast<Eigen::Index>(c), col = static_cast<Eigen::Index>(j);
             (*jacobian)(r, col) = var.E[c][j];
             (*jacobian)(3 + r, col) = var.Y[c][j];
