@@ -25,6 +25,7 @@ rcubic_add_test(test_lie_quadratic SOURCES test_lie_quadratic.cpp)
 rcubic_add_test(test_phi_functions SOURCES test_phi_functions.cpp)
 rcubic_add_test(test_approx SOURCES test_approx.cpp)
 rcubic_add_test(test_approx_constexpr SOURCES test_approx_constexpr.cpp)
+rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
 rcubic_add_test(test_approx_batch SOURCES test_approx_batch.cpp)
 # The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them).
 rcubic_add_test(test_approx_batch_native SOURCES test_approx_batch.cpp)

@@ -20,6 +20,7 @@
 
 #include "../../error.hpp"
 #include "shooting.hpp"
+#include "warm_start.hpp"
 
 namespace rcubic::detail {
 
@@ -42,7 +43,7 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
                  const SplineOptions& opt, StepStore<S>& dense, S& residual) {
   {
     NewtonSystem<S> system;
-    z = flat_warm_start(pb);
+    z = warm_start(pb);
     try {
       return damped_newton(who, pb, z, opt, dense, system, residual);
     } catch (const convergence_error& e) {

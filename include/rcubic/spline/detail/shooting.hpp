@@ -429,6 +429,13 @@ inline constexpr S kLooseTaylorTolerance = S(1e-6);
 /// 1e-6 (n = 100, 0.5 rad walks; docs/benchmarks.md).
 template <class S>
 inline constexpr S kNewtonJacobianTolerance = S(1e-3);
+/// A trial is integrated with the flow tolerance kFlowToleranceFactor times its predicted
+/// residual. The residual's truncation error is about 15 times the flow tolerance (n = 100,
+/// 0.5 rad walks), and the next Newton step inherits it: with a factor of 1e-3 it was a
+/// quarter of the next residual, which made chord steps look like they contracted by 0.04-0.2
+/// when with accurate residuals they contract by 2e-3-7e-3 (docs/benchmarks.md).
+template <class S>
+inline constexpr S kFlowToleranceFactor = S(1e-4);
 
 /// Newton's method on the shooting residual, with the Jacobian reused while it serves
 /// (chord steps) and the flow integrated only as accurately as the iteration needs.
@@ -442,10 +449,11 @@ inline constexpr S kNewtonJacobianTolerance = S(1e-3);
 ///   (then the current point is linearised and the step repeated with a line search).
 /// - Line search: full steps when they reduce the sum of squares of the scaled residual
 ///   enough (Armijo, c = 1e-4), halving otherwise, with a Jacobian taken at the current point.
-/// - Accuracy: a trial is integrated with the flow tolerance 1e-3 times its predicted
-///   residual (the current one times the last contraction), between kTaylorTolerance and
-///   kLooseTaylorTolerance, so the truncation error never decides the comparison of merits.
-///   The trial predicted to be the last (below a tenth of the tolerance) is integrated at
+/// - Accuracy: a trial is integrated with the flow tolerance kFlowToleranceFactor (1e-4)
+///   times its predicted residual (the current one times the last contraction), between
+///   kTaylorTolerance and kLooseTaylorTolerance, so the truncation error never decides the
+///   comparison of merits nor spoils the next step. The trial predicted to be the last
+///   (below a tenth of the tolerance) is integrated at
 ///   kTaylorTolerance, storing its steps (the dense output). The iteration stops only on a
 ///   residual computed at kTaylorTolerance: the final residual is the exact one.
 /// @return the number of steps taken; `residual` receives the final max-norm of the scaled
@@ -464,7 +472,8 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
   Shot<S> cur, trial;
   auto accuracy_for = [&](S predicted) {
     FlowAccuracy<S> a;
-    a.taylor = std::clamp(S(1e-3) * predicted, kTaylorTolerance<S>, kLooseTaylorTolerance<S>);
+    a.taylor = std::clamp(kFlowToleranceFactor<S> * predicted, kTaylorTolerance<S>,
+                          kLooseTaylorTolerance<S>);
     a.jacobian = kNewtonJacobianTolerance<S>;
     return a;
   };

@@ -1,0 +1,170 @@
+// The spline solver's warm start (rcubic/spline/detail/warm_start.hpp): the knot data of the
+// C^2 rotation-vector spline, checked against the independent implementation of that spline
+// in tests/support/rotvec_spline_baseline.hpp, exact on a geodesic, and landing on the same
+// spline (the same branch) as Newton's method from the flat start.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <rcubic/spline.hpp>
+#include <rcubic/spline/detail/warm_start.hpp>
+
+#include "support/irregular_keyframes.hpp"
+#include "support/random.hpp"
+#include "support/rotvec_spline_baseline.hpp"
+
+using rcubic::EndCondition;
+using rcubic::Keyframe;
+using rcubic::SO3;
+using V3 = rcubic::Vec3<double>;
+namespace detail = rcubic::detail;
+
+namespace {
+
+std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed) {
+  rcubic::test::Random rng(seed);
+  std::vector<Keyframe> keys;
+  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
+  for (int i = 0; i <= n; ++i) {
+    keys.push_back(Keyframe{i + 0.2 * (i % 3), R});  // irregular times
+    R = R * SO3<double>::exp(rng.vec_with_norm(step, step));
+  }
+  return keys;
+}
+
+detail::ShootingProblem<double> problem(const std::vector<Keyframe>& keys, const EndCondition& a,
+                                        const EndCondition& b) {
+  std::vector<double> t;
+  std::vector<SO3<double>> R;
+  for (const Keyframe& k : keys) {
+    t.push_back(k.t);
+    R.push_back(k.R);
+  }
+  return detail::ShootingProblem<double>(t, R, a, b);
+}
+
+/// Newton from `z` to the tolerance 1e-12; returns the knot data.
+std::vector<detail::KnotData<double>> solve_from(const detail::ShootingProblem<double>& pb,
+                                                 std::vector<detail::KnotData<double>> z) {
+  detail::StepStore<double> dense;
+  detail::NewtonSystem<double> system;
+  double residual = 0;
+  rcubic::SplineOptions opt;
+  opt.tolerance = 1e-12;
+  detail::damped_newton("test", pb, z, opt, dense, system, residual);
+  return z;
+}
+
+double max_difference(const std::vector<detail::KnotData<double>>& a,
+                      const std::vector<detail::KnotData<double>>& b) {
+  double d = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    d = std::max({d, rcubic::max_abs(a[k].V - b[k].V), rcubic::max_abs(a[k].dV - b[k].dV),
+                  rcubic::max_abs(a[k].ddV - b[k].ddV)});
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("the warm start is the rotation-vector spline of the test baseline",
+          "[spline][warm_start]") {
+  // Natural ends: V and V' at every knot against the baseline's evaluate (its own fixed point
+  // of the nonlinear term, to 1e-14), and V'' against a central difference of its V'.
+  const auto keys = random_walk(30, 0.5, 11);
+  const auto nat = EndCondition::natural();
+  const auto pb = problem(keys, nat, nat);
+  const auto z = detail::rotvec_warm_start(pb, 40);
+  const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
+  double dv = 0, ddv = 0, dddv = 0;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    const auto s = base.evaluate(keys[k].t);
+    const double e = 1e-5;
+    // One-sided: before t_k is the previous segment, where V'' differs.
+    const V3 fd = (base.evaluate(keys[k].t + e).dV - s.dV) / e;
+    dv = std::max(dv, rcubic::max_abs(s.V - z[k].V));
+    ddv = std::max(ddv, rcubic::max_abs(s.dV - z[k].dV));
+    dddv = std::max(dddv, rcubic::max_abs(fd - z[k].ddV));
+  }
+  INFO("V " << dv << ", V' " << ddv << ", V'' (against a difference quotient) " << dddv);
+  // Both sides are fixed points of the nonlinear term iterated to about 1e-14 per pass.
+  CHECK(dv <= 1e-10);
+  CHECK(ddv <= 1e-10);
+  CHECK(dddv <= 1e-4);
+  // The first passes of the fixed point are already close: the default (2 passes) is what
+  // the solver starts from.
+  CHECK(max_difference(detail::rotvec_warm_start(pb), z) <= 1e-2);
+}
+
+TEST_CASE("the warm start is exact on a geodesic at constant speed with clamped ends",
+          "[spline][warm_start]") {
+  const V3 w{0.3, -0.7, 0.4};
+  const SO3<double> x0 = SO3<double>::exp(V3{0.2, 0.1, -0.5});
+  std::vector<Keyframe> keys;
+  for (int i = 0; i <= 12; ++i) {
+    const double t = 0.5 * i + 0.05 * (i % 2);
+    keys.push_back(Keyframe{t, x0 * SO3<double>::exp(t * w)});
+  }
+  for (const bool clamped : {false, true}) {
+    const auto end = clamped ? EndCondition::clamped(w) : EndCondition::natural();
+    const auto z = detail::rotvec_warm_start(problem(keys, end, end));
+    double err = 0;
+    for (const auto& k : z)
+      err =
+          std::max({err, rcubic::max_abs(k.V - w), rcubic::max_abs(k.dV), rcubic::max_abs(k.ddV)});
+    // Rounding only: the chords' (a few eps of 0.5 rad) times 6 / h^2 = 24 in V' and V''.
+    INFO((clamped ? "clamped" : "natural") << ": knot data error " << err);
+    CHECK(err <= 1e-13);
+  }
+}
+
+TEST_CASE("Newton from the warm start lands on the spline Newton reaches from the flat start",
+          "[spline][warm_start][pi]") {
+  // The branch documented in spline.hpp is the one continued from the flat spline; the
+  // rotation-vector start uses the same principal chords, so both starts give one spline.
+  const auto nat = EndCondition::natural();
+  std::vector<std::vector<Keyframe>> sets{random_walk(40, 0.5, 3), random_walk(40, 1.0, 4)};
+  const SO3<double> x0 = SO3<double>::exp(V3{0.2, -0.4, 0.1});
+  for (const double a : {M_PI - 1e-3, -(M_PI - 1e-3)}) {  // the "near pi" cases, 3 keyframes
+    sets.push_back({{0, x0},
+                    {2, x0 * SO3<double>::exp(V3{0, 0, a})},
+                    {3, x0 * SO3<double>::exp(V3{0, 0, a}) * SO3<double>::exp(V3{0.3, 0, 0})}});
+  }
+  int hard = 0;
+  // Hard families within the angle bound of warm_start (chords up to 1 rad).
+  for (unsigned seed = 1; seed <= 8; ++seed)
+    sets.push_back(rcubic::test::irregular_walk(1.0, 3, seed));
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const auto pb = problem(sets[i], nat, nat);
+    std::vector<detail::KnotData<double>> flat;
+    try {
+      flat = solve_from(pb, detail::flat_warm_start(pb));
+    } catch (const rcubic::convergence_error& e) {
+      INFO("set " << i << ": " << e.what());
+      REQUIRE(i >= 4);  // only a hard family may need the continuation
+      continue;
+    }
+    hard += i >= 4 ? 1 : 0;
+    const auto warm = solve_from(pb, detail::rotvec_warm_start(pb));
+    INFO("set " << i << ": knot data differ by " << max_difference(flat, warm));
+    CHECK(max_difference(flat, warm) <= 1e-8);
+  }
+  CHECK(hard >= 4);  // the comparison covered most of the hard family
+}
+
+TEST_CASE("beyond the angle bound the solver starts from the flat spline", "[spline][warm_start]") {
+  // irregular_walk(1.5, 3, 4) has chords up to 1.5 rad; there Newton from the rotation-vector
+  // start reaches another critical point of J than from the flat start, which is why
+  // warm_start keeps the flat start beyond kRotvecStartMaxAngle.
+  const auto nat = EndCondition::natural();
+  const auto pb = problem(rcubic::test::irregular_walk(1.5, 3, 4), nat, nat);
+  const auto flat = solve_from(pb, detail::flat_warm_start(pb));
+  const auto rotvec = solve_from(pb, detail::rotvec_warm_start(pb));
+  CHECK(max_difference(flat, rotvec) > 1e-3);  // two different splines
+  CHECK(max_difference(detail::warm_start(pb), detail::flat_warm_start(pb)) == 0.0);
+  const auto short_chords = problem(random_walk(20, 0.5, 5), nat, nat);
+  CHECK(max_difference(detail::warm_start(short_chords), detail::rotvec_warm_start(short_chords)) ==
+        0.0);
+}
