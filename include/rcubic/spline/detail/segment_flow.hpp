@@ -198,12 +198,13 @@ S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
   std::array<Vec3<S>, kTaylorMaxOrder> a{};
   for (std::size_t i = 0; i < p; ++i)
     a[i] = static_cast<S>(i + 1) * c[i + 1].v;
-  S sum = 0;
+  S diagonal = 0, off = 0;  // the sum is symmetric in i, j: each pair i < j once, doubled
   for (std::size_t i = 0; i < p; ++i) {
-    for (std::size_t j = 0; j < p; ++j)
-      sum += dot(a[i], a[j]) * powers[i + j];
+    diagonal += squared_norm(a[i]) * powers[2 * i];
+    for (std::size_t j = i + 1; j < p; ++j)
+      off += dot(a[i], a[j]) * powers[i + j];
   }
-  return sum;
+  return diagonal + S(2) * off;
 }
 
 /// The square of the error measure of term k over a step of length s, given s^k:
@@ -431,7 +432,8 @@ template <class S>
 bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0,
                        SegmentEnd<S>& end, StepStore<std::type_identity_t<S>>* dense = nullptr,
                        SegmentJacobian<std::type_identity_t<S>>* jacobian = nullptr,
-                       const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}) {
+                       const FlowAccuracy<std::type_identity_t<S>>& accuracy = {},
+                       std::type_identity_t<S>* step_hint = nullptr) {
   TaylorStep<S> st;
   Variation<S> var;
   if (jacobian != nullptr) var = Variation<S>::identity();
@@ -440,12 +442,20 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
   S pieces = 1;
   for (int n = 0; n < kMaxStepsPerSegment; ++n) {
     const S remaining = h - done;
-    if (!taylor_coefficients(V, dV, ddV, q0, remaining, st, accuracy.taylor)) return false;
+    // After the first step the piece length is known: asking for no more than that stops the
+    // series at the order the piece needs (asking for the whole remainder took every step but
+    // the last to kTaylorMaxOrder, and then lowered the order: a third of a pass's work).
+    // The first step asks for 1.5 times the step length of the previous segment (`step_hint`),
+    // in equal pieces, so that the series need not reach kTaylorMaxOrder to find its length.
+    S ask = std::min(remaining, h / pieces);
+    if (n == 0 && step_hint != nullptr && *step_hint > 0 && S(1.5) * *step_hint < h)
+      ask = h / std::ceil(h / (S(1.5) * *step_hint));
+    if (!taylor_coefficients(V, dV, ddV, q0, ask, st, accuracy.taylor)) return false;
     bool last = !(st.length < remaining);
     if (!last) {
       // Equal pieces: the first short step fixes how many the rest of the segment takes.
       if (n == 0) {
-        pieces = std::ceil(remaining / st.length);
+        pieces = std::ceil(remaining / st.length * (1 - S(1e-12)));
         if (!(pieces < kMaxStepsPerSegment)) return false;
       }
       st.length = std::min(st.length, h / pieces);
@@ -468,6 +478,7 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
     ddV = e.ddV;
     q0 = e.q.normalised();
     if (last) {
+      if (step_hint != nullptr) *step_hint = h / static_cast<S>(n + 1);
       end = SegmentEnd<S>{V, dV, ddV, q0, static_cast<std::size_t>(n) + 1, coefs};
       if (jacobian != nullptr) {
         for (std::size_t c = 0; c < 3; ++c) {

@@ -108,11 +108,12 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
   add(pb.start.is_clamped() ? (z[0].V - pb.start.V) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
   bool linearised = system != nullptr;
   SegmentJacobian<S> J;
+  S step_hint = 0;  // the last segment's step length (integrate_segment)
   for (std::size_t k = 0; k < n; ++k) {
     segment = k;
     SegmentEnd<S>& e = out.ends[k];
     if (!integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
-                           system != nullptr ? &J : nullptr, accuracy)) {
+                           system != nullptr ? &J : nullptr, accuracy, &step_hint)) {
       out.worst_segment = k;
       return;
     }
