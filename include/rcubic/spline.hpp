@@ -9,8 +9,10 @@
 /// given). rcubic finds it by multiple shooting: Newton's method on the 9n unknowns V, V',
 /// V'' at the knots t_0..t_{n-1}, with the Jacobian from the variational equation (eq. 4,
 /// n = 1), reused across iterations while it serves (chord steps), a block-structured linear
-/// solve whose cost is linear in n, and a damped line search (spline/detail/shooting.hpp);
-/// where that stalls, continuation in the keyframe angles from the flat spline
+/// solve whose cost is linear in n, and a damped line search (spline/detail/shooting.hpp),
+/// started from the C^2 rotation-vector spline (spline/detail/warm_start.hpp; from the flat
+/// spline beyond 1.25 rad per interval); where that stalls, continuation in the keyframe
+/// angles from the flat spline
 /// (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series method
 /// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
