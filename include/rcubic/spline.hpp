@@ -11,9 +11,11 @@
 /// shooting: Newton's method on the 9n unknowns V, V', V'' at the knots t_0..t_{n-1}, with the
 /// Jacobian from the variational equation (eq. 4, n = 1), reused across iterations while it serves
 /// (chord steps), a block-structured linear solve whose cost is linear in n, and a damped line
-/// search (spline/detail/shooting.hpp); where that stalls, continuation in the keyframe angles from
-/// the flat spline (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series
-/// method (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
+/// search (spline/detail/shooting.hpp), started from the C^2 rotation-vector spline
+/// (spline/detail/warm_start.hpp; from the flat spline beyond 1.25 rad per interval and for
+/// periodic ends); where that stalls, continuation in the keyframe angles from the flat spline
+/// (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series method
+/// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
 /// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;

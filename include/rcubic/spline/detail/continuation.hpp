@@ -36,6 +36,7 @@
 
 #include "../../error.hpp"
 #include "shooting.hpp"
+#include "warm_start.hpp"
 
 namespace rcubic::detail {
 
@@ -112,7 +113,7 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
   double direct_residual = 0;  // the smallest residual reached on the data (s = 1)
   {
     NewtonSystem<S> system;
-    z = flat_warm_start(pb);
+    z = warm_start(pb);
     try {
       return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
     } catch (const convergence_error& e) {
