@@ -94,9 +94,12 @@ TEST_CASE("a warm-started solve finds the cold solve's spline", "[spline][warm_s
       const CubicSpline cold(moved, moved_start, end, tight);
       const CubicSpline warm(moved, moved_start, end, tight, old);
       CHECK(warm.residual() <= 1e-12);
-      // Near the old times the start is close, and saves Newton steps; at a spread of 0.4 it
-      // takes about as many as the flat start (the solver's chord steps converge linearly).
-      if (spread < 0.01) CHECK(warm.iterations() < cold.iterations());
+      // Near the old times the start is close, so it takes no more Newton steps than the cold
+      // solve. (Not fewer: the cold solve starts from the rotation-vector spline, and at this
+      // tolerance both take the same number of chord steps, 5 here; with the flat start the
+      // cold solve took 7. A uniform rescaling, whose warm start is exact, takes none: below.)
+      // At a spread of 0.4 it takes about as many as the cold start.
+      if (spread < 0.01) CHECK(warm.iterations() <= cold.iterations());
       const Difference d = difference(cold, warm);
       // Both meet the scaled residual 1e-12, so they agree to about that (measured: at most
       // 4e-14 relative in the knot data and 1e-13 in x); 1e-11 leaves room for the

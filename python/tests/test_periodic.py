@@ -77,7 +77,10 @@ def test_q_and_minus_q_close_the_loop():
     q = keys.as_quat()
     q[-1] = -q[0]
     s = rcubic.RotationSpline(t, Rotation.from_quat(q), bc="periodic")
-    assert (s(t[0]).inv() * s(t[-1])).magnitude() <= 1e-12
+    # x(t_n) is the last segment's integrated end: it meets keyframe n = keyframe 0 to the
+    # solver's rotation residual (radians, max-norm per component, so sqrt(3) in the norm).
+    assert s.residual <= 1e-10
+    assert (s(t[0]).inv() * s(t[-1])).magnitude() <= np.sqrt(3) * s.residual
 
 
 def test_periodic_needs_the_same_first_and_last_rotation():
