@@ -17,6 +17,7 @@
 #include <map>
 #include <optional>
 #include <ostream>
+#include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -74,6 +75,7 @@ inline constexpr const char* kDetails =
     "  --w1 a,b,c    V at t_n, required for a clamped end and only then\n"
     "  --samples N   N >= 2 uniform times over [t_0, t_n], both ends included\n"
     "  --times LIST  t1,t2,... strictly increasing, or start:step:stop; inside [t_0, t_n]\n"
+    "                (a time within 4 eps max(|t_0|, |t_n|) of an end is taken as that end)\n"
     "  --tol R       Newton tolerance on the scaled residual (default 1e-10), > 0\n"
     "  --normalize   accept quaternions whose norm is off 1 by more than 1e-6, as q / |q|\n"
     "  --optimise-times  keep t_0 and t_n and move the interior knot times to minimise J\n"
@@ -303,18 +305,21 @@ inline rcubic::CubicSpline<> fit(const Request& r, const std::vector<rcubic::Key
   return spline;
 }
 
-/// The CSV table at `times` (inside the spline's range).
+/// The CSV table at `times`, sampled by the spline's batch evaluate (sorted times cost O(1)
+/// each; a time a few ulps past an end is clamped to it, and the row gives the end's time).
+/// @throws rcubic::invalid_argument for a time outside the spline's range.
 inline std::string format_table(const rcubic::CubicSpline<>& spline,
                                 const std::vector<double>& times, bool world_frame) {
+  std::vector<rcubic::SplineSample> samples(times.size());
+  spline.evaluate(std::span<const double>(times), std::span<rcubic::SplineSample>(samples));
   std::string table = "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3\n";
   table.reserve(table.size() + times.size() * 14 * 25);
   std::array<double, 4> prev{1, 0, 0, 0};
-  for (double t : times) {
-    const rcubic::SplineSample s = spline.evaluate(t);
+  for (const rcubic::SplineSample& s : samples) {
     std::array<double, 4> q = s.x.quaternion();  // w >= 0
     continue_sign(q, prev);
     prev = q;
-    put(table, t, true);
+    put(table, s.t, true);
     for (double c : q)
       put(table, c);
     std::array<rcubic::Vec3<double>, 3> rates{s.V, s.dV, s.ddV};
@@ -374,15 +379,18 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
       times.push_back(ta + (tb - ta) * (static_cast<double>(i) / static_cast<double>(n - 1)));
     times.push_back(tb);  // exactly t_n, whatever the rounding above
   }
-  if (times.front() < ta || times.back() > tb) {
+  // The spline checks the times (a time within a few ulps of an end is clamped to it, the
+  // rounding of start:step:stop; CubicSpline::evaluate), and nothing is written before.
+  std::string table;
+  try {
+    table = format_table(spline, times, r.world_frame);
+  } catch (const rcubic::invalid_argument&) {
     std::ostringstream os;
     os.precision(17);
     os << "--times: outside the " << (r.limits ? "retimed " : "") << "keyframe range [" << ta
-       << ", " << tb << "]";
+       << ", " << tb << "] (beyond the few ulps clamped to an end)";
     throw usage_error(os.str());
   }
-
-  const std::string table = format_table(spline, times, r.world_frame);
   const double rate = rcubic::max_rate(spline).value;
   const double accel = rcubic::max_acceleration(spline).value;
   if (r.knots_out) write_file(*r.knots_out, format_keys(spline));

@@ -122,6 +122,12 @@ if run_ok "periodic loop" --keys "$tmp/loop2.csv" --bc periodic --samples 13; th
   le "$w" 1e-9 || fail "periodic loop: x, V, V' jump by $w across the wrap"
 fi
 
+# A time one ulp past t_n (the rounding of a computed clock) is clamped to t_n; the row says t_n.
+if run_ok "one ulp past t_n" --keys "$tmp/keys.csv" --bc natural --times 0,4.500000000000001; then
+  [ "$(awk -F, 'NR == 3 { print $1 }' "$tmp/out")" = "4.5" ] ||
+    fail "one ulp past t_n: last row t = $(awk -F, 'NR == 3 { print $1 }' "$tmp/out")"
+fi
+
 # A uniform rotation about e3 at 0.5 rad/s: the natural spline is that geodesic, V = 0.5 e3,
 # V' = 0, J = 0 everywhere (quaternion (cos(t/4), 0, 0, sin(t/4))).
 awk 'BEGIN { print "t,qw,qx,qy,qz"; for (i = 0; i <= 6; i++) printf "%d,%.17g,0,0,%.17g\n", i, cos(i / 4), sin(i / 4) }' >"$tmp/geodesic.csv"
@@ -179,6 +185,7 @@ expect_error "clamped without --w1" "${k[@]}" --bc clamped --w0 0,0,0 --samples 
 expect_error "natural with --w0" "${k[@]}" --bc natural --w0 0,0,0 --samples 3
 expect_error "natural-clamped with --w0" "${k[@]}" --bc natural-clamped --w0 0,0,0 --w1 0,0,0 --samples 3
 expect_error "clamped-natural with --w1" "${k[@]}" --bc clamped-natural --w0 0,0,0 --w1 0,0,0 --samples 3
+expect_error "a time 1e-9 past t_n" "${k[@]}" --bc natural --times 0,4.500000001
 expect_error "periodic with --w0" --keys "$tmp/loop.csv" --bc periodic --w0 0,0,0 --samples 3
 expect_error "periodic, first and last keyframes differ" "${k[@]}" --bc periodic --samples 3
 expect_error "--w0 count" "${k[@]}" --bc clamped --w0 0,0 --w1 0,0,0 --samples 3
