@@ -111,17 +111,17 @@ void BM_spline_evaluate(benchmark::State& state) {
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
 }
 
-/// One row of the convergence table (docs/benchmarks.md): 8 seeds; counters: how many
-/// converged, the slowest converged build and the slowest failure (wall ms).
-void BM_spline_irregular_family(benchmark::State& state) {
-  constexpr double rows[][2] = {{1.0, 10}, {1.5, 3}, {1.5, 10}, {2.5, 3}, {2.5, 10}};
-  const auto& row = rows[state.range(0)];
+/// Builds the natural spline through keys_of(seed) for seeds 1..seeds and records, in the
+/// counters converged_of_<seeds>, slowest_converged_ms and slowest_failure_ms, how many
+/// converged and the slowest wall time of each outcome (the last benchmark iteration's).
+template <class KeysOf>
+void count_converged(benchmark::State& state, unsigned seeds, KeysOf keys_of) {
   int converged = 0;
   double slowest_ok = 0, slowest_fail = 0;
   for (auto _ : state) {
     converged = 0;
-    for (unsigned seed = 1; seed <= 8; ++seed) {
-      const auto keys = rcubic::test::irregular_walk(row[0], row[1], seed);
+    for (unsigned seed = 1; seed <= seeds; ++seed) {
+      const auto keys = keys_of(seed);
       const auto nat = rcubic::EndCondition::natural();
       const auto t0 = std::chrono::steady_clock::now();
       bool ok = true;
@@ -137,9 +137,18 @@ void BM_spline_irregular_family(benchmark::State& state) {
       converged += ok ? 1 : 0;
     }
   }
-  state.counters["converged_of_8"] = converged;
+  state.counters["converged_of_" + std::to_string(seeds)] = converged;
   state.counters["slowest_converged_ms"] = slowest_ok;
   state.counters["slowest_failure_ms"] = slowest_fail;
+}
+
+/// One row of the convergence table (docs/benchmarks.md): 8 seeds; counters: how many
+/// converged, the slowest converged build and the slowest failure (wall ms).
+void BM_spline_irregular_family(benchmark::State& state) {
+  constexpr double rows[][2] = {{1.0, 10}, {1.5, 3}, {1.5, 10}, {2.5, 3}, {2.5, 10}};
+  const auto& row = rows[state.range(0)];
+  count_converged(
+      state, 8, [&](unsigned seed) { return rcubic::test::irregular_walk(row[0], row[1], seed); });
   state.SetLabel("0.2-" + std::to_string(row[0]).substr(0, 3) + " rad, ratio " +
                  std::to_string(static_cast<int>(row[1])));
 }
@@ -177,30 +186,8 @@ void BM_spline_build_loop(benchmark::State& state) {
 /// longest interval 0.4 s (row 0) or 0.8 s (row 1), 6 seeds; counters as above.
 void BM_spline_smooth_irregular(benchmark::State& state) {
   const double hmax = state.range(0) == 0 ? 0.4 : 0.8;
-  int converged = 0;
-  double slowest_ok = 0, slowest_fail = 0;
-  for (auto _ : state) {
-    converged = 0;
-    for (unsigned seed = 1; seed <= 6; ++seed) {
-      const auto keys = rcubic::test::smooth_irregular_motion(hmax, seed);
-      const auto nat = rcubic::EndCondition::natural();
-      const auto t0 = std::chrono::steady_clock::now();
-      bool ok = true;
-      try {
-        const rcubic::CubicSpline s(keys, nat, nat);
-        benchmark::DoNotOptimize(s.energy());
-      } catch (const rcubic::convergence_error&) {
-        ok = false;
-      }
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      (ok ? slowest_ok : slowest_fail) = std::max(ok ? slowest_ok : slowest_fail, ms);
-      converged += ok ? 1 : 0;
-    }
-  }
-  state.counters["converged_of_6"] = converged;
-  state.counters["slowest_converged_ms"] = slowest_ok;
-  state.counters["slowest_failure_ms"] = slowest_fail;
+  count_converged(state, 6,
+                  [&](unsigned seed) { return rcubic::test::smooth_irregular_motion(hmax, seed); });
   state.SetLabel("hmax " + std::to_string(hmax).substr(0, 3) + " s");
 }
 

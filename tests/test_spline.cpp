@@ -18,6 +18,7 @@
 #include "support/cvode_reference.hpp"
 #include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
+#include "support/random_keyframes.hpp"
 #include "support/reference_data.hpp"
 #include "support/rotvec_spline_baseline.hpp"
 
@@ -31,19 +32,8 @@ using V3 = rcubic::Vec3<double>;
 
 namespace {
 
-/// Keyframes at t = t0 + i h along a random walk: R_{i+1} = R_i exp(step u_i), u_i uniform
-/// on the sphere.
-std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed, double h = 1.0,
-                                  double t0 = 0.0) {
-  rcubic::test::Random rng(seed);
-  std::vector<Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
-  for (int i = 0; i <= n; ++i) {
-    keys.push_back(Keyframe{t0 + i * h, R});
-    R = R * SO3<double>::exp(rng.vec_with_norm(step, step));
-  }
-  return keys;
-}
+using rcubic::test::cvode_segment;
+using rcubic::test::random_walk;
 
 rcubic::CvodeOptions tight() {
   return rcubic::test::reference_cvode_options();
@@ -51,17 +41,6 @@ rcubic::CvodeOptions tight() {
 
 double dist(const SO3<double>& a, const SO3<double>& b) {
   return rcubic::frobenius_norm(a.matrix() - b.matrix());
-}
-
-/// CVODE from segment i's knot data over [t_i, t_{i+1}] at `m` interior points and the end.
-rcubic::CvodeSolution cvode_segment(const CubicSpline<>& s, std::size_t i, int m) {
-  const LieQuadratic<double> lq = s.segment_data(i);
-  const double a = s.times()[i], b = s.times()[i + 1];
-  std::vector<double> times;
-  for (int j = 1; j <= m; ++j)
-    times.push_back(a + (b - a) * j / (m + 1));
-  times.push_back(b);
-  return rcubic::solve_cvode(lq, s.keyframe(i), times, tight());
 }
 
 /// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n, independent of the library).

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "support/random.hpp"
+#include "support/random_keyframes.hpp"
 
 using rcubic::CubicSpline;
 using rcubic::EndCondition;
@@ -26,19 +27,9 @@ using V3 = rcubic::Vec3<double>;
 
 namespace {
 
-constexpr double eps = std::numeric_limits<double>::epsilon();
+using rcubic::test::random_walk;
 
-/// Keyframes at t = t0 + i h along a random walk of `step` rad per interval.
-std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed, double h, double t0) {
-  rcubic::test::Random rng(seed);
-  std::vector<Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
-  for (int i = 0; i <= n; ++i) {
-    keys.push_back(Keyframe{t0 + i * h, R});
-    R = R * SO3<double>::exp(rng.vec_with_norm(step, step));
-  }
-  return keys;
-}
+constexpr double eps = std::numeric_limits<double>::epsilon();
 
 bool same_bits(const V3& a, const V3& b) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];

@@ -24,6 +24,8 @@ using V3 = rcubic::Vec3<double>;
 
 namespace {
 
+using rcubic::test::cvode_segment;
+
 const rcubic::SplineOptions kTight{1e-12, 50};
 
 double dist(const SO3<double>& a, const SO3<double>& b) {
@@ -61,17 +63,6 @@ std::vector<Keyframe> coning_loop(int n, std::uint32_t seed) {
     t += rng.uniform(0.6, 1.4);
   }
   return keys;
-}
-
-/// CVODE from segment i's knot data over [t_i, t_{i+1}] (m interior points and the end).
-rcubic::CvodeSolution cvode_segment(const CubicSpline<>& s, std::size_t i, int m) {
-  const LieQuadratic<double> lq = s.segment_data(i);
-  const double a = s.times()[i], b = s.times()[i + 1];
-  std::vector<double> times;
-  for (int j = 1; j <= m; ++j)
-    times.push_back(a + (b - a) * j / (m + 1));
-  times.push_back(b);
-  return rcubic::solve_cvode(lq, s.keyframe(i), times, rcubic::test::reference_cvode_options());
 }
 
 /// The periodic spline `s` through `keys` against CVODE from each segment's knot data: the

@@ -13,6 +13,7 @@
 
 #include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
+#include "support/random_keyframes.hpp"
 #include "support/rotvec_spline_baseline.hpp"
 
 using rcubic::EndCondition;
@@ -23,15 +24,9 @@ namespace detail = rcubic::detail;
 
 namespace {
 
+/// The tests' random walk at irregular times t_i = i + 0.2 (i mod 3).
 std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed) {
-  rcubic::test::Random rng(seed);
-  std::vector<Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
-  for (int i = 0; i <= n; ++i) {
-    keys.push_back(Keyframe{i + 0.2 * (i % 3), R});  // irregular times
-    R = R * SO3<double>::exp(rng.vec_with_norm(step, step));
-  }
-  return keys;
+  return rcubic::test::random_walk_at(n, step, seed, [](int i) { return i + 0.2 * (i % 3); });
 }
 
 detail::ShootingProblem<double> problem(const std::vector<Keyframe>& keys, const EndCondition& a,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "support/random.hpp"
+#include "support/random_keyframes.hpp"
 
 using rcubic::CubicSpline;
 using rcubic::EndCondition;
@@ -20,16 +21,7 @@ using V3 = rcubic::Vec3<double>;
 
 namespace {
 
-std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed) {
-  rcubic::test::Random rng(seed);
-  std::vector<Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
-  for (int i = 0; i <= n; ++i) {
-    keys.push_back(Keyframe{1.0 * i, R});
-    R = R * SO3<double>::exp(rng.vec_with_norm(step, step));
-  }
-  return keys;
-}
+using rcubic::test::random_walk;
 
 /// The same rotations with interval i stretched by factor[i] (t_0 kept).
 std::vector<Keyframe> retimed_keys(const std::vector<Keyframe>& keys,
