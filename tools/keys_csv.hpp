@@ -37,24 +37,23 @@ inline std::string trim(const std::string& s) {
 /// checks them and rejects non-finite ones).
 inline std::array<double, 4> unit_quaternion(std::array<double, 4> q, bool normalize,
                                              const std::string& where) {
-  double n = 0;
-  for (double c : q)
-    n += c * c;
-  n = std::sqrt(n);
-  if (!std::isfinite(n) || std::abs(n - 1) <= kUnitTolerance) return q;
   double m = 0;
-  for (double c : q)
+  for (double c : q) {
+    if (!std::isfinite(c)) return q;  // the library rejects it, naming the keyframe
     m = std::max(m, std::abs(c));
+  }
   if (!(m > 0)) throw usage_error(where + ": the zero quaternion is not a rotation");
+  double scaled = 0;  // |q / m|^2, in [1, 4]: no under- or overflow
+  for (double c : q)
+    scaled += (c / m) * (c / m);
+  const double n = m * std::sqrt(scaled);  // |q|, inf only if it really overflows
+  if (std::abs(n - 1) <= kUnitTolerance) return q;
   if (!normalize) {
     throw usage_error(where + ": " + rcubic::detail::describe("|q|", n) +
                       " is not 1 within 1e-6 (pass --normalize to normalise it)");
   }
   for (double& c : q)
-    c /= m;
-  n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (double& c : q)
-    c /= n;
+    c = (c / m) / std::sqrt(scaled);
   return q;
 }
 

@@ -394,7 +394,12 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
   const double rate = rcubic::max_rate(spline).value;
   const double accel = rcubic::max_acceleration(spline).value;
   if (r.knots_out) write_file(*r.knots_out, format_keys(spline));
-  write_all(out, table);
+  try {
+    write_all(out, table);
+  } catch (...) {  // no --knots-out file on any failure
+    if (r.knots_out) std::remove(r.knots_out->c_str());
+    throw;
+  }
   char summary[256];
   std::snprintf(summary, sizeof summary,
                 "energy=%.17g iterations=%d residual=%.3g duration=%.17g max_rate=%.17g "

@@ -261,6 +261,13 @@ run_ok "unit" "$tmp/unit" "${k[@]}" --bc natural --samples 101 &&
   { d=$(max_diff "$tmp/unit" "$tmp/norm"); le "$d" 1e-12 || fail "--normalize: off the unit keys by $d"; }
 run_ok "normalize on unit keys" "$tmp/norm_unit" "${k[@]}" --bc natural --samples 101 --normalize &&
   { cmp -s "$tmp/unit" "$tmp/norm_unit" || fail "--normalize changed unit keys"; }
+# Quaternions so large that |q|^2 overflows (1e200) or so small that it underflows (1e-200).
+awk -F, 'NR == 1 { print; next } { s = (NR % 2 ? 1e200 : 1e-200)
+  printf "%s,%.17g,%.17g,%.17g,%.17g\n", $1, $2 * s, $3 * s, $4 * s, $5 * s }' \
+  "$tmp/keys.csv" >"$tmp/huge.csv"
+run_ok "normalized huge and tiny" "$tmp/norm_huge" --keys "$tmp/huge.csv" --bc natural --samples 101 \
+  --normalize && { d=$(max_diff "$tmp/unit" "$tmp/norm_huge")
+  le "$d" 1e-12 || fail "--normalize: huge and tiny keys off the unit ones by $d"; }
 
 # --- bad input: exit 2, one line, no stdout, no --knots-out file -------------------------------
 expect_error() {
@@ -306,6 +313,15 @@ expect_error "scaled keys without --normalize" --keys "$tmp/scaled.csv" --bc nat
   --knots-out "$tmp/k_out.csv"
 grep -q -- '--normalize' "$tmp/err" || fail "scaled keys: the message does not suggest --normalize"
 expect_error "non-convergence with --optimise-times" "${ok[@]}" --optimise-times --tol 1e-300
+# stdout that cannot be written (a full device) after --knots-out was: exit 2, no file left.
+if [ -w /dev/full ]; then
+  rm -f "$tmp/k_full.csv"
+  "$tool" "${k[@]}" --bc natural --samples 3 --knots-out "$tmp/k_full.csv" >/dev/full 2>"$tmp/err"
+  rc=$?
+  [ "$rc" -eq 2 ] || fail "stdout on a full device: exit status $rc, expected 2"
+  [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "stdout on a full device: $(wc -l <"$tmp/err") stderr lines"
+  [ -e "$tmp/k_full.csv" ] && fail "stdout on a full device: left the --knots-out file"
+fi
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"
