@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <rcubic/spline.hpp>
+#include <string>
 #include <vector>
 
 #include "support/random.hpp"
@@ -168,4 +169,25 @@ TEST_CASE("a poor warm start is abandoned for the flat start and finds the cold 
     CHECK(d.attitude <= 1e-8);
   }
   CHECK(abandoned >= 1);  // the fallback was exercised
+}
+
+TEST_CASE("a failed warm-started solve counts the abandoned warm steps in its error",
+          "[spline][warm_start][errors]") {
+  // A budget of 3 steps (below the default, so the cold solve reports its first failure):
+  // the 10 rad/s warm start of the case above does not converge in 3 steps, nor does the cold
+  // solve, so the error's iterations() is both attempts' 3 + 3 (every Newton step taken).
+  const auto keys = random_walk(6, 1.0, 95);
+  const CubicSpline fast(keys, EndCondition::clamped(V3{10.0, 0.0, 0.0}),
+                         EndCondition::clamped(V3{0.0, -10.0, 0.0}));
+  rcubic::SplineOptions three;
+  three.max_iterations = 3;
+  bool threw = false;
+  try {
+    const CubicSpline warm(keys, EndCondition::natural(), EndCondition::natural(), three, fast);
+  } catch (const rcubic::convergence_error& e) {
+    threw = true;
+    CHECK(e.iterations() == 6);
+    CHECK(std::string(e.what()).find("iteration limit") != std::string::npos);
+  }
+  CHECK(threw);
 }

@@ -277,7 +277,7 @@ class CubicSpline {
   /// scaled with k_i = h_i (new) / h_i (old), start Newton's method (exact when every k_i is
   /// the same: no Newton step is taken then); a clamped start velocity is the one given.
   /// Newton gets at most 10 steps from there (detail::kWarmStartIterations); if it has not
-  /// converged, the solve starts again from the flat start as the other constructor does. The
+  /// converged, the solve starts again as the other constructor's does (its cold start). The
   /// result is then the spline the other constructor finds, to the solver's tolerance
   /// (tests/test_spline_warm_start.cpp), and only the cost differs. The step budget is a
   /// guard, not a proof: a start far from that spline (another end condition, very different

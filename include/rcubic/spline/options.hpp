@@ -70,7 +70,8 @@ struct SplineOptions {
   /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
   /// interior knot.
   double tolerance = 1e-10;
-  /// Newton iterations allowed (>= 1) per solve: the direct solve from the flat start and,
+  /// Newton iterations allowed (>= 1) per solve: the direct solve (from the rotation-vector
+  /// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends) and,
   /// if that stalls far from the solution, each stage of the continuation in the keyframe
   /// angles (spline/detail/continuation.hpp). A budget below the default 50 disables the
   /// continuation (the first failure is reported).

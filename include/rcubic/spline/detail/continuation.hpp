@@ -2,7 +2,8 @@
 /// @file spline/detail/continuation.hpp
 /// The globalisation of the spline solve: continuation (homotopy) in the keyframe angles.
 ///
-/// Newton's method from the flat warm start converges when the chords are moderate; on
+/// Newton's method from the direct start (warm_start.hpp: the rotation-vector spline up to
+/// 1.25 rad per interval, else the flat spline) converges when the chords are moderate; on
 /// keyframes with large angles and irregular timing it can stagnate far from the solution.
 /// Then the keyframes are deformed toward the data: with the principal chords
 /// theta_k = log(R_k^T R_{k+1}),
@@ -97,8 +98,9 @@ bool branch_tangent(const ShootingProblem<S>& at, const ShootingProblem<S>& ahea
   return true;
 }
 
-/// Solves `pb` (the data, s = 1). First damped_newton from the flat start; if that stops far
-/// from the solution (residual above kStageTolerance, and not on an iteration budget below the
+/// Solves `pb` (the data, s = 1). First damped_newton from warm_start(pb) (the rotation-vector
+/// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends); if that stops
+/// far from the solution (residual above kStageTolerance, and not on an iteration budget below the
 /// default), the continuation above, each stage allowed min(max_iterations, kStageIterations)
 /// steps. `z` receives the knot data, `dense` the final integration's steps; returns the Newton
 /// steps taken in all.
@@ -226,17 +228,17 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
   }
 }
 
-/// Newton steps a warm start is given before it is abandoned for the flat start: a start near
-/// the solution takes fewer than the flat start's 5-8 (n = 100); one that needs more is far
+/// Newton steps a warm start is given before it is abandoned for the cold solve: a start near
+/// the solution takes no more than the cold start's 4-8 (n = 100); one that needs more is far
 /// away, and Newton from there can reach another critical spline (a warm start clamped to a
 /// 10 rad/s spin did, in 23 steps: tests/test_spline_warm_start.cpp).
 inline constexpr int kWarmStartIterations = 10;
 
 /// Solves `pb` from `guess` (knot data near the solution: CubicSpline's warm start, a solved
 /// spline through the same keyframes rescaled per interval) by damped_newton with at most
-/// kWarmStartIterations steps; if that fails, by solve_spline above from the flat start, so a
+/// kWarmStartIterations steps; if that fails, by solve_spline above (the cold solve), so a
 /// poor guess costs time, not the solution. Returns the Newton steps taken in all (the
-/// abandoned ones included).
+/// abandoned ones included), and a convergence_error from the cold solve counts them too.
 template <class S>
 int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
                  const SplineOptions& opt, StepStore<S>& dense, S& residual,
@@ -253,7 +255,11 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
       spent = e.iterations();
     }
   }
-  return spent + solve_spline(who, pb, z, opt, dense, residual);
+  try {
+    return spent + solve_spline(who, pb, z, opt, dense, residual);
+  } catch (const convergence_error& e) {
+    throw convergence_error(e.what(), spent + e.iterations(), e.residual());
+  }
 }
 
 }  // namespace rcubic::detail
