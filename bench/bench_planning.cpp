@@ -125,45 +125,40 @@ std::vector<double> sampling_times(std::int64_t points, bool sorted) {
   return t;
 }
 
-/// The batch member on sorted times: each step found by walking from the previous time's.
-void BM_sampling_batch_sorted_100(benchmark::State& state) {
+/// Samples state.range(0) times (sorted, or the same times shuffled) into a preallocated
+/// buffer, through the batch member or one evaluate(t) (binary search) per point; items =
+/// points, so the time per item is per point.
+void sample_into_buffer(benchmark::State& state, bool sorted, bool batch) {
   const auto& s = planning_spline();
-  const auto t = sampling_times(state.range(0), true);
+  const auto t = sampling_times(state.range(0), sorted);
   std::vector<rcubic::SplineSample> out(t.size());
   for (auto _ : state) {
-    s.evaluate(t, out);
+    if (batch) {
+      s.evaluate(t, out);
+    } else {
+      for (std::size_t k = 0; k < t.size(); ++k)
+        out[k] = s.evaluate(t[k]);
+    }
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+/// The batch member on sorted times: each step found by walking from the previous time's.
+void BM_sampling_batch_sorted_100(benchmark::State& state) {
+  sample_into_buffer(state, true, true);
+}
+
 /// The same sorted times, one evaluate(t) (binary search) per point.
 void BM_sampling_evaluate_per_point_100(benchmark::State& state) {
-  const auto& s = planning_spline();
-  const auto t = sampling_times(state.range(0), true);
-  std::vector<rcubic::SplineSample> out(t.size());
-  for (auto _ : state) {
-    for (std::size_t k = 0; k < t.size(); ++k)
-      out[k] = s.evaluate(t[k]);
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * state.range(0));
+  sample_into_buffer(state, true, false);
 }
 
 /// The batch member on the same times shuffled: a search for every time behind its
 /// predecessor (about half), and cache misses on the step table for all.
 void BM_sampling_batch_unsorted_100(benchmark::State& state) {
-  const auto& s = planning_spline();
-  const auto t = sampling_times(state.range(0), false);
-  std::vector<rcubic::SplineSample> out(t.size());
-  for (auto _ : state) {
-    s.evaluate(t, out);
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * state.range(0));
+  sample_into_buffer(state, false, true);
 }
 
 }  // namespace
