@@ -211,24 +211,33 @@ double smallest_singular_value(const CubicSpline<>& s, const std::vector<rcubic:
 
 }  // namespace
 
-TEST_CASE("hard irregular keyframes give independently checked splines or fail fast at a fold",
-          "[spline][hard][cvode][convergence_error]") {
-  // Issue 10's hard rows (50 keyframes, natural ends, speed ratios up to 10, 8 seeds). Each
-  // converged result is checked by CVODE from its knot data; each failure must be the
-  // continuation's error (no spline on the branch from the flat spline: a fold,
-  // docs/architecture.md) naming a segment and the remedies, and must cost at most 10 times
-  // the Newton steps of the converged solves of the same size in the same rows (their median):
-  // the time bound, counted instead of timed (wall times: docs/benchmarks.md).
+TEST_CASE(
+    "hard irregular keyframes converge to independently checked splines and harder ones "
+    "fail fast",
+    "[spline][hard][cvode][convergence_error]") {
+  // Issue 10's rows (50 keyframes, natural ends, 0.2 to A rad per interval, adjacent speed
+  // ratios up to R, 8 seeds each): every set converges (directly, by the continuation or by
+  // the energy descent: docs/architecture.md, "Globalisation"), and each result is checked by
+  // CVODE from its knot data. Beyond them (2.5 rad with ratios up to 30) sets may have no
+  // reachable spline: each failure must name a segment and the remedies, and cost at most 10
+  // times the median Newton steps of the converged solves of the same size (the time bound,
+  // counted instead of timed; wall times: docs/benchmarks.md).
   std::vector<int> converged_steps, failed_steps;
-  for (const double amax : {1.5, 2.5}) {
-    for (unsigned seed = 1; seed <= 8; ++seed) {
-      const auto keys = rcubic::test::irregular_walk(amax, 10, seed);
+  struct Row {
+    double amax, ratio;
+    bool must_converge;
+  };
+  for (const Row row : {Row{1.0, 10, true}, Row{1.5, 3, true}, Row{1.5, 10, true},
+                        Row{2.5, 3, true}, Row{2.5, 10, true}, Row{2.5, 30, false}}) {
+    for (unsigned seed = 1; seed <= (row.must_converge ? 8u : 4u); ++seed) {
+      const auto keys = rcubic::test::irregular_walk(row.amax, row.ratio, seed);
+      INFO(row.amax << " rad, ratio " << row.ratio << ", seed " << seed);
       try {
         const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
         const SplineCheck c = check_natural_spline(s, keys);
-        INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps, residual "
-                  << s.residual() << "; CVODE keyframe error " << c.keyframe
-                  << ", scaled V/V' jumps " << c.jump << ", end V' " << c.ends);
+        INFO(s.iterations() << " steps, residual " << s.residual() << "; CVODE keyframe error "
+                            << c.keyframe << ", scaled V/V' jumps " << c.jump << ", end V' "
+                            << c.ends);
         CHECK(s.residual() <= 1e-10);
         CHECK(c.keyframe <= 1e-8);
         CHECK(c.jump <= 1e-8);
@@ -236,23 +245,27 @@ TEST_CASE("hard irregular keyframes give independently checked splines or fail f
         converged_steps.push_back(s.iterations());
       } catch (const rcubic::convergence_error& e) {
         const std::string what = e.what();
-        INFO(amax << " rad, seed " << seed << ": " << what);
+        INFO(what);
+        CHECK_FALSE(row.must_converge);
         CHECK(what.find("CubicSpline: no spline found on the branch continued from the flat "
                         "spline") == 0);
         CHECK(what.find("] blocks it") != std::string::npos);
         CHECK(what.find("insert a keyframe") != std::string::npos);
         CHECK(what.find("respace the times") != std::string::npos);
+        CHECK(what.find("energy descent") != std::string::npos);
         CHECK(e.residual() > 1e-10);
         failed_steps.push_back(e.iterations());
       }
     }
   }
   REQUIRE(!converged_steps.empty());
+  // The ratio-30 row is there to exercise the failure: if the solver learns to solve it, a
+  // harder row must take its place.
+  REQUIRE(!failed_steps.empty());
   std::sort(converged_steps.begin(), converged_steps.end());
   const int median = converged_steps[converged_steps.size() / 2];
-  const int slowest_failure =
-      failed_steps.empty() ? 0 : *std::max_element(failed_steps.begin(), failed_steps.end());
-  WARN(converged_steps.size() << " of 16 converged (median " << median << " Newton steps); "
+  const int slowest_failure = *std::max_element(failed_steps.begin(), failed_steps.end());
+  WARN(converged_steps.size() << " converged (median " << median << " Newton steps); "
                               << failed_steps.size() << " failed, the slowest after "
                               << slowest_failure << " steps");
   CHECK(slowest_failure <= 10 * median);
@@ -280,15 +293,21 @@ TEST_CASE("smooth motions up to 6 rad/s sampled at irregular times converge",
 
 TEST_CASE("where the continuation stops the branch folds: the Jacobian becomes singular",
           "[spline][hard][convergence_error]") {
-  // 0.2-1.0 rad, ratio 10, seed 8: the continuation stops short of s = 1. Independently of the
-  // solver's Newton system (a finite-difference Jacobian of the residual), its smallest
-  // singular value along the branch falls toward zero as s approaches where it stopped: the
-  // curve of solutions turns back there (a fold), so the data have no spline on it.
+  // 0.2-1.0 rad, ratio 10, seed 8: the continuation in the keyframe angles alone (the solver
+  // then falls back to the energy descent, which solves this set) stops short of s = 1.
+  // Independently of the solver's Newton system (a finite-difference Jacobian of the
+  // residual), its smallest singular value along the branch falls toward zero as s approaches
+  // where it stopped: the curve of solutions turns back there (a fold), so the data have no
+  // spline on it.
   const auto keys = rcubic::test::irregular_walk(1.0, 10, 8);
   double stopped = 0;
   try {
-    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
-    FAIL("expected convergence_error, got a spline with residual " << s.residual());
+    std::vector<rcubic::test::KnotDataD> z;
+    rcubic::detail::StepStore<double> dense;
+    double residual = 0;
+    rcubic::detail::continue_in_angles("CubicSpline", rcubic::test::natural_problem(keys), z,
+                                       rcubic::SplineOptions{}, dense, residual, 0, 0, 0.0);
+    FAIL("expected convergence_error, got a spline with residual " << residual);
   } catch (const rcubic::convergence_error& e) {
     const std::string what = e.what();
     INFO(what);

@@ -839,9 +839,10 @@ TEST_CASE("irregular keyframes up to 2.5 rad per interval with speed ratios up t
 
 TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocking segment",
           "[spline][hard][convergence_error]") {
-  // 0.2-2.5 rad with speed ratios up to 10, seed 2: the continuation in the angles does not
-  // reach the data (docs/architecture.md, "where the solver still fails").
-  const auto keys = rcubic::test::irregular_walk(2.5, 10, 2);
+  // 0.2-2.5 rad with speed ratios up to 30, seed 8: neither the continuation in the angles
+  // nor the energy descent reaches a spline (docs/architecture.md, "where the solver still
+  // fails").
+  const auto keys = rcubic::test::irregular_walk(2.5, 30, 8);
   try {
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
     FAIL("expected convergence_error, got a spline with residual " << s.residual());

@@ -14,8 +14,10 @@
 /// search (spline/detail/shooting.hpp), started from the C^2 rotation-vector spline
 /// (spline/detail/warm_start.hpp; from the flat spline beyond 1.25 rad per interval and for
 /// periodic ends); where that stalls, continuation in the keyframe angles from the flat spline
-/// (spline/detail/continuation.hpp). Each segment is integrated by a Taylor series method
-/// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
+/// (spline/detail/continuation.hpp), and where that folds, Newton from a local minimiser of a
+/// discretised J (spline/detail/energy_descent.hpp; natural and clamped ends). Each segment is
+/// integrated by a Taylor series method (spline/detail/segment_flow.hpp). docs/architecture.md
+/// ("Splines") explains the design.
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
 /// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;
@@ -31,8 +33,9 @@
 /// rcubic takes the principal one, and at exactly pi the axis whose largest-magnitude
 /// component is positive (`SO3::log`). Newton's method then converges to the spline nearest
 /// that start (or, through the continuation, the one reached by continuing those branches from
-/// the flat spline), so two inputs whose relative rotation crosses pi give splines that turn
-/// opposite ways (tests/test_spline.cpp, "near pi").
+/// the flat spline; where that branch folds, the one nearest a minimiser of the discretised J
+/// descended from the rotation-vector spline of those chords), so two inputs whose relative
+/// rotation crosses pi give splines that turn opposite ways (tests/test_spline.cpp, "near pi").
 
 #include <array>
 #include <cmath>
@@ -261,7 +264,13 @@ class CubicSpline {
   /// @throws rcubic::invalid_argument for fewer than 2 keyframes, non-finite or not strictly
   ///         increasing times, a non-finite clamped velocity, one end periodic and the other
   ///         not, periodic ends on keyframes that differ, or bad options.
-  /// @throws rcubic::convergence_error if Newton's method does not reach the tolerance.
+  /// @throws rcubic::convergence_error if no globaliser reaches the tolerance: with a budget
+  ///         below the default 50 steps, or stalling within 1e-6 of a solution (a tolerance
+  ///         below what S resolves), the direct solve's error as it is (its residual and
+  ///         worst segment); otherwise "no spline found on the branch continued from the flat
+  ///         spline", naming the segment that blocks it and the remedies (a keyframe inside
+  ///         it, or respaced times). iterations() counts every Newton step taken, residual()
+  ///         is the smallest residual reached on the data.
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end,

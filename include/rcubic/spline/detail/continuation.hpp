@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "../../error.hpp"
+#include "energy_descent.hpp"
 #include "shooting.hpp"
 #include "warm_start.hpp"
 
@@ -98,36 +99,18 @@ bool branch_tangent(const ShootingProblem<S>& at, const ShootingProblem<S>& ahea
   return true;
 }
 
-/// Solves `pb` (the data, s = 1). First damped_newton from warm_start(pb) (the rotation-vector
-/// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends); if that stops
-/// far from the solution (residual above kStageTolerance, and not on an iteration budget below the
-/// default), the continuation above, each stage allowed min(max_iterations, kStageIterations)
-/// steps. `z` receives the knot data, `dense` the final integration's steps; returns the Newton
-/// steps taken in all.
-/// @throws rcubic::convergence_error (iterations(): every Newton step taken, direct and
-///         continued) naming the segment whose knot data changed fastest along the branch at
-///         the stage where the continuation stopped, and what the user can do.
+/// The continuation in the keyframe angles (the header comment) for `pb`, after a direct
+/// attempt that took `spent` Newton steps, stopped at `direct_residual` and found `blocking`
+/// its worst segment. Each stage is allowed min(max_iterations, kStageIterations) steps.
+/// Returns the Newton steps taken in all (`spent` included).
+/// @throws rcubic::convergence_error (iterations(): every Newton step taken) naming the
+///         segment whose knot data changed fastest along the branch at the stage where the
+///         continuation stopped, and what the user can do.
 template <class S>
-int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                 const SplineOptions& opt, StepStore<S>& dense, S& residual) {
-  int total = 0;
-  std::size_t blocking = 0;    // the direct attempt's worst segment, until the branch says more
-  double direct_residual = 0;  // the smallest residual reached on the data (s = 1)
-  {
-    NewtonSystem<S> system;
-    z = warm_start(pb);
-    try {
-      return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
-    } catch (const convergence_error& e) {
-      // Near the solution the failure is one of precision (a tolerance below what the scalar
-      // resolves), and a small iteration budget is the caller's choice: both are reported as
-      // they are. Otherwise Newton stalled far away: fall through to the continuation.
-      if (e.residual() <= kStageTolerance) throw;
-      if (e.iterations() >= opt.max_iterations && opt.max_iterations < kDefaultIterations) throw;
-      total = e.iterations();
-      direct_residual = e.residual();
-    }
-  }
+int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
+                       const SplineOptions& opt, StepStore<S>& dense, S& residual, int spent,
+                       std::size_t blocking, double direct_residual) {
+  int total = spent;
   const std::size_t n = pb.segments();
   std::vector<Vec3<S>> theta(n);
   for (std::size_t k = 0; k < n; ++k)
@@ -225,6 +208,49 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
        << blocking << " [t = " << pb.t[blocking] << ", " << pb.t[blocking + 1]
        << "] blocks it: insert a keyframe inside it or respace the times around it";
     throw convergence_error(os.str(), total, direct_residual);
+  }
+}
+
+/// Solves `pb` (the data, s = 1). First damped_newton from warm_start(pb) (the rotation-vector
+/// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends); if that stops
+/// far from the solution (residual above kStageTolerance, and not on an iteration budget below the
+/// default), the continuation in the keyframe angles (continue_in_angles, below); if that stops
+/// at a fold, Newton's method from minimisers of a discretised J (solve_by_descent,
+/// energy_descent.hpp). `z` receives the knot data, `dense` the final integration's steps;
+/// returns the Newton steps taken in all.
+/// @throws rcubic::convergence_error (iterations(): every Newton step taken, direct, continued
+///         and polished) with continue_in_angles's message (which segment blocks the branch,
+///         and what the user can do), when the descent does not converge either.
+template <class S>
+int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
+                 const SplineOptions& opt, StepStore<S>& dense, S& residual) {
+  int spent = 0;
+  std::size_t blocking = 0;    // the direct attempt's worst segment, until the branch says more
+  double direct_residual = 0;  // the smallest residual reached on the data (s = 1)
+  {
+    NewtonSystem<S> system;
+    z = warm_start(pb);
+    try {
+      return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
+    } catch (const convergence_error& e) {
+      // Near the solution the failure is one of precision (a tolerance below what the scalar
+      // resolves), and a small iteration budget is the caller's choice: both are reported as
+      // they are. Otherwise Newton stalled far away: fall through to the globalisers.
+      if (e.residual() <= kStageTolerance) throw;
+      if (e.iterations() >= opt.max_iterations && opt.max_iterations < kDefaultIterations) throw;
+      spent = e.iterations();
+      direct_residual = e.residual();
+    }
+  }
+  try {
+    return continue_in_angles(who, pb, z, opt, dense, residual, spent, blocking, direct_residual);
+  } catch (const convergence_error& e) {
+    int total = e.iterations();
+    if (solve_by_descent(who, pb, z, opt, dense, residual, total)) return total;
+    throw convergence_error(std::string(e.what()) +
+                                "; Newton's method from minimisers of a discretised J "
+                                "(energy descent) did not converge either",
+                            total, e.residual());
   }
 }
 

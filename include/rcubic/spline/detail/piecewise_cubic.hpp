@@ -27,6 +27,15 @@
 
 namespace rcubic::detail {
 
+/// J = int |V'|^2 dt over the steps of `store`, summed exactly over their polynomials.
+template <class S>
+S stored_energy(const StepStore<S>& store) noexcept {
+  S energy = 0;
+  for (const StepRecord<S>& s : store.steps)
+    energy += step_energy(&store.coefs[s.offset], s.order, s.length);
+  return energy;
+}
+
 /// Immutable after construction; safe to share read-only between threads.
 template <class S>
 class PiecewiseCubic {
@@ -43,10 +52,9 @@ class PiecewiseCubic {
                std::max(std::abs(t_begin), std::abs(t_end))) {
     // The store was reserved with a little headroom; copying it to drop that is not worth it.
     starts_.reserve(store_.steps.size());
-    for (const StepRecord<S>& s : store_.steps) {
+    for (const StepRecord<S>& s : store_.steps)
       starts_.push_back(s.t0);
-      energy_ += step_energy(&store_.coefs[s.offset], s.order, s.length);
-    }
+    energy_ = stored_energy(store_);
   }
 
   [[nodiscard]] S t_begin() const noexcept { return t_begin_; }
