@@ -142,10 +142,11 @@ void count_converged(benchmark::State& state, unsigned seeds, KeysOf keys_of) {
   state.counters["slowest_failure_ms"] = slowest_fail;
 }
 
-/// One row of the convergence table (docs/benchmarks.md): 8 seeds; counters: how many
+/// One row of the convergence table (docs/benchmarks.md; row 5, ratio 30, is beyond issue
+/// 10's classes, where sets fail): 8 seeds; counters: how many
 /// converged, the slowest converged build and the slowest failure (wall ms).
 void BM_spline_irregular_family(benchmark::State& state) {
-  constexpr double rows[][2] = {{1.0, 10}, {1.5, 3}, {1.5, 10}, {2.5, 3}, {2.5, 10}};
+  constexpr double rows[][2] = {{1.0, 10}, {1.5, 3}, {1.5, 10}, {2.5, 3}, {2.5, 10}, {2.5, 30}};
   const auto& row = rows[state.range(0)];
   count_converged(
       state, 8, [&](unsigned seed) { return rcubic::test::irregular_walk(row[0], row[1], seed); });
@@ -207,7 +208,7 @@ BENCHMARK(BM_spline_build_loop)
     ->ArgsProduct({{10, 100, 1000}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_irregular_family)
-    ->DenseRange(0, 4)
+    ->DenseRange(0, 5)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_spline_smooth_irregular)

@@ -327,3 +327,33 @@ TEST_CASE("where the continuation stops the branch folds: the Jacobian becomes s
                          << " at s = 0.25, " << sigma_late << " there");
   CHECK(sigma_late <= 0.2 * sigma_early);
 }
+
+TEST_CASE("the energy descent alone lands on the continuation's spline",
+          "[spline][hard][descent]") {
+  // 0.2-1.5 rad, ratio 10: sets that the continuation in the angles solves. Started from the
+  // descent instead (a discretised J minimised, then Newton: an independent path), the solver
+  // must reach the same spline on seeds 1, 3, 5 and 7 (knot data in radians, and J). On seed
+  // 6 it reaches another critical spline (docs/benchmarks.md); printed, not asserted.
+  for (const unsigned seed : {1u, 3u, 5u, 6u, 7u}) {
+    const auto keys = rcubic::test::irregular_walk(1.5, 10, seed);
+    const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+    const auto pb = rcubic::test::natural_problem(keys);
+    std::vector<rcubic::test::KnotDataD> z;
+    rcubic::detail::StepStore<double> dense;
+    double residual = 0;
+    int steps = 0;
+    REQUIRE(rcubic::detail::solve_by_descent("descent", pb, z, rcubic::SplineOptions{}, dense,
+                                             residual, steps));
+    const double energy = rcubic::detail::stored_energy(dense);
+    const double distance = rcubic::detail::scaled_distance(pb, z, rcubic::test::knot_data(s));
+    INFO("seed " << seed << ": J " << energy << " by the descent, " << s.energy()
+                 << " by the continuation; knot data " << distance << " rad apart");
+    CHECK(residual <= 1e-10);
+    if (seed == 6) {
+      WARN("seed 6: J " << energy << " by the descent, " << s.energy() << " by the continuation");
+      continue;
+    }
+    CHECK(distance <= 1e-9);
+    CHECK(std::abs(energy - s.energy()) <= 1e-9 * s.energy());
+  }
+}
