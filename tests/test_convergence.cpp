@@ -11,6 +11,7 @@
 #include <rcubic/cvode.hpp>
 #include <rcubic/spline.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
@@ -169,15 +170,23 @@ namespace {
 using rcubic::CubicSpline;
 using rcubic::EndCondition;
 
-/// The worst independent check of a natural spline through `keys`: CVODE from each segment's
-/// knot data must reach the next keyframe (Frobenius distance) with the next knot's V and V'
-/// (scaled to radians by the interval), and V' must vanish at both ends (scaled likewise).
+/// The worst independent check of a spline through `keys`: CVODE from each segment's knot
+/// data must reach the next keyframe (Frobenius distance) with the next knot's V and V'
+/// (scaled to radians by the interval), and at each end V' must vanish (natural) or V equal
+/// the clamped body velocity (scaled likewise).
 struct SplineCheck {
   double keyframe = 0, jump = 0, ends = 0;
 };
 
-SplineCheck check_natural_spline(const CubicSpline<>& s,
-                                 const std::vector<rcubic::Keyframe>& keys) {
+/// An end's condition defect, scaled by the adjacent interval h.
+double end_defect(const EndCondition& c, const rcubic::Vec3<double>& V,
+                  const rcubic::Vec3<double>& dV, double h) {
+  return c.is_clamped() ? rcubic::norm(V - c.V) * h : rcubic::norm(dV) * h * h;
+}
+
+SplineCheck check_spline(const CubicSpline<>& s, const std::vector<rcubic::Keyframe>& keys,
+                         const EndCondition& start = EndCondition::natural(),
+                         const EndCondition& end_condition = EndCondition::natural()) {
   SplineCheck c;
   for (std::size_t i = 0; i < s.segments(); ++i) {
     const double a = keys[i].t, b = keys[i + 1].t, h = b - a;
@@ -191,11 +200,11 @@ SplineCheck check_natural_spline(const CubicSpline<>& s,
       c.jump = std::max(
           {c.jump, rcubic::norm(end.V - next.V0()) * h, rcubic::norm(end.dV - next.dV0()) * h * h});
     } else {
-      c.ends = std::max(c.ends, rcubic::norm(end.dV) * h * h);
+      c.ends = std::max(c.ends, end_defect(end_condition, end.V, end.dV, h));
     }
   }
-  const double h0 = keys[1].t - keys[0].t;
-  c.ends = std::max(c.ends, rcubic::norm(s.segment_data(0).dV0()) * h0 * h0);
+  const auto first = s.segment_data(0);
+  c.ends = std::max(c.ends, end_defect(start, first.V0(), first.dV0(), keys[1].t - keys[0].t));
   return c;
 }
 
@@ -234,7 +243,7 @@ TEST_CASE(
       INFO(row.amax << " rad, ratio " << row.ratio << ", seed " << seed);
       try {
         const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
-        const SplineCheck c = check_natural_spline(s, keys);
+        const SplineCheck c = check_spline(s, keys);
         INFO(s.iterations() << " steps, residual " << s.residual() << "; CVODE keyframe error "
                             << c.keyframe << ", scaled V/V' jumps " << c.jump << ", end V' "
                             << c.ends);
@@ -279,7 +288,7 @@ TEST_CASE("smooth motions up to 6 rad/s sampled at irregular times converge",
     for (unsigned seed = 1; seed <= 6; ++seed) {
       const auto keys = rcubic::test::smooth_irregular_motion(hmax, seed);
       const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
-      const SplineCheck c = check_natural_spline(s, keys);
+      const SplineCheck c = check_spline(s, keys);
       INFO("hmax " << hmax << ", seed " << seed << ": " << s.iterations() << " steps; CVODE "
                    << "keyframe error " << c.keyframe << ", jumps " << c.jump << ", end V' "
                    << c.ends);
@@ -355,5 +364,39 @@ TEST_CASE("the energy descent alone lands on the continuation's spline",
     }
     CHECK(distance <= 1e-9);
     CHECK(std::abs(energy - s.energy()) <= 1e-9 * s.energy());
+  }
+}
+
+TEST_CASE("clamped ends: the energy descent's splines pass the independent checks",
+          "[spline][hard][descent][cvode]") {
+  // Hard sets with clamped (body-frame) ends on which the continuation folds, so that the
+  // spline comes from the energy descent (it equals solve_by_descent's result); CVODE checks
+  // the keyframes, the continuity and the clamped velocities.
+  const auto start = EndCondition::clamped({0.3, -0.2, 0.1});
+  const auto end = EndCondition::clamped({0.0, 0.5, 0.0});
+  for (const auto& [amax, seed] : {std::pair{1.0, 6u}, std::pair{1.5, 4u}}) {
+    const auto keys = rcubic::test::irregular_walk(amax, 10, seed);
+    const CubicSpline s(keys, start, end);
+    std::vector<double> t;
+    std::vector<rcubic::SO3<double>> R;
+    for (const auto& k : keys) {
+      t.push_back(k.t);
+      R.push_back(k.R);
+    }
+    const rcubic::test::ShootingProblemD pb(t, R, start, end);
+    std::vector<rcubic::test::KnotDataD> z;
+    rcubic::detail::StepStore<double> dense;
+    double residual = 0;
+    int steps = 0;
+    REQUIRE(rcubic::detail::solve_by_descent("descent", pb, z, rcubic::SplineOptions{}, dense,
+                                             residual, steps));
+    const SplineCheck c = check_spline(s, keys, start, end);
+    INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps; CVODE keyframe "
+              << "error " << c.keyframe << ", jumps " << c.jump << ", end V " << c.ends);
+    CHECK(rcubic::detail::scaled_distance(pb, z, rcubic::test::knot_data(s)) <= 1e-9);
+    CHECK(s.residual() <= 1e-10);
+    CHECK(c.keyframe <= 1e-8);
+    CHECK(c.jump <= 1e-8);
+    CHECK(c.ends <= 1e-8);
   }
 }
