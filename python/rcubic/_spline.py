@@ -37,7 +37,7 @@ def _end_velocity(kind, w, name, which):
             raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a {kind} one)")
         return None
     if w is None:
-        raise ValueError(f"a clamped {which} needs {name} (the body angular velocity there)")
+        raise ValueError(f"a clamped {which} needs {name} (the angular velocity there)")
     return as_float_array(w, name, (3,))
 
 
@@ -82,21 +82,24 @@ class RotationSpline:
 
     Called as scipy.spatial.transform.RotationSpline(times, rotations); rotations is a scipy
     Rotation or an (n, 3, 3) array of rotation matrices. bc: 'natural' (V' = 0 at both ends),
-    'clamped' (V = w0 at t_0, V = w1 at t_n: body angular velocities), a mix
+    'clamped' (V = w0 at t_0, V = w1 at t_n: body angular velocities in rad per time unit, or
+    world ones, omega = x V, with w_frame='world'), a mix
     ('natural', 'clamped') / 'natural-clamped' and the reverse, or 'periodic' (a closed loop:
     the first and last rotations must be the same to 1e-6 rad, else ValueError; x, V and V'
     are continuous across the wrap).
     """
 
-    def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, tolerance=1e-10,
-                 max_iterations=50):
+    def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
+                 tolerance=1e-10, max_iterations=50):
+        if w_frame not in ("body", "world"):
+            raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
         times = as_float_array(times, "times", (None,))
         matrices = as_matrices(rotations, "rotations", len(times))
         start, end = _end_kinds(bc)
         v0 = _end_velocity(start, w0, "w0", "start")
         v1 = _end_velocity(end, w1, "w1", "end")
-        self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic", float(tolerance),
-                                    int(max_iterations))
+        self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic",
+                                    w_frame == "world", float(tolerance), int(max_iterations))
         self.optimisation = None
 
     @classmethod

@@ -57,7 +57,7 @@ class SplineBinding {
   /// `times` (n,), `matrices` (n, 3, 3); a given `w0` / `w1` (3,) clamps that end, None leaves
   /// it natural; `periodic` makes both ends periodic (then w0 and w1 must be None).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
-                const std::optional<Array>& w1, bool periodic, double tolerance,
+                const std::optional<Array>& w1, bool periodic, bool world_frame, double tolerance,
                 int max_iterations) {
     const std::vector<double> t = times(times_in, "times");
     require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
@@ -75,11 +75,15 @@ class SplineBinding {
     if (periodic && (w0 || w1)) {
       throw invalid_argument("periodic ends take no end velocities (w0, w1 must be None)");
     }
+    // world_frame: w0, w1 are world angular velocities (EndCondition::clamped_world).
+    auto clamp = [world_frame](const Vec3<double>& w) {
+      return world_frame ? EndCondition::clamped_world(w) : EndCondition::clamped(w);
+    };
     const EndCondition start = periodic ? EndCondition::periodic()
-                               : w0     ? EndCondition::clamped(vec3(*w0, "w0"))
+                               : w0     ? clamp(vec3(*w0, "w0"))
                                         : EndCondition::natural();
     const EndCondition end = periodic ? EndCondition::periodic()
-                             : w1     ? EndCondition::clamped(vec3(*w1, "w1"))
+                             : w1     ? clamp(vec3(*w1, "w1"))
                                       : EndCondition::natural();
     options_ = SplineOptions{tolerance, max_iterations};
     py::gil_scoped_release release;
@@ -212,9 +216,10 @@ inline void bind_spline(py::module_& m) {
                             "The Riemannian cubic spline through keyframes (rcubic::CubicSpline); "
                             "use rcubic.RotationSpline.")
       .def(py::init<const Array&, const Array&, const std::optional<Array>&,
-                    const std::optional<Array>&, bool, double, int>(),
+                    const std::optional<Array>&, bool, bool, double, int>(),
            py::arg("times"), py::arg("matrices"), py::arg("w0") = py::none(),
            py::arg("w1") = py::none(), py::arg("periodic") = false,
+           py::arg("world_frame") = false,
            py::arg("tolerance") = SplineOptions{}.tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations)
       .def("quaternions", &SplineBinding::quaternions, py::arg("times"))

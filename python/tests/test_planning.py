@@ -142,6 +142,29 @@ def test_retimed_keeps_the_end_conditions():
     assert np.linalg.norm(natural(natural.times[[0, -1]], 2), axis=1).max() <= 1e-9
 
 
+def test_world_frame_clamped_ends_are_the_body_clamp_rotated():
+    # omega = x V at each end: a world-frame clamp equals the body clamp V = R^T omega (the
+    # same spline), and the world rate there is omega, the body rate R^T omega.
+    t, keys = random_walk(6, 0.6, 11)
+    om0, om1 = np.array([0.2, 0.5, -0.3]), np.array([-0.4, 0.1, 0.2])
+    world = rcubic.RotationSpline(t, keys, bc="clamped", w0=om0, w1=om1, w_frame="world")
+    r = keys.as_matrix()
+    body = rcubic.RotationSpline(t, keys, bc="clamped", w0=r[0].T @ om0, w1=r[-1].T @ om1)
+    # The start's V is knot data (exact to rounding); the end's clamp is a residual row, met to
+    # the solve's tolerance 1e-10 (measured 2.6e-12).
+    ends = t[[0, -1]]
+    np.testing.assert_allclose(world(ends, 1, frame="world"), [om0, om1], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(world(ends, 1), [r[0].T @ om0, r[-1].T @ om1], rtol=0, atol=1e-10)
+    tt = np.linspace(t[0], t[-1], 57)
+    np.testing.assert_allclose(world(tt, 2), body(tt, 2), rtol=0, atol=1e-9)
+    assert abs(world.energy - body.energy) <= 1e-9 * body.energy
+    # the mix: world-frame w1 with a natural start
+    mixed = rcubic.RotationSpline(t, keys, bc="natural-clamped", w1=om1, w_frame="world")
+    np.testing.assert_allclose(mixed(t[-1], 1, frame="world"), om1, rtol=0, atol=1e-10)
+    with pytest.raises(ValueError, match="w_frame must be 'body' or 'world'"):
+        rcubic.RotationSpline(t, keys, bc="clamped", w0=om0, w1=om1, w_frame="inertial")
+
+
 def test_optimise_times_lowers_j_to_a_minimum_over_the_interior_knots():
     t, keys = random_walk(6, 0.8, 3)
     s = rcubic.RotationSpline(t, keys)
