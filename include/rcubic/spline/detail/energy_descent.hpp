@@ -56,8 +56,12 @@ namespace rcubic::detail {
 /// Sub-intervals per interval of the first descent, and of the finest.
 inline constexpr std::size_t kDescentFirstSamples = 32;
 inline constexpr std::size_t kDescentFinestSamples = 128;
-/// Levenberg-Marquardt iterations per level; each is O(N) (a few microseconds per point).
+/// Levenberg-Marquardt iterations at the first level, and at each refined one (which starts
+/// from the coarser minimiser, 20-100 iterations on the hard families); each is O(N), about
+/// 0.5 us per sample point. The cap bounds the cost of a failure: at M = 128 on 50 keyframes
+/// an iteration costs about 3 ms.
 inline constexpr int kDescentIterations = 400;
+inline constexpr int kRefinedDescentIterations = 100;
 /// The descent stops when its step moves no point by more than this (radians): far below
 /// the discretisation error, which is what limits the start's accuracy.
 inline constexpr double kDescentStepTolerance = 1e-9;
@@ -188,16 +192,17 @@ S discrete_energy(const ShootingProblem<S>& pb, const SampledCurve<S>& c,
   return energy;
 }
 
-/// Levenberg-Marquardt on J_M from `c` (the header comment), in place. Returns J_M at the end;
+/// Levenberg-Marquardt on J_M from `c` (the header comment), in place, at most
+/// `max_iterations` iterations. Returns J_M at the end;
 /// infinity if no step could be taken at all (a singular or non-finite system).
 template <class S>
-S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c) {
+S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c, int max_iterations) {
   using std::abs;
   const std::size_t unknowns = 3 * c.P.size();
   S mu = S(1e-3);
   S energy = discrete_energy(pb, c);
   if (!std::isfinite(energy)) return std::numeric_limits<S>::infinity();
-  for (int it = 0; it < kDescentIterations; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     BandedSymmetric<S> H(unknowns, 8);  // 3 unknowns a point, coupled two points either way
     std::vector<S> g(unknowns, S(0));
     discrete_energy(pb, c, &H, &g);
@@ -295,7 +300,10 @@ bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector
   if (pb.periodic()) return false;
   SampledCurve<S> curve = sampled_rotvec_spline(pb, kDescentFirstSamples);
   while (true) {
-    const S discrete = descend(pb, curve);
+    const S discrete =
+        descend(pb, curve,
+                curve.per_interval == kDescentFirstSamples ? kDescentIterations
+                                                           : kRefinedDescentIterations);
     if (!std::isfinite(discrete)) return false;
     std::vector<KnotData<S>> start = knot_data_of(pb, curve);
     NewtonSystem<S> system;
