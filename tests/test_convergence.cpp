@@ -218,6 +218,24 @@ double smallest_singular_value(const CubicSpline<>& s, const std::vector<rcubic:
   return svd.singularValues()(svd.singularValues().size() - 1);
 }
 
+/// The spline of `pb` by the energy descent alone (detail::solve_by_descent), not through
+/// the solver's direct attempt and continuation.
+struct DescentResult {
+  bool converged = false;
+  std::vector<rcubic::test::KnotDataD> z;
+  double residual = 0, energy = 0;
+};
+
+DescentResult descent_alone(const rcubic::test::ShootingProblemD& pb) {
+  DescentResult d;
+  rcubic::detail::StepStore<double> dense;
+  int steps = 0;
+  d.converged = rcubic::detail::solve_by_descent("descent", pb, d.z, rcubic::SplineOptions{}, dense,
+                                                 d.residual, steps);
+  d.energy = rcubic::detail::stored_energy(dense);
+  return d;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -347,17 +365,13 @@ TEST_CASE("the energy descent alone lands on the continuation's spline",
     const auto keys = rcubic::test::irregular_walk(1.5, 10, seed);
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
     const auto pb = rcubic::test::natural_problem(keys);
-    std::vector<rcubic::test::KnotDataD> z;
-    rcubic::detail::StepStore<double> dense;
-    double residual = 0;
-    int steps = 0;
-    REQUIRE(rcubic::detail::solve_by_descent("descent", pb, z, rcubic::SplineOptions{}, dense,
-                                             residual, steps));
-    const double energy = rcubic::detail::stored_energy(dense);
-    const double distance = rcubic::detail::scaled_distance(pb, z, rcubic::test::knot_data(s));
+    const DescentResult d = descent_alone(pb);
+    REQUIRE(d.converged);
+    const double energy = d.energy;
+    const double distance = rcubic::detail::scaled_distance(pb, d.z, rcubic::test::knot_data(s));
     INFO("seed " << seed << ": J " << energy << " by the descent, " << s.energy()
                  << " by the continuation; knot data " << distance << " rad apart");
-    CHECK(residual <= 1e-10);
+    CHECK(d.residual <= 1e-10);
     if (seed == 6) {
       WARN("seed 6: J " << energy << " by the descent, " << s.energy() << " by the continuation");
       continue;
@@ -377,23 +391,13 @@ TEST_CASE("clamped ends: the energy descent's splines pass the independent check
   for (const auto& [amax, seed] : {std::pair{1.0, 6u}, std::pair{1.5, 4u}}) {
     const auto keys = rcubic::test::irregular_walk(amax, 10, seed);
     const CubicSpline s(keys, start, end);
-    std::vector<double> t;
-    std::vector<rcubic::SO3<double>> R;
-    for (const auto& k : keys) {
-      t.push_back(k.t);
-      R.push_back(k.R);
-    }
-    const rcubic::test::ShootingProblemD pb(t, R, start, end);
-    std::vector<rcubic::test::KnotDataD> z;
-    rcubic::detail::StepStore<double> dense;
-    double residual = 0;
-    int steps = 0;
-    REQUIRE(rcubic::detail::solve_by_descent("descent", pb, z, rcubic::SplineOptions{}, dense,
-                                             residual, steps));
+    const auto pb = rcubic::test::shooting_problem(keys, start, end);
+    const DescentResult d = descent_alone(pb);
+    REQUIRE(d.converged);
     const SplineCheck c = check_spline(s, keys, start, end);
     INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps; CVODE keyframe "
               << "error " << c.keyframe << ", jumps " << c.jump << ", end V " << c.ends);
-    CHECK(rcubic::detail::scaled_distance(pb, z, rcubic::test::knot_data(s)) <= 1e-9);
+    CHECK(rcubic::detail::scaled_distance(pb, d.z, rcubic::test::knot_data(s)) <= 1e-9);
     CHECK(s.residual() <= 1e-10);
     CHECK(c.keyframe <= 1e-8);
     CHECK(c.jump <= 1e-8);

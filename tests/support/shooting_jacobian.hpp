@@ -14,16 +14,22 @@ namespace rcubic::test {
 using ShootingProblemD = rcubic::detail::ShootingProblem<double>;
 using KnotDataD = rcubic::detail::KnotData<double>;
 
-/// The natural-ends shooting problem of `keys`.
-inline ShootingProblemD natural_problem(const std::vector<rcubic::Keyframe>& keys) {
+/// The shooting problem of `keys` with the given ends.
+inline ShootingProblemD shooting_problem(const std::vector<rcubic::Keyframe>& keys,
+                                         const rcubic::EndCondition& start,
+                                         const rcubic::EndCondition& end) {
   std::vector<double> t;
   std::vector<rcubic::SO3<double>> R;
   for (const auto& k : keys) {
     t.push_back(k.t);
     R.push_back(k.R);
   }
-  const auto nat = rcubic::BasicEndCondition<double>::natural();
-  return ShootingProblemD(t, R, nat, nat);
+  return ShootingProblemD(t, R, start, end);
+}
+
+/// The natural-ends shooting problem of `keys`.
+inline ShootingProblemD natural_problem(const std::vector<rcubic::Keyframe>& keys) {
+  return shooting_problem(keys, rcubic::EndCondition::natural(), rcubic::EndCondition::natural());
 }
 
 /// The spline's knot data (V, V', V'' at each knot).
