@@ -404,3 +404,39 @@ TEST_CASE("clamped ends: the energy descent's splines pass the independent check
     CHECK(c.ends <= 1e-8);
   }
 }
+
+TEST_CASE("long double: a spline found by the energy descent reproduces the double one",
+          "[spline][hard][descent][long_double]") {
+  // 0.2-1.0 rad, ratio 10, seed 6: the continuation folds, so both solves go through the
+  // energy descent. The long double one reaches 1e-15 and the same spline as double at
+  // 1e-14, to what the double one resolves: a residual rounded at about 1e-13 divided by the
+  // smallest singular value of the Jacobian there (2e-3 measured: an ill-conditioned set; the
+  // knot data differ by 2.8e-11).
+  using L = long double;
+  const auto keys = rcubic::test::irregular_walk(1.0, 10, 6);
+  std::vector<rcubic::BasicKeyframe<L>> keys_l;
+  for (const auto& k : keys)
+    keys_l.push_back({static_cast<L>(k.t), rcubic::SO3<L>::cast(k.R)});
+  const auto nat_l = rcubic::BasicEndCondition<L>::natural();
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(),
+                      rcubic::SplineOptions{1e-14, 50});
+  const CubicSpline sl(keys_l, nat_l, nat_l, rcubic::SplineOptions{1e-15, 50});
+  double diff = 0;
+  for (std::size_t k = 0; k < s.segments(); ++k) {
+    const double h = keys[k + 1].t - keys[k].t;
+    const auto a = s.segment_data(k);
+    const auto b = sl.segment_data(k);
+    diff = std::max({diff, rcubic::norm(a.V0() - rcubic::Vec3<double>::cast(b.V0())) * h,
+                     rcubic::norm(a.dV0() - rcubic::Vec3<double>::cast(b.dV0())) * h * h,
+                     rcubic::norm(a.ddV0() - rcubic::Vec3<double>::cast(b.ddV0())) * h * h * h});
+  }
+  INFO("long double: " << sl.iterations() << " steps, residual "
+                       << static_cast<double>(sl.residual()) << "; knot data differ by " << diff
+                       << " rad; J " << static_cast<double>(sl.energy()) << " and " << s.energy());
+  const double sigma = smallest_singular_value(s, keys);
+  INFO("smallest singular value " << sigma);
+  CHECK(s.iterations() > 50);  // not the direct solve
+  CHECK(sl.residual() <= 1e-15L);
+  CHECK(diff <= 1e-13 / sigma);
+  CHECK(std::abs(static_cast<double>(sl.energy()) - s.energy()) <= 1e-12 * s.energy());
+}
