@@ -115,18 +115,18 @@ void BM_spline_evaluate(benchmark::State& state) {
 /// counters converged_of_<seeds>, slowest_converged_ms and slowest_failure_ms, how many
 /// converged and the slowest wall time of each outcome (the last benchmark iteration's).
 template <class KeysOf>
-void count_converged(benchmark::State& state, unsigned seeds, KeysOf keys_of) {
+void count_converged(benchmark::State& state, unsigned seeds, KeysOf keys_of,
+                     const rcubic::EndCondition& ends = rcubic::EndCondition::natural()) {
   int converged = 0;
   double slowest_ok = 0, slowest_fail = 0;
   for (auto _ : state) {
     converged = 0;
     for (unsigned seed = 1; seed <= seeds; ++seed) {
       const auto keys = keys_of(seed);
-      const auto nat = rcubic::EndCondition::natural();
       const auto t0 = std::chrono::steady_clock::now();
       bool ok = true;
       try {
-        const rcubic::CubicSpline s(keys, nat, nat);
+        const rcubic::CubicSpline s(keys, ends, ends);
         benchmark::DoNotOptimize(s.energy());
       } catch (const rcubic::convergence_error&) {
         ok = false;
@@ -152,6 +152,17 @@ void BM_spline_irregular_family(benchmark::State& state) {
       state, 8, [&](unsigned seed) { return rcubic::test::irregular_walk(row[0], row[1], seed); });
   state.SetLabel("0.2-" + std::to_string(row[0]).substr(0, 3) + " rad, ratio " +
                  std::to_string(static_cast<int>(row[1])));
+}
+
+/// The same walks closed into loops (the tests' irregular_loop), periodic ends; rows 0-2:
+/// 0.2-1.0, 1.5, 2.5 rad, ratio 10; counters as above.
+void BM_spline_irregular_loop(benchmark::State& state) {
+  constexpr double amax[] = {1.0, 1.5, 2.5};
+  const double a = amax[state.range(0)];
+  count_converged(
+      state, 8, [&](unsigned seed) { return rcubic::test::irregular_loop(a, 10, seed); },
+      rcubic::EndCondition::periodic());
+  state.SetLabel("0.2-" + std::to_string(a).substr(0, 3) + " rad, ratio 10, periodic");
 }
 
 /// n keyframes around the closed curve of rotation vectors r(phi) = a (cos phi, sin phi,
@@ -211,6 +222,7 @@ BENCHMARK(BM_spline_irregular_family)
     ->DenseRange(0, 5)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_spline_irregular_loop)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_spline_smooth_irregular)
     ->DenseRange(0, 1)
     ->Iterations(1)

@@ -173,7 +173,8 @@ using rcubic::EndCondition;
 /// The worst independent check of a spline through `keys`: CVODE from each segment's knot
 /// data must reach the next keyframe (Frobenius distance) with the next knot's V and V'
 /// (scaled to radians by the interval), and at each end V' must vanish (natural) or V equal
-/// the clamped body velocity (scaled likewise).
+/// the clamped body velocity (scaled likewise); periodic ends: V and V' continuous across the
+/// wrap.
 struct SplineCheck {
   double keyframe = 0, jump = 0, ends = 0;
 };
@@ -204,6 +205,17 @@ SplineCheck check_spline(const CubicSpline<>& s, const std::vector<rcubic::Keyfr
     }
   }
   const auto first = s.segment_data(0);
+  if (start.is_periodic()) {  // across the wrap: the last segment's end against V_0, V'_0
+    const std::size_t n = s.segments();
+    const double h = keys[n].t - keys[n - 1].t;
+    const auto end =
+        rcubic::solve_cvode(s.segment_data(n - 1), keys[n - 1].R, std::vector<double>{keys[n].t},
+                            rcubic::test::reference_cvode_options())
+            .samples.back();
+    c.ends =
+        std::max(rcubic::norm(end.V - first.V0()) * h, rcubic::norm(end.dV - first.dV0()) * h * h);
+    return c;
+  }
   c.ends = std::max(c.ends, end_defect(start, first.V0(), first.dV0(), keys[1].t - keys[0].t));
   return c;
 }
@@ -439,4 +451,27 @@ TEST_CASE("long double: a spline found by the energy descent reproduces the doub
   CHECK(sl.residual() <= 1e-15L);
   CHECK(diff <= 1e-13 / sigma);
   CHECK(std::abs(static_cast<double>(sl.energy()) - s.energy()) <= 1e-12 * s.energy());
+}
+
+TEST_CASE("periodic loops with irregular timing converge to independently checked splines",
+          "[spline][hard][descent][cvode]") {
+  // The hard walks closed into loops (tests/support/irregular_keyframes.hpp), periodic ends:
+  // the continuation folds on most of the 2.5 rad ones, and the energy descent (its wrap
+  // coupling solved by the Woodbury identity) finds them. CVODE checks the keyframes, the
+  // continuity at every knot and across the wrap.
+  const auto periodic = EndCondition::periodic();
+  for (const double amax : {1.5, 2.5}) {
+    for (const unsigned seed : {2u, 4u, 8u}) {
+      const auto keys = rcubic::test::irregular_loop(amax, 10, seed);
+      const CubicSpline s(keys, periodic, periodic);
+      const SplineCheck c = check_spline(s, keys, periodic, periodic);
+      INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps, residual "
+                << s.residual() << "; CVODE keyframe error " << c.keyframe << ", jumps " << c.jump
+                << ", across the wrap " << c.ends);
+      CHECK(s.residual() <= 1e-10);
+      CHECK(c.keyframe <= 1e-8);
+      CHECK(c.jump <= 1e-8);
+      CHECK(c.ends <= 1e-8);
+    }
+  }
 }

@@ -75,9 +75,47 @@ TEST_CASE("the banded Cholesky solve equals a dense solve", "[descent]") {
   CHECK_FALSE(bad.factorise());
 }
 
+TEST_CASE("the periodic descent's Woodbury solve equals a dense solve", "[descent]") {
+  // (M + U^T U) x = b with M banded and U the wrap residual's 3 x N Jacobian (blocks at
+  // points 1 and last): solve_with_wrap against Eigen's dense LDLT of the whole matrix.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const std::size_t points = 12, n = 3 * points, b = 8, last = points - 2;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i > b ? i - b : 0; j < i; ++j)
+      A(i, j) = A(j, i) = U(rng);
+    A(i, i) = 2.0 * static_cast<double>(b) + 1;
+  }
+  rcubic::detail::BandedSymmetric<double> M(n, b);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i > b ? i - b : 0; j <= i; ++j)
+      M.at(i, j) = A(i, j);
+  }
+  rcubic::detail::WrapCoupling<double> wrap;
+  Eigen::MatrixXd Uw = Eigen::MatrixXd::Zero(3, n);
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      Uw(r, 3 + i) = wrap.first(r, i) = 3 * U(rng);
+      Uw(r, 3 * last + i) = wrap.last(r, i) = 3 * U(rng);
+    }
+  }
+  Eigen::VectorXd rhs(n);
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = rhs(static_cast<Eigen::Index>(i)) = U(rng);
+  REQUIRE(M.factorise());
+  rcubic::detail::solve_with_wrap(M, wrap, last, x);
+  const Eigen::VectorXd dense = (A + Uw.transpose() * Uw).ldlt().solve(rhs);
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    worst = std::max(worst, std::abs(x[i] - dense(static_cast<Eigen::Index>(i))));
+  CHECK(worst <= 1e-13);
+}
+
 TEST_CASE("the descent's gradient matches central differences of the discrete J", "[descent]") {
-  // Natural and clamped ends, on a sampled random walk (not a minimiser, so the gradient is
-  // not small): dJ_M/dh of P_m exp(h e) at h = 0 is 2 (J^T r) . e.
+  // Natural, clamped and periodic ends, on a sampled random walk (not a minimiser, so the
+  // gradient is not small): dJ_M/dh of P_m exp(h e) at h = 0 is 2 (J^T r) . e.
   const auto keys = rcubic::test::random_walk(6, 0.8, 3);
   std::vector<double> t;
   std::vector<SO3<double>> R;
@@ -85,16 +123,21 @@ TEST_CASE("the descent's gradient matches central differences of the discrete J"
     t.push_back(k.t);
     R.push_back(k.R);
   }
-  for (const bool clamped : {false, true}) {
-    const auto end =
-        clamped ? rcubic::EndCondition::clamped({0.4, -0.3, 0.2}) : rcubic::EndCondition::natural();
-    const Problem pb(t, R, end, end);
+  for (const int ends : {0, 1, 2}) {  // natural, clamped, periodic (last keyframe = first)
+    const auto end = ends == 1   ? rcubic::EndCondition::clamped({0.4, -0.3, 0.2})
+                     : ends == 2 ? rcubic::EndCondition::periodic()
+                                 : rcubic::EndCondition::natural();
+    std::vector<SO3<double>> keyframes = R;
+    if (ends == 2) keyframes.back() = keyframes.front();
+    const Problem pb(t, keyframes, end, end);
     const SampledCurve<double> c = rcubic::detail::sampled_rotvec_spline(pb, 8);
     rcubic::detail::BandedSymmetric<double> H(3 * c.P.size(), 8);
     std::vector<double> g(3 * c.P.size(), 0.0);
-    rcubic::detail::discrete_energy(pb, c, &H, &g);
+    rcubic::detail::WrapCoupling<double> wrap;
+    rcubic::detail::discrete_energy(pb, c, &H, &g, &wrap);
     double worst = 0, scale = 0;
-    for (const std::size_t m : {1u, 7u, 9u, 20u, 47u}) {
+    // 40 sub-intervals: points 1 and 39 are next to the ends (and to the wrap)
+    for (const std::size_t m : {1u, 7u, 9u, 20u, 38u, 39u}) {
       for (std::size_t a = 0; a < 3; ++a) {
         Vec3<double> e{};
         e[a] = 1;
@@ -109,8 +152,7 @@ TEST_CASE("the descent's gradient matches central differences of the discrete J"
         scale = std::max(scale, std::abs(fd));
       }
     }
-    INFO((clamped ? "clamped" : "natural")
-         << ": largest |dJ/de| " << scale << ", largest gradient error " << worst);
+    INFO("ends " << ends << ": largest |dJ/de| " << scale << ", largest gradient error " << worst);
     CHECK(scale > 1e-3);
     CHECK(worst <= 1e-6 * scale);
   }

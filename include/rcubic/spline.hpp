@@ -15,7 +15,7 @@
 /// (spline/detail/warm_start.hpp; from the flat spline beyond 1.25 rad per interval and for
 /// periodic ends); where that stalls, continuation in the keyframe angles from the flat spline
 /// (spline/detail/continuation.hpp), and where that folds, Newton from a local minimiser of a
-/// discretised J (spline/detail/energy_descent.hpp; natural and clamped ends). Each segment is
+/// discretised J (spline/detail/energy_descent.hpp). Each segment is
 /// integrated by a Taylor series method (spline/detail/segment_flow.hpp). docs/architecture.md
 /// ("Splines") explains the design.
 ///

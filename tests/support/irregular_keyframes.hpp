@@ -37,6 +37,21 @@ inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, u
   return keys;
 }
 
+/// irregular_walk closed into a loop for periodic ends: a 51st keyframe, the first one's
+/// rotation, after the mean angular speed's time for the closing angle (at least 0.2 rad).
+inline std::vector<rcubic::Keyframe> irregular_loop(double amax, double ratio, unsigned seed) {
+  auto keys = irregular_walk(amax, ratio, seed);
+  double speed = 0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    speed +=
+        rcubic::norm((keys[k].R.inverse() * keys[k + 1].R).log()) / (keys[k + 1].t - keys[k].t);
+  }
+  speed /= static_cast<double>(keys.size() - 1);
+  const double closing = rcubic::norm((keys.back().R.inverse() * keys.front().R).log());
+  keys.push_back({keys.back().t + std::max(closing, 0.2) / speed, keys.front().R});
+  return keys;
+}
+
 /// Issue 10's smooth motions sampled at irregular times: 50 keyframes of the rotation x' =
 /// x hat(w(t)), w(t) a sum of three random sinusoids per axis scaled so that max |w| = 6 rad/s
 /// on the samples of the integration, sampled at intervals h = hmax 10^(-d u), u uniform in

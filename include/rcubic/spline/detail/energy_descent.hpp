@@ -30,8 +30,12 @@
 /// tested; where Newton does not converge within kPolishIterations, or lands on a spline whose
 /// J differs from J_M by more than kPolishEnergyGap (another critical point, farther away), the
 /// curve is refined (M doubled by geodesic midpoints) and descended again, up to
-/// kDescentFinestSamples. Natural and clamped ends (periodic ends: the cyclic system is not
-/// banded, and the rotation-vector start is open; not done).
+/// kDescentFinestSamples.
+///
+/// Periodic ends: the wrap t_n -> t_0 (R_n = R_0) adds the residual of w_0 - w_{N-1}, which
+/// couples points 1 and N - 1 across the band; the normal equations are the banded ones plus
+/// that rank-3 term, solved by the Woodbury identity (solve_with_wrap). The start is the
+/// rotation-vector spline with natural ends through the same keyframes (its system is open).
 
 #include <algorithm>
 #include <array>
@@ -130,12 +134,22 @@ SampledCurve<S> refined(const SampledCurve<S>& c) {
   return r;
 }
 
+/// Periodic ends: the wrap residual r = weight (w_0 - w_{N-1}) couples points 1 and N - 1,
+/// outside the band; its Jacobian blocks there (weight B_0 and -weight A_{N-1}) are kept out
+/// of H and added back in the solve by the Woodbury identity (descend).
+template <class S>
+struct WrapCoupling {
+  Mat3<S> first, last;
+};
+
 /// The residuals r of J_M = sum |r|^2 (the header comment) and, with `H` and `g`, the
 /// Gauss-Newton matrix J^T J (lower band) and gradient J^T r in the perturbations of all
-/// points (fixed points get no entries). Returns J_M.
+/// points (fixed points get no entries); periodic ends add the wrap residual to g and its
+/// blocks to `wrap`, not to H. Returns J_M.
 template <class S>
 S discrete_energy(const ShootingProblem<S>& pb, const SampledCurve<S>& c,
-                  BandedSymmetric<S>* H = nullptr, std::vector<S>* g = nullptr) {
+                  BandedSymmetric<S>* H = nullptr, std::vector<S>* g = nullptr,
+                  WrapCoupling<S>* wrap = nullptr) {
   using std::sqrt;
   const std::size_t N = c.intervals();
   std::vector<Vec3<S>> w(N);
@@ -189,7 +203,50 @@ S discrete_energy(const ShootingProblem<S>& pb, const SampledCurve<S>& c,
     add(weight * (pb.end.V - w[N - 1]), weight, {N - 1, 0, 0},
         {S(-1) * A[N - 1], Mat3<S>{}, Mat3<S>{}}, 1);
   }
+  if (pb.periodic()) {  // the wrap t_n -> t_0 is a knot like the others (R_n = R_0)
+    const S weight = S(1) / sqrt(S(0.5) * (c.tau[1] - c.tau[0] + c.tau[N] - c.tau[N - 1]));
+    const Vec3<S> r = weight * (w[0] - w[N - 1]);
+    energy += squared_norm(r);
+    if (H != nullptr) {
+      const WrapCoupling<S> blocks{weight * B[0], (-weight) * A[N - 1]};
+      const Vec3<S> g_first = blocks.first.transpose() * r, g_last = blocks.last.transpose() * r;
+      for (std::size_t i = 0; i < 3; ++i) {
+        (*g)[3 + i] += g_first[i];
+        (*g)[3 * (N - 1) + i] += g_last[i];
+      }
+      *wrap = blocks;
+    }
+  }
   return energy;
+}
+
+/// Solves (M + U^T U) x = x_in in place, with M factorised and U the 3 x unknowns Jacobian
+/// of the wrap residual (blocks `wrap.first` at point 1 and `wrap.last` at point N - 1):
+/// x = y - Z (I + U Z)^{-1} U y with y = M^{-1} x_in and Z = M^{-1} U^T (three more solves).
+template <class S>
+void solve_with_wrap(const BandedSymmetric<S>& M, const WrapCoupling<S>& wrap, std::size_t last,
+                     std::vector<S>& x) {
+  auto apply_U = [&](const std::vector<S>& v) {  // U v
+    const Vec3<S> a{v[3], v[4], v[5]}, b{v[3 * last], v[3 * last + 1], v[3 * last + 2]};
+    return wrap.first * a + wrap.last * b;
+  };
+  M.solve(x);
+  std::array<std::vector<S>, 3> Z;
+  Mat3<S> capacitance = Mat3<S>::identity();  // I + U Z
+  for (std::size_t col = 0; col < 3; ++col) {
+    Z[col].assign(x.size(), S(0));
+    for (std::size_t i = 0; i < 3; ++i) {
+      Z[col][3 + i] = wrap.first(col, i);
+      Z[col][3 * last + i] = wrap.last(col, i);
+    }
+    M.solve(Z[col]);
+    const Vec3<S> uz = apply_U(Z[col]);
+    for (std::size_t row = 0; row < 3; ++row)
+      capacitance(row, col) += uz[row];
+  }
+  const Vec3<S> coefficients = inverse_of(capacitance) * apply_U(x);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] -= Z[0][i] * coefficients[0] + Z[1][i] * coefficients[1] + Z[2][i] * coefficients[2];
 }
 
 /// Levenberg-Marquardt on J_M from `c` (the header comment), in place, at most
@@ -205,7 +262,8 @@ S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c, int max_iterations) 
   for (int it = 0; it < max_iterations; ++it) {
     BandedSymmetric<S> H(unknowns, 8);  // 3 unknowns a point, coupled two points either way
     std::vector<S> g(unknowns, S(0));
-    discrete_energy(pb, c, &H, &g);
+    WrapCoupling<S> wrap;
+    discrete_energy(pb, c, &H, &g, &wrap);
     bool accepted = false;
     S largest_move = 0;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
@@ -220,7 +278,11 @@ S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c, int max_iterations) 
         mu *= S(10);
         continue;
       }
-      M.solve(step);
+      if (pb.periodic()) {
+        solve_with_wrap(M, wrap, c.intervals() - 1, step);
+      } else {
+        M.solve(step);
+      }
       SampledCurve<S> trial = c;
       largest_move = 0;
       for (std::size_t m = 0; m < c.P.size(); ++m) {
@@ -297,7 +359,6 @@ bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector
                       const SplineOptions& opt, StepStore<S>& dense, S& residual,
                       int& newton_steps) {
   using std::abs;
-  if (pb.periodic()) return false;
   SampledCurve<S> curve = sampled_rotvec_spline(pb, kDescentFirstSamples);
   while (true) {
     const S discrete =
