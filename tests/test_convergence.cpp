@@ -242,8 +242,9 @@ DescentResult descent_alone(const rcubic::test::ShootingProblemD& pb) {
   DescentResult d;
   rcubic::detail::StepStore<double> dense;
   int steps = 0;
+  double best = 0;
   d.converged = rcubic::detail::solve_by_descent("descent", pb, d.z, rcubic::SplineOptions{}, dense,
-                                                 d.residual, steps);
+                                                 d.residual, steps, best);
   d.energy = rcubic::detail::stored_energy(dense);
   return d;
 }
@@ -447,7 +448,7 @@ TEST_CASE("long double: a spline found by the energy descent reproduces the doub
                        << " rad; J " << static_cast<double>(sl.energy()) << " and " << s.energy());
   const double sigma = smallest_singular_value(s, keys);
   INFO("smallest singular value " << sigma);
-  CHECK(s.iterations() > 50);  // not the direct solve
+  CHECK(s.iterations() > 50);  // past the direct solve's 50 steps: the globalisers ran
   CHECK(sl.residual() <= 1e-15L);
   CHECK(diff <= 1e-13 / sigma);
   CHECK(std::abs(static_cast<double>(sl.energy()) - s.energy()) <= 1e-12 * s.energy());
@@ -473,5 +474,31 @@ TEST_CASE("periodic loops with irregular timing converge to independently checke
       CHECK(c.jump <= 1e-8);
       CHECK(c.ends <= 1e-8);
     }
+  }
+}
+
+TEST_CASE("the energy descent gives the same spline in any time unit", "[spline][hard][descent]") {
+  // 0.2-1.0 rad, ratio 10, seed 8 goes through the descent. Times scaled by f give the same
+  // curve at t f: V / f, V' / f^2 and J / f^3 (J = int |V'|^2 dt), to the solve's tolerance.
+  const auto keys = rcubic::test::irregular_walk(1.0, 10, 8);
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  for (const double f : {1e-3, 1e6}) {
+    auto scaled = keys;
+    for (auto& k : scaled)
+      k.t *= f;
+    const CubicSpline sf(scaled, EndCondition::natural(), EndCondition::natural());
+    double worst = 0;
+    for (std::size_t k = 0; k < s.segments(); ++k) {
+      const double h = keys[k + 1].t - keys[k].t;
+      worst = std::max(
+          {worst, rcubic::norm(sf.segment_data(k).V0() * f - s.segment_data(k).V0()) * h,
+           rcubic::norm(sf.segment_data(k).dV0() * (f * f) - s.segment_data(k).dV0()) * h * h});
+    }
+    INFO("f = " << f << ": " << sf.iterations() << " steps (" << s.iterations()
+                << " unscaled); J f^3 " << sf.energy() * f * f * f << " against " << s.energy()
+                << "; knot data " << worst << " rad apart");
+    CHECK(s.iterations() > 50);
+    CHECK(worst <= 1e-9);
+    CHECK(std::abs(sf.energy() * f * f * f - s.energy()) <= 1e-9 * s.energy());
   }
 }

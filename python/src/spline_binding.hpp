@@ -55,7 +55,8 @@ struct TimeOptimisationReport {
 class SplineBinding {
  public:
   /// `times` (n,), `matrices` (n, 3, 3); a given `w0` / `w1` (3,) clamps that end, None leaves
-  /// it natural; `periodic` makes both ends periodic (then w0 and w1 must be None).
+  /// it natural (body angular velocities, or world ones with `world_frame`); `periodic` makes
+  /// both ends periodic (then w0 and w1 must be None).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
                 const std::optional<Array>& w1, bool periodic, bool world_frame, double tolerance,
                 int max_iterations) {
@@ -218,8 +219,7 @@ inline void bind_spline(py::module_& m) {
       .def(py::init<const Array&, const Array&, const std::optional<Array>&,
                     const std::optional<Array>&, bool, bool, double, int>(),
            py::arg("times"), py::arg("matrices"), py::arg("w0") = py::none(),
-           py::arg("w1") = py::none(), py::arg("periodic") = false,
-           py::arg("world_frame") = false,
+           py::arg("w1") = py::none(), py::arg("periodic") = false, py::arg("world_frame") = false,
            py::arg("tolerance") = SplineOptions{}.tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations)
       .def("quaternions", &SplineBinding::quaternions, py::arg("times"))

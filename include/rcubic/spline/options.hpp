@@ -70,11 +70,12 @@ struct SplineOptions {
   /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
   /// interior knot.
   double tolerance = 1e-10;
-  /// Newton iterations allowed (>= 1) per solve: the direct solve (from the rotation-vector
-  /// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends) and,
-  /// if that stalls far from the solution, each stage of the continuation in the keyframe
-  /// angles (spline/detail/continuation.hpp). A budget below the default 50 disables the
-  /// continuation (the first failure is reported).
+  /// Newton iterations allowed (>= 1) for the direct solve (from the rotation-vector spline,
+  /// or the flat spline beyond 1.25 rad per interval and for periodic ends). If that stalls
+  /// far from the solution, the globalisers take their own budgets, capped by this one: at
+  /// most 8 per stage of the continuation in the keyframe angles and 20 per Newton polish of
+  /// the energy descent (spline/detail/continuation.hpp, energy_descent.hpp). A budget below
+  /// the default 50 disables both (the direct solve's failure is reported).
   int max_iterations = 50;
 };
 

@@ -22,7 +22,8 @@
 /// continuing the principal branch of each chord from the flat spline: the branch rcubic
 /// documents. Where that curve turns back (a fold in s: the Jacobian is singular there, so
 /// the tangent grows without bound and the step collapses), the data have no spline on the
-/// branch, and the error says so (docs/architecture.md, "Globalisation").
+/// branch: continue_in_angles's error says so, and solve_spline then tries the energy descent
+/// (energy_descent.hpp; docs/architecture.md, "Globalisation").
 ///
 /// Periodic ends: a deformed loop does not close (R_n(s) != R_0 for s < 1), so each stage keeps
 /// its own R_n(s) and the wrap conditions (V, V' at t_n equal V_0, V'_0, in body coordinates)
@@ -246,11 +247,12 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
     return continue_in_angles(who, pb, z, opt, dense, residual, spent, blocking, direct_residual);
   } catch (const convergence_error& e) {
     int total = e.iterations();
-    if (solve_by_descent(who, pb, z, opt, dense, residual, total)) return total;
+    S polished = 0;  // the smallest residual a polish of the descent reached
+    if (solve_by_descent(who, pb, z, opt, dense, residual, total, polished)) return total;
     throw convergence_error(std::string(e.what()) +
                                 "; Newton's method from minimisers of a discretised J "
                                 "(energy descent) did not converge either",
-                            total, e.residual());
+                            total, std::min(e.residual(), static_cast<double>(polished)));
   }
 }
 

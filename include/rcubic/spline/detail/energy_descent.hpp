@@ -26,10 +26,11 @@
 ///    the quartic through its first five w_m (at the midpoints (j + 1/2) delta, j = 0..4).
 ///
 /// The minimiser is a second-order approximation of a critical spline (J_M within 0.1-1 % of
-/// J at M = 32 on the hard families), close enough for Newton to converge from on every set
-/// tested; where Newton does not converge within kPolishIterations, or lands on a spline whose
-/// J differs from J_M by more than kPolishEnergyGap (another critical point, farther away), the
-/// curve is refined (M doubled by geodesic midpoints) and descended again, up to
+/// J at M = 32 on the hard families), close enough for Newton to converge from on most sets
+/// tested (36 of the 40 hard sets at M = 32; the others spin fast within an interval and
+/// need M = 64 or 128); where Newton does not converge within kPolishIterations, or lands on a
+/// spline whose J differs from J_M by more than kPolishEnergyGap (another critical point, farther
+/// away), the curve is refined (M doubled by geodesic midpoints) and descended again, up to
 /// kDescentFinestSamples.
 ///
 /// Periodic ends: the wrap t_n -> t_0 (R_n = R_0) adds the residual of w_0 - w_{N-1}, which
@@ -60,6 +61,16 @@ namespace rcubic::detail {
 /// Sub-intervals per interval of the first descent, and of the finest.
 inline constexpr std::size_t kDescentFirstSamples = 32;
 inline constexpr std::size_t kDescentFinestSamples = 128;
+static_assert(kDescentFirstSamples >= 5, "knot_data_of fits five sub-interval velocities");
+/// Half-bandwidth of the normal equations: 3 unknowns a point, each residual coupling a
+/// point to its two neighbours either way.
+inline constexpr std::size_t kDescentBandwidth = 8;
+/// The largest rotation a sub-interval may take in the descent: a trial step that makes one
+/// larger than this and than the current curve's largest is rejected, so that w_m stays away
+/// from the logarithm's cut at pi, where J_M jumps. (A tighter bound, 2 pi / 3, and refining
+/// a start whose sub-intervals turn by more than 1 rad before descending it, each lost sets
+/// of the hard families that the coarse descent solves: 2.5 rad, ratio 10, seeds 6 and 8.)
+inline constexpr double kDescentMaxAngle = 3.0;
 /// Levenberg-Marquardt iterations at the first level, and at each refined one (which starts
 /// from the coarser minimiser, 20-100 iterations on the hard families); each is O(N), about
 /// 0.5 us per sample point. The cap bounds the cost of a failure: at M = 128 on 50 keyframes
@@ -83,6 +94,14 @@ struct SampledCurve {
 
   [[nodiscard]] std::size_t intervals() const noexcept { return P.size() - 1; }
   [[nodiscard]] bool fixed(std::size_t m) const noexcept { return m % per_interval == 0; }
+  /// The largest sub-interval rotation |log(P_m^T P_{m+1})|.
+  [[nodiscard]] S largest_angle() const {
+    using std::sqrt;
+    S worst = 0;
+    for (std::size_t m = 0; m < intervals(); ++m)
+      worst = std::max(worst, sqrt(squared_norm((P[m].inverse() * P[m + 1]).log())));
+    return worst;
+  }
   /// w_m (the header comment) and Q_m = P_m^T P_{m+1}.
   [[nodiscard]] Vec3<S> velocity(std::size_t m, SO3<S>* Q = nullptr) const {
     const SO3<S> q = P[m].inverse() * P[m + 1];
@@ -153,7 +172,8 @@ S discrete_energy(const ShootingProblem<S>& pb, const SampledCurve<S>& c,
   using std::sqrt;
   const std::size_t N = c.intervals();
   std::vector<Vec3<S>> w(N);
-  std::vector<Mat3<S>> A(N), B(N);  // d w_m / d eps_m and d w_m / d eps_{m+1}
+  // d w_m / d eps_m and d w_m / d eps_{m+1} (zero when H is not wanted)
+  std::vector<Mat3<S>> A(N), B(N);
   for (std::size_t m = 0; m < N; ++m) {
     SO3<S> Q;
     w[m] = c.velocity(m, &Q);
@@ -166,7 +186,8 @@ S discrete_energy(const ShootingProblem<S>& pb, const SampledCurve<S>& c,
   }
   S energy = 0;
   // One residual r = weight (w_after - w_before), with the derivative blocks on up to three
-  // points (point index, block); an end's clamped velocity has none.
+  // points (point index, block), in increasing point order (H keeps the lower triangle);
+  // an end's clamped velocity has none.
   auto add = [&](const Vec3<S>& r, S weight, std::array<std::size_t, 3> point,
                  std::array<Mat3<S>, 3> block, std::size_t count) {
     energy += squared_norm(r);
@@ -254,30 +275,38 @@ void solve_with_wrap(const BandedSymmetric<S>& M, const WrapCoupling<S>& wrap, s
 /// infinity if no step could be taken at all (a singular or non-finite system).
 template <class S>
 S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c, int max_iterations) {
-  using std::abs;
   const std::size_t unknowns = 3 * c.P.size();
   S mu = S(1e-3);
   S energy = discrete_energy(pb, c);
   if (!std::isfinite(energy)) return std::numeric_limits<S>::infinity();
+  S angle_bound = std::max(S(kDescentMaxAngle), c.largest_angle());
+  bool solved_once = false;  // some trial step was computed
   for (int it = 0; it < max_iterations; ++it) {
-    BandedSymmetric<S> H(unknowns, 8);  // 3 unknowns a point, coupled two points either way
+    BandedSymmetric<S> H(unknowns, kDescentBandwidth);
     std::vector<S> g(unknowns, S(0));
     WrapCoupling<S> wrap;
     discrete_energy(pb, c, &H, &g, &wrap);
+    // The damping's floor is relative to H's scale (which goes as time^-3), so that the
+    // descent is the same in any time unit.
+    S scale = 0;
+    for (std::size_t i = 0; i < unknowns; ++i)
+      scale = std::max(scale, H.at(i, i));
+    const S floor = std::max(S(1e-12) * scale, std::numeric_limits<S>::min());
     bool accepted = false;
     S largest_move = 0;
-    for (int tries = 0; tries < 30 && !accepted; ++tries) {
+    for (int tries = 0; tries < 12 && !accepted; ++tries) {
       BandedSymmetric<S> M = H;
       std::vector<S> step(unknowns);
       for (std::size_t i = 0; i < unknowns; ++i) {
         const bool pinned = c.fixed(i / 3);
-        M.at(i, i) = pinned ? S(1) : M.at(i, i) * (S(1) + mu) + S(1e-12);
+        M.at(i, i) = pinned ? S(1) : M.at(i, i) * (S(1) + mu) + floor;
         step[i] = pinned ? S(0) : -g[i];
       }
       if (!M.factorise()) {
         mu *= S(10);
         continue;
       }
+      solved_once = true;
       if (pb.periodic()) {
         solve_with_wrap(M, wrap, c.intervals() - 1, step);
       } else {
@@ -292,7 +321,7 @@ S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c, int max_iterations) 
         trial.P[m] = c.P[m] * SO3<S>::exp(eps);
       }
       const S trial_energy = discrete_energy(pb, trial);
-      if (trial_energy < energy) {  // false for NaN
+      if (trial_energy < energy && trial.largest_angle() <= angle_bound) {  // false for NaN
         c = std::move(trial);
         energy = trial_energy;
         mu = std::max(mu / S(3), S(1e-9));
@@ -301,8 +330,11 @@ S descend(const ShootingProblem<S>& pb, SampledCurve<S>& c, int max_iterations) 
         mu *= S(4);
       }
     }
-    if (!accepted) return it == 0 ? std::numeric_limits<S>::infinity() : energy;
+    // No step lowers J_M: a minimiser as far as the arithmetic resolves (or, if no system
+    // could be factorised at all, no descent).
+    if (!accepted) return solved_once ? energy : std::numeric_limits<S>::infinity();
     if (largest_move <= S(kDescentStepTolerance)) break;
+    angle_bound = std::max(S(kDescentMaxAngle), c.largest_angle());
   }
   return energy;
 }
@@ -348,23 +380,21 @@ std::vector<KnotData<S>> knot_data_of(const ShootingProblem<S>& pb, const Sample
   return z;
 }
 
-/// Solves `pb` (natural or clamped ends) from descents of J_M, M = kDescentFirstSamples
-/// doubling to kDescentFinestSamples (the header comment): at each level Newton's method
-/// (damped_newton, at most kPolishIterations steps) from the descended curve's knot data; the
-/// first spline whose J is within kPolishEnergyGap of J_M is the result. `z`, `dense` and
-/// `residual` as damped_newton's; `newton_steps` accumulates every step taken. Returns false
-/// if no level gives one.
+/// Solves `pb` from descents of J_M, M = kDescentFirstSamples doubling to
+/// kDescentFinestSamples (the header comment): at each level Newton's method (damped_newton, at
+/// most kPolishIterations steps) from the descended curve's knot data; the first spline whose J is
+/// within kPolishEnergyGap of J_M is the result. `z`, `dense` and `residual` as damped_newton's;
+/// `newton_steps` accumulates every step taken and `best_residual` receives the smallest residual a
+/// polish reached (for the error). Returns false if no level gives a spline.
 template <class S>
 bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                      const SplineOptions& opt, StepStore<S>& dense, S& residual,
-                      int& newton_steps) {
+                      const SplineOptions& opt, StepStore<S>& dense, S& residual, int& newton_steps,
+                      S& best_residual) {
   using std::abs;
+  best_residual = std::numeric_limits<S>::infinity();
   SampledCurve<S> curve = sampled_rotvec_spline(pb, kDescentFirstSamples);
-  while (true) {
-    const S discrete =
-        descend(pb, curve,
-                curve.per_interval == kDescentFirstSamples ? kDescentIterations
-                                                           : kRefinedDescentIterations);
+  for (int budget = kDescentIterations;; budget = kRefinedDescentIterations) {
+    const S discrete = descend(pb, curve, budget);
     if (!std::isfinite(discrete)) return false;
     std::vector<KnotData<S>> start = knot_data_of(pb, curve);
     NewtonSystem<S> system;
@@ -373,6 +403,7 @@ bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector
     const SplineOptions polish{opt.tolerance, std::min(opt.max_iterations, kPolishIterations)};
     try {
       newton_steps += damped_newton(who, pb, start, polish, store, system, r);
+      best_residual = std::min(best_residual, r);
       if (abs(stored_energy(store) - discrete) <= S(kPolishEnergyGap) * discrete) {
         z = std::move(start);
         dense = std::move(store);
@@ -381,6 +412,7 @@ bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector
       }
     } catch (const convergence_error& e) {
       newton_steps += e.iterations();
+      best_residual = std::min(best_residual, static_cast<S>(e.residual()));
     }
     if (curve.per_interval >= kDescentFinestSamples) return false;
     curve = refined(curve);
