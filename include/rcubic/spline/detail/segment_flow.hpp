@@ -254,6 +254,24 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
   v[1] = dV;
   v[2] = S(0.5) * ddV;
   q[0] = q0;
+  // The attitude's Cauchy product in structure-of-arrays form, two terms at a time (see
+  // below): qc[c][j] is component c (w, x, y, z) of q_j, and vr[c][kTaylorMaxOrder - 1 - i]
+  // component c of v_i (reversed, so that v_{k-1-j} runs forward with j). The slots past the last
+  // computed term are zero, so a pair may read one term past the sum's end.
+  constexpr std::size_t kP = kTaylorMaxOrder;
+  std::array<std::array<S, kP + 2>, 4> qc{};
+  std::array<std::array<S, kP + 2>, 3> vr{};
+  qc[0][0] = q0.w;
+  qc[1][0] = q0.x;
+  qc[2][0] = q0.y;
+  qc[3][0] = q0.z;
+  auto reverse_v = [&](std::size_t i) {
+    for (std::size_t c = 0; c < 3; ++c)
+      vr[c][kP - 1 - i] = v[i][c];
+  };
+  reverse_v(0);
+  reverse_v(1);
+  reverse_v(2);
   out.length = max_length;
   S prev_err = 0;
   S Lk = 1;  // max_length^k
@@ -271,18 +289,35 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
                cross(v[static_cast<std::size_t>(a)], v[static_cast<std::size_t>(b)]);
       }
       v[uk] = acc / static_cast<S>((m + 1) * (m + 2) * (m + 3));
+      if (uk < kP) reverse_v(uk);
     }
-    Quat<S> acc{0, 0, 0, 0};
-    for (int j = 0; j < k; ++j) {
-      const Quat<S> t =
-          q[static_cast<std::size_t>(j)].times_pure(v[static_cast<std::size_t>(k - 1 - j)]);
-      acc.w += t.w;
-      acc.x += t.x;
-      acc.y += t.y;
-      acc.z += t.z;
+    // 2 k q_k = sum_{j<k} q_j (0, v_{k-1-j}), with q_j = (w, x, y, z) and v = (a, b, c):
+    // q (0, v) = (-(x a + y b + z c), w a + y c - z b, w b + z a - x c, w c + x b - y a).
+    // Two partial sums (even and odd j) in the lanes of an Eigen 2-array, so that the
+    // products are SIMD on SSE2 already (the attitude is the larger part of the recursion: k
+    // products at order k against about k/2 cross products for eq. 3).
+    using Pair = Eigen::Array<S, 2, 1>;
+    using PairAt = Eigen::Map<const Pair>;
+    const S* u0 = vr[0].data() + (kP - uk);  // u0[j] = component 0 of v_{k-1-j}
+    const S* u1 = vr[1].data() + (kP - uk);
+    const S* u2 = vr[2].data() + (kP - uk);
+    Pair aw = Pair::Zero(), ax = Pair::Zero(), ay = Pair::Zero(), az = Pair::Zero();
+    for (std::size_t j = 0; j < uk; j += 2) {
+      const Pair w = PairAt(&qc[0][j]), x = PairAt(&qc[1][j]), y = PairAt(&qc[2][j]),
+                 z = PairAt(&qc[3][j]);
+      const Pair a = PairAt(u0 + j), b = PairAt(u1 + j), c = PairAt(u2 + j);
+      aw -= x * a + y * b + z * c;
+      ax += w * a + (y * c - z * b);
+      ay += w * b + (z * a - x * c);
+      az += w * c + (x * b - y * a);
     }
     const S f = S(1) / (S(2) * k);
-    q[uk] = Quat<S>{acc.w * f, acc.x * f, acc.y * f, acc.z * f};
+    q[uk] =
+        Quat<S>{(aw[0] + aw[1]) * f, (ax[0] + ax[1]) * f, (ay[0] + ay[1]) * f, (az[0] + az[1]) * f};
+    qc[0][uk] = q[uk].w;
+    qc[1][uk] = q[uk].x;
+    qc[2][uk] = q[uk].y;
+    qc[3][uk] = q[uk].z;
     if (!isfinite(v[uk]) || !std::isfinite(q[uk].w + q[uk].x + q[uk].y + q[uk].z)) return false;
     out.order = k;
     Lk *= max_length;
