@@ -27,6 +27,7 @@
 /// SO(3) to rounding; the truncation error it carries is that of the series (below
 /// `kTaylorTolerance`).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -184,27 +185,22 @@ FlowPoint<S> evaluate_step(const TaylorStep<S>& st, S s) noexcept {
   return FlowPoint<S>{b0, b1, S(2) * b2, q};
 }
 
-/// int_0^length |V'(s)|^2 ds of a step's polynomial, exactly: with V' = sum a_m s^m,
-/// a_m = (m+1) v_{m+1}, it is sum_{i,j} <a_i, a_j> length^{i+j+1} / (i+j+1).
+/// int_0^length |V'(s)|^2 ds over a step with coefficients c[0..p], in O(p): along a solution
+/// of eq. (2), V'' = V' x V + C with C constant, d|V'|^2/ds = 2 <V', V''> = 2 <C, V'>, so
+/// |V'(s)|^2 = |V'(0)|^2 + 2 <C, V(s) - V(0)>. With V = sum v_k s^k and C = 2 v_2 - v_1 x v_0
+/// (eq. 2 at s = 0) the integral is length |v_1|^2 + 2 <C, sum_{k>=1} v_k length^{k+1} / (k+1)>
+/// (the O(p^2) double sum of the squared polynomial gives the same to the series' truncation
+/// error). Clamped at 0, which rounding could undercut where V' vanishes.
 template <class S>
 S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
-  std::array<S, static_cast<std::size_t>(2 * kTaylorMaxOrder)>
-      powers{};  // length^{k+1} / (k+1), k = 0..2p-2
+  const Vec3<S> C = S(2) * c[2].v - cross(c[1].v, c[0].v);
+  Vec3<S> rise{};  // int_0^length (V(s) - V(0)) ds
   S L = length;
-  for (std::size_t k = 0; k + 1 < 2 * p; ++k) {
-    powers[k] = L / static_cast<S>(k + 1);
+  for (std::size_t k = 1; k <= p; ++k) {
     L *= length;
+    rise += (L / static_cast<S>(k + 1)) * c[k].v;
   }
-  std::array<Vec3<S>, kTaylorMaxOrder> a{};
-  for (std::size_t i = 0; i < p; ++i)
-    a[i] = static_cast<S>(i + 1) * c[i + 1].v;
-  S diagonal = 0, off = 0;  // the sum is symmetric in i, j: each pair i < j once, doubled
-  for (std::size_t i = 0; i < p; ++i) {
-    diagonal += squared_norm(a[i]) * powers[2 * i];
-    for (std::size_t j = i + 1; j < p; ++j)
-      off += dot(a[i], a[j]) * powers[i + j];
-  }
-  return diagonal + S(2) * off;
+  return std::max(S(0), length * squared_norm(c[1].v) + S(2) * dot(C, rise));
 }
 
 /// The square of the error measure of term k over a step of length s, given s^k:
