@@ -35,15 +35,6 @@
 
 namespace rcubic::detail {
 
-/// sum_{m < terms} c(m) x^m.
-template <class S, class Coefficient>
-S power_series(S x, int terms, Coefficient c) noexcept {
-  S sum = 0, p = 1;
-  for (int m = 0; m < terms; ++m, p *= x)
-    sum += c(m) * p;
-  return sum;
-}
-
 /// N(T, T') = (d/dt J_r(T)) T' (the header comment), with the series of k1, k2, k3 in
 /// x = |T|^2 below |T| = 0.5, where the closed forms lose up to eps / |T|^5.
 template <class S>
@@ -54,18 +45,18 @@ Vec3<S> right_jacobian_rate_term(const Vec3<S>& T, const Vec3<S>& dT) noexcept {
   const S x = squared_norm(T);
   S k1 = 0, k2 = 0, k3 = 0;
   if (x < S(0.25)) {
-    // 1/(2m+2)!, 1/(2m+3)!, ... from one running factorial; 12 terms leave below 1e-24.
-    auto inv_fact = [](int k) {
-      S f = 1;
-      for (int i = 2; i <= k; ++i)
-        f *= S(i);
-      return S(1) / f;
-    };
-    auto sign = [](int m) { return m % 2 == 0 ? S(1) : S(-1); };
-    k1 = power_series(x, 12, [&](int i) { return S(2 * (i + 1)) * sign(i) * inv_fact(2 * i + 4); });
-    k2 =
-        power_series(x, 12, [&](int i) { return -S(2 * (i + 1)) * sign(i) * inv_fact(2 * i + 5); });
-    k3 = power_series(x, 12, [&](int m) { return sign(m) * inv_fact(2 * m + 3); });
+    // k3 = sum_m (-1)^m x^m / (2m+3)!, k1 = sum_i 2 (i+1) t_i and k2 = -sum_i 2 (i+1) t_i / (2i+5)
+    // with t_i = (-1)^i x^i / (2i+4)!: each term from the last (a running factorial); 12
+    // terms leave below 1e-24.
+    S t3 = S(1) / 6, t = S(1) / 24;  // the m = 0 and i = 0 terms
+    for (int i = 0; i < 12; ++i) {
+      const S twice = S(2 * (i + 1));
+      k3 += t3;
+      k1 += twice * t;
+      k2 -= twice * t / S(2 * i + 5);
+      t3 *= -x / S((2 * i + 4) * (2 * i + 5));
+      t *= -x / S((2 * i + 5) * (2 * i + 6));
+    }
   } else {
     const S th = sqrt(x), c = cos(th), s = sin(th);
     k1 = (2 * (1 - c) - th * s) / (x * x);
