@@ -88,6 +88,11 @@ struct FlowAccuracy {
   S jacobian = kJacobianTolerance<S>;
   [[nodiscard]] bool exact() const noexcept { return taylor <= kTaylorTolerance<S>; }
 };
+/// A segment's first step asks for this times the previous segment's step length. 1.25 rather
+/// than 1.5: a longer ask more often runs the series to kTaylorMaxOrder before the length is
+/// cut back (2-3 % of a build at n = 100 and 1000, 0.5 and 1 rad walks; neutral at 0.1 rad).
+template <class S>
+inline constexpr S kStepHintGrowth = S(1.25);
 /// A segment needing more steps than this (a diverging Newton trial) counts as failed.
 inline constexpr int kMaxStepsPerSegment = 2000;
 
@@ -476,11 +481,12 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
     // After the first step the piece length is known: asking for no more than that stops the
     // series at the order the piece needs (asking for the whole remainder took every step but
     // the last to kTaylorMaxOrder, and then lowered the order: a third of a pass's work).
-    // The first step asks for 1.5 times the step length of the previous segment (`step_hint`),
-    // in equal pieces, so that the series need not reach kTaylorMaxOrder to find its length.
+    // The first step asks for kStepHintGrowth times the step length of the previous segment
+    // (`step_hint`), in equal pieces, so that the series need not reach kTaylorMaxOrder to find
+    // its length.
     S ask = std::min(remaining, h / pieces);
-    if (n == 0 && step_hint != nullptr && *step_hint > 0 && S(1.5) * *step_hint < h)
-      ask = h / std::ceil(h / (S(1.5) * *step_hint));
+    if (n == 0 && step_hint != nullptr && *step_hint > 0 && kStepHintGrowth<S> * *step_hint < h)
+      ask = h / std::ceil(h / (kStepHintGrowth<S> * *step_hint));
     if (!taylor_coefficients(V, dV, ddV, q0, ask, st, accuracy.taylor)) return false;
     bool last = !(st.length < remaining);
     if (!last) {
