@@ -193,19 +193,20 @@ FlowPoint<S> evaluate_step(const TaylorStep<S>& st, S s) noexcept {
 /// int_0^length |V'(s)|^2 ds over a step with coefficients c[0..p], in O(p): along a solution
 /// of eq. (2), V'' = V' x V + C with C constant, d|V'|^2/ds = 2 <V', V''> = 2 <C, V'>, so
 /// |V'(s)|^2 = |V'(0)|^2 + 2 <C, V(s) - V(0)>. With V = sum v_k s^k and C = 2 v_2 - v_1 x v_0
-/// (eq. 2 at s = 0) the integral is length |v_1|^2 + 2 <C, sum_{k>=1} v_k length^{k+1} / (k+1)>
-/// (the O(p^2) double sum of the squared polynomial gives the same to the series' truncation
-/// error). Clamped at 0, which rounding could undercut where V' vanishes.
+/// (eq. 2 at s = 0) the integral is L |v_1|^2 + 2 <C, sum_{k>=1} v_k L^{k+1} / (k+1)>, L the
+/// step's length (the O(p^2) double sum of the squared polynomial gives the same to the
+/// series' truncation error). The sum is taken by Horner's rule, so that no power of L is
+/// formed (L^(p+1) overflows for steps longer than about 1e14 when p = 20, although the terms
+/// v_k L^k are of the size of V). A negative result, which rounding can give where V' nearly
+/// vanishes, is 0; a NaN stays NaN.
 template <class S>
 S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
   const Vec3<S> C = S(2) * c[2].v - cross(c[1].v, c[0].v);
-  Vec3<S> rise{};  // int_0^length (V(s) - V(0)) ds
-  S L = length;
-  for (std::size_t k = 1; k <= p; ++k) {
-    L *= length;
-    rise += (L / static_cast<S>(k + 1)) * c[k].v;
-  }
-  return std::max(S(0), length * squared_norm(c[1].v) + S(2) * dot(C, rise));
+  Vec3<S> rise = c[p].v / static_cast<S>(p + 1);  // int_0^L (V(s) - V(0)) ds / L^2, by Horner
+  for (std::size_t k = p - 1; k >= 1; --k)
+    rise = rise * length + c[k].v / static_cast<S>(k + 1);
+  const S J = length * squared_norm(c[1].v) + S(2) * length * dot(C, rise * length);
+  return J < 0 ? S(0) : J;
 }
 
 /// The square of the error measure of term k over a step of length s, given s^k:
