@@ -63,6 +63,12 @@ if(Python3_Interpreter_FOUND AND RCUBIC_VALGRIND_BENCH)
     COMMENT "flops and instructions per closed-form evaluation (callgrind)")
 endif()
 
+# `cmake --build --preset bench --target rcubic-spline-passes`: the cost of one pass over all
+# segments at each accuracy and the chord iteration's contraction (docs/benchmarks.md, "Build
+# time, part 3"). Usage: rcubic-spline-passes [n].
+add_executable(rcubic-spline-passes spline_passes.cpp)
+target_link_libraries(rcubic-spline-passes PRIVATE rcubic::rcubic rcubic_warnings)
+
 # `cmake --build --preset bench --target rcubic-fold-diagnosis`: is there a fold where the
 # spline continuation stops? (dense finite-difference Jacobians; docs/architecture.md,
 # "Globalisation"). Usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps].

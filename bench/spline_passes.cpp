@@ -1,0 +1,131 @@
+// Where a spline build's time goes (docs/benchmarks.md, "Build time, part 3"): for the 0.5 rad
+// random walk of BM_spline_build/<n>/1 (same keyframes), the CPU time of one pass over all
+// segments from the rotation-vector warm start (detail::shoot) at each flow tolerance, with
+// and without the variational equation, of the warm start and of one Newton direction (best
+// of 30 each); then the chord iteration from that start with every residual integrated at
+// the full accuracy (flow tolerance 1e-14) and the variational equation at 1e-3 and 1e-7:
+// the contraction the Jacobian strategy gets when no truncation error enters the residuals.
+// Not a benchmark (no repetitions or statistics): a breakdown.
+//
+// Usage: rcubic-spline-passes [n, default 100]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <span>
+#include <vector>
+
+#include <rcubic/spline.hpp>
+
+namespace {
+
+using V3 = rcubic::Vec3<double>;
+using rcubic::SO3;
+namespace d = rcubic::detail;
+
+/// bench_spline.cpp's random_walk (keyframes at t = 0..n, steps of `step` rad).
+std::vector<rcubic::Keyframe> random_walk(int n, double step, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto unit = [&] {
+    const V3 v{g(rng), g(rng), g(rng)};
+    return v / rcubic::norm(v);
+  };
+  std::vector<rcubic::Keyframe> keys;
+  SO3<double> R = SO3<double>::exp(2.0 * unit());
+  for (int i = 0; i <= n; ++i) {
+    keys.push_back({static_cast<double>(i), R});
+    R = R * SO3<double>::exp(step * unit());
+  }
+  return keys;
+}
+
+/// Best CPU time of 30 calls of f, in ms.
+template <class F>
+double best_ms(F f) {
+  double best = 1e300;
+  for (int r = 0; r < 30; ++r) {
+    const auto t0 = std::clock();
+    f();
+    best = std::min(best, 1e3 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC);
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 100;
+  if (n < 2) {
+    std::fprintf(stderr, "rcubic-spline-passes: n must be at least 2\n");
+    return 2;
+  }
+  const auto keys = random_walk(n, 0.5, 1000 + static_cast<std::uint64_t>(n) * 10 + 1);
+  std::vector<double> t;
+  std::vector<SO3<double>> R;
+  for (const auto& k : keys) {
+    t.push_back(k.t);
+    R.push_back(k.R);
+  }
+  const auto nat = rcubic::EndCondition::natural();
+  const d::ShootingProblem<double> pb(t, R, nat, nat);
+  const std::vector<d::KnotData<double>> z = d::rotvec_warm_start(pb);
+  const std::span<const d::KnotData<double>> zs(z);
+  d::NewtonSystem<double> system;
+  d::NewtonSystem<double>* none = nullptr;
+  d::Shot<double> shot;
+  d::StepStore<double> dense;
+
+  std::printf("n = %d, 0.5 rad walk, from the rotation-vector start (best of 30, CPU ms)\n", n);
+  std::vector<d::KnotData<double>> start;
+  std::printf("%-52s %8.3f\n", "warm start (rotvec_warm_start)",
+              best_ms([&] { start = d::rotvec_warm_start(pb); }));
+  for (double tol : {1e-14, 1e-13, 1e-12, 1e-10, 1e-8, 1e-7, 1e-6}) {
+    d::FlowAccuracy<double> acc;
+    acc.taylor = tol;
+    char name[64];
+    std::snprintf(name, sizeof name, "plain pass, flow %.0e", tol);
+    std::printf("%-52s %8.3f\n", name,
+                best_ms([&] { d::shoot(pb, zs, shot, none, nullptr, acc); }));
+  }
+  std::printf("%-52s %8.3f\n", "plain pass, flow 1e-14, storing the dense output", best_ms([&] {
+                dense.clear();
+                d::shoot(pb, zs, shot, none, &dense);
+              }));
+  for (double jac : {1e-3, 1e-5}) {
+    d::FlowAccuracy<double> acc;
+    acc.taylor = 1e-7;
+    acc.jacobian = jac;
+    char name[80];
+    std::snprintf(name, sizeof name, "linearised pass, flow 1e-07, variational %.0e", jac);
+    std::printf("%-52s %8.3f\n", name,
+                best_ms([&] { d::shoot(pb, zs, shot, &system, nullptr, acc); }));
+  }
+  std::vector<d::KnotData<double>> dz;
+  std::printf("%-52s %8.3f\n", "Newton direction (back substitution)",
+              best_ms([&] { (void)system.direction(pb, zs, shot, dz); }));
+  std::printf("steps of the exact pass: %zu for %d segments\n", dense.steps.size(), n);
+
+  // The chord iteration with exact residuals: one linearisation at the start, then steps
+  // with that Jacobian, every residual at flow tolerance 1e-14.
+  for (double jac : {1e-3, 1e-7}) {
+    std::vector<d::KnotData<double>> zc = d::rotvec_warm_start(pb);
+    d::FlowAccuracy<double> lin;
+    lin.jacobian = jac;
+    d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, &system, nullptr, lin);
+    std::printf("chord, exact residuals, variational %.0e: %.2e", jac, shot.max_residual);
+    for (int it = 0; it < 5 && shot.max_residual > 1e-13; ++it) {
+      if (!system.direction(pb, zc, shot, dz)) break;
+      for (std::size_t k = 0; k < zc.size(); ++k) {
+        zc[k].V += dz[k].V;
+        zc[k].dV += dz[k].dV;
+        zc[k].ddV += dz[k].ddV;
+      }
+      d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, none);
+      std::printf(" -> %.2e", shot.max_residual);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
