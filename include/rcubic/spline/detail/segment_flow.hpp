@@ -27,6 +27,7 @@
 /// SO(3) to rounding; the truncation error it carries is that of the series (below
 /// `kTaylorTolerance`).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -87,6 +88,11 @@ struct FlowAccuracy {
   S jacobian = kJacobianTolerance<S>;
   [[nodiscard]] bool exact() const noexcept { return taylor <= kTaylorTolerance<S>; }
 };
+/// A segment's first step asks for this times the previous segment's step length. 1.25 rather
+/// than 1.5: a longer ask more often runs the series to kTaylorMaxOrder before the length is
+/// cut back (2-3 % of a build at n = 100 and 1000, 0.5 and 1 rad walks; neutral at 0.1 rad).
+template <class S>
+inline constexpr S kStepHintGrowth = S(1.25);
 /// A segment needing more steps than this (a diverging Newton trial) counts as failed.
 inline constexpr int kMaxStepsPerSegment = 2000;
 
@@ -184,27 +190,23 @@ FlowPoint<S> evaluate_step(const TaylorStep<S>& st, S s) noexcept {
   return FlowPoint<S>{b0, b1, S(2) * b2, q};
 }
 
-/// int_0^length |V'(s)|^2 ds of a step's polynomial, exactly: with V' = sum a_m s^m,
-/// a_m = (m+1) v_{m+1}, it is sum_{i,j} <a_i, a_j> length^{i+j+1} / (i+j+1).
+/// int_0^length |V'(s)|^2 ds over a step with coefficients c[0..p], in O(p): along a solution
+/// of eq. (2), V'' = V' x V + C with C constant, d|V'|^2/ds = 2 <V', V''> = 2 <C, V'>, so
+/// |V'(s)|^2 = |V'(0)|^2 + 2 <C, V(s) - V(0)>. With V = sum v_k s^k and C = 2 v_2 - v_1 x v_0
+/// (eq. 2 at s = 0) the integral is L |v_1|^2 + 2 <C, sum_{k>=1} v_k L^{k+1} / (k+1)>, L the
+/// step's length (the O(p^2) double sum of the squared polynomial gives the same to the
+/// series' truncation error). The sum is taken by Horner's rule, so that no power of L is
+/// formed (L^(p+1) overflows for steps longer than about 1e14 when p = 20, although the terms
+/// v_k L^k are of the size of V). A negative result, which rounding can give where V' nearly
+/// vanishes, is 0; a NaN stays NaN.
 template <class S>
 S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
-  std::array<S, static_cast<std::size_t>(2 * kTaylorMaxOrder)>
-      powers{};  // length^{k+1} / (k+1), k = 0..2p-2
-  S L = length;
-  for (std::size_t k = 0; k + 1 < 2 * p; ++k) {
-    powers[k] = L / static_cast<S>(k + 1);
-    L *= length;
-  }
-  std::array<Vec3<S>, kTaylorMaxOrder> a{};
-  for (std::size_t i = 0; i < p; ++i)
-    a[i] = static_cast<S>(i + 1) * c[i + 1].v;
-  S diagonal = 0, off = 0;  // the sum is symmetric in i, j: each pair i < j once, doubled
-  for (std::size_t i = 0; i < p; ++i) {
-    diagonal += squared_norm(a[i]) * powers[2 * i];
-    for (std::size_t j = i + 1; j < p; ++j)
-      off += dot(a[i], a[j]) * powers[i + j];
-  }
-  return diagonal + S(2) * off;
+  const Vec3<S> C = S(2) * c[2].v - cross(c[1].v, c[0].v);
+  Vec3<S> rise = c[p].v / static_cast<S>(p + 1);  // int_0^L (V(s) - V(0)) ds / L^2, by Horner
+  for (std::size_t k = p - 1; k >= 1; --k)
+    rise = rise * length + c[k].v / static_cast<S>(k + 1);
+  const S J = length * squared_norm(c[1].v) + S(2) * length * dot(C, rise * length);
+  return J < 0 ? S(0) : J;
 }
 
 /// The square of the error measure of term k over a step of length s, given s^k:
@@ -254,6 +256,24 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
   v[1] = dV;
   v[2] = S(0.5) * ddV;
   q[0] = q0;
+  // The attitude's Cauchy product in structure-of-arrays form, two terms at a time (see
+  // below): qc[c][j] is component c (w, x, y, z) of q_j, and vr[c][kTaylorMaxOrder - 1 - i]
+  // component c of v_i (reversed, so that v_{k-1-j} runs forward with j). The slots past the last
+  // computed term are zero, so a pair may read one term past the sum's end.
+  constexpr std::size_t kP = kTaylorMaxOrder;
+  std::array<std::array<S, kP + 2>, 4> qc{};
+  std::array<std::array<S, kP + 2>, 3> vr{};
+  qc[0][0] = q0.w;
+  qc[1][0] = q0.x;
+  qc[2][0] = q0.y;
+  qc[3][0] = q0.z;
+  auto reverse_v = [&](std::size_t i) {
+    for (std::size_t c = 0; c < 3; ++c)
+      vr[c][kP - 1 - i] = v[i][c];
+  };
+  reverse_v(0);
+  reverse_v(1);
+  reverse_v(2);
   out.length = max_length;
   S prev_err = 0;
   S Lk = 1;  // max_length^k
@@ -271,18 +291,35 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
                cross(v[static_cast<std::size_t>(a)], v[static_cast<std::size_t>(b)]);
       }
       v[uk] = acc / static_cast<S>((m + 1) * (m + 2) * (m + 3));
+      if (uk < kP) reverse_v(uk);
     }
-    Quat<S> acc{0, 0, 0, 0};
-    for (int j = 0; j < k; ++j) {
-      const Quat<S> t =
-          q[static_cast<std::size_t>(j)].times_pure(v[static_cast<std::size_t>(k - 1 - j)]);
-      acc.w += t.w;
-      acc.x += t.x;
-      acc.y += t.y;
-      acc.z += t.z;
+    // 2 k q_k = sum_{j<k} q_j (0, v_{k-1-j}), with q_j = (w, x, y, z) and v = (a, b, c):
+    // q (0, v) = (-(x a + y b + z c), w a + y c - z b, w b + z a - x c, w c + x b - y a).
+    // Two partial sums (even and odd j) in the lanes of an Eigen 2-array, so that the
+    // products are SIMD on SSE2 already (the attitude is the larger part of the recursion: k
+    // products at order k against about k/2 cross products for eq. 3).
+    using Pair = Eigen::Array<S, 2, 1>;
+    using PairAt = Eigen::Map<const Pair>;
+    const S* u0 = vr[0].data() + (kP - uk);  // u0[j] = component 0 of v_{k-1-j}
+    const S* u1 = vr[1].data() + (kP - uk);
+    const S* u2 = vr[2].data() + (kP - uk);
+    Pair aw = Pair::Zero(), ax = Pair::Zero(), ay = Pair::Zero(), az = Pair::Zero();
+    for (std::size_t j = 0; j < uk; j += 2) {
+      const Pair w = PairAt(&qc[0][j]), x = PairAt(&qc[1][j]), y = PairAt(&qc[2][j]),
+                 z = PairAt(&qc[3][j]);
+      const Pair a = PairAt(u0 + j), b = PairAt(u1 + j), c = PairAt(u2 + j);
+      aw -= x * a + y * b + z * c;
+      ax += w * a + (y * c - z * b);
+      ay += w * b + (z * a - x * c);
+      az += w * c + (x * b - y * a);
     }
     const S f = S(1) / (S(2) * k);
-    q[uk] = Quat<S>{acc.w * f, acc.x * f, acc.y * f, acc.z * f};
+    q[uk] =
+        Quat<S>{(aw[0] + aw[1]) * f, (ax[0] + ax[1]) * f, (ay[0] + ay[1]) * f, (az[0] + az[1]) * f};
+    qc[0][uk] = q[uk].w;
+    qc[1][uk] = q[uk].x;
+    qc[2][uk] = q[uk].y;
+    qc[3][uk] = q[uk].z;
     if (!isfinite(v[uk]) || !std::isfinite(q[uk].w + q[uk].x + q[uk].y + q[uk].z)) return false;
     out.order = k;
     Lk *= max_length;
@@ -445,11 +482,12 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
     // After the first step the piece length is known: asking for no more than that stops the
     // series at the order the piece needs (asking for the whole remainder took every step but
     // the last to kTaylorMaxOrder, and then lowered the order: a third of a pass's work).
-    // The first step asks for 1.5 times the step length of the previous segment (`step_hint`),
-    // in equal pieces, so that the series need not reach kTaylorMaxOrder to find its length.
+    // The first step asks for kStepHintGrowth times the step length of the previous segment
+    // (`step_hint`), in equal pieces, so that the series need not reach kTaylorMaxOrder to find
+    // its length.
     S ask = std::min(remaining, h / pieces);
-    if (n == 0 && step_hint != nullptr && *step_hint > 0 && S(1.5) * *step_hint < h)
-      ask = h / std::ceil(h / (S(1.5) * *step_hint));
+    if (n == 0 && step_hint != nullptr && *step_hint > 0 && kStepHintGrowth<S> * *step_hint < h)
+      ask = h / std::ceil(h / (kStepHintGrowth<S> * *step_hint));
     if (!taylor_coefficients(V, dV, ddV, q0, ask, st, accuracy.taylor)) return false;
     bool last = !(st.length < remaining);
     if (!last) {
