@@ -10,6 +10,7 @@
 #include <rcubic/approx.hpp>
 #include <rcubic/cvode.hpp>
 #include <rcubic/spline.hpp>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -422,9 +423,9 @@ TEST_CASE("long double: a spline found by the energy descent reproduces the doub
           "[spline][hard][descent][long_double]") {
   // 0.2-1.0 rad, ratio 10, seed 6: the continuation folds, so both solves go through the
   // energy descent. The long double one reaches 1e-15 and the same spline as double at
-  // 1e-14, to what the double one resolves: a residual rounded at about 1e-13 divided by the
-  // smallest singular value of the Jacobian there (2e-3 measured: an ill-conditioned set; the
-  // knot data differ by 2.8e-11).
+  // 1e-14, to what the double one resolves: its residual's norm divided by the smallest
+  // singular value of the Jacobian there (2e-3: an ill-conditioned set), with a factor 2 for
+  // the first-order estimate.
   using L = long double;
   const auto keys = rcubic::test::irregular_walk(1.0, 10, 6);
   std::vector<rcubic::BasicKeyframe<L>> keys_l;
@@ -446,11 +447,36 @@ TEST_CASE("long double: a spline found by the energy descent reproduces the doub
   INFO("long double: " << sl.iterations() << " steps, residual "
                        << static_cast<double>(sl.residual()) << "; knot data differ by " << diff
                        << " rad; J " << static_cast<double>(sl.energy()) << " and " << s.energy());
+  // How far the double spline can be from the exact one: |F(z)| / sigma_min to first order,
+  // F the scaled residual of its knot data integrated in long double (so that the double
+  // flow's own truncation error counts; max-norm times sqrt(9n) bounds the 2-norm), sigma_min
+  // from an independent finite-difference Jacobian (tests/support/shooting_jacobian.hpp).
   const double sigma = smallest_singular_value(s, keys);
-  INFO("smallest singular value " << sigma);
+  std::vector<L> t_l;
+  std::vector<rcubic::SO3<L>> R_l;
+  for (const auto& k : keys_l) {
+    t_l.push_back(k.t);
+    R_l.push_back(k.R);
+  }
+  const rcubic::detail::ShootingProblem<L> pb_l(t_l, R_l, nat_l, nat_l);
+  std::vector<rcubic::detail::KnotData<L>> z_l;
+  for (const auto& k : rcubic::test::knot_data(s)) {
+    z_l.push_back(
+        {rcubic::Vec3<L>::cast(k.V), rcubic::Vec3<L>::cast(k.dV), rcubic::Vec3<L>::cast(k.ddV)});
+  }
+  rcubic::detail::Shot<L> shot;
+  rcubic::detail::NewtonSystem<L>* none = nullptr;
+  rcubic::detail::shoot(pb_l, std::span<const rcubic::detail::KnotData<L>>(z_l), shot, none);
+  REQUIRE(shot.ok);
+  const double true_residual =
+      static_cast<double>(shot.max_residual) * std::sqrt(9.0 * static_cast<double>(s.segments()));
+  const double distance_bound = true_residual / sigma;
+  INFO("smallest singular value " << sigma << "; the double spline's residual in long double "
+                                  << static_cast<double>(shot.max_residual) << " (max-norm), "
+                                  << s.residual() << " in double; |F| / sigma " << distance_bound);
   CHECK(s.iterations() > 50);  // past the direct solve's 50 steps: the globalisers ran
   CHECK(sl.residual() <= 1e-15L);
-  CHECK(diff <= 1e-13 / sigma);
+  CHECK(diff <= 2 * distance_bound);
   CHECK(std::abs(static_cast<double>(sl.energy()) - s.energy()) <= 1e-12 * s.energy());
 }
 
