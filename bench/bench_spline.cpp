@@ -19,6 +19,8 @@
 #include "support/irregular_keyframes.hpp"
 #include "support/rotvec_spline_baseline.hpp"
 
+#include "bench_random_walk.hpp"
+
 namespace {
 
 using V3 = rcubic::Vec3<double>;
@@ -26,22 +28,7 @@ using rcubic::SO3;
 
 constexpr double kSteps[] = {0.1, 0.5, 1.0};
 
-/// Keyframes at t = 0, 1, ..., n: R_{i+1} = R_i exp(step u_i), u_i uniform on the sphere.
-std::vector<rcubic::Keyframe> random_walk(int n, double step, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  auto unit = [&] {
-    const V3 v{g(rng), g(rng), g(rng)};
-    return v / rcubic::norm(v);
-  };
-  std::vector<rcubic::Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(2.0 * unit());
-  for (int i = 0; i <= n; ++i) {
-    keys.push_back({static_cast<double>(i), R});
-    R = R * SO3<double>::exp(step * unit());
-  }
-  return keys;
-}
+using rcubic::bench::random_walk;
 
 std::vector<rcubic::Keyframe> keys_for(const benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

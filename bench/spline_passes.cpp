@@ -18,28 +18,15 @@
 
 #include <rcubic/spline.hpp>
 
+#include "bench_random_walk.hpp"
+
 namespace {
 
 using V3 = rcubic::Vec3<double>;
 using rcubic::SO3;
 namespace d = rcubic::detail;
 
-/// bench_spline.cpp's random_walk (keyframes at t = 0..n, steps of `step` rad).
-std::vector<rcubic::Keyframe> random_walk(int n, double step, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  auto unit = [&] {
-    const V3 v{g(rng), g(rng), g(rng)};
-    return v / rcubic::norm(v);
-  };
-  std::vector<rcubic::Keyframe> keys;
-  SO3<double> R = SO3<double>::exp(2.0 * unit());
-  for (int i = 0; i <= n; ++i) {
-    keys.push_back({static_cast<double>(i), R});
-    R = R * SO3<double>::exp(step * unit());
-  }
-  return keys;
-}
+using rcubic::bench::random_walk;
 
 /// Best CPU time of 30 calls of f, in ms.
 template <class F>

@@ -221,6 +221,16 @@ SplineCheck check_spline(const CubicSpline<>& s, const std::vector<rcubic::Keyfr
   return c;
 }
 
+/// The solver's residual and the CVODE checks of `c`, each at its bound: the solve's
+/// tolerance, and 1e-8 for the CVODE comparisons (as in the spline tests; up to 5e-9 is
+/// measured on the hard periodic loops, whose intervals hold tens of radians of spin).
+void check_passes(const CubicSpline<>& s, const SplineCheck& c) {
+  CHECK(s.residual() <= 1e-10);
+  CHECK(c.keyframe <= 1e-8);
+  CHECK(c.jump <= 1e-8);
+  CHECK(c.ends <= 1e-8);
+}
+
 /// The smallest singular value of the 9n x 9n Jacobian of the shooting residual at the
 /// spline's knot data (tests/support/shooting_jacobian.hpp: central differences, independent
 /// of the solver's analytic Jacobian), in unknowns scaled to radians.
@@ -279,10 +289,7 @@ TEST_CASE(
         INFO(s.iterations() << " steps, residual " << s.residual() << "; CVODE keyframe error "
                             << c.keyframe << ", scaled V/V' jumps " << c.jump << ", end V' "
                             << c.ends);
-        CHECK(s.residual() <= 1e-10);
-        CHECK(c.keyframe <= 1e-8);
-        CHECK(c.jump <= 1e-8);
-        CHECK(c.ends <= 1e-8);
+        check_passes(s, c);
         converged_steps.push_back(s.iterations());
       } catch (const rcubic::convergence_error& e) {
         const std::string what = e.what();
@@ -324,10 +331,7 @@ TEST_CASE("smooth motions up to 6 rad/s sampled at irregular times converge",
       INFO("hmax " << hmax << ", seed " << seed << ": " << s.iterations() << " steps; CVODE "
                    << "keyframe error " << c.keyframe << ", jumps " << c.jump << ", end V' "
                    << c.ends);
-      CHECK(s.residual() <= 1e-10);
-      CHECK(c.keyframe <= 1e-8);
-      CHECK(c.jump <= 1e-8);
-      CHECK(c.ends <= 1e-8);
+      check_passes(s, c);
     }
   }
 }
@@ -412,10 +416,7 @@ TEST_CASE("clamped ends: the energy descent's splines pass the independent check
     INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps; CVODE keyframe "
               << "error " << c.keyframe << ", jumps " << c.jump << ", end V " << c.ends);
     CHECK(rcubic::detail::scaled_distance(pb, d.z, rcubic::test::knot_data(s)) <= 1e-9);
-    CHECK(s.residual() <= 1e-10);
-    CHECK(c.keyframe <= 1e-8);
-    CHECK(c.jump <= 1e-8);
-    CHECK(c.ends <= 1e-8);
+    check_passes(s, c);
   }
 }
 
@@ -495,10 +496,7 @@ TEST_CASE("periodic loops with irregular timing converge to independently checke
       INFO(amax << " rad, seed " << seed << ": " << s.iterations() << " steps, residual "
                 << s.residual() << "; CVODE keyframe error " << c.keyframe << ", jumps " << c.jump
                 << ", across the wrap " << c.ends);
-      CHECK(s.residual() <= 1e-10);
-      CHECK(c.keyframe <= 1e-8);
-      CHECK(c.jump <= 1e-8);
-      CHECK(c.ends <= 1e-8);
+      check_passes(s, c);
     }
   }
 }
