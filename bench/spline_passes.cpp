@@ -3,8 +3,9 @@
 // segments from the rotation-vector warm start (detail::shoot) at each flow tolerance, with
 // and without the variational equation, of the warm start and of one Newton direction (best
 // of 30 each); then the chord iteration from that start with every residual integrated at
-// the full accuracy (flow tolerance 1e-14) and the variational equation at 1e-3 and 1e-7:
-// the contraction the Jacobian strategy gets when no truncation error enters the residuals.
+// the full accuracy (flow tolerance 1e-14) and the variational equation at 1e-3 and 1e-7,
+// from that start and from the refined one (refine_start): the contraction the Jacobian
+// strategy gets when no truncation error enters the residuals.
 // Not a benchmark (no repetitions or statistics): a breakdown.
 //
 // Usage: rcubic-spline-passes [n, default 100]
@@ -94,25 +95,35 @@ int main(int argc, char** argv) {
               best_ms([&] { (void)system.direction(pb, zs, shot, dz); }));
   std::printf("steps of the exact pass: %zu for %d segments\n", dense.steps.size(), n);
 
+  std::vector<d::KnotData<double>> refined;
+  std::printf("%-52s %8.3f\n", "refinement (refine_start: a pass at 1e-4 and the step)",
+              best_ms([&] {
+                refined = start;
+                d::refine_start(pb, refined);
+              }));
+
   // The chord iteration with exact residuals: one linearisation at the start, then steps
-  // with that Jacobian, every residual at flow tolerance 1e-14.
-  for (double jac : {1e-3, 1e-7}) {
-    std::vector<d::KnotData<double>> zc = d::rotvec_warm_start(pb);
-    d::FlowAccuracy<double> lin;
-    lin.jacobian = jac;
-    d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, &system, nullptr, lin);
-    std::printf("chord, exact residuals, variational %.0e: %.2e", jac, shot.max_residual);
-    for (int it = 0; it < 5 && shot.max_residual > 1e-13; ++it) {
-      if (!system.direction(pb, zc, shot, dz)) break;
-      for (std::size_t k = 0; k < zc.size(); ++k) {
-        zc[k].V += dz[k].V;
-        zc[k].dV += dz[k].dV;
-        zc[k].ddV += dz[k].ddV;
+  // with that Jacobian, every residual at flow tolerance 1e-14; from the rotation-vector
+  // start and from the refined one (the solver's).
+  for (const bool refine : {false, true})
+    for (double jac : {1e-3, 1e-7}) {
+      std::vector<d::KnotData<double>> zc = refine ? refined : d::rotvec_warm_start(pb);
+      d::FlowAccuracy<double> lin;
+      lin.jacobian = jac;
+      d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, &system, nullptr, lin);
+      std::printf("chord from the %s start, exact residuals, variational %.0e: %.2e",
+                  refine ? "refined" : "rotation-vector", jac, shot.max_residual);
+      for (int it = 0; it < 5 && shot.max_residual > 1e-13; ++it) {
+        if (!system.direction(pb, zc, shot, dz)) break;
+        for (std::size_t k = 0; k < zc.size(); ++k) {
+          zc[k].V += dz[k].V;
+          zc[k].dV += dz[k].dV;
+          zc[k].ddV += dz[k].ddV;
+        }
+        d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, none);
+        std::printf(" -> %.2e", shot.max_residual);
       }
-      d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, none);
-      std::printf(" -> %.2e", shot.max_residual);
+      std::printf("\n");
     }
-    std::printf("\n");
-  }
   return 0;
 }

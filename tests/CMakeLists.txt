@@ -26,6 +26,7 @@ rcubic_add_test(test_phi_functions SOURCES test_phi_functions.cpp)
 rcubic_add_test(test_approx SOURCES test_approx.cpp)
 rcubic_add_test(test_approx_constexpr SOURCES test_approx_constexpr.cpp)
 rcubic_add_test(test_spline_rotvec_start SOURCES test_spline_rotvec_start.cpp)
+rcubic_add_test(test_flat_model SOURCES test_flat_model.cpp)
 rcubic_add_test(test_energy_descent SOURCES test_energy_descent.cpp)
 rcubic_add_test(test_approx_batch SOURCES test_approx_batch.cpp)
 # The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them).

@@ -143,8 +143,11 @@ TEST_CASE("Newton from the warm start lands on the spline Newton reaches from th
     }
     hard += i >= 4 ? 1 : 0;
     const auto warm = solve_from(pb, detail::rotvec_warm_start(pb));
-    INFO("set " << i << ": knot data differ by " << max_difference(flat, warm));
+    const auto refined = solve_from(pb, detail::warm_start(pb));  // the solver's own start
+    INFO("set " << i << ": knot data differ by " << max_difference(flat, warm) << " and "
+                << max_difference(flat, refined));
     CHECK(max_difference(flat, warm) <= 1e-8);
+    CHECK(max_difference(flat, refined) <= 1e-8);
   }
   CHECK(hard >= 4);  // the comparison covered most of the hard family
 }
@@ -159,7 +162,10 @@ TEST_CASE("beyond the angle bound the solver starts from the flat spline", "[spl
   const auto rotvec = solve_from(pb, detail::rotvec_warm_start(pb));
   CHECK(max_difference(flat, rotvec) > 1e-3);  // two different splines
   CHECK(max_difference(detail::warm_start(pb), detail::flat_warm_start(pb)) == 0.0);
+  // Within the bound: the rotation-vector start, refined by the flat model (refine_start;
+  // tests/test_flat_model.cpp).
   const auto short_chords = problem(random_walk(20, 0.5, 5), nat, nat);
-  CHECK(max_difference(detail::warm_start(short_chords), detail::rotvec_warm_start(short_chords)) ==
-        0.0);
+  auto refined = detail::rotvec_warm_start(short_chords);
+  detail::refine_start(short_chords, refined);
+  CHECK(max_difference(detail::warm_start(short_chords), refined) == 0.0);
 }

@@ -422,105 +422,118 @@ class NewtonSystem {
   bool factorised_ = false;
 };
 
-/// The warm start: the C^2 cubic spline of the flat (Euclidean) limit, in each knot's body
-/// coordinates. theta_k = log(R_k^T R_{k+1}) (the principal logarithm, angle in [0, pi]) is
-/// the chord, and in the flat limit the knot velocities v_j solve the classical tridiagonal
-/// system (2/h_{j-1}) v_{j-1} + 4 (1/h_{j-1} + 1/h_j) v_j + (2/h_j) v_{j+1}
-/// = 6 theta_{j-1}/h_{j-1}^2 + 6 theta_j/h_j^2, with (4 v_0 + 2 v_1)/h_0 = 6 theta_0/h_0^2
-/// (natural) or v_0 = w0 (clamped), and the mirror image at t_n. Each segment's V', V'' are
-/// then those of the flat Hermite cubic: V' = (6 theta/h - 4 v_k - 2 v_{k+1})/h,
-/// V'' = (-12 theta/h + 6 v_k + 6 v_{k+1})/h^2. This is exact for keyframes on one geodesic
-/// traversed at constant speed (body velocity is constant along a geodesic, so the body
-/// coordinates of consecutive knots agree there) and first-order accurate in the angle
-/// otherwise. Periodic ends: the same interior rows at every knot j = 0..n-1, the knot before
-/// t_0 being t_{n-1} across the wrap (v_n = v_0), a cyclic system (periodic_flat_velocities).
+/// The flat model of the shooting problem: each segment's flow replaced by that of the
+/// Euclidean limit (V a quadratic in time, the attitude change its integral; no rotation
+/// coupling), so that its Jacobian is M(h) (x) I_3 with M constant. One Newton step of that
+/// model on the residual of knot data z (rho_k, e_k = V_k(t_{k+1}) - V_{k+1}, the V' jump f_j
+/// = V'_{j-1}(t_j) - V'_j, the end conditions) is, with a_j the change of V_j (at t_n: of the
+/// last segment's end velocity, e_{n-1} = 0 for open ends), the classical tridiagonal system
+///   (2/h_{j-1}) a_{j-1} + 4 (1/h_{j-1} + 1/h_j) a_j + (2/h_j) a_{j+1}
+///     = -f_j + 4 e_{j-1}/h_{j-1} - 6 rho_{j-1}/h_{j-1}^2 + 2 e_j/h_j - 6 rho_j/h_j^2,
+/// natural ends (4 a_0 + 2 a_1)/h_0 = V'_0 + 2 e_0/h_0 - 6 rho_0/h_0^2 and
+/// (2 a_{n-1} + 4 a_n)/h = -V'_{n-1}(t_n) - 6 rho_{n-1}/h^2, clamped ends a_0 = w0 - V_0 and
+/// a_n = w1 - V_{n-1}(t_n); periodic ends the interior rows at every knot j = 0..n-1 across
+/// the wrap (a_n = a_0, a cyclic system). Each segment's V', V'' then change by
+///   b_k = -(4 a_k + 2 a_{k+1})/h + 2 e_k/h - 6 rho_k/h^2,
+///   c_k = 12 rho_k/h^3 + 6 (a_k + a_{k+1} - e_k)/h^2,
+/// the solution of h a + h^2 b/2 + h^3 c/6 = -rho_k (attitude) and a + h b + h^2 c/2 =
+/// a_{k+1} - e_k (velocity). The system is diagonally dominant by a factor of 2 (no pivoting).
 ///
-/// open_flat_velocities: the knot velocities v_0..v_n for natural or clamped ends.
+/// Two uses. The flat warm start is this step from z = 0, whose residual is rho_k = -theta_k,
+/// theta_k = log(R_k^T R_{k+1}) the principal chord (the right-hand sides become the classical
+/// 6 theta/h^2 terms): the C^2 cubic spline of the flat limit in each knot's body coordinates,
+/// exact for keyframes on one geodesic traversed at constant speed and first-order accurate
+/// in the angle otherwise. And the refinement of the rotation-vector start (warm_start.hpp):
+/// one model step on its integrated residual contracts it by about 4 (0.5 rad walks).
+/// `rho`, `V_end`, `dV_end`: per segment, the rotation residual and V, V' at its end.
 template <class S>
-std::vector<Vec3<S>> open_flat_velocities(const ShootingProblem<S>& pb,
-                                          const std::vector<Vec3<S>>& theta) {
+void flat_model_step(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
+                     std::span<const Vec3<S>> rho, std::span<const Vec3<S>> V_end,
+                     std::span<const Vec3<S>> dV_end) {
   const std::size_t n = pb.segments();
-  // Tridiagonal a_j v_{j-1} + b_j v_j + c_j v_{j+1} = r_j, Thomas algorithm (diagonally
-  // dominant, no pivoting needed).
-  std::vector<S> a(n + 1, 0), b(n + 1, 0), c(n + 1, 0);
-  std::vector<Vec3<S>> r(n + 1);
-  if (pb.start.is_clamped()) {
-    b[0] = 1;
-    r[0] = pb.start.V;
+  const bool periodic = pb.periodic();
+  auto next = [&](std::size_t k) { return k + 1 < n ? k + 1 : 0; };
+  std::vector<Vec3<S>> e(n);  // V jumps at the segment ends (0 at an open t_n)
+  for (std::size_t k = 0; k < n; ++k)
+    e[k] = k + 1 < n || periodic ? V_end[k] - z[next(k)].V : Vec3<S>{};
+  // Rows l a_{j-1} + d a_j + u a_{j+1} = r_j: the interior row of knot j between segments
+  // `left` and `right`.
+  auto interior = [&](std::size_t left, std::size_t right, std::size_t j, S& l, S& d, S& u) {
+    const S hl = pb.h[left], hr = pb.h[right];
+    l = 2 / hl;
+    d = 4 * (1 / hl + 1 / hr);
+    u = 2 / hr;
+    return Vec3<S>(z[j].dV - dV_end[left]) + (4 / hl) * e[left] - (6 / (hl * hl)) * rho[left] +
+           (2 / hr) * e[right] - (6 / (hr * hr)) * rho[right];
+  };
+  std::vector<Vec3<S>> a(n + 1);
+  if (periodic) {
+    using Block = typename CyclicBlockTridiagonal<S>::Block;
+    std::vector<Block> L(n), D(n), U(n);
+    std::vector<typename CyclicBlockTridiagonal<S>::Vector> r(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      S l, d, u;
+      r[j] = to_e(interior(j == 0 ? n - 1 : j - 1, j, j, l, d, u));
+      L[j] = Block::Identity() * l;
+      D[j] = Block::Identity() * d;
+      U[j] = Block::Identity() * u;
+    }
+    CyclicBlockTridiagonal<S> cyclic;
+    cyclic.factorise(L, D, U);  // diagonally dominant: never singular
+    cyclic.solve(r);
+    for (std::size_t j = 0; j < n; ++j)
+      a[j] = from_e(r[j]);
+    a[n] = a[0];
   } else {
-    b[0] = 4 / pb.h[0];
-    c[0] = 2 / pb.h[0];
-    r[0] = (6 / (pb.h[0] * pb.h[0])) * theta[0];
+    // Thomas algorithm on l_j a_{j-1} + d_j a_j + u_j a_{j+1} = r_j.
+    std::vector<S> l(n + 1, 0), d(n + 1, 0), u(n + 1, 0);
+    std::vector<Vec3<S>> r(n + 1);
+    if (pb.start.is_clamped()) {
+      d[0] = 1;
+      r[0] = pb.start.V - z[0].V;
+    } else {
+      const S h = pb.h[0];
+      d[0] = 4 / h;
+      u[0] = 2 / h;
+      r[0] = z[0].dV + (2 / h) * e[0] - (6 / (h * h)) * rho[0];
+    }
+    for (std::size_t j = 1; j < n; ++j)
+      r[j] = interior(j - 1, j, j, l[j], d[j], u[j]);
+    if (pb.end.is_clamped()) {
+      d[n] = 1;
+      r[n] = pb.end.V - V_end[n - 1];
+    } else {
+      const S h = pb.h[n - 1];
+      l[n] = 2 / h;
+      d[n] = 4 / h;
+      r[n] = -dV_end[n - 1] - (6 / (h * h)) * rho[n - 1];
+    }
+    for (std::size_t j = 1; j <= n; ++j) {
+      const S m = l[j] / d[j - 1];
+      d[j] -= m * u[j - 1];
+      r[j] -= m * r[j - 1];
+    }
+    a[n] = r[n] / d[n];
+    for (std::size_t j = n; j-- > 0;)
+      a[j] = (r[j] - u[j] * a[j + 1]) / d[j];
   }
-  for (std::size_t j = 1; j < n; ++j) {
-    const S hl = pb.h[j - 1], hr = pb.h[j];
-    a[j] = 2 / hl;
-    b[j] = 4 * (1 / hl + 1 / hr);
-    c[j] = 2 / hr;
-    r[j] = (6 / (hl * hl)) * theta[j - 1] + (6 / (hr * hr)) * theta[j];
+  for (std::size_t k = 0; k < n; ++k) {
+    const S h = pb.h[k];
+    z[k].V += a[k];
+    z[k].dV += (S(2) * e[k] - S(4) * a[k] - S(2) * a[k + 1]) / h - (6 / (h * h)) * rho[k];
+    z[k].ddV += (12 / (h * h * h)) * rho[k] + (6 / (h * h)) * (a[k] + a[k + 1] - e[k]);
   }
-  if (pb.end.is_clamped()) {
-    b[n] = 1;
-    r[n] = pb.end.V;
-  } else {
-    const S hl = pb.h[n - 1];
-    a[n] = 2 / hl;
-    b[n] = 4 / hl;
-    r[n] = (6 / (hl * hl)) * theta[n - 1];
-  }
-  for (std::size_t j = 1; j <= n; ++j) {
-    const S m = a[j] / b[j - 1];
-    b[j] -= m * c[j - 1];
-    r[j] -= m * r[j - 1];
-  }
-  std::vector<Vec3<S>> v(n + 1);
-  v[n] = r[n] / b[n];
-  for (std::size_t j = n; j-- > 0;)
-    v[j] = (r[j] - c[j] * v[j + 1]) / b[j];
-  return v;
 }
 
-template <class S>
-std::vector<Vec3<S>> periodic_flat_velocities(const ShootingProblem<S>& pb,
-                                              const std::vector<Vec3<S>>& theta) {
-  const std::size_t n = pb.segments();
-  using Block = typename CyclicBlockTridiagonal<S>::Block;
-  std::vector<Block> L(n), D(n), U(n);
-  std::vector<typename CyclicBlockTridiagonal<S>::Vector> r(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const std::size_t l = j == 0 ? n - 1 : j - 1;
-    const S hl = pb.h[l], hr = pb.h[j];
-    L[j] = Block::Identity() * (2 / hl);
-    D[j] = Block::Identity() * (4 * (1 / hl + 1 / hr));
-    U[j] = Block::Identity() * (2 / hr);
-    r[j] = to_e((6 / (hl * hl)) * theta[l] + (6 / (hr * hr)) * theta[j]);
-  }
-  CyclicBlockTridiagonal<S> cyclic;
-  cyclic.factorise(L, D, U);  // diagonally dominant: never singular
-  cyclic.solve(r);
-  std::vector<Vec3<S>> v(n + 1);
-  for (std::size_t j = 0; j < n; ++j)
-    v[j] = from_e(r[j]);
-  v[n] = v[0];
-  return v;
-}
-
-/// The flat spline's knot data (the warm start described above).
+/// The flat spline's knot data: flat_model_step from z = 0 (above).
 template <class S>
 std::vector<KnotData<S>> flat_warm_start(const ShootingProblem<S>& pb) {
   const std::size_t n = pb.segments();
-  std::vector<Vec3<S>> theta(n);
+  std::vector<Vec3<S>> minus_theta(n), zero(n);
   for (std::size_t k = 0; k < n; ++k)
-    theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
-  const std::vector<Vec3<S>> v =
-      pb.periodic() ? periodic_flat_velocities(pb, theta) : open_flat_velocities(pb, theta);
+    minus_theta[k] = -(pb.R[k].inverse() * pb.R[k + 1]).log();
   std::vector<KnotData<S>> z(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const S h = pb.h[k];
-    z[k].V = v[k];
-    z[k].dV = (6 / h * theta[k] - S(4) * v[k] - S(2) * v[k + 1]) / h;
-    z[k].ddV = (-12 / h * theta[k] + S(6) * v[k] + S(6) * v[k + 1]) / (h * h);
-  }
+  flat_model_step<S>(pb, z, minus_theta, zero, zero);
   return z;
 }
 
@@ -534,12 +547,18 @@ inline constexpr S kLooseTaylorTolerance = S(1e-6);
 template <class S>
 inline constexpr S kNewtonJacobianTolerance = S(1e-3);
 /// A trial is integrated with the flow tolerance kFlowToleranceFactor times its predicted
-/// residual. The residual's truncation error is about 15 times the flow tolerance (n = 100,
-/// 0.5 rad walks), and the next Newton step inherits it: with a factor of 1e-3 it was a
-/// quarter of the next residual, which made chord steps look like they contracted by 0.04-0.2
-/// when with accurate residuals they contract by 2e-3-7e-3 (docs/benchmarks.md).
+/// residual. The next Newton step inherits the residual's truncation error: with a factor of
+/// 1e-3 it was a quarter of the next residual, which made chord steps look like they
+/// contracted by 0.04-0.2 when with accurate residuals they contract by 2e-3-7e-3; from the
+/// refined start (warm_start.hpp) a factor of 1e-4 still left the second chord step at 8e-8
+/// instead of 2e-8 (n = 100, 0.5 rad walks), and so a step more (docs/benchmarks.md).
 template <class S>
-inline constexpr S kFlowToleranceFactor = S(1e-4);
+inline constexpr S kFlowToleranceFactor = S(1e-5);
+/// The flow tolerance of damped_newton's first, linearised pass (its residual is not known
+/// yet): below the truncation error that the next residual can bear from a start as good as
+/// the refined rotation-vector one (residual about 1e-2, the next about 1e-5; warm_start.hpp).
+template <class S>
+inline constexpr S kStartFlowTolerance = S(1e-7);
 
 /// Newton's method on the shooting residual, with the Jacobian reused while it serves
 /// (chord steps) and the flow integrated only as accurately as the iteration needs.
@@ -549,12 +568,16 @@ inline constexpr S kFlowToleranceFactor = S(1e-4);
 ///   a chord step, which converges linearly at a rate of order |z - z_lin| (the Jacobian's
 ///   change since). Integrating with the variational equation costs 3-7 plain passes (more
 ///   at loose flow tolerances), so the trial is integrated with it only when the last step
-///   contracted the residual by less than a factor kRefresh = 0.01, or when a chord step failed
-///   (then the current point is linearised and the step repeated with a line search).
+///   contracted the residual by less than a factor kRefresh = 0.01 and one more chord step at
+///   that rate would not reach the tolerance (a chord step at 2e-2 finished the n = 1000,
+///   0.1 rad walk, where a refresh cost a linearised pass at full accuracy), or when a chord
+///   step failed (then the current point is linearised and the step repeated with a line
+///   search).
 /// - Line search: full steps when they reduce the sum of squares of the scaled residual
 ///   enough (Armijo, c = 1e-4), halving otherwise, with a Jacobian taken at the current point.
-/// - Accuracy: a trial is integrated with the flow tolerance kFlowToleranceFactor (1e-4)
-///   times its predicted residual (the current one times the last contraction), between
+/// - Accuracy: the start is integrated with kStartFlowTolerance, a trial with the flow
+///   tolerance kFlowToleranceFactor (1e-5) times its predicted residual (the current one
+///   times the last contraction, at most 1e-2), between
 ///   kTaylorTolerance and kLooseTaylorTolerance, so the truncation error never decides the
 ///   comparison of merits nor spoils the next step. The trial predicted to be the last
 ///   (below a tenth of the tolerance) is integrated at
@@ -605,16 +628,19 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     throw convergence_error(os.str(), it, static_cast<double>(cur.max_residual));
   };
   // The start, linearised, at the loosest accuracy (its residual is not known yet).
-  shoot(pb, z, cur, &system, nullptr, accuracy_for(kLooseTaylorTolerance<S> * 1000));
+  FlowAccuracy<S> start_accuracy;
+  start_accuracy.taylor = kStartFlowTolerance<S>;
+  start_accuracy.jacobian = kNewtonJacobianTolerance<S>;
+  shoot(pb, z, cur, &system, nullptr, start_accuracy);
   if (!cur.ok) {
     throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
                             static_cast<double>(cur.max_residual));
   }
-  // A start near the solution has a residual at the loose accuracy's noise floor: measure it
+  // A start near the solution has a residual at the start pass's noise floor: measure it
   // again at the accuracy that residual calls for, so that an exact start (keyframes on one
   // geodesic at constant speed, or a spline rescaled in time) takes no Newton step.
   for (int k = 0; k < 3 && cur.ok && cur.max_residual > tol &&
-                  cur.max_residual <= S(100) * kLooseTaylorTolerance<S>;
+                  cur.max_residual <= S(100) * kStartFlowTolerance<S>;
        ++k) {
     const S before = cur.max_residual;
     shoot(pb, z, cur, &system, nullptr, accuracy_for(before));
@@ -655,7 +681,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     const S predicted = r * std::min(rate, S(1e-2));
     const FlowAccuracy<S> acc =
         predicted <= S(0.1) * tol ? FlowAccuracy<S>{} : accuracy_for(predicted);
-    const bool refresh = !linearised_here && rate > kRefresh;
+    const bool refresh = !linearised_here && rate > kRefresh && r * rate > tol;
     if (!cur.linearised && linearised_here) fail("the Newton system is singular");
     if (!system.direction(pb, z, cur, dz)) {
       if (linearised_here) fail("the Newton system is singular");

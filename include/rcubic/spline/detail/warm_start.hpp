@@ -142,6 +142,49 @@ std::vector<KnotData<S>> rotvec_warm_start(const ShootingProblem<S>& pb, int pas
   return z;
 }
 
+/// The flow tolerance of the pass that refine_start integrates (the residual's truncation
+/// error is about 15 times it, far below the model step's own error at the starts it refines).
+template <class S>
+inline constexpr S kRefineFlowTolerance = S(1e-4);
+
+/// The largest start residual that refine_start acts on. On the ratio-10 hard families of
+/// tests/test_convergence.cpp (residuals 5-100) the model step is erratic (it multiplied some
+/// by 4) and moved the direct solve onto other critical splines. Below 0.5 it contracted every
+/// start tried: by 2.1-14 on 0.1-0.6 rad walks (tests/test_flat_model.cpp), 2.6 on the
+/// benchmarks' 1 rad walk (0.49), and on the 1 rad, ratio-3 family's starts below 0.5, where
+/// tests/test_spline_rotvec_start.cpp checks that Newton lands on the flat start's spline.
+template <class S>
+inline constexpr S kRefineMaxResidual = S(0.5);
+
+/// One step of the flat model (flat_model_step, shooting.hpp) on the residual of z integrated
+/// at kRefineFlowTolerance: it contracts the rotation-vector start's residual by about 4 on
+/// 0.5 rad walks (0.055 to 0.013), so that the chord iteration from there contracts faster
+/// and needs one step fewer (docs/benchmarks.md). The model ignores the rotation coupling, so
+/// it is no Newton step. It is taken only where the residual is at most kRefineMaxResidual and
+/// above 3 times the pass's flow tolerance, so that a start already at the solution
+/// (keyframes on one geodesic at constant speed, whose residual is only the truncation
+/// error) stays exact. (The truncation error of that residual was 0.007-2 times the flow
+/// tolerance on the benchmarks' 0.1-1 rad walks, the smaller the smaller the angles.) z is
+/// left alone if the pass fails.
+template <class S>
+void refine_start(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z) {
+  Shot<S> shot;
+  FlowAccuracy<S> accuracy;
+  accuracy.taylor = kRefineFlowTolerance<S>;
+  shoot(pb, std::span<const KnotData<S>>(z), shot, static_cast<NewtonSystem<S>*>(nullptr), nullptr,
+        accuracy);
+  if (!shot.ok || !(shot.max_residual > S(3) * kRefineFlowTolerance<S>) ||
+      !(shot.max_residual <= kRefineMaxResidual<S>))
+    return;
+  const std::size_t n = pb.segments();
+  std::vector<Vec3<S>> V_end(n), dV_end(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    V_end[k] = shot.ends[k].V;
+    dV_end[k] = shot.ends[k].dV;
+  }
+  flat_model_step<S>(pb, z, shot.rho, V_end, dV_end);
+}
+
 /// The largest chord angle at which the direct solve starts from the rotation-vector spline.
 inline constexpr double kRotvecStartMaxAngle = 1.25;
 
@@ -162,7 +205,9 @@ std::vector<KnotData<S>> warm_start(const ShootingProblem<S>& pb) {
     const Vec3<S> theta = (pb.R[k].inverse() * pb.R[k + 1]).log();
     if (!(sqrt(squared_norm(theta)) <= S(kRotvecStartMaxAngle))) return flat_warm_start(pb);
   }
-  return rotvec_warm_start(pb);
+  std::vector<KnotData<S>> z = rotvec_warm_start(pb);
+  refine_start(pb, z);
+  return z;
 }
 
 }  // namespace rcubic::detail
