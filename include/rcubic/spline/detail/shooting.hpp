@@ -549,11 +549,16 @@ inline constexpr S kNewtonJacobianTolerance = S(1e-3);
 /// A trial is integrated with the flow tolerance kFlowToleranceFactor times its predicted
 /// residual. The next Newton step inherits the residual's truncation error: with a factor of
 /// 1e-3 it was a quarter of the next residual, which made chord steps look like they
-/// contracted by 0.04-0.2 when with accurate residuals they contract by 2e-3-7e-3; from the
-/// refined start (warm_start.hpp) a factor of 1e-4 still left the second chord step at 8e-8
-/// instead of 2e-8 (n = 100, 0.5 rad walks), and so a step more (docs/benchmarks.md).
+/// contracted by 0.04-0.2 when with accurate residuals they contract by 2e-3-7e-3
+/// (docs/benchmarks.md). The first trial's prediction uses kFirstContraction.
 template <class S>
-inline constexpr S kFlowToleranceFactor = S(1e-5);
+inline constexpr S kFlowToleranceFactor = S(1e-4);
+/// The contraction damped_newton assumes for its first step, to set that trial's flow
+/// tolerance. Newton's first step from the refined start contracts by about 1e-3 (0.5 rad
+/// walks: 0.013 to 1.3e-5); a guess of 1e-2 integrated it 10 times too loosely, and its
+/// truncation error then left the next step at 8e-8 instead of 2e-8, and so a step more.
+template <class S>
+inline constexpr S kFirstContraction = S(1e-3);
 /// The flow tolerance of damped_newton's first, linearised pass (its residual is not known
 /// yet): below the truncation error that the next residual can bear from a start as good as
 /// the refined rotation-vector one (residual about 1e-2, the next about 1e-5; warm_start.hpp).
@@ -576,8 +581,8 @@ inline constexpr S kStartFlowTolerance = S(1e-7);
 /// - Line search: full steps when they reduce the sum of squares of the scaled residual
 ///   enough (Armijo, c = 1e-4), halving otherwise, with a Jacobian taken at the current point.
 /// - Accuracy: the start is integrated with kStartFlowTolerance, a trial with the flow
-///   tolerance kFlowToleranceFactor (1e-5) times its predicted residual (the current one
-///   times the last contraction, at most 1e-2), between
+///   tolerance kFlowToleranceFactor (1e-4) times its predicted residual (the current one
+///   times the last contraction, at most 1e-2; kFirstContraction for the first), between
 ///   kTaylorTolerance and kLooseTaylorTolerance, so the truncation error never decides the
 ///   comparison of merits nor spoils the next step. The trial predicted to be the last
 ///   (below a tenth of the tolerance) is integrated at
@@ -652,7 +657,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
   }
   bool linearised_here = cur.linearised;  // the system's Jacobian is at z
   bool have_dense = false;                // `dense` holds the integration at z
-  S rate = S(1e-2);                       // the last contraction r_new / r_old (a guess at first)
+  S rate = kFirstContraction<S>;          // the last contraction r_new / r_old
   std::vector<KnotData<S>> dz, zt(z.size());
   auto try_step = [&](S lambda, bool linearise, const FlowAccuracy<S>& acc) {
     for (std::size_t k = 0; k < z.size(); ++k) {
