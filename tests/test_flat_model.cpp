@@ -14,6 +14,7 @@
 #include <rcubic/spline/detail/warm_start.hpp>
 
 #include "support/random_keyframes.hpp"
+#include "support/shooting_jacobian.hpp"
 
 using rcubic::EndCondition;
 using rcubic::Keyframe;
@@ -23,17 +24,6 @@ namespace detail = rcubic::detail;
 using Knots = std::vector<detail::KnotData<double>>;
 
 namespace {
-
-detail::ShootingProblem<double> problem(const std::vector<Keyframe>& keys, const EndCondition& a,
-                                        const EndCondition& b) {
-  std::vector<double> t;
-  std::vector<SO3<double>> R;
-  for (const Keyframe& k : keys) {
-    t.push_back(k.t);
-    R.push_back(k.R);
-  }
-  return detail::ShootingProblem<double>(t, R, a, b);
-}
 
 std::vector<Keyframe> walk(int n, double step, std::uint32_t seed) {
   return rcubic::test::random_walk_at(n, step, seed, [](int i) { return i + 0.2 * (i % 3); });
@@ -47,27 +37,11 @@ double residual(const detail::ShootingProblem<double>& pb, const Knots& z) {
   return shot.max_residual;
 }
 
-/// Newton from `z` to the tolerance 1e-12; returns the knot data.
-Knots solve_from(const detail::ShootingProblem<double>& pb, Knots z) {
-  detail::StepStore<double> dense;
-  detail::NewtonSystem<double> system;
-  double r = 0;
-  rcubic::SplineOptions opt;
-  opt.tolerance = 1e-12;
-  detail::damped_newton("test", pb, z, opt, dense, system, r);
-  return z;
-}
-
-double max_difference(const Knots& a, const Knots& b) {
-  double d = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    d = std::max({d, rcubic::max_abs(a[k].V - b[k].V), rcubic::max_abs(a[k].dV - b[k].dV),
-                  rcubic::max_abs(a[k].ddV - b[k].ddV)});
-  }
-  return d;
-}
-
 }  // namespace
+
+using rcubic::test::max_difference;
+using rcubic::test::shooting_problem;
+using rcubic::test::solve_from;
 
 TEST_CASE("one flat model step solves the flat model's linearised conditions",
           "[spline][flat_model]") {
@@ -82,7 +56,7 @@ TEST_CASE("one flat model step solves the flat model's linearised conditions",
                                    std::pair{EndCondition::periodic(), EndCondition::periodic()}}) {
     std::vector<Keyframe> k = keys;
     if (start.is_periodic()) k.back().R = k.front().R;
-    const auto pb = problem(k, start, end);
+    const auto pb = shooting_problem(k, start, end);
     const std::size_t n = pb.segments();
     Knots z(n);
     std::vector<V3> rho(n), V_end(n), dV_end(n);
@@ -139,7 +113,7 @@ TEST_CASE("refine_start contracts the rotation-vector start and keeps an exact o
   for (const auto& [step, seed] :
        {std::pair{0.1, 1u}, std::pair{0.5, 2u}, std::pair{0.5, 3u}, std::pair{0.6, 4u}}) {
     const auto keys = walk(40, step, seed);
-    const auto pb = problem(keys, nat, nat);
+    const auto pb = shooting_problem(keys, nat, nat);
     const Knots rotvec = detail::rotvec_warm_start(pb);
     Knots refined = rotvec;
     detail::refine_start(pb, refined);
@@ -160,7 +134,7 @@ TEST_CASE("refine_start contracts the rotation-vector start and keeps an exact o
     const double t = 0.5 * i + 0.05 * (i % 2);
     keys.push_back(Keyframe{t, SO3<double>::exp(t * w)});
   }
-  const auto pb = problem(keys, EndCondition::clamped(w), EndCondition::clamped(w));
+  const auto pb = shooting_problem(keys, EndCondition::clamped(w), EndCondition::clamped(w));
   const Knots rotvec = detail::rotvec_warm_start(pb);
   Knots refined = rotvec;
   detail::refine_start(pb, refined);

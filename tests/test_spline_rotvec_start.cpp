@@ -15,6 +15,7 @@
 #include "support/random.hpp"
 #include "support/random_keyframes.hpp"
 #include "support/rotvec_spline_baseline.hpp"
+#include "support/shooting_jacobian.hpp"
 
 using rcubic::EndCondition;
 using rcubic::Keyframe;
@@ -29,40 +30,11 @@ std::vector<Keyframe> random_walk(int n, double step, std::uint32_t seed) {
   return rcubic::test::random_walk_at(n, step, seed, [](int i) { return i + 0.2 * (i % 3); });
 }
 
-detail::ShootingProblem<double> problem(const std::vector<Keyframe>& keys, const EndCondition& a,
-                                        const EndCondition& b) {
-  std::vector<double> t;
-  std::vector<SO3<double>> R;
-  for (const Keyframe& k : keys) {
-    t.push_back(k.t);
-    R.push_back(k.R);
-  }
-  return detail::ShootingProblem<double>(t, R, a, b);
-}
-
-/// Newton from `z` to the tolerance 1e-12; returns the knot data.
-std::vector<detail::KnotData<double>> solve_from(const detail::ShootingProblem<double>& pb,
-                                                 std::vector<detail::KnotData<double>> z) {
-  detail::StepStore<double> dense;
-  detail::NewtonSystem<double> system;
-  double residual = 0;
-  rcubic::SplineOptions opt;
-  opt.tolerance = 1e-12;
-  detail::damped_newton("test", pb, z, opt, dense, system, residual);
-  return z;
-}
-
-double max_difference(const std::vector<detail::KnotData<double>>& a,
-                      const std::vector<detail::KnotData<double>>& b) {
-  double d = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    d = std::max({d, rcubic::max_abs(a[k].V - b[k].V), rcubic::max_abs(a[k].dV - b[k].dV),
-                  rcubic::max_abs(a[k].ddV - b[k].ddV)});
-  }
-  return d;
-}
-
 }  // namespace
+
+using rcubic::test::max_difference;
+using rcubic::test::shooting_problem;
+using rcubic::test::solve_from;
 
 TEST_CASE("the warm start is the rotation-vector spline of the test baseline",
           "[spline][warm_start]") {
@@ -70,7 +42,7 @@ TEST_CASE("the warm start is the rotation-vector spline of the test baseline",
   // of the nonlinear term, to 1e-14), and V'' against a central difference of its V'.
   const auto keys = random_walk(30, 0.5, 11);
   const auto nat = EndCondition::natural();
-  const auto pb = problem(keys, nat, nat);
+  const auto pb = shooting_problem(keys, nat, nat);
   const auto z = detail::rotvec_warm_start(pb, 40);
   const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
   double dv = 0, ddv = 0, dddv = 0;
@@ -104,7 +76,7 @@ TEST_CASE("the warm start is exact on a geodesic at constant speed with clamped 
   }
   for (const bool clamped : {false, true}) {
     const auto end = clamped ? EndCondition::clamped(w) : EndCondition::natural();
-    const auto z = detail::rotvec_warm_start(problem(keys, end, end));
+    const auto z = detail::rotvec_warm_start(shooting_problem(keys, end, end));
     double err = 0;
     for (const auto& k : z)
       err =
@@ -132,7 +104,7 @@ TEST_CASE("Newton from the warm start lands on the spline Newton reaches from th
   for (unsigned seed = 1; seed <= 8; ++seed)
     sets.push_back(rcubic::test::irregular_walk(1.0, 3, seed));
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    const auto pb = problem(sets[i], nat, nat);
+    const auto pb = shooting_problem(sets[i], nat, nat);
     std::vector<detail::KnotData<double>> flat;
     try {
       flat = solve_from(pb, detail::flat_warm_start(pb));
@@ -157,14 +129,14 @@ TEST_CASE("beyond the angle bound the solver starts from the flat spline", "[spl
   // start reaches another critical point of J than from the flat start, which is why
   // warm_start keeps the flat start beyond kRotvecStartMaxAngle.
   const auto nat = EndCondition::natural();
-  const auto pb = problem(rcubic::test::irregular_walk(1.5, 3, 4), nat, nat);
+  const auto pb = shooting_problem(rcubic::test::irregular_walk(1.5, 3, 4), nat, nat);
   const auto flat = solve_from(pb, detail::flat_warm_start(pb));
   const auto rotvec = solve_from(pb, detail::rotvec_warm_start(pb));
   CHECK(max_difference(flat, rotvec) > 1e-3);  // two different splines
   CHECK(max_difference(detail::warm_start(pb), detail::flat_warm_start(pb)) == 0.0);
   // Within the bound: the rotation-vector start, refined by the flat model (refine_start;
   // tests/test_flat_model.cpp).
-  const auto short_chords = problem(random_walk(20, 0.5, 5), nat, nat);
+  const auto short_chords = shooting_problem(random_walk(20, 0.5, 5), nat, nat);
   auto refined = detail::rotvec_warm_start(short_chords);
   detail::refine_start(short_chords, refined);
   CHECK(max_difference(detail::warm_start(short_chords), refined) == 0.0);

@@ -1,9 +1,12 @@
 #pragma once
 // The spline solver's shooting residual and its Jacobian by central differences, independent
 // of the solver's analytic Jacobian and Newton system: used to check where the continuation
-// stops (tests/test_convergence.cpp) and by bench/fold_diagnosis.cpp.
+// stops (tests/test_convergence.cpp) and by bench/fold_diagnosis.cpp. Also the tests' shared
+// shooting-problem helpers (the problem of a keyframe set, a spline's knot data, Newton from
+// given knot data, their difference).
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -40,6 +43,27 @@ inline std::vector<KnotDataD> knot_data(const rcubic::CubicSpline<>& s) {
     z[k] = KnotDataD{lq.V0(), lq.dV0(), lq.ddV0()};
   }
   return z;
+}
+
+/// Newton's method (damped_newton) from `z` to the tolerance 1e-12; returns the knot data.
+inline std::vector<KnotDataD> solve_from(const ShootingProblemD& pb, std::vector<KnotDataD> z) {
+  rcubic::detail::StepStore<double> dense;
+  rcubic::detail::NewtonSystem<double> system;
+  double residual = 0;
+  rcubic::SplineOptions opt;
+  opt.tolerance = 1e-12;
+  rcubic::detail::damped_newton("test", pb, z, opt, dense, system, residual);
+  return z;
+}
+
+/// The largest difference of V, V' or V'' between two sets of knot data (unscaled).
+inline double max_difference(const std::vector<KnotDataD>& a, const std::vector<KnotDataD>& b) {
+  double d = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    d = std::max({d, rcubic::max_abs(a[k].V - b[k].V), rcubic::max_abs(a[k].dV - b[k].dV),
+                  rcubic::max_abs(a[k].ddV - b[k].ddV)});
+  }
+  return d;
 }
 
 /// The 9n scaled residuals in the solver's order (start V', then per segment the rotation
