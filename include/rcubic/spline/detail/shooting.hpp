@@ -560,8 +560,9 @@ inline constexpr S kFlowToleranceFactor = S(1e-4);
 template <class S>
 inline constexpr S kFirstContraction = S(1e-3);
 /// The flow tolerance of damped_newton's first, linearised pass (its residual is not known
-/// yet): below the truncation error that the next residual can bear from a start as good as
-/// the refined rotation-vector one (residual about 1e-2, the next about 1e-5; warm_start.hpp).
+/// yet): its truncation error, up to about twice it, is about 2 % of the next residual from a
+/// start as good as the refined rotation-vector one (residual about 1e-2, the next about
+/// 1e-5; warm_start.hpp).
 template <class S>
 inline constexpr S kStartFlowTolerance = S(1e-7);
 
@@ -632,7 +633,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     if (worst_segment != nullptr) *worst_segment = cur.worst_segment;
     throw convergence_error(os.str(), it, static_cast<double>(cur.max_residual));
   };
-  // The start, linearised, at the loosest accuracy (its residual is not known yet).
+  // The start, linearised, at kStartFlowTolerance (its residual is not known yet).
   FlowAccuracy<S> start_accuracy;
   start_accuracy.taylor = kStartFlowTolerance<S>;
   start_accuracy.jacobian = kNewtonJacobianTolerance<S>;

@@ -143,7 +143,8 @@ std::vector<KnotData<S>> rotvec_warm_start(const ShootingProblem<S>& pb, int pas
 }
 
 /// The flow tolerance of the pass that refine_start integrates (the residual's truncation
-/// error is about 15 times it, far below the model step's own error at the starts it refines).
+/// error was at most about twice it, far below the model step's own error at the starts it
+/// refines).
 template <class S>
 inline constexpr S kRefineFlowTolerance = S(1e-4);
 
