@@ -170,66 +170,9 @@ namespace {
 
 using rcubic::CubicSpline;
 using rcubic::EndCondition;
-
-/// The worst independent check of a spline through `keys`: CVODE from each segment's knot
-/// data must reach the next keyframe (Frobenius distance) with the next knot's V and V'
-/// (scaled to radians by the interval), and at each end V' must vanish (natural) or V equal
-/// the clamped body velocity (scaled likewise); periodic ends: V and V' continuous across the
-/// wrap.
-struct SplineCheck {
-  double keyframe = 0, jump = 0, ends = 0;
-};
-
-/// An end's condition defect, scaled by the adjacent interval h.
-double end_defect(const EndCondition& c, const rcubic::Vec3<double>& V,
-                  const rcubic::Vec3<double>& dV, double h) {
-  return c.is_clamped() ? rcubic::norm(V - c.V) * h : rcubic::norm(dV) * h * h;
-}
-
-SplineCheck check_spline(const CubicSpline<>& s, const std::vector<rcubic::Keyframe>& keys,
-                         const EndCondition& start = EndCondition::natural(),
-                         const EndCondition& end_condition = EndCondition::natural()) {
-  SplineCheck c;
-  for (std::size_t i = 0; i < s.segments(); ++i) {
-    const double a = keys[i].t, b = keys[i + 1].t, h = b - a;
-    const auto end = rcubic::solve_cvode(s.segment_data(i), keys[i].R, std::vector<double>{b},
-                                         rcubic::test::reference_cvode_options())
-                         .samples.back();
-    c.keyframe =
-        std::max(c.keyframe, rcubic::frobenius_norm(end.x.matrix() - keys[i + 1].R.matrix()));
-    if (i + 1 < s.segments()) {
-      const auto next = s.segment_data(i + 1);
-      c.jump = std::max(
-          {c.jump, rcubic::norm(end.V - next.V0()) * h, rcubic::norm(end.dV - next.dV0()) * h * h});
-    } else {
-      c.ends = std::max(c.ends, end_defect(end_condition, end.V, end.dV, h));
-    }
-  }
-  const auto first = s.segment_data(0);
-  if (start.is_periodic()) {  // across the wrap: the last segment's end against V_0, V'_0
-    const std::size_t n = s.segments();
-    const double h = keys[n].t - keys[n - 1].t;
-    const auto end =
-        rcubic::solve_cvode(s.segment_data(n - 1), keys[n - 1].R, std::vector<double>{keys[n].t},
-                            rcubic::test::reference_cvode_options())
-            .samples.back();
-    c.ends =
-        std::max(rcubic::norm(end.V - first.V0()) * h, rcubic::norm(end.dV - first.dV0()) * h * h);
-    return c;
-  }
-  c.ends = std::max(c.ends, end_defect(start, first.V0(), first.dV0(), keys[1].t - keys[0].t));
-  return c;
-}
-
-/// The solver's residual and the CVODE checks of `c`, each at its bound: the solve's
-/// tolerance, and 1e-8 for the CVODE comparisons (as in the spline tests; up to 5e-9 is
-/// measured on the hard periodic loops, whose intervals hold tens of radians of spin).
-void check_passes(const CubicSpline<>& s, const SplineCheck& c) {
-  CHECK(s.residual() <= 1e-10);
-  CHECK(c.keyframe <= 1e-8);
-  CHECK(c.jump <= 1e-8);
-  CHECK(c.ends <= 1e-8);
-}
+using rcubic::test::check_passes;
+using rcubic::test::check_spline;
+using rcubic::test::SplineCheck;
 
 /// The smallest singular value of the 9n x 9n Jacobian of the shooting residual at the
 /// spline's knot data (tests/support/shooting_jacobian.hpp: central differences, independent
