@@ -610,6 +610,10 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     a.jacobian = kNewtonJacobianTolerance<S>;
     return a;
   };
+  // The dense output's room, from the counts of the pass before: the exact pass takes about
+  // a third more steps and coefficients than one at 1e-12 (0.5 rad walks, n = 100 and 1000:
+  // 299 -> 399 and 2999 -> 3998 steps), so half again is reserved (with an eighth, as before,
+  // the store was reallocated and copied in the exact pass).
   auto reserve_dense = [&](const Shot<S>& like) {
     std::size_t steps = 0, coefs = 0;
     for (const SegmentEnd<S>& e : like.ends) {
@@ -617,7 +621,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
       coefs += e.coefs;
     }
     dense.clear();
-    dense.reserve(steps + steps / 8 + 4, coefs + coefs / 8 + 64);
+    dense.reserve(steps + steps / 2 + 4, coefs + coefs / 2 + 64);
   };
   int it = 0;
   auto fail = [&](const std::string& why) {
