@@ -24,16 +24,19 @@ option(RCUBIC_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(RCUBIC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang++ only)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# std::jthread, for SplineOptions::threads (spline/detail/segment_ranges.hpp).
+find_package(Threads REQUIRED)
 
 # --- rcubic::rcubic: header-only core; Eigen is used by rcubic/eigen.hpp (interop) and by the
-# spline solver (rcubic/spline.hpp, spline/detail/) ------------------------------------------
+# spline solver (rcubic/spline.hpp, spline/detail/), threads by the spline solver's opt-in
+# SplineOptions::threads ----------------------------------------------------------------------
 add_library(rcubic INTERFACE)
 add_library(rcubic::rcubic ALIAS rcubic)
 target_include_directories(rcubic INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(rcubic INTERFACE cxx_std_20)
-target_link_libraries(rcubic INTERFACE Eigen3::Eigen)
+target_link_libraries(rcubic INTERFACE Eigen3::Eigen Threads::Threads)
 
 # --- rcubic::cvode: the numerical integrator, the only part that needs SUNDIALS -----------
 if(RCUBIC_WITH_CVODE)

@@ -58,6 +58,7 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_spline_ends SOURCES test_spline_ends.cpp CVODE)
   rcubic_add_test(test_spline_batch SOURCES test_spline_batch.cpp)
   rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
+  rcubic_add_test(test_spline_threads SOURCES test_spline_threads.cpp CVODE)
   rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE)
 
   # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).

@@ -1,5 +1,6 @@
 // Objects documented as safe to share read-only between threads (docs/architecture.md, "Thread
-// safety") are evaluated from 8 threads at once, and every result is compared bit for bit with
+// safety") are evaluated from 8 threads at once, and splines are built with threads of their
+// own (SplineOptions::threads), and every result is compared bit for bit with
 // the single-threaded one. CI runs this file under ThreadSanitizer (preset tsan), which reports
 // any data race even when the results happen to agree; the other builds run it as a unit test.
 //
@@ -169,6 +170,36 @@ TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency
       append(out, p.V);
     }
     out.push_back(shared.energy());
+    return out;
+  });
+}
+
+// SplineOptions::threads: each of the 8 threads builds a 64-segment spline with 2 and 3
+// threads of its own (the segment ranges of spline/detail/segment_ranges.hpp and the shared
+// dense output); a build with a given number of threads is deterministic, so every result
+// must equal the first bit for bit.
+TEST_CASE("concurrency: CubicSplines built with SplineOptions::threads from 8 threads",
+          "[concurrency]") {
+  std::vector<rcubic::Keyframe> keys;
+  for (int i = 0; i <= 64; ++i) {
+    const double s = 0.35 * i;
+    keys.push_back(
+        {0.5 * i + 0.1 * std::sin(i), rcubic::SO3<double>::exp(V3{s, std::sin(s), -0.3 * s})});
+  }
+  check_shared([&] {
+    std::vector<double> out;
+    for (const int threads : {2, 3}) {
+      rcubic::SplineOptions options;
+      options.threads = threads;
+      const rcubic::CubicSpline s(keys, rcubic::EndCondition::natural(),
+                                  rcubic::EndCondition::natural(), options);
+      for (int k = 0; k <= 256; ++k) {
+        const auto p = s.evaluate(keys.back().t * k / 256);
+        append(out, p.x);
+        append(out, p.V);
+      }
+      out.push_back(s.energy());
+    }
     return out;
   });
 }

@@ -103,6 +103,7 @@ namespace detail {
 inline void validate_options(const char* who, const SplineOptions& o) {
   require_positive(who, "SplineOptions::tolerance (must be finite and > 0)", o.tolerance);
   require_positive_count(who, "SplineOptions::max_iterations (must be >= 1)", o.max_iterations);
+  require_positive_count(who, "SplineOptions::threads (must be >= 1)", o.threads);
 }
 
 /// J is summed from step polynomials in powers of the step length; for intervals so long that
@@ -228,6 +229,7 @@ class HermiteSegment {
       G = J;
       return true;
     }
+    void begin_linearisation(const detail::ShootingProblem<S>&) noexcept {}
     /// Rows (rho, h (V(t1) - V1)) and unknowns (h^2 dV', h^3 dV''): both in radians.
     bool direction(const detail::ShootingProblem<S>&, std::span<const detail::KnotData<S>>,
                    const detail::Shot<S>& s, std::vector<detail::KnotData<S>>& dz) const {

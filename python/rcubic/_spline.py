@@ -86,11 +86,13 @@ class RotationSpline:
     world ones, omega = x V, with w_frame='world'), a mix
     ('natural', 'clamped') / 'natural-clamped' and the reverse, or 'periodic' (a closed loop:
     the first and last rotations must be the same to 1e-6 rad, else ValueError; x, V and V'
-    are continuous across the wrap).
+    are continuous across the wrap). threads (>= 1, else ValueError): the solve's integration
+    passes split the segments over that many threads (SplineOptions::threads: ranges of at
+    least 16 segments; the same spline to the tolerance, deterministic for a given number).
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                 tolerance=1e-10, max_iterations=50):
+                 tolerance=1e-10, max_iterations=50, threads=1):
         if w_frame not in ("body", "world"):
             raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
         times = as_float_array(times, "times", (None,))
@@ -99,7 +101,8 @@ class RotationSpline:
         v0 = _end_velocity(start, w0, "w0", "start")
         v1 = _end_velocity(end, w1, "w1", "end")
         self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic",
-                                    w_frame == "world", float(tolerance), int(max_iterations))
+                                    w_frame == "world", float(tolerance), int(max_iterations),
+                                    int(threads))
         self.optimisation = None
 
     @classmethod

@@ -75,6 +75,21 @@ def test_convergence_errors_are_rcubic_convergence_error_a_runtime_error():
     assert "iteration" in str(info.value)
 
 
+def test_threads_build_the_same_spline_and_below_one_is_a_value_error():
+    t, keys = random_walk(100, 0.5, 4)
+    tt = np.linspace(t[0], t[-1], 2001)
+    serial = rcubic.RotationSpline(t, keys)
+    for threads in (2, 3):
+        s = rcubic.RotationSpline(t, keys, threads=threads)
+        assert s.residual <= 1e-10
+        # Two solves to the tolerance of the same spline (tests/test_spline_threads.cpp).
+        assert np.max(np.abs(s(tt).as_matrix() - serial(tt).as_matrix())) <= 1e-8
+        assert abs(s.energy - serial.energy) <= 1e-9 * serial.energy
+    for threads in (0, -2):
+        with pytest.raises(ValueError, match=r"SplineOptions::threads \(must be >= 1\)"):
+            rcubic.RotationSpline(t, keys, threads=threads)
+
+
 def test_integrator_failures_are_runtime_errors():
     with pytest.raises(RuntimeError, match="geometric integrator failed"):
         rcubic.solve([1e150, 0, 0], [0, 0, 0], [0, 1, 0], [1.0], method="geometric")

@@ -77,6 +77,15 @@ struct SplineOptions {
   /// the energy descent (spline/detail/continuation.hpp, energy_descent.hpp). A budget below
   /// the default 50 disables both (the direct solve's failure is reported).
   int max_iterations = 50;
+  /// Threads (>= 1) over which each integration pass of the shooting solve splits the
+  /// segments, in contiguous ranges of at least 16 segments (so a spline of fewer than 32
+  /// segments is built on the calling thread). 1, the default, uses only the calling thread;
+  /// the library starts no thread of its own unless asked here. The solution is the same to
+  /// the tolerance, but not bitwise: each range chooses its own first step length, so the
+  /// rounding depends on the number of ranges (it is deterministic for a given number).
+  /// The energy descent (spline/detail/energy_descent.hpp), which only the hardest keyframe
+  /// sets reach, runs on the calling thread.
+  int threads = 1;
 };
 
 }  // namespace rcubic

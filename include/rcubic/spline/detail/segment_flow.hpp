@@ -147,6 +147,83 @@ struct StepStore {
   }
 };
 
+/// One range's share of a StepStore that several threads fill at once (shoot's threaded final
+/// pass, shooting.hpp): the range writes its coefficients into the slots [next, end) of the
+/// shared store's coefs, sized beforehand, and keeps its step records; past `end` it goes on
+/// in `spill` (records from `first_spilled` on point there). Writing into the shared store,
+/// instead of into a store of the thread's own that is copied after, matters: those
+/// temporary megabytes were freed back to the system and faulted in again on every build
+/// (30 times the page faults of a serial build at n = 400, and half the threads' gain).
+template <class S>
+struct StepRange {
+  Coef<S>* slots = nullptr;  ///< the shared store's coefs.data()
+  std::uint32_t next = 0, end = 0;
+  std::vector<StepRecord<S>> steps;
+  std::vector<Coef<S>> spill;
+  std::size_t first_spilled = 0;  ///< steps.size() until the slots run out
+
+  void append(const TaylorStep<S>& st) {
+    const auto count = static_cast<std::uint32_t>(st.order) + 1;
+    if (spill.empty() && end - next >= count) {
+      steps.push_back(StepRecord<S>{st.t0, st.length, next, count - 1});
+      for (std::size_t k = 0; k < count; ++k)
+        slots[next + k] = Coef<S>{st.v[k], st.q[k]};
+      next += count;
+      return;
+    }
+    if (spill.empty()) first_spilled = steps.size();
+    steps.push_back(
+        StepRecord<S>{st.t0, st.length, static_cast<std::uint32_t>(spill.size()), count - 1});
+    for (std::size_t k = 0; k < count; ++k)
+      spill.push_back(Coef<S>{st.v[k], st.q[k]});
+  }
+};
+
+/// Fills `store` for `ranges` ranges of segments, in order: store's coefs are resized to its
+/// capacity (the caller's reservation) and shared out in proportion to `weights` (the ranges'
+/// segment counts); range(r) is then written by one thread each; merge() puts the step
+/// records in order and moves the spilled coefficients in. The slots a range leaves unused
+/// stay as gaps (the records address their coefficients by offset).
+template <class S>
+class SharedStepStore {
+ public:
+  SharedStepStore(StepStore<S>& store, std::span<const std::size_t> weights)
+      : store_(store), ranges_(weights.size()) {
+    store_.steps.clear();
+    store_.coefs.resize(store_.coefs.capacity());
+    std::size_t total = 0;
+    for (const std::size_t w : weights)
+      total += w;
+    std::size_t used = 0, begin = 0;
+    for (std::size_t r = 0; r < ranges_.size(); ++r) {
+      used += weights[r];
+      const std::size_t end = total > 0 ? store_.coefs.size() * used / total : 0;
+      ranges_[r].slots = store_.coefs.data();
+      ranges_[r].next = static_cast<std::uint32_t>(begin);
+      ranges_[r].end = static_cast<std::uint32_t>(end);
+      begin = end;
+    }
+  }
+  StepRange<S>& range(std::size_t r) noexcept { return ranges_[r]; }
+
+  void merge() {
+    store_.coefs.resize(ranges_.empty() ? 0 : ranges_.back().next);
+    for (StepRange<S>& r : ranges_) {
+      const auto base = static_cast<std::uint32_t>(store_.coefs.size());
+      store_.coefs.insert(store_.coefs.end(), r.spill.begin(), r.spill.end());
+      for (std::size_t i = 0; i < r.steps.size(); ++i) {
+        StepRecord<S> rec = r.steps[i];
+        if (!r.spill.empty() && i >= r.first_spilled) rec.offset += base;
+        store_.steps.push_back(rec);
+      }
+    }
+  }
+
+ private:
+  StepStore<S>& store_;
+  std::vector<StepRange<S>> ranges_;
+};
+
 /// The solution at a point of a step.
 template <class S>
 struct FlowPoint {
@@ -460,14 +537,15 @@ using SegmentJacobian = Eigen::Matrix<S, 9, 9>;
 /// Steps are of equal length within the segment (the length the coefficients allow,
 /// shortened so that a whole number of them fits, then the order lowered to what that length
 /// needs) and the last one ends exactly at t0 + h.
-/// If `dense` is given, the steps are appended to it. If `jacobian` is given, it receives the
+/// If `dense` is given (a StepStore, or with Store = StepRange one range of shoot's threaded
+/// final pass), the steps are appended to it. If `jacobian` is given, it receives the
 /// Jacobian of the segment end (attitude variation eta, V, V') with respect to the knot data
 /// (V, V', V''): eq. (4) and eta' = Y - V x eta summed on the same steps, each to its
 /// jacobian_order (see kJacobianTolerance). Nothing is allocated unless `dense` grows.
 /// @return false if a coefficient is not finite or more than kMaxStepsPerSegment are needed.
-template <class S>
+template <class S, class Store = StepStore<S>>
 bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0,
-                       SegmentEnd<S>& end, StepStore<std::type_identity_t<S>>* dense = nullptr,
+                       SegmentEnd<S>& end, std::type_identity_t<Store>* dense = nullptr,
                        SegmentJacobian<std::type_identity_t<S>>* jacobian = nullptr,
                        const FlowAccuracy<std::type_identity_t<S>>& accuracy = {},
                        std::type_identity_t<S>* step_hint = nullptr) {

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <string>
@@ -30,6 +31,7 @@
 #include "../options.hpp"
 #include "cyclic_blocks.hpp"
 #include "segment_flow.hpp"
+#include "segment_ranges.hpp"
 
 namespace rcubic::detail {
 
@@ -98,13 +100,19 @@ struct Shot {
 
 /// Integrates every segment from z and fills the residual. With `system`, each segment's
 /// Jacobian is handed to system->linearise(pb, z, out, k, J) as soon as the segment is done
-/// (so no Jacobian is stored); with `dense`, every step is appended to it (the final pass).
-/// ok = false if a segment could not be integrated (a diverging trial point).
-/// `accuracy` sets the truncation tolerances (FlowAccuracy; the default is the exact one).
+/// (so no Jacobian is stored; system->begin_linearisation(pb) is called first); with `dense`,
+/// every step is appended to it (the final pass). ok = false if a segment could not be
+/// integrated (a diverging trial point). `accuracy` sets the truncation tolerances
+/// (FlowAccuracy; the default is the exact one).
+///
+/// `threads` > 1 splits the segments into contiguous ranges (segment_ranges.hpp), each
+/// integrated on a thread of its own with its own step-length hint, so the steps, and the
+/// result's rounding, depend on the number of ranges; the residual is summed afterwards in
+/// segment order. With one range this is the serial pass.
 template <class S, class System>
 void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_identity_t<S>>> z,
            Shot<S>& out, System* system, StepStore<std::type_identity_t<S>>* dense = nullptr,
-           const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}) {
+           const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}, unsigned threads = 1) {
   const std::size_t n = pb.segments();
   out.ends.resize(n);
   out.rho.resize(n);
@@ -113,6 +121,49 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
   out.max_residual = out.merit = std::numeric_limits<S>::infinity();
   out.exact = accuracy.exact();
   out.worst_segment = 0;
+  if (system != nullptr) system->begin_linearisation(pb);
+  // Range r integrates segments [begin, end): failed[r] is the first it could not integrate
+  // (end if none), linearised[r] whether the system took each of its Jacobians.
+  const std::size_t ranges = segment_range_count(n, threads);
+  std::vector<std::size_t> failed(ranges);
+  std::vector<char> linearised(ranges, 0);
+  // With several ranges, the dense output is shared out between them (SharedStepStore).
+  std::optional<SharedStepStore<S>> shared;
+  if (dense != nullptr && ranges > 1) {
+    std::vector<std::size_t> weights(ranges);
+    for (std::size_t r = 0; r < ranges; ++r)
+      weights[r] = segment_range_begin(n, ranges, r + 1) - segment_range_begin(n, ranges, r);
+    shared.emplace(*dense, weights);
+  }
+  for_each_segment_range(n, ranges, [&](std::size_t r, std::size_t begin, std::size_t end) {
+    bool took_all = system != nullptr;
+    SegmentJacobian<S> J;
+    S step_hint = 0;  // the last segment's step length (integrate_segment)
+    failed[r] = end;
+    for (std::size_t k = begin; k < end; ++k) {
+      SegmentEnd<S>& e = out.ends[k];
+      const bool integrated =
+          shared ? integrate_segment<S, StepRange<S>>(
+                       pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, &shared->range(r),
+                       system != nullptr ? &J : nullptr, accuracy, &step_hint)
+                 : integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
+                                     system != nullptr ? &J : nullptr, accuracy, &step_hint);
+      if (!integrated) {
+        failed[r] = k;
+        return;
+      }
+      out.rho[k] = (pb.R[k + 1].inverse() * rotation_of(e.q)).log();
+      if (took_all) took_all = system->linearise(pb, z, out, k, J);
+    }
+    linearised[r] = took_all ? 1 : 0;
+  });
+  for (std::size_t r = 0; r < ranges; ++r) {
+    if (failed[r] != segment_range_begin(n, ranges, r + 1)) {
+      out.worst_segment = failed[r];
+      return;
+    }
+  }
+  if (shared) shared->merge();
   S worst = 0, sum = 0;
   std::size_t segment = 0;  // the segment whose conditions are being added
   auto add = [&](const Vec3<S>& r) {
@@ -126,19 +177,9 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
   if (!pb.periodic()) {
     add(pb.start.is_clamped() ? (z[0].V - pb.start.V) * pb.h[0] : z[0].dV * (pb.h[0] * pb.h[0]));
   }
-  bool linearised = system != nullptr;
-  SegmentJacobian<S> J;
-  S step_hint = 0;  // the last segment's step length (integrate_segment)
   for (std::size_t k = 0; k < n; ++k) {
     segment = k;
-    SegmentEnd<S>& e = out.ends[k];
-    if (!integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
-                           system != nullptr ? &J : nullptr, accuracy, &step_hint)) {
-      out.worst_segment = k;
-      return;
-    }
-    out.rho[k] = (pb.R[k + 1].inverse() * rotation_of(e.q)).log();
-    if (system != nullptr && linearised) linearised = system->linearise(pb, z, out, k, J);
+    const SegmentEnd<S>& e = out.ends[k];
     add(out.rho[k]);
     if (k + 1 < n || pb.periodic()) {  // continuity at t_{k+1}, or across the wrap to t_0
       const std::size_t next = k + 1 < n ? k + 1 : 0;
@@ -155,7 +196,8 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
   out.max_residual = worst;
   out.merit = sum;
   out.ok = std::isfinite(sum);
-  out.linearised = linearised && out.ok;
+  out.linearised = system != nullptr && out.ok &&
+                   std::all_of(linearised.begin(), linearised.end(), [](char c) { return c != 0; });
 }
 
 template <class S>
@@ -241,9 +283,13 @@ class NewtonSystem {
   /// @return false if the segment's 6 x 6 block is singular (reciprocal condition < 1e-14).
   bool linearise(const ShootingProblem<S>& pb, std::span<const KnotData<S>>, const Shot<S>& shot,
                  std::size_t k, const SegmentJacobian<S>& G) {
+    return condense(pb, shot, k, G, seg_[k]);
+  }
+  /// Called by shoot() before the pass's linearise() calls, which may then come from several
+  /// threads at once (each writes only its segment's entry).
+  void begin_linearisation(const ShootingProblem<S>& pb) {
     if (seg_.size() != pb.segments()) seg_.resize(pb.segments());
     factorised_ = false;
-    return condense(pb, shot, k, G, seg_[k]);
   }
 
   /// The Newton step dz for the residual of `shot`, with the Jacobian of the last
@@ -601,6 +647,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
                   std::size_t* worst_segment = nullptr) {
   constexpr S kRefresh = S(0.01);
   const S tol = static_cast<S>(opt.tolerance);
+  const auto threads = static_cast<unsigned>(opt.threads);
   System* none = nullptr;
   Shot<S> cur, trial;
   auto accuracy_for = [&](S predicted) {
@@ -641,7 +688,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
   FlowAccuracy<S> start_accuracy;
   start_accuracy.taylor = kStartFlowTolerance<S>;
   start_accuracy.jacobian = kNewtonJacobianTolerance<S>;
-  shoot(pb, z, cur, &system, nullptr, start_accuracy);
+  shoot(pb, z, cur, &system, nullptr, start_accuracy, threads);
   if (!cur.ok) {
     throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
                             static_cast<double>(cur.max_residual));
@@ -653,7 +700,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
                   cur.max_residual <= S(100) * kStartFlowTolerance<S>;
        ++k) {
     const S before = cur.max_residual;
-    shoot(pb, z, cur, &system, nullptr, accuracy_for(before));
+    shoot(pb, z, cur, &system, nullptr, accuracy_for(before), threads);
     if (!(cur.max_residual < S(0.1) * before)) break;  // a real residual, not noise
   }
   if (!cur.ok) {
@@ -671,7 +718,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     }
     const bool store = acc.exact();
     if (store) reserve_dense(cur);
-    shoot(pb, zt, trial, linearise ? &system : none, store ? &dense : nullptr, acc);
+    shoot(pb, zt, trial, linearise ? &system : none, store ? &dense : nullptr, acc, threads);
     return trial.ok && trial.merit <= (1 - S(1e-4) * lambda) * cur.merit;
   };
   while (!(cur.exact && cur.max_residual <= tol)) {
@@ -679,7 +726,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     const S r = cur.max_residual;
     if (r <= tol) {  // met at a loose accuracy: confirm at the exact one
       reserve_dense(cur);
-      shoot(pb, z, cur, none, &dense);
+      shoot(pb, z, cur, none, &dense, FlowAccuracy<S>{}, threads);
       have_dense = true;
       if (!cur.ok) fail("the solution cannot be integrated at full accuracy");
       // This pass did not touch the system: its Jacobian is still the one it held at z. (If
@@ -695,7 +742,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     if (!cur.linearised && linearised_here) fail("the Newton system is singular");
     if (!system.direction(pb, z, cur, dz)) {
       if (linearised_here) fail("the Newton system is singular");
-      shoot(pb, z, cur, &system, nullptr, accuracy_for(r));  // retry with a fresh Jacobian
+      shoot(pb, z, cur, &system, nullptr, accuracy_for(r), threads);  // retry with a fresh Jacobian
       linearised_here = true;
       if (!cur.linearised || !system.direction(pb, z, cur, dz))
         fail("the Newton system is singular");
@@ -704,7 +751,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     bool linearised_trial = refresh && trial.linearised;
     if (!accepted && !linearised_here) {
       // The chord step failed: linearise at z, and take Newton steps with a line search.
-      shoot(pb, z, cur, &system, nullptr, accuracy_for(r));
+      shoot(pb, z, cur, &system, nullptr, accuracy_for(r), threads);
       linearised_here = true;
       if (!cur.linearised || !system.direction(pb, z, cur, dz))
         fail("the Newton system is singular");
@@ -714,7 +761,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     S lambda = 1;
     for (int tries = 1; tries < 40 && !accepted; ++tries) {
       if (linearised_trial) {  // the system now holds the rejected trial's Jacobian
-        shoot(pb, z, cur, &system, nullptr, accuracy_for(r));
+        shoot(pb, z, cur, &system, nullptr, accuracy_for(r), threads);
         if (!cur.linearised || !system.direction(pb, z, cur, dz))
           fail("the Newton system is singular");
         linearised_trial = false;
@@ -732,7 +779,8 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
   }
   if (!have_dense) {
     reserve_dense(cur);
-    shoot(pb, z, trial, none, &dense);  // the same integration as cur's, repeated
+    shoot(pb, z, trial, none, &dense, FlowAccuracy<S>{},
+          threads);  // the same integration as cur's, repeated
   }
   residual = cur.max_residual;
   return it;

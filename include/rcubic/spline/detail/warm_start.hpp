@@ -166,14 +166,14 @@ inline constexpr S kRefineMaxResidual = S(0.5);
 /// (keyframes on one geodesic at constant speed, whose residual is only the truncation
 /// error) stays exact. (The truncation error of that residual was 0.007-2 times the flow
 /// tolerance on the benchmarks' 0.1-1 rad walks, the smaller the smaller the angles.) z is
-/// left alone if the pass fails.
+/// left alone if the pass fails. `threads` as for shoot (SplineOptions::threads).
 template <class S>
-void refine_start(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z) {
+void refine_start(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z, unsigned threads = 1) {
   Shot<S> shot;
   FlowAccuracy<S> accuracy;
   accuracy.taylor = kRefineFlowTolerance<S>;
   shoot(pb, std::span<const KnotData<S>>(z), shot, static_cast<NewtonSystem<S>*>(nullptr), nullptr,
-        accuracy);
+        accuracy, threads);
   if (!shot.ok || !(shot.max_residual > S(3) * kRefineFlowTolerance<S>) ||
       !(shot.max_residual <= kRefineMaxResidual<S>))
     return;
@@ -199,7 +199,7 @@ inline constexpr double kRotvecStartMaxAngle = 1.25;
 /// take the flat start too: rotvec_warm_start solves the open (natural or clamped) system, and
 /// only flat_warm_start has the cyclic one.
 template <class S>
-std::vector<KnotData<S>> warm_start(const ShootingProblem<S>& pb) {
+std::vector<KnotData<S>> warm_start(const ShootingProblem<S>& pb, unsigned threads = 1) {
   using std::sqrt;
   if (pb.periodic()) return flat_warm_start(pb);
   for (std::size_t k = 0; k < pb.segments(); ++k) {
@@ -207,7 +207,7 @@ std::vector<KnotData<S>> warm_start(const ShootingProblem<S>& pb) {
     if (!(sqrt(squared_norm(theta)) <= S(kRotvecStartMaxAngle))) return flat_warm_start(pb);
   }
   std::vector<KnotData<S>> z = rotvec_warm_start(pb);
-  refine_start(pb, z);
+  refine_start(pb, z, threads);
   return z;
 }
 
