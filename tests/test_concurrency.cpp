@@ -174,14 +174,14 @@ TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency
   });
 }
 
-// SplineOptions::threads: each of the 8 threads builds a 64-segment spline with 2 and 3
+// SplineOptions::threads: each of the 8 threads builds a 200-segment spline with 2 and 3
 // threads of its own (the segment ranges of spline/detail/segment_ranges.hpp and the shared
 // dense output); a build with a given number of threads is deterministic, so every result
 // must equal the first bit for bit.
 TEST_CASE("concurrency: CubicSplines built with SplineOptions::threads from 8 threads",
           "[concurrency]") {
   std::vector<rcubic::Keyframe> keys;
-  for (int i = 0; i <= 64; ++i) {
+  for (int i = 0; i <= 200; ++i) {
     const double s = 0.35 * i;
     keys.push_back(
         {0.5 * i + 0.1 * std::sin(i), rcubic::SO3<double>::exp(V3{s, std::sin(s), -0.3 * s})});

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -60,7 +61,7 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
 
 TEST_CASE("segment ranges: contiguous, balanced, at least kMinSegmentsPerRange each",
           "[spline][threads]") {
-  for (const std::size_t n : {1u, 15u, 31u, 32u, 47u, 48u, 100u, 1000u, 1001u}) {
+  for (const std::size_t n : {1u, 63u, 64u, 127u, 128u, 191u, 192u, 1000u, 1001u}) {
     for (const unsigned threads : {1u, 2u, 3u, 7u, 64u}) {
       CAPTURE(n, threads);
       const std::size_t ranges = detail::segment_range_count(n, threads);
@@ -165,42 +166,70 @@ TEST_CASE("SharedStepStore: the merged steps are those of one store filled in or
   }
 }
 
+namespace {
+
+struct Case {
+  const char* name;
+  std::vector<rcubic::Keyframe> keys;
+  EndCondition start, end;
+};
+
+/// The build of `c` with each of `thread_counts`: checked by CVODE from its knot data, within
+/// the tolerance of the serial build, and bitwise the same when built again.
+void check_threaded_builds(const Case& c, std::initializer_list<int> thread_counts) {
+  INFO(c.name);
+  const std::size_t n = c.keys.size() - 1;
+  REQUIRE(detail::segment_range_count(n, 2) == 2);  // threads are used
+  const CubicSpline<> serial(c.keys, c.start, c.end);
+  for (const int threads : thread_counts) {
+    INFO("threads = " << threads << ": "
+                      << detail::segment_range_count(n, static_cast<unsigned>(threads))
+                      << " ranges");
+    const CubicSpline<> s(c.keys, c.start, c.end, with_threads(threads));
+    check_passes(s, rcubic::test::check_spline(s, c.keys, c.start, c.end));
+    // Two solutions within the tolerance of the same spline.
+    CHECK(max_difference(samples(s), samples(serial)) <= 1e-8);
+    CHECK(std::abs(s.energy() - serial.energy()) <= 1e-9 * serial.energy());
+    // The same number of threads gives the same spline, bitwise.
+    const CubicSpline<> again(c.keys, c.start, c.end, with_threads(threads));
+    CHECK(samples(again) == samples(s));
+  }
+}
+
+}  // namespace
+
 TEST_CASE(
     "threaded builds: independently checked, the serial spline to the tolerance, and "
     "deterministic",
     "[spline][threads]") {
-  struct Case {
-    const char* name;
-    std::vector<rcubic::Keyframe> keys;
-    EndCondition start, end;
-  };
+  // At least 2 kMinSegmentsPerRange segments each, so that 2 threads make 2 ranges; the walk
+  // of 200 makes 3 with 3 threads.
   const std::vector<Case> cases{
-      {"0.5 rad walk, 100 segments", rcubic::test::random_walk(100, 0.5, 5),
+      {"0.5 rad walk, 200 segments", rcubic::test::random_walk(200, 0.5, 5),
        EndCondition::natural(), EndCondition::natural()},
-      {"clamped 1 rad walk at irregular times",
-       rcubic::test::random_walk_at(80, 1.0, 9, [](int i) { return i + 0.4 * std::sin(i); }),
+      {"clamped 1 rad walk at irregular times, 140 segments",
+       rcubic::test::random_walk_at(140, 1.0, 9, [](int i) { return i + 0.4 * std::sin(i); }),
        EndCondition::clamped({0.2, 0, -0.1}), EndCondition::clamped({0, 0.3, 0})},
-      {"hard family 2.5 rad, ratio 10 (the globalisers)", rcubic::test::irregular_walk(2.5, 10, 3),
-       EndCondition::natural(), EndCondition::natural()},
-      {"periodic loop", rcubic::test::irregular_loop(1.5, 3, 2), EndCondition::periodic(),
-       EndCondition::periodic()},
+      {"1.5 rad, ratio 3 irregular walk of 140 keyframes (damped Newton, 28 steps)",
+       rcubic::test::irregular_walk(1.5, 3, 3, 140), EndCondition::natural(),
+       EndCondition::natural()},
+      {"periodic loop of 141 keyframes", rcubic::test::irregular_loop(1.5, 3, 1, 140),
+       EndCondition::periodic(), EndCondition::periodic()},
   };
-  for (const Case& c : cases) {
-    INFO(c.name);
-    REQUIRE(detail::segment_range_count(c.keys.size() - 1, 2) == 2);  // threads are used
-    const CubicSpline<> serial(c.keys, c.start, c.end);
-    for (const int threads : {2, 3}) {
-      INFO("threads = " << threads);
-      const CubicSpline<> s(c.keys, c.start, c.end, with_threads(threads));
-      check_passes(s, rcubic::test::check_spline(s, c.keys, c.start, c.end));
-      // Two solutions within the tolerance of the same spline.
-      CHECK(max_difference(samples(s), samples(serial)) <= 1e-8);
-      CHECK(std::abs(s.energy() - serial.energy()) <= 1e-9 * serial.energy());
-      // The same number of threads gives the same spline, bitwise.
-      const CubicSpline<> again(c.keys, c.start, c.end, with_threads(threads));
-      CHECK(samples(again) == samples(s));
-    }
-  }
+  for (const Case& c : cases)
+    check_threaded_builds(c, {2, 3});
+}
+
+TEST_CASE(
+    "threaded builds through the globalisers: independently checked and the serial "
+    "spline to the tolerance",
+    "[spline][threads]") {
+  // The direct solve stalls on this set (it fails with 49 iterations allowed, which disables
+  // the globalisers); the continuation's stages and the polish take SplineOptions::threads.
+  check_threaded_builds({"2.5 rad, ratio 3 irregular walk of 140 keyframes",
+                         rcubic::test::irregular_walk(2.5, 3, 1, 140), EndCondition::natural(),
+                         EndCondition::natural()},
+                        {2});
 }
 
 TEST_CASE("SplineOptions::threads below 1 is rejected", "[spline][threads]") {

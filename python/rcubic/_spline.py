@@ -88,7 +88,7 @@ class RotationSpline:
     the first and last rotations must be the same to 1e-6 rad, else ValueError; x, V and V'
     are continuous across the wrap). threads (>= 1, else ValueError): the solve's integration
     passes split the segments over that many threads (SplineOptions::threads: ranges of at
-    least 16 segments; the same spline to the tolerance, deterministic for a given number).
+    least 64 segments; the same spline to the tolerance, deterministic for a given number).
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",

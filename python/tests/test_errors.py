@@ -76,7 +76,7 @@ def test_convergence_errors_are_rcubic_convergence_error_a_runtime_error():
 
 
 def test_threads_build_the_same_spline_and_below_one_is_a_value_error():
-    t, keys = random_walk(100, 0.5, 4)
+    t, keys = random_walk(200, 0.5, 4)  # 2 ranges of at least 64 segments with 2 threads
     tt = np.linspace(t[0], t[-1], 2001)
     serial = rcubic.RotationSpline(t, keys)
     for threads in (2, 3):

@@ -12,10 +12,11 @@
 
 namespace rcubic::test {
 
-/// The hard families of issue 10: 50 keyframes, angle per interval uniform in [0.2, amax],
-/// mean angular speed (angle / interval) a clamped random walk in log with adjacent ratios up
-/// to `ratio` (so intervals spread over up to two decades).
-inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, unsigned seed) {
+/// The hard families of issue 10: 50 keyframes (or `count`), angle per interval uniform in
+/// [0.2, amax], mean angular speed (angle / interval) a clamped random walk in log with
+/// adjacent ratios up to `ratio` (so intervals spread over up to two decades).
+inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, unsigned seed,
+                                                    int count = 50) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0, 1);
   std::normal_distribution<double> g(0, 1);
@@ -26,7 +27,7 @@ inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, u
   std::vector<rcubic::Keyframe> keys;
   rcubic::SO3<double> R = rcubic::SO3<double>::exp(2.0 * unit());
   double t = 0, log_speed = 0;
-  for (int i = 0; i < 50; ++i) {
+  for (int i = 0; i < count; ++i) {
     keys.push_back({t, R});
     const double a = 0.2 + (amax - 0.2) * U(rng);
     if (i > 0) log_speed += std::log(ratio) * (2 * U(rng) - 1);
@@ -37,10 +38,12 @@ inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, u
   return keys;
 }
 
-/// irregular_walk closed into a loop for periodic ends: a 51st keyframe, the first one's
-/// rotation, after the mean angular speed's time for the closing angle (at least 0.2 rad).
-inline std::vector<rcubic::Keyframe> irregular_loop(double amax, double ratio, unsigned seed) {
-  auto keys = irregular_walk(amax, ratio, seed);
+/// irregular_walk closed into a loop for periodic ends: a 51st (count + 1st) keyframe, the
+/// first one's rotation, after the mean angular speed's time for the closing angle (at least
+/// 0.2 rad).
+inline std::vector<rcubic::Keyframe> irregular_loop(double amax, double ratio, unsigned seed,
+                                                    int count = 50) {
+  auto keys = irregular_walk(amax, ratio, seed, count);
   double speed = 0;
   for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
     speed +=

@@ -78,8 +78,9 @@ struct SplineOptions {
   /// the default 50 disables both (the direct solve's failure is reported).
   int max_iterations = 50;
   /// Threads (>= 1) over which each integration pass of the shooting solve splits the
-  /// segments, in contiguous ranges of at least 16 segments (so a spline of fewer than 32
-  /// segments is built on the calling thread). 1, the default, uses only the calling thread;
+  /// segments, in contiguous ranges of at least 64 segments (so a spline of fewer than 128
+  /// segments is built on the calling thread; with 2 threads the build is about 1.3 times
+  /// faster at 1000 segments on a 2-core machine, docs/benchmarks.md). 1, the default, uses only the calling thread;
   /// the library starts no thread of its own unless asked here. The solution is the same to
   /// the tolerance, but not bitwise: each range chooses its own first step length, so the
   /// rounding depends on the number of ranges (it is deterministic for a given number).

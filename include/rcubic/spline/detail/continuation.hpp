@@ -153,7 +153,7 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
     const SplineOptions stage_opt =
         final_stage ? opt
                     : SplineOptions{std::max(opt.tolerance, kStageTolerance),
-                                    std::min(opt.max_iterations, kStageIterations)};
+                                    std::min(opt.max_iterations, kStageIterations), opt.threads};
     S stage_residual = 0;
     bool accepted = false;
     S ratio = 0;  // Newton's correction / the predicted step (from the second stage on)

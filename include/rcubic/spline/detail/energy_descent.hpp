@@ -400,7 +400,8 @@ bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector
     NewtonSystem<S> system;
     StepStore<S> store;
     S r = 0;
-    const SplineOptions polish{opt.tolerance, std::min(opt.max_iterations, kPolishIterations)};
+    const SplineOptions polish{opt.tolerance, std::min(opt.max_iterations, kPolishIterations),
+                               opt.threads};
     try {
       newton_steps += damped_newton(who, pb, start, polish, store, system, r);
       best_residual = std::min(best_residual, r);

@@ -13,9 +13,13 @@
 
 namespace rcubic::detail {
 
-/// The fewest segments a range is given: below this a thread's start-up (tens of
-/// microseconds) is about a range's own work (a segment at 0.5 rad costs about 1-3 us a pass).
-inline constexpr std::size_t kMinSegmentsPerRange = 16;
+/// The fewest segments a range is given. A thread's start, wake-up and first touch of its
+/// stack cost tens of microseconds a pass, about a range's own work below some 100 segments
+/// (a plain pass costs about 1.3 us a segment at 0.5 rad): measured with 2 threads on 0.5 rad
+/// walks (docs/benchmarks.md, "Threads"), n = 100 built 11 % slower in 2 ranges than in 1,
+/// n = 200 the same, n = 400 and 1000 1.2-1.4 times faster. At 64 a spline of fewer than 128
+/// segments is built serially.
+inline constexpr std::size_t kMinSegmentsPerRange = 64;
 
 /// How many ranges n segments are split into with `threads` threads: at most `threads`, and
 /// at most one per kMinSegmentsPerRange segments (at least 1).
