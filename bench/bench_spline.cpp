@@ -68,6 +68,24 @@ void BM_spline_build(benchmark::State& state) {
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
 }
 
+/// The build with SplineOptions::threads = range(2), timed in wall-clock time (the workers'
+/// CPU time is not the calling thread's): the threads = 1 row is the serial build timed the
+/// same way, so the ratio of the two rows of one run is the speed-up.
+void BM_spline_build_threads(benchmark::State& state) {
+  const auto keys = keys_for(state);
+  const auto nat = rcubic::EndCondition::natural();
+  rcubic::SplineOptions options;
+  options.threads = static_cast<int>(state.range(2));
+  for (auto _ : state) {
+    const rcubic::CubicSpline s(keys, nat, nat, options);
+    benchmark::DoNotOptimize(s.energy());
+  }
+  const rcubic::CubicSpline s(keys, nat, nat, options);
+  state.counters["newton_iterations"] = s.iterations();
+  state.counters["residual"] = s.residual();
+  state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
+}
+
 /// The baseline's own construction time, for scale.
 void BM_rotvec_baseline_build(benchmark::State& state) {
   const auto keys = keys_for(state);
@@ -201,6 +219,10 @@ void spline_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_spline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_spline_build_threads)
+    ->ArgsProduct({{100, 200, 400, 1000}, {1}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_evaluate)->Apply(spline_args);
 BENCHMARK(BM_spline_build_loop)
     ->ArgsProduct({{10, 100, 1000}, {0, 1}})
