@@ -80,12 +80,13 @@ struct SplineOptions {
   /// Threads (>= 1) over which each integration pass of the shooting solve splits the
   /// segments, in contiguous ranges of at least 64 segments (so a spline of fewer than 128
   /// segments is built on the calling thread; with 2 threads the build is about 1.3 times
-  /// faster at 1000 segments on a 2-core machine, docs/benchmarks.md). 1, the default, uses only the calling thread;
-  /// the library starts no thread of its own unless asked here. The solution is the same to
-  /// the tolerance, but not bitwise: each range chooses its own first step length, so the
-  /// rounding depends on the number of ranges (it is deterministic for a given number).
-  /// The energy descent (spline/detail/energy_descent.hpp), which only the hardest keyframe
-  /// sets reach, runs on the calling thread.
+  /// faster at 1000 segments on a 2-core machine, docs/benchmarks.md). 1, the default, uses
+  /// only the calling thread: the library starts no thread of its own unless asked here. The
+  /// solution is the same to the tolerance, but not bitwise: each range chooses its own first
+  /// step length, so the rounding depends on the number of ranges (it is deterministic for a
+  /// given number). The energy descent's own iteration (spline/detail/energy_descent.hpp),
+  /// which only the hardest keyframe sets reach, runs on the calling thread; its Newton
+  /// polish takes this option.
   int threads = 1;
 };
 
