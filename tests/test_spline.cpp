@@ -646,6 +646,26 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
     CHECK(e.residual() > 1e-10);
     CHECK_THAT(e.what(), Catch::Contains("iteration limit"));
   }
+  // A budget below the default disables the globalisers even when the direct solve fails
+  // before spending it (here its Newton system turns singular on a 424 s interval after two
+  // steps): the error is the direct solve's, not the continuation's. (Found by the fuzzer,
+  // whose budget of 8 steps is meant to bound the work: the globalisers took 12-26 s there.)
+  {
+    const std::vector<std::array<double, 4>> qs{
+        {1, 0, 0, 0}, {0, 0, 1, 0}, {-0.5, 0.5, 0.5, -0.5}};
+    const auto long_gap = rcubic::keyframes_from_quaternions(std::vector<double>{0, 1, 425}, qs);
+    rcubic::SplineOptions eight;
+    eight.max_iterations = 8;
+    try {
+      CubicSpline(long_gap, EndCondition::clamped(V3{0.4, -0.2, 0.1}),
+                  EndCondition::clamped(V3{0, 0, 0.3}), eight);
+      FAIL("no exception");
+    } catch (const rcubic::convergence_error& e) {
+      CHECK(e.iterations() < 8);
+      CHECK_THAT(e.what(), Catch::StartsWith("CubicSpline: Newton's method stopped after"));
+      CHECK_THAT(e.what(), !Catch::Contains("continued"));
+    }
+  }
   rcubic::SplineOptions tiny;
   tiny.tolerance = 1e-300;
   try {

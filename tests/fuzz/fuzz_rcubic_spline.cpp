@@ -23,7 +23,10 @@
 // --optimise-times at 8 (a larger --samples or --times, or a solve or optimisation that needs
 // more iterations, is a rejection, exit status 2, like every other bad input). Without the
 // iteration cap, 5 keyframes with one long interval took 5 s under ASan (50 iterations, each with
-// up to 40 line-search trials); valid keyframes converge in 2 to 5.
+// up to 40 line-search trials); valid keyframes converge in 2 to 5. A budget below the default
+// 50 also leaves out the solver's globalisers (the continuation in the angles and the energy
+// descent): while they still ran after a direct solve that failed early, 3 keyframes with a
+// 424 s interval took 12 s here, and an --optimise-times input over the 20 s timeout.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

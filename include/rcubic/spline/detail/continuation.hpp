@@ -53,7 +53,8 @@ inline constexpr double kStageTolerance = 1e-6;
 /// A stage is accepted if Newton's correction |z - z_pred| is at most this fraction of the
 /// predicted step |z_pred - z_last| (scaled max-norms, see scaled_distance).
 inline constexpr double kBranchGuard = 0.5;
-/// SplineOptions::max_iterations's default: a smaller budget disables the continuation.
+/// SplineOptions::max_iterations's default: a smaller budget disables both globalisers (the
+/// continuation and the energy descent).
 inline constexpr int kDefaultIterations = 50;
 
 /// The max-norm distance of two sets of knot data in radians (V h, V' h^2, V'' h^3 with h the
@@ -238,7 +239,10 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
       // resolves), and a small iteration budget is the caller's choice: both are reported as
       // they are. Otherwise Newton stalled far away: fall through to the globalisers.
       if (e.residual() <= kStageTolerance) throw;
-      if (e.iterations() >= opt.max_iterations && opt.max_iterations < kDefaultIterations) throw;
+      // (Whether or not the budget was spent: a direct solve that failed early on a small
+      // budget, its line search or an integration exhausted, used to fall through, and the
+      // globalisers then took up to 8 steps per stage over dozens of stages.)
+      if (opt.max_iterations < kDefaultIterations) throw;
       spent = e.iterations();
       direct_residual = e.residual();
     }
