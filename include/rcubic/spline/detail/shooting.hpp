@@ -142,13 +142,13 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
     failed[r] = end;
     for (std::size_t k = begin; k < end; ++k) {
       SegmentEnd<S>& e = out.ends[k];
-      const bool integrated =
-          shared ? integrate_segment<S, StepRange<S>>(
-                       pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, &shared->range(r),
-                       system != nullptr ? &J : nullptr, accuracy, &step_hint)
-                 : integrate_segment(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e, dense,
-                                     system != nullptr ? &J : nullptr, accuracy, &step_hint);
-      if (!integrated) {
+      // The same call into either store: the range's share of the shared one, or `dense`.
+      auto integrate_into = [&]<class Store>(Store* store) {
+        return integrate_segment<S, Store>(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e,
+                                           store, system != nullptr ? &J : nullptr, accuracy,
+                                           &step_hint);
+      };
+      if (!(shared ? integrate_into(&shared->range(r)) : integrate_into(dense))) {
         failed[r] = k;
         return;
       }
