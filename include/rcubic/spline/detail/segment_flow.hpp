@@ -66,8 +66,10 @@ inline constexpr int kTaylorMaxOrder = 20;
 /// Lowest order at which a step may stop (v_0..v_2 are the initial data).
 inline constexpr int kTaylorMinOrder = 4;
 /// The flow keeps the last two retained terms of its series below this (in the error measure
-/// of `term_error_sq`). Measured: about 1e-12 absolute on V, V', V'' and 1e-13 on x over a unit
-/// segment with |V|, |V'|, |V''| ~ 1 (tests/test_segment_flow.cpp, against CVODE).
+/// of `term_error_sq`, in the residual's units in the exact pass). Measured: about 1e-12
+/// absolute on V, V', V'' and 1e-13 on x over a unit segment with |V|, |V'|, |V''| ~ 1
+/// (tests/test_segment_flow.cpp, against CVODE); the spline's exact residual within 2e-12 of
+/// a long double re-integration (tests/test_spline.cpp).
 template <class S>
 inline constexpr S kTaylorTolerance = S(1e-14) * (std::numeric_limits<S>::epsilon() /
                                                   std::numeric_limits<double>::epsilon());
@@ -105,6 +107,7 @@ struct TaylorStep {
   S length = 0;
   int order = 0;
   int jacobian_order = 0;
+  S scale = 0;  ///< the residual's time scale H of term_error_sq (0: the step's own length)
   std::array<Vec3<S>, kTaylorMaxOrder + 1> v;
   std::array<Quat<S>, kTaylorMaxOrder + 1> q;
 };
@@ -287,14 +290,28 @@ S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
 }
 
 /// The square of the error measure of term k over a step of length s, given s^k:
-/// max(k |v_k| s^{k+1}, |q_k| s^k). The first is |v_k| s^k in radians (an error dV in V moves
-/// x by about dV s), times k for V', which the spline's continuity conditions compare; the
-/// second is the attitude term. (Squares, so that choosing a step takes no square roots.)
+/// max(k |v_k| s^{k-1} H^2, |q_k| s^k), H = st.scale (the step's own length s if 0). The
+/// first is term k's error in V', k v_k s^{k-1}, in the units of the spline's residual, which
+/// scales V' mismatches by the square of the knot's time scale (the V term, |v_k| s^k H, is
+/// never larger, as s <= H); the second is the attitude term, in radians. integrate_segment
+/// passes H = the segment's length in the exact pass (FlowAccuracy::exact), and 0 in the
+/// looser ones. (Squares, so that choosing a step takes no square roots.)
+///
+/// Why H: with the step's own length, max(k |v_k| s^{k+1}, |q_k| s^k) as before, the error
+/// in the residual's units is (h/s)^2 larger on a segment of length h cut into steps of s,
+/// and it adds up over the steps. On the hard irregular walks (speed ratio 10, segments of
+/// up to hundreds of steps) the double exact pass at 1e-14 was then off by up to 3.7e-10
+/// from a long double one (walk(1.0, 10, 8) reported 2.4e-11 for a true residual of
+/// 2.7e-10, above the default tolerance); with H, by at most 1.3e-12 on the same sets, at
+/// 6 % more steps in the exact pass of a 0.5 rad walk (docs/benchmarks.md, part 7). The looser
+/// passes keep the step's own length: they only steer Newton, whose stopping test is the
+/// exact pass, and with H they cost 19 % more per build.
 template <class S>
 S term_error_sq(const TaylorStep<S>& st, int k, S s, S s_to_k) noexcept {
   const auto uk = static_cast<std::size_t>(k);
   const Quat<S>& q = st.q[uk];
-  const S ks = static_cast<S>(k) * s;
+  const S H = st.scale > 0 ? st.scale : s;
+  const S ks = static_cast<S>(k) * H * H / s;
   const S ev = ks * ks * squared_norm(st.v[uk]);
   const S eq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
   return s_to_k * s_to_k * std::max(ev, eq);
@@ -408,8 +425,10 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
   S s = max_length;
   for (int k = p - 1; k <= p; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    const S nv = static_cast<S>(k) * norm(v[uk]);
-    if (nv > 0) s = std::min(s, std::pow(tol / nv, S(1) / (k + 1)));
+    // term_error_sq's V' term k |v_k| H^2 s^(k-1) (H = s without a scale) = tol, solved for s.
+    const bool scaled = out.scale > 0;
+    const S nv = static_cast<S>(k) * norm(v[uk]) * (scaled ? out.scale * out.scale : S(1));
+    if (nv > 0) s = std::min(s, std::pow(tol / nv, S(1) / (scaled ? k - 1 : k + 1)));
     const S nq = q[uk].norm();
     if (nq > 0) s = std::min(s, std::pow(tol / nq, S(1) / k));
   }
@@ -550,6 +569,7 @@ bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0
                        const FlowAccuracy<std::type_identity_t<S>>& accuracy = {},
                        std::type_identity_t<S>* step_hint = nullptr) {
   TaylorStep<S> st;
+  st.scale = accuracy.exact() ? h : S(0);  // term_error_sq: the residual's units when exact
   Variation<S> var;
   if (jacobian != nullptr) var = Variation<S>::identity();
   std::size_t coefs = 0;
