@@ -17,6 +17,7 @@
 
 #include <rcubic/spline.hpp>
 
+#include "support/exact_residual.hpp"
 #include "support/irregular_keyframes.hpp"
 #include "support/rotvec_spline_baseline.hpp"
 
@@ -139,6 +140,43 @@ void BM_spline_build_vs_baseline(benchmark::State& state) {
   state.counters["baseline_us"] = baseline;
   state.counters["ratio"] = spline / baseline;
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
+}
+
+/// The exact residual against a long double re-integration of the knot data
+/// (tests/support/exact_residual.hpp) on hard irregular sets, natural ends: the build's time,
+/// and as counters residual() (`reported`), the long double one (`true_residual`) and the
+/// largest scaled difference of the segment ends (`discrepancy`). Arg: the set.
+void BM_spline_exact_residual(benchmark::State& state) {
+  struct Set {
+    const char* name;
+    std::vector<rcubic::Keyframe> keys;
+  };
+  auto walk = [](double amax, double ratio, unsigned seed) {
+    return rcubic::test::irregular_walk(amax, ratio, seed);
+  };
+  const Set sets[] = {{"walk(1.0, 10, 6)", walk(1.0, 10, 6)},
+                      {"walk(1.0, 10, 8)", walk(1.0, 10, 8)},
+                      {"walk(1.5, 10, 3)", walk(1.5, 10, 3)},
+                      {"walk(1.5, 10, 1)", walk(1.5, 10, 1)},
+                      {"walk(2.5, 3, 1)", walk(2.5, 3, 1)},
+                      {"walk(0.5, 1, 1)", walk(0.5, 1, 1)},
+                      {"walk(1.0, 10, 1)", walk(1.0, 10, 1)},
+                      {"walk(2.5, 10, 2)", walk(2.5, 10, 2)},
+                      {"walk(2.5, 10, 5)", walk(2.5, 10, 5)},
+                      {"smooth(0.8, 1)", rcubic::test::smooth_irregular_motion(0.8, 1)},
+                      {"smooth(0.8, 4)", rcubic::test::smooth_irregular_motion(0.8, 4)}};
+  const Set& set = sets[state.range(0)];
+  const auto nat = rcubic::EndCondition::natural();
+  for (auto _ : state) {
+    const rcubic::CubicSpline s(set.keys, nat, nat);
+    benchmark::DoNotOptimize(s.energy());
+  }
+  const rcubic::CubicSpline s(set.keys, nat, nat);
+  const auto c = rcubic::test::check_exact_residual(s, set.keys);
+  state.counters["reported"] = c.reported;
+  state.counters["true_residual"] = c.long_double;
+  state.counters["discrepancy"] = c.discrepancy;
+  state.SetLabel(set.name);
 }
 
 /// One evaluate(t) (x, V, V', V'') at pseudo-random t, cycling through 1024 of them.
@@ -265,6 +303,10 @@ void spline_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_spline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_build_vs_baseline)->ArgsProduct({{100}, {1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_spline_exact_residual)
+    ->DenseRange(0, 10)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_spline_build_threads)
     ->ArgsProduct({{100, 200, 400, 1000}, {1}, {1, 2}})
     ->UseRealTime()

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/cvode_reference.hpp"
+#include "support/exact_residual.hpp"
 #include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
 #include "support/random_keyframes.hpp"
@@ -821,70 +822,32 @@ TEST_CASE("CubicSpline of long double reproduces the double spline and converges
   CHECK(worst <= 1e-16L);
 }
 
-/// The exact pass (shoot at the default, exact accuracy) of the spline's knot data, in scalar T.
-template <class T>
-rcubic::detail::Shot<T> exact_pass(const CubicSpline<>& s, const std::vector<Keyframe>& keys,
-                                   std::vector<T>& hbar) {
-  auto cast = [](const V3& v) { return rcubic::Vec3<T>{T(v[0]), T(v[1]), T(v[2])}; };
-  std::vector<T> t;
-  std::vector<SO3<T>> R;
-  for (const Keyframe& k : keys) {
-    t.push_back(static_cast<T>(k.t));
-    R.push_back(SO3<T>::cast(k.R));
-  }
-  const auto natural = rcubic::BasicEndCondition<T>::natural();
-  const rcubic::detail::ShootingProblem<T> pb(t, R, natural, natural);
-  std::vector<rcubic::detail::KnotData<T>> z(s.segments());
-  for (std::size_t k = 0; k < z.size(); ++k) {
-    const auto d = s.segment_data(k);
-    z[k] = {cast(d.V0()), cast(d.dV0()), cast(d.ddV0())};
-  }
-  rcubic::detail::Shot<T> shot;
-  rcubic::detail::shoot<T, rcubic::detail::NewtonSystem<T>>(pb, z, shot, nullptr);
-  hbar = pb.hbar;
-  return shot;
-}
-
 TEST_CASE("the reported residual is the true one: long double re-integrates the knot data",
           "[spline][long_double][residual]") {
   // The spline's knot data, integrated again in long double at its exact tolerance (5e-20),
   // give the scaled residuals (the rotation mismatch, V's mismatch times hbar, V''s times
-  // hbar^2) far below double rounding. The double exact pass must agree with them to 2e-12
-  // (2 % of the default tolerance; the double rounding floor measured on these sets is 2e-13
-  // to 5e-13), so that residual() and the convergence test are the true ones. Before the exact
-  // pass measured truncation in the residual's units (the V' error times the segment's h^2,
-  // not the step's), walk(1.0, 10, 1)'s segment ends were off by 2.2e-11, and the hard
-  // walk(1.0, 10, 8) reported 2.4e-11 against a true 2.7e-10, above the tolerance.
-  using L = long double;
+  // hbar^2) far below double rounding (tests/support/exact_residual.hpp). The double exact
+  // pass must agree with them to 2e-12 (2 % of the default tolerance; the double rounding
+  // floor measured on these sets is 2e-13 to 5e-13), so that residual() and the convergence
+  // test are the true ones. Before the exact pass measured truncation in the residual's units
+  // (the V' error times the segment's h^2, not the step's), walk(1.0, 10, 1)'s segment ends
+  // were off by 2.2e-11; BM_spline_exact_residual has the hard walks, where it was up to
+  // 3.7e-10 and one reported 2.4e-11 for a true 2.7e-10, above the tolerance.
   const std::vector<std::pair<const char*, std::vector<Keyframe>>> sets{
       {"walk(1.0, 10, 1)", rcubic::test::irregular_walk(1.0, 10, 1)},
       {"walk(0.5, 1, 1)", rcubic::test::irregular_walk(0.5, 1, 1)},
       {"smooth(0.8, 1)", rcubic::test::smooth_irregular_motion(0.8, 1)}};
   for (const auto& [name, keys] : sets) {
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
-    std::vector<double> hbar;
-    std::vector<L> hbar_l;
-    const auto d = exact_pass<double>(s, keys, hbar);
-    const auto l = exact_pass<L>(s, keys, hbar_l);
-    REQUIRE(d.ok);
-    REQUIRE(l.ok);
-    auto to_l = [](const V3& v) { return rcubic::Vec3<L>{v[0], v[1], v[2]}; };
-    double discrepancy = 0;
-    for (std::size_t k = 0; k < s.segments(); ++k) {
-      const L hb = hbar_l[k + 1];
-      discrepancy = std::max(
-          {discrepancy, static_cast<double>(rcubic::norm(to_l(d.rho[k]) - l.rho[k])),
-           static_cast<double>(rcubic::norm(to_l(d.ends[k].V) - l.ends[k].V) * hb),
-           static_cast<double>(rcubic::norm(to_l(d.ends[k].dV) - l.ends[k].dV) * hb * hb)});
-    }
-    const double true_residual = static_cast<double>(l.max_residual);
-    INFO(name << ": residual() " << s.residual() << ", its exact pass " << d.max_residual
-              << ", long double " << true_residual
-              << "; largest scaled difference of the segment ends " << discrepancy);
-    CHECK(s.residual() == d.max_residual);  // residual() is the exact pass's
-    CHECK(true_residual <= 1e-10);
-    CHECK(std::abs(s.residual() - true_residual) <= 2e-12);
-    CHECK(discrepancy <= 2e-12);
+    const auto c = rcubic::test::check_exact_residual(s, keys);
+    INFO(name << ": residual() " << c.reported << ", its exact pass " << c.double_pass
+              << ", long double " << c.long_double
+              << "; largest scaled difference of the segment ends " << c.discrepancy);
+    REQUIRE(c.integrated);
+    CHECK(c.reported == c.double_pass);  // residual() is the exact pass's
+    CHECK(c.long_double <= 1e-10);
+    CHECK(std::abs(c.reported - c.long_double) <= 2e-12);
+    CHECK(c.discrepancy <= 2e-12);
   }
 }
 
