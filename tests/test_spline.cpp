@@ -824,19 +824,21 @@ TEST_CASE("CubicSpline of long double reproduces the double spline and converges
 
 TEST_CASE("the reported residual is the true one: long double re-integrates the knot data",
           "[spline][long_double][residual]") {
-  // The spline's knot data, integrated again in long double at its exact tolerance (5e-20),
+  // The spline's knot data, integrated again in long double at its exact tolerance (4.9e-18),
   // give the scaled residuals (the rotation mismatch, V's mismatch times hbar, V''s times
   // hbar^2) far below double rounding (tests/support/exact_residual.hpp). The double exact
-  // pass must agree with them to 2e-12 (2 % of the default tolerance; the double rounding
-  // floor measured on these sets is 2e-13 to 5e-13), so that residual() and the convergence
-  // test are the true ones. Before the exact pass measured truncation in the residual's units
-  // (the V' error times the segment's h^2, not the step's), walk(1.0, 10, 1)'s segment ends
-  // were off by 2.2e-11; BM_spline_exact_residual has the hard walks, where it was up to
-  // 3.7e-10 and one reported 2.4e-11 for a true 2.7e-10, above the tolerance.
+  // pass must agree with them to 2e-12 (2 % of the default tolerance; measured here: at most
+  // 5.3e-14, and 3.6e-13 on the hardest sets of BM_spline_exact_residual), so that residual()
+  // and the convergence test are the true ones. Before the exact pass measured truncation in the
+  // residual's units (the V' error times the segment's h^2, not the step's), walk(1.0, 10, 1)'s
+  // segment ends were off by 2.2e-11; BM_spline_exact_residual has the hard walks, where it was up
+  // to 3.7e-10 and one reported 2.4e-11 for a true 2.7e-10, above the tolerance.
   const std::vector<std::pair<const char*, std::vector<Keyframe>>> sets{
       {"walk(1.0, 10, 1)", rcubic::test::irregular_walk(1.0, 10, 1)},
       {"walk(0.5, 1, 1)", rcubic::test::irregular_walk(0.5, 1, 1)},
       {"smooth(0.8, 1)", rcubic::test::smooth_irregular_motion(0.8, 1)}};
+  // The check needs a long double wider than double (x87's 64-bit significand here).
+  REQUIRE(std::numeric_limits<long double>::digits > std::numeric_limits<double>::digits);
   for (const auto& [name, keys] : sets) {
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
     const auto c = rcubic::test::check_exact_residual(s, keys);

@@ -72,10 +72,10 @@ struct SplineOptions {
   double tolerance = 1e-10;
   /// Newton iterations allowed (>= 1) for the direct solve (from the rotation-vector spline,
   /// or the flat spline beyond 1.25 rad per interval and for periodic ends). If that stalls
-  /// far from the solution, the globalisers take their own budgets, capped by this one: at
-  /// most 8 per stage of the continuation in the keyframe angles and 20 per Newton polish of
-  /// the energy descent (spline/detail/continuation.hpp, energy_descent.hpp). A budget below
-  /// the default 50 disables both (the direct solve's failure is reported).
+  /// far from the solution, the globalisers take their own budgets: 8 Newton steps per stage
+  /// of the continuation in the keyframe angles and 20 per Newton polish of the energy
+  /// descent (spline/detail/continuation.hpp, energy_descent.hpp). A budget below the default
+  /// 50 disables both, whether or not the direct solve spent it (its failure is reported).
   int max_iterations = 50;
   /// Threads (>= 1) over which each integration pass of the shooting solve splits the
   /// segments, in contiguous ranges of at least 64 segments (so a spline of fewer than 128

@@ -73,11 +73,11 @@ inline constexpr int kTaylorMinOrder = 4;
 template <class S>
 inline constexpr S kTaylorTolerance = S(1e-14) * (std::numeric_limits<S>::epsilon() /
                                                   std::numeric_limits<double>::epsilon());
-/// The variational equation is summed only to the order at which the same error measure is
-/// below this: the Jacobian is then accurate to about 3e-6 relative on unit segments (tested
-/// against central differences). It is the default of integrate_segment; the spline's Newton
-/// iteration, which reuses Jacobians across iterations, sums it more loosely
-/// (kNewtonJacobianTolerance, spline/detail/shooting.hpp).
+/// The variational equation is summed only to the order at which the same error measure (in
+/// the residual's units in the exact pass, like the flow's) is below this: the Jacobian is then
+/// accurate to about 3e-6 relative on unit segments (tested against central differences). It is the
+/// default of integrate_segment; the spline's Newton iteration, which reuses Jacobians across
+/// iterations, sums it more loosely (kNewtonJacobianTolerance, spline/detail/shooting.hpp).
 template <class S>
 inline constexpr S kJacobianTolerance = S(1e-6);
 
@@ -293,25 +293,29 @@ S step_energy(const Coef<S>* c, std::size_t p, S length) noexcept {
 /// max(k |v_k| s^{k-1} H^2, |q_k| s^k), H = st.scale (the step's own length s if 0). The
 /// first is term k's error in V', k v_k s^{k-1}, in the units of the spline's residual, which
 /// scales V' mismatches by the square of the knot's time scale (the V term, |v_k| s^k H, is
-/// never larger, as s <= H); the second is the attitude term, in radians. integrate_segment
-/// passes H = the segment's length in the exact pass (FlowAccuracy::exact), and 0 in the
-/// looser ones. (Squares, so that choosing a step takes no square roots.)
+/// never larger, as s <= H); the second is the attitude term, in radians. In the exact pass
+/// (FlowAccuracy::exact) shoot passes H = max(h, hbar) for a segment of length h ending at a
+/// knot of time scale hbar; the looser passes take H = s. (Squares, so that choosing a step
+/// takes no square roots.) It bounds each step's error, not their sum over a segment's steps:
+/// how close the exact residual is to the true one is measured (tests/test_spline.cpp and
+/// BM_spline_exact_residual, against long double), not proved.
 ///
-/// Why H: with the step's own length, max(k |v_k| s^{k+1}, |q_k| s^k) as before, the error
-/// in the residual's units is (h/s)^2 larger on a segment of length h cut into steps of s,
-/// and it adds up over the steps. On the hard irregular walks (speed ratio 10, segments of
-/// up to hundreds of steps) the double exact pass at 1e-14 was then off by up to 3.7e-10
-/// from a long double one (walk(1.0, 10, 8) reported 2.4e-11 for a true residual of
-/// 2.7e-10, above the default tolerance); with H, by at most 1.3e-12 on the same sets, at
-/// 6 % more steps in the exact pass of a 0.5 rad walk (docs/benchmarks.md, part 7). The looser
-/// passes keep the step's own length: they only steer Newton, whose stopping test is the
-/// exact pass, and with H they cost 19 % more per build.
+/// Why H: with H = s, max(k |v_k| s^{k+1}, |q_k| s^k) as before, a segment of length h cut
+/// into steps of s carried (h/s)^2 times the tolerance into the residual, and over its steps.
+/// On the hard irregular walks (speed ratio 10, segments of up to hundreds of steps) the
+/// double exact pass at 1e-14 was then off by up to 3.7e-10 from a long double one
+/// (walk(1.0, 10, 8) reported 2.4e-11 for a true residual of 2.7e-10, above the default
+/// tolerance); with H, by at most 1.3e-12 on the same sets. A 0.5 rad walk's exact pass then
+/// takes 8 % more coefficients (1 % more steps), and its build about 6 % more time
+/// (docs/benchmarks.md, part 7). The looser passes keep H = s: they only steer Newton, whose
+/// stopping test is the exact pass, and with H in them too the build took 19 % more than
+/// before H, 13 % more than with H in the exact pass only.
 template <class S>
 S term_error_sq(const TaylorStep<S>& st, int k, S s, S s_to_k) noexcept {
   const auto uk = static_cast<std::size_t>(k);
   const Quat<S>& q = st.q[uk];
-  const S H = st.scale > 0 ? st.scale : s;
-  const S ks = static_cast<S>(k) * H * H / s;
+  // k H^2 / s, with H = s (exactly k s) without a scale.
+  const S ks = static_cast<S>(k) * (st.scale > 0 ? st.scale * (st.scale / s) : s);
   const S ev = ks * ks * squared_norm(st.v[uk]);
   const S eq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
   return s_to_k * s_to_k * std::max(ev, eq);
@@ -560,16 +564,19 @@ using SegmentJacobian = Eigen::Matrix<S, 9, 9>;
 /// final pass), the steps are appended to it. If `jacobian` is given, it receives the
 /// Jacobian of the segment end (attitude variation eta, V, V') with respect to the knot data
 /// (V, V', V''): eq. (4) and eta' = Y - V x eta summed on the same steps, each to its
-/// jacobian_order (see kJacobianTolerance). Nothing is allocated unless `dense` grows.
+/// jacobian_order (see kJacobianTolerance). In the exact pass, `residual_scale` is the time
+/// scale H of term_error_sq (0: h). Nothing is allocated unless `dense` grows.
 /// @return false if a coefficient is not finite or more than kMaxStepsPerSegment are needed.
 template <class S, class Store = StepStore<S>>
 bool integrate_segment(S t0, S h, Vec3<S> V, Vec3<S> dV, Vec3<S> ddV, Quat<S> q0,
                        SegmentEnd<S>& end, std::type_identity_t<Store>* dense = nullptr,
                        SegmentJacobian<std::type_identity_t<S>>* jacobian = nullptr,
                        const FlowAccuracy<std::type_identity_t<S>>& accuracy = {},
-                       std::type_identity_t<S>* step_hint = nullptr) {
+                       std::type_identity_t<S>* step_hint = nullptr,
+                       std::type_identity_t<S> residual_scale = 0) {
   TaylorStep<S> st;
-  st.scale = accuracy.exact() ? h : S(0);  // term_error_sq: the residual's units when exact
+  // term_error_sq: the residual's units in the exact pass (the time scale given, else h).
+  if (accuracy.exact()) st.scale = residual_scale > 0 ? residual_scale : h;
   Variation<S> var;
   if (jacobian != nullptr) var = Variation<S>::identity();
   std::size_t coefs = 0;

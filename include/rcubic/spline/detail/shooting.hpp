@@ -143,10 +143,12 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
     for (std::size_t k = begin; k < end; ++k) {
       SegmentEnd<S>& e = out.ends[k];
       // The same call into either store: the range's share of the shared one, or `dense`.
+      // The exact pass measures truncation in the units of the conditions at t_{k+1}, whose
+      // V and V' mismatches are scaled by hbar[k + 1] (term_error_sq).
       auto integrate_into = [&]<class Store>(Store* store) {
         return integrate_segment<S, Store>(pb.t[k], pb.h[k], z[k].V, z[k].dV, z[k].ddV, pb.q[k], e,
                                            store, system != nullptr ? &J : nullptr, accuracy,
-                                           &step_hint);
+                                           &step_hint, std::max(pb.h[k], pb.hbar[k + 1]));
       };
       if (!(shared ? integrate_into(&shared->range(r)) : integrate_into(dense))) {
         failed[r] = k;
