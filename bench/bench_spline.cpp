@@ -99,46 +99,58 @@ void BM_rotvec_baseline_build(benchmark::State& state) {
 }
 
 /// The build's ratio to the look-alike's, measured so that the machine's drift cancels: each
-/// iteration times a block of 8 spline builds and then a block of 8 look-alike builds (blocks,
-/// not alternate builds, so each keeps its caches warm as in its own row), and the counters are
-/// the medians over the iterations of each per-build time and their ratio. On these shared
-/// machines BM_spline_build and BM_rotvec_baseline_build, run seconds apart, drift apart by up
-/// to 40 %; blocks a few milliseconds apart see the same machine. n = 100 only: at n = 1000 the
-/// blocks disturb each other (the look-alike took 7-10.6 ms per build there, against 6.2 ms
-/// in its own row: the spline's freed megabytes change what its allocations cost), which
-/// would flatter the ratio.
+/// iteration times a block of 8 spline builds and a block of 8 look-alike builds (blocks, not
+/// alternate builds, so each keeps its caches warm as in its own row; which block goes first
+/// alternates), and the counters are the medians over the iterations of each per-build time
+/// and of the iteration's ratio of the two (`ratio`, paired, so drift between iterations
+/// cancels too). Wall-clock time. On these shared machines BM_spline_build and
+/// BM_rotvec_baseline_build, run seconds apart, drift apart by up to 40 %; blocks a few
+/// milliseconds apart see the same machine. n = 100 only: at n = 1000 the blocks disturb
+/// each other (the look-alike took 7-10.6 ms per build there, against 6.2 ms in its own row:
+/// the spline's freed megabytes change what its allocations cost), which would flatter the
+/// ratio.
 void BM_spline_build_vs_baseline(benchmark::State& state) {
   using clock = std::chrono::steady_clock;
   constexpr int kBlock = 8;
   const auto keys = keys_for(state);
   const auto nat = rcubic::EndCondition::natural();
-  std::vector<double> spline_us, baseline_us;
-  auto per_build_us = [](clock::time_point a, clock::time_point b) {
-    return std::chrono::duration<double, std::micro>(b - a).count() / kBlock;
-  };
-  for (auto _ : state) {
+  std::vector<double> spline_us, baseline_us, ratios;
+  auto block_us = [](auto&& build) {
     const auto t0 = clock::now();
-    for (int i = 0; i < kBlock; ++i) {
-      const rcubic::CubicSpline s(keys, nat, nat);
-      benchmark::DoNotOptimize(s.energy());
+    for (int i = 0; i < kBlock; ++i)
+      build();
+    return std::chrono::duration<double, std::micro>(clock::now() - t0).count() / kBlock;
+  };
+  auto spline = [&] {
+    const rcubic::CubicSpline s(keys, nat, nat);
+    benchmark::DoNotOptimize(s.energy());
+  };
+  auto baseline = [&] {
+    const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
+    benchmark::DoNotOptimize(&base);
+  };
+  bool spline_first = true;
+  for (auto _ : state) {
+    double a = 0, b = 0;
+    if (spline_first) {
+      a = block_us(spline);
+      b = block_us(baseline);
+    } else {
+      b = block_us(baseline);
+      a = block_us(spline);
     }
-    const auto t1 = clock::now();
-    for (int i = 0; i < kBlock; ++i) {
-      const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
-      benchmark::DoNotOptimize(&base);
-    }
-    const auto t2 = clock::now();
-    spline_us.push_back(per_build_us(t0, t1));
-    baseline_us.push_back(per_build_us(t1, t2));
+    spline_first = !spline_first;
+    spline_us.push_back(a);
+    baseline_us.push_back(b);
+    ratios.push_back(a / b);
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
-  const double spline = median(spline_us), baseline = median(baseline_us);
-  state.counters["spline_us"] = spline;
-  state.counters["baseline_us"] = baseline;
-  state.counters["ratio"] = spline / baseline;
+  state.counters["spline_us"] = median(spline_us);
+  state.counters["baseline_us"] = median(baseline_us);
+  state.counters["ratio"] = median(ratios);
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
 }
 
