@@ -21,9 +21,7 @@
 #ifdef RCUBIC_WITH_CVODE
 #include <rcubic/cvode.hpp>
 #endif
-#if __has_include(<rcubic/spline.hpp>)
 #include <rcubic/spline.hpp>
-#endif
 
 namespace {
 
@@ -143,7 +141,6 @@ TEST_CASE("concurrency: separate CVODE integrations on 8 threads", "[concurrency
 }
 #endif
 
-#if __has_include(<rcubic/spline.hpp>)
 TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency]") {
   std::vector<rcubic::Keyframe> keys;
   for (int i = 0; i < 12; ++i) {
@@ -203,4 +200,3 @@ TEST_CASE("concurrency: CubicSplines built with SplineOptions::threads from 8 th
     return out;
   });
 }
-#endif

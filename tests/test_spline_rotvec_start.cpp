@@ -133,11 +133,9 @@ TEST_CASE("beyond the angle bound the solver starts from the flat spline", "[spl
   const auto flat = solve_from(pb, detail::flat_warm_start(pb));
   const auto rotvec = solve_from(pb, detail::rotvec_warm_start(pb));
   CHECK(max_difference(flat, rotvec) > 1e-3);  // two different splines
-  CHECK(max_difference(detail::warm_start(pb), detail::flat_warm_start(pb)) == 0.0);
-  // Within the bound: the rotation-vector start, refined by the flat model (refine_start;
-  // tests/test_flat_model.cpp).
-  const auto short_chords = shooting_problem(random_walk(20, 0.5, 5), nat, nat);
-  auto refined = detail::rotvec_warm_start(short_chords);
-  detail::refine_start(short_chords, refined);
-  CHECK(max_difference(detail::warm_start(short_chords), refined) == 0.0);
+  // The spline the public constructor builds is the one Newton reaches from the flat start.
+  const auto keys = rcubic::test::irregular_walk(1.5, 3, 4);
+  const auto built = rcubic::test::knot_data(rcubic::CubicSpline<>(keys, nat, nat));
+  CHECK(max_difference(built, flat) <= 1e-8);
+  CHECK(max_difference(built, rotvec) > 1e-3);
 }

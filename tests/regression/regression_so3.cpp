@@ -37,7 +37,10 @@ TEMPLATE_TEST_CASE("regression: SO3 checked constructors reject a tolerance outs
     CHECK_THROWS_AS(SO3<S>::from_matrix(Mat3<S>::identity(), tol), rcubic::invalid_argument);
   }
   // The boundary itself is allowed, and gives a rotation even for the worst accepted input.
-  CHECK(SO3<S>::max_tolerance() == S(0.1));
+  // 0.1 is the documented bound (so3.hpp): accepted, and the next S above it is not.
+  CHECK_NOTHROW(SO3<S>::from_matrix(Mat3<S>::identity(), S(0.1)));
+  CHECK_THROWS_AS(SO3<S>::from_matrix(Mat3<S>::identity(), std::nextafter(S(0.1), S(1))),
+                  rcubic::invalid_argument);
   const Mat3<S> stretched{{S(1.035), 0, 0, 0, 1, 0, 0, 0, 1}};  // ||R^T R - I||_F = 0.0712
   require_rotation(SO3<S>::from_matrix(stretched, SO3<S>::max_tolerance()));
   require_rotation(SO3<S>::from_quaternion(S(1.09), 0, 0, 0, SO3<S>::max_tolerance()));
