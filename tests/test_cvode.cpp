@@ -247,24 +247,6 @@ TEST_CASE("drift holds one orthonormality error per sample and max_drift is thei
   CHECK(sol.max_drift > 0.0);       // CVODE does not keep x on SO(3)
 }
 
-TEST_CASE("the deprecated solve_numeric is solve_cvode", "[cvode]") {
-  const std::vector<double> times{1.0, 5.0};
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-#endif
-  const auto old_name = rcubic::solve_numeric(kExample10, SO3<double>(), times, tight());
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
-  const auto new_name = rcubic::solve_cvode(kExample10, SO3<double>(), times, tight());
-  REQUIRE(old_name.samples.size() == new_name.samples.size());
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    CHECK(old_name.samples[i].x.matrix() == new_name.samples[i].x.matrix());
-    CHECK(old_name.samples[i].V == new_name.samples[i].V);
-  }
-}
-
 TEST_CASE("error messages print tolerances with 17 significant digits", "[cvode][errors]") {
   CvodeOptions bad;
   bad.rtol = -1e-9;  // std::to_string would print "-0.000000"

@@ -443,12 +443,6 @@ TEST_CASE("Eigen round trips and keyframes from Eigen's coeffs order", "[plannin
     // Eigen's own conversion: two formulas, each rounding (a few ulps in 9 entries).
     CHECK((q.toRotationMatrix() - m).norm() <= 4e-15);
     CHECK(dist(rcubic::from_eigen(q), r) <= 1e-15);
-    // The old (deprecated) names still work and agree.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-    CHECK(dist(rcubic::so3_from_eigen(m), r) <= 1e-15);
-    CHECK(rcubic::to_eigen_quaternion(r).coeffs() == q.coeffs());
-#pragma GCC diagnostic pop
   }
   CHECK_THROWS_AS(rcubic::from_eigen<SO3<double>>(Eigen::Matrix3d(2 * Eigen::Matrix3d::Identity())),
                   rcubic::not_a_rotation);

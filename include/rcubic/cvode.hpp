@@ -38,9 +38,6 @@ struct CvodeOptions {
   long max_steps_between_outputs = 100000;
 };
 
-/// The former CVODE-only sample type; its drift is now `CvodeSolution::drift[i]`.
-using CubicSample [[deprecated("use rcubic::CubicState<double>")]] = CubicState<double>;
-
 struct CvodeStats {
   long steps = 0;
   long rhs_evals = 0;
@@ -303,13 +300,6 @@ inline CvodeSolution solve_cvode(const LieQuadratic<double>& lq, const SO3<doubl
                                  std::span<const double> times, const CvodeOptions& options = {}) {
   CvodeSolver solver(options);
   return solver.solve(lq, x0, times);
-}
-
-/// The former name of `solve_cvode` (RKMK4 is just as numeric), kept for one release.
-[[deprecated("use rcubic::solve_cvode")]] inline CvodeSolution solve_numeric(
-    const LieQuadratic<double>& lq, const SO3<double>& x0, std::span<const double> times,
-    const CvodeOptions& options = {}) {
-  return solve_cvode(lq, x0, times, options);
 }
 
 }  // namespace rcubic

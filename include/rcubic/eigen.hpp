@@ -91,25 +91,4 @@ SO3<S> from_eigen(const Eigen::Quaternion<S>& q, S tol = SO3<S>::default_toleran
   return SO3<S>::from_quaternion(q.w(), q.x(), q.y(), q.z(), tol);
 }
 
-/// Deprecated name of `from_eigen<SO3<S>>(a, tol)`, kept for one release.
-template <class S>
-[[deprecated("use rcubic::from_eigen<SO3<S>>(a, tol)")]] SO3<S> so3_from_eigen(
-    const Eigen::Matrix<S, 3, 3>& a, S tol = SO3<S>::default_tolerance()) {
-  return from_eigen<SO3<S>>(a, tol);
-}
-
-/// Deprecated name of `from_eigen(q, tol)`, kept for one release.
-template <class S>
-[[deprecated("use rcubic::from_eigen(q, tol)")]] SO3<S> so3_from_eigen(
-    const Eigen::Quaternion<S>& q, S tol = SO3<S>::default_tolerance()) {
-  return from_eigen(q, tol);
-}
-
-/// Deprecated name of `to_eigen<Eigen::Quaternion<S>>(r)`, kept for one release.
-template <class S>
-[[deprecated("use rcubic::to_eigen<Eigen::Quaternion<S>>(r)")]] Eigen::Quaternion<S>
-to_eigen_quaternion(const SO3<S>& r) {
-  return to_eigen<Eigen::Quaternion<S>>(r);
-}
-
 }  // namespace rcubic
