@@ -216,7 +216,8 @@ if(RCUBIC_WITH_CVODE)
 endif()
 
 # The includes obey the layers table of docs/architecture.md (and Eigen and SUNDIALS appear
-# only where that table says).
+# only where that table says); no header has a [[deprecated]] alias or a comment quoting a
+# timing or a percentage (static/check_comments.py, run by check_layering.py).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME header_layering

@@ -8,12 +8,16 @@ docs/architecture.md (section "Layers"), which is the one statement of the allow
     header's name), SUNDIALS only by those it marks "(SUNDIALS)", so the README's statements
     about both stay true.
 
+It also runs check_comments.py (no [[deprecated]], no timings or percentages in comments).
+
 Usage: check_layering.py <repository root>. Prints one line per violation; exit status 1 if
 there is any, 0 otherwise. Standard library only.
 """
 import pathlib
 import re
 import sys
+
+import check_comments
 
 
 def read_layers(architecture: pathlib.Path):
@@ -76,7 +80,14 @@ def main() -> int:
     for p in problems:
         print(p)
     print(f"{len(headers)} headers checked, {len(problems)} layering problems")
-    return 1 if problems else 0
+    # The text rules of the same headers (no [[deprecated]], no measurements in comments).
+    text_problems, allowed, stale = check_comments.check(root)
+    for line in allowed:
+        print(f"allowed until merged (check_comments.ALLOWED): {line}")
+    for line in text_problems + stale:
+        print(line)
+    print(f"{len(text_problems) + len(stale)} comment and attribute problems")
+    return 1 if problems or text_problems or stale else 0
 
 
 if __name__ == "__main__":
