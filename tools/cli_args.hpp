@@ -102,9 +102,19 @@ inline std::vector<double> parse_times(std::string_view text) {
   return times;
 }
 
+/// The tools spell options the British way, as the library does (optimise_times): "-ise".
+/// Each such option also accepts the "-ize" spelling, as an alias.
+inline const std::map<std::string, std::string>& spelling_aliases() {
+  static const std::map<std::string, std::string> aliases{{"--normalize", "--normalise"},
+                                                          {"--optimize-times", "--optimise-times"}};
+  return aliases;
+}
+
 /// "--name value" or "--name=value" pairs for the `known` options, and the `flags` (options
-/// without a value, stored with the value ""); "--help" is always a flag. Rejects unknown and
-/// repeated options, a missing value and a value given to a flag.
+/// without a value, stored with the value ""); "--help" is always a flag. An alias of
+/// spelling_aliases() is stored under its canonical name. Rejects unknown and repeated
+/// options (an alias and its canonical name count as one), a missing value and a value given
+/// to a flag.
 inline std::map<std::string, std::string> parse_options(int argc, const char* const* argv,
                                                         const std::set<std::string>& known,
                                                         const std::set<std::string>& flags = {}) {
@@ -118,18 +128,23 @@ inline std::map<std::string, std::string> parse_options(int argc, const char* co
     if (arg.rfind("--", 0) != 0) throw usage_error("unexpected argument '" + arg + "'");
     std::string value;
     const std::size_t eq = arg.find('=');
-    if (eq != std::string::npos) {
+    const bool inline_value = eq != std::string::npos;
+    if (inline_value) {
       value = arg.substr(eq + 1);
       arg = arg.substr(0, eq);
-      if (flags.count(arg) != 0) throw usage_error("option " + arg + " takes no value");
-    } else if (flags.count(arg) != 0) {
-      // a flag: no value to read
-    } else {
-      if (i + 1 >= argc) throw usage_error("option " + arg + " needs a value");
-      value = argv[++i];
+    }
+    const std::string given = arg;
+    if (const auto alias = spelling_aliases().find(arg); alias != spelling_aliases().end()) {
+      arg = alias->second;
     }
     if (known.count(arg) == 0 && flags.count(arg) == 0) {
-      throw usage_error("unknown option " + arg);
+      throw usage_error("unknown option " + given);
+    }
+    if (flags.count(arg) != 0) {
+      if (inline_value) throw usage_error("option " + given + " takes no value");
+    } else if (!inline_value) {
+      if (i + 1 >= argc) throw usage_error("option " + given + " needs a value");
+      value = argv[++i];
     }
     if (opts.count(arg) != 0) throw usage_error("option " + arg + " given twice");
     opts[arg] = value;

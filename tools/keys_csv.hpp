@@ -20,7 +20,7 @@ namespace rcubic::spline_tool {
 using rcubic::cli::usage_error;
 
 inline constexpr const char* kKeysHeader = "t,qw,qx,qy,qz";
-/// How far |q| may be from 1 without --normalize (the library's keyframe tolerance; the
+/// How far |q| may be from 1 without --normalise (the library's keyframe tolerance; the
 /// message below says 1e-6).
 inline constexpr double kUnitTolerance = 1e-6;
 
@@ -33,7 +33,7 @@ inline std::string trim(const std::string& s) {
 
 /// q off unit by more than kUnitTolerance: q / |q| with `normalize` (computed as
 /// (q / max|q_i|) / |q / max|q_i||, so that tiny and huge q do not under- or overflow), and
-/// otherwise an error that suggests --normalize. Other q are left to the library (which
+/// otherwise an error that suggests --normalise. Other q are left to the library (which
 /// checks them and rejects non-finite ones).
 inline std::array<double, 4> unit_quaternion(std::array<double, 4> q, bool normalize,
                                              const std::string& where) {
@@ -50,15 +50,16 @@ inline std::array<double, 4> unit_quaternion(std::array<double, 4> q, bool norma
   if (std::abs(n - 1) <= kUnitTolerance) return q;
   if (!normalize) {
     throw usage_error(where + ": " + rcubic::detail::describe("|q|", n) +
-                      " is not 1 within 1e-6 (pass --normalize to normalise it)");
+                      " is not 1 within 1e-6 (pass --normalise to normalise it)");
   }
   for (double& c : q)
     c = (c / m) / std::sqrt(scaled);
   return q;
 }
 
-/// Reads "t,qw,qx,qy,qz" rows; blank lines are skipped, anything else malformed is an error
-/// naming the line. With `normalize`, quaternions off unit by more than 1e-6 are normalised.
+/// Reads "t,qw,qx,qy,qz" rows; blank lines are skipped, anything else malformed (also a time
+/// not after the previous row's) is an error naming the line. With `normalize`, quaternions off
+/// unit by more than 1e-6 are normalised.
 inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::string& name,
                                                bool normalize) {
   std::string line;
@@ -96,6 +97,12 @@ inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::stri
     if (v.size() != 5) {
       throw usage_error(where + ": expected 5 fields t,qw,qx,qy,qz, got " +
                         std::to_string(v.size()));
+    }
+    if (!times.empty() && !(v[0] > times.back())) {
+      throw usage_error(where + ": " + rcubic::detail::describe("t", v[0]) +
+                        " is not after the previous keyframe's " +
+                        rcubic::detail::describe("t", times.back()) +
+                        " (times must be strictly increasing)");
     }
     times.push_back(v[0]);
     quats.push_back(unit_quaternion({v[1], v[2], v[3], v[4]}, normalize, where));

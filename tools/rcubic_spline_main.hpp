@@ -51,7 +51,7 @@ inline constexpr const char* kSynopsis =
     "usage: rcubic-spline --keys FILE\n"
     "                     --bc natural|clamped|natural-clamped|clamped-natural|periodic\n"
     "                     [--w0 a,b,c] [--w1 a,b,c] (--samples N | --times LIST) [--tol R]\n"
-    "                     [--normalize] [--optimise-times] [--max-rate W] [--max-accel A]\n"
+    "                     [--normalise] [--optimise-times] [--max-rate W] [--max-accel A]\n"
     "                     [--retime uniform|segments] [--frame body|world] [--knots-out FILE]\n"
     "       rcubic-spline --help | --version\n";
 
@@ -77,7 +77,7 @@ inline constexpr const char* kDetails =
     "  --times LIST  t1,t2,... strictly increasing, or start:step:stop; inside [t_0, t_n]\n"
     "                (a time within 4 eps max(|t_0|, |t_n|) of an end is taken as that end)\n"
     "  --tol R       Newton tolerance on the scaled residual (default 1e-10), > 0\n"
-    "  --normalize   accept quaternions whose norm is off 1 by more than 1e-6, as q / |q|\n"
+    "  --normalise   accept quaternions whose norm is off 1 by more than 1e-6, as q / |q|\n"
     "  --optimise-times  keep t_0 and t_n and move the interior knot times to minimise J\n"
     "                (exact gradient, BFGS; its solves use the tighter of --tol and 1e-12);\n"
     "                not converging is an error\n"
@@ -92,6 +92,7 @@ inline constexpr const char* kDetails =
     "                omega' = x V', omega'' = x (V'' + V x V')\n"
     "  --knots-out FILE  also write the keyframes used (times after optimisation and\n"
     "                retiming) as t,qw,qx,qy,qz, 17 significant digits; --keys reads it back\n"
+    "Options are spelt -ise; --normalize and --optimize-times are accepted as aliases.\n"
     "\n"
     "On success stderr gets one line: energy=<J> iterations=<k> residual=<r> duration=<t_n - t_0>\n"
     "max_rate=<max |V|> max_accel=<max |V'|>, the maxima exact over [t_0, t_n] (not sampled).\n"
@@ -240,7 +241,7 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
     r.options.tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
     if (!(r.options.tolerance > 0)) throw usage_error("--tol must be > 0");
   }
-  r.normalize = opts.count("--normalize") != 0;
+  r.normalize = opts.count("--normalise") != 0;
   r.optimise_times = opts.count("--optimise-times") != 0;
   rcubic::Limits l;
   if (opts.count("--max-rate") != 0) l.max_rate = parse_limit(opts.at("--max-rate"), "--max-rate");
@@ -348,7 +349,7 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
       argc, argv,
       {"--keys", "--bc", "--w0", "--w1", "--samples", "--times", "--tol", "--max-rate",
        "--max-accel", "--retime", "--frame", "--knots-out"},
-      {"--normalize", "--optimise-times"});
+      {"--normalise", "--optimise-times"});
   if (opts.count("--help") != 0) {
     out << kUsage;  // as before: a failed write of the usage is not an error
     return 0;

@@ -144,6 +144,10 @@ expect_usage_error "no arguments"
 expect_usage_error "missing method" "${ex10[@]}" --times 0,1
 expect_usage_error "unknown method" --method magic "${ex10[@]}" --times 0,1
 expect_usage_error "unknown option" --method numeric "${ex10[@]}" --times 0,1 --frobnicate 3
+# Unknown also when nothing follows it (not "needs a value").
+expect_usage_error "unknown last option" --method numeric "${ex10[@]}" --times 0,1 --verbose
+grep -qx 'rcubic-eval: unknown option --verbose' "$tmp/err" ||
+  fail "unknown last option: stderr '$(cat "$tmp/err")'"
 expect_usage_error "missing --V" --method numeric --dV 0,0,0 --ddV 0,0,0 --times 0,1
 expect_usage_error "missing --times" --method numeric "${ex10[@]}"
 expect_usage_error "missing value" --method numeric "${ex10[@]}" --times

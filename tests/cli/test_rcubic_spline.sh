@@ -201,6 +201,16 @@ expect_error "--tol -1" "${k[@]}" --bc natural --samples 3 --tol -1
 expect_error "--tol abc" "${k[@]}" --bc natural --samples 3 --tol abc
 expect_error "non-convergence (tol 1e-300)" "${k[@]}" --bc natural --samples 3 --tol 1e-300
 expect_error "unknown option" "${k[@]}" --bc natural --samples 3 --order 2
+# An unknown option is reported as unknown, also when nothing follows it (not "needs a value").
+for tail in "--verbose" "--verbose=1" "--verbose 1"; do
+  # shellcheck disable=SC2086
+  expect_error "unknown option '$tail'" "${k[@]}" --bc natural --samples 3 $tail
+  grep -qx 'rcubic-spline: unknown option --verbose' "$tmp/err" ||
+    fail "unknown option '$tail': stderr '$(cat "$tmp/err")'"
+done
+expect_error "--samples without a value" "${k[@]}" --bc natural --samples
+grep -qx 'rcubic-spline: option --samples needs a value' "$tmp/err" ||
+  fail "--samples without a value: stderr '$(cat "$tmp/err")'"
 expect_error "repeated option" "${k[@]}" --bc natural --samples 3 --samples 4
 expect_error "stray argument" "${k[@]}" --bc natural --samples 3 extra
 expect_error "missing file" --keys "$tmp/none.csv" --bc natural --samples 3
@@ -213,17 +223,42 @@ keys_with "0,1,0,0,0"
 expect_error "one keyframe" --keys "$tmp/bad.csv" --bc natural --samples 3
 keys_with
 expect_error "no keyframes" --keys "$tmp/bad.csv" --bc natural --samples 3
+# Keyframe times are checked as the file is read: the message names the file's line, as for
+# every other input error, and the two times (not the library's t[i]).
 keys_with "0,1,0,0,0" "1,1,0,0,0" "1,0,1,0,0"
 expect_error "repeated time" --keys "$tmp/bad.csv" --bc natural --samples 3
+grep -Eq "^rcubic-spline: $tmp/bad.csv line 4: t = 1 is not after the previous keyframe's t = 1 " \
+  "$tmp/err" || fail "repeated time: stderr '$(cat "$tmp/err")'"
 keys_with "0,1,0,0,0" "2,1,0,0,0" "1,0,1,0,0"
 expect_error "decreasing time" --keys "$tmp/bad.csv" --bc natural --samples 3
+grep -Eq "^rcubic-spline: $tmp/bad.csv line 4: t = 1 is not after the previous keyframe's t = 2 " \
+  "$tmp/err" || fail "decreasing time: stderr '$(cat "$tmp/err")'"
+grep -q 'CubicSpline\|t\[' "$tmp/err" && fail "decreasing time: quotes the library: $(cat "$tmp/err")"
 keys_with "0,1,0,0,0" "1,1.00001,0,0,0"
 expect_error "non-unit quaternion (1e-5)" --keys "$tmp/bad.csv" --bc natural --samples 3
-grep -q -- 'line 3: .*pass --normalize' "$tmp/err" ||
-  fail "non-unit quaternion: the message names no line or does not suggest --normalize: $(cat "$tmp/err")"
+grep -q -- 'line 3: .*pass --normalise' "$tmp/err" ||
+  fail "non-unit quaternion: the message names no line or does not suggest --normalise: $(cat "$tmp/err")"
 keys_with "0,1,0,0,0" "1,0,0,0,0"
 expect_error "zero quaternion" --keys "$tmp/bad.csv" --bc natural --samples 3
-expect_error "zero quaternion with --normalize" --keys "$tmp/bad.csv" --bc natural --samples 3 --normalize
+expect_error "zero quaternion with --normalise" --keys "$tmp/bad.csv" --bc natural --samples 3 --normalise
+# Options are spelt -ise; the -ize spellings are aliases: the same output, and both at once are
+# one option given twice.
+keys_with "0,1,0,0,0" "1,1.001,0,0,0" "2,0.5,0.5,0.5,0.5"
+run_ok "--normalise" --keys "$tmp/bad.csv" --bc natural --samples 5 --normalise &&
+  cp "$tmp/out" "$tmp/normalise.out"
+run_ok "--normalize" --keys "$tmp/bad.csv" --bc natural --samples 5 --normalize &&
+  { cmp -s "$tmp/out" "$tmp/normalise.out" || fail "--normalize differs from --normalise"; }
+expect_error "--normalise and --normalize" --keys "$tmp/bad.csv" --bc natural --samples 5 \
+  --normalise --normalize
+grep -qx 'rcubic-spline: option --normalise given twice' "$tmp/err" ||
+  fail "--normalise and --normalize: stderr '$(cat "$tmp/err")'"
+run_ok "--optimise-times" "${k[@]}" --bc natural --samples 5 --optimise-times &&
+  cp "$tmp/out" "$tmp/optimise.out"
+run_ok "--optimize-times" "${k[@]}" --bc natural --samples 5 --optimize-times &&
+  { cmp -s "$tmp/out" "$tmp/optimise.out" || fail "--optimize-times differs from --optimise-times"; }
+expect_error "--optimize-times=1" "${k[@]}" --bc natural --samples 5 --optimize-times=1
+grep -qx 'rcubic-spline: option --optimize-times takes no value' "$tmp/err" ||
+  fail "--optimize-times=1: stderr '$(cat "$tmp/err")'"
 keys_with "0,1,0,0,0" "1,1,0,0"
 expect_error "4 fields" --keys "$tmp/bad.csv" --bc natural --samples 3
 keys_with "0,1,0,0,0" "1,1,0,0,0,0"

@@ -311,7 +311,7 @@ expect_error "--max-accel on a spline at rest" --keys "$tmp/rest.csv" --bc natur
   --max-accel 1 --knots-out "$tmp/k_out.csv"
 expect_error "scaled keys without --normalize" --keys "$tmp/scaled.csv" --bc natural --samples 3 \
   --knots-out "$tmp/k_out.csv"
-grep -q -- '--normalize' "$tmp/err" || fail "scaled keys: the message does not suggest --normalize"
+grep -q -- '--normalise' "$tmp/err" || fail "scaled keys: the message does not suggest --normalise"
 expect_error "non-convergence with --optimise-times" "${ok[@]}" --optimise-times --tol 1e-300
 # stdout that cannot be written (a full device) after --knots-out was: exit 2, no file left.
 if [ -w /dev/full ]; then
