@@ -151,8 +151,8 @@ constexpr std::optional<Frame<S>> try_frame(const Vec3<S>& X1, const Vec3<S>& X2
   const S n1sq = squared_norm(X1);
   const S n2sq = squared_norm(X2);
   constexpr S lo = detail::frame_min_square<S>(), hi = detail::frame_max_square<S>();
-  // The common case: the same four comparisons (which also reject 0, inf and NaN) that
-  // guarded the unscaled formulas before.
+  // The common case: both squares in range (the four comparisons also reject 0, inf and NaN),
+  // where the unscaled formulas hold.
   if (n1sq >= lo && n1sq <= hi && n2sq >= lo && n2sq <= hi) {
     return detail::frame_in_range(X1, X2, n1sq, n2sq);
   }

@@ -26,7 +26,7 @@
 
 namespace rcubic::python {
 
-/// The one name of the spline type in the module (CubicSpline becomes a template later).
+/// The one name of the spline type in the module: the binding exposes CubicSpline<double>.
 using Spline = rcubic::CubicSpline<>;
 /// What Spline::evaluate returns (x, V, dV at one time), named after it rather than by type.
 using Sample = decltype(std::declval<const Spline&>().evaluate(0.0));
