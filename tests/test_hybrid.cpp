@@ -1,5 +1,7 @@
-// The hybrid evaluator honours its stated tolerance (against CVODE at rtol 1e-12), on Example 9
-// over [0, 25] and on the Example 10 delta ladder, and does use the closed forms.
+// The hybrid evaluator honours its stated tolerance (against CVODE at rtol 1e-12 or 1e-13), on
+// Example 9 over [0, 25], on the Example 10 delta ladder and on nearly geodesic data, and its
+// cost rule uses the closed forms where they save integrator steps (nearly geodesic data at
+// strict tolerances) and not where they would cost more (dense outputs at delta = 0.05).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -21,10 +23,12 @@ struct Worst {
 };
 
 Worst compare(const LieQuadratic<double>& lq, const SO3<double>& x0,
-              const std::vector<double>& times, const rcubic::HybridSolution<double>& got) {
+              const std::vector<double>& times, const rcubic::HybridSolution<double>& got,
+              double rtol = 1e-12) {
   rcubic::CvodeOptions o;
-  o.rtol = 1e-12;
-  o.atol = 1e-15;
+  o.rtol = rtol;
+  o.atol = rtol / 1000;
+  o.max_steps_between_outputs = 1000000;
   const auto ref = rcubic::solve_cvode(lq, x0, times, o);
   const auto d = rcubic::test::max_distance(got.samples, ref.samples);
   return Worst{d.x, d.V};
@@ -35,6 +39,12 @@ std::vector<double> grid(double a, double b, int n) {
   for (int i = 0; i <= n; ++i)
     t.push_back(a + (b - a) * i / n);
   return t;
+}
+
+/// Example 10's family at a small delta: nearly geodesic, so the closed forms are trusted far.
+LieQuadratic<double> nearly_geodesic(double delta) {
+  return LieQuadratic<double>(0.0, V3{1, delta, 0}, V3{0, 0, delta / 2},
+                              V3{delta / 4, delta / 4, delta / 4});
 }
 
 }  // namespace
@@ -54,7 +64,52 @@ TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated tolerance", "[hybrid
                 << sol.stats.integrator_steps);
     CHECK(w.x <= tol);
     CHECK(w.V <= tol);
-    CHECK(sol.stats.closed_form_answers > 0);
+  }
+}
+
+TEST_CASE("hybrid: the cost rule answers from the closed forms where they save steps",
+          "[hybrid][cost]") {
+  // Nearly geodesic data at strict tolerances: the horizon covers [0, 2] (delta 1e-6) or part
+  // of it (delta 1e-5), where the integrator at tolerance / 100 needs hundreds of steps. The
+  // reference is CVODE at rtol 1e-13 (its own error is about 3e-13 here).
+  const SO3<double> x0 = SO3<double>::exp(V3{0.3, -0.2, 0.5});
+  const auto times = grid(0.1, 2, 19);
+  for (const double delta : {1e-5, 1e-6}) {
+    for (const double tol : {1e-10, 1e-11}) {
+      rcubic::HybridOptions<double> opt;
+      opt.tolerance = tol;
+      const auto sol = rcubic::solve_hybrid(nearly_geodesic(delta), x0, times, opt);
+      const Worst w = compare(nearly_geodesic(delta), x0, times, sol, 1e-13);
+      INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity "
+                    << w.V << "; closed-form answers " << sol.stats.closed_form_answers
+                    << ", integrator steps " << sol.stats.integrator_steps);
+      CHECK(w.x <= tol);
+      CHECK(w.V <= tol);
+      CHECK(sol.stats.closed_form_answers > 0);
+      // The integrator alone takes hundreds of steps here (tests/test_geometric.cpp's rate).
+      if (delta == 1e-6) CHECK(sol.stats.integrator_steps == 0);
+    }
+  }
+  // Dense outputs at delta = 0.05: each closed-form answer costs about an integrator step, and
+  // its horizon's scan more. At most one horizon is scanned (where all outputs would be saved
+  // if it reached the end: its answers are the outputs within it), and the integrator answers
+  // the rest.
+  const LieQuadratic<double> readme(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025},
+                                    V3{0.0125, 0.0125, 0.0125});
+  const rcubic::NearlyGeodesic<double> first(readme, SO3<double>());
+  const auto dense = grid(0, 10, 1000);
+  for (const double tol : {1e-4, 1e-6, 1e-8}) {
+    rcubic::HybridOptions<double> opt;
+    opt.tolerance = tol;
+    const auto sol = rcubic::solve_hybrid(readme, SO3<double>(), dense, opt);
+    const double horizon = first.trusted_horizon(tol / 2, 10.0);
+    const auto within =
+        std::count_if(dense.begin(), dense.end(), [&](double t) { return t <= horizon; });
+    INFO("tol " << tol << ": closed-form answers " << sol.stats.closed_form_answers << ", anchors "
+                << sol.stats.anchors << ", first horizon " << horizon);
+    CHECK(sol.stats.anchors <= 1);
+    CHECK(sol.stats.closed_form_answers <= within);
+    CHECK(sol.stats.integrator_answers >= static_cast<long>(dense.size()) - within);
   }
 }
 
@@ -99,9 +154,11 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
 }
 
 TEST_CASE("hybrid: closed_form says which samples came from the closed forms", "[hybrid]") {
-  const LieQuadratic<double> ex9(0.0, V3{1.005, 0.006, -0.01}, V3{-0.005, -0.00449, 0},
-                                 V3{0.001, -0.005, 0.005});
-  const auto sol = rcubic::solve_hybrid(ex9, SO3<double>(), grid(0, 25, 250));
+  // delta 1e-5 at tol 1e-11: the first horizon (about 0.6) covers part of [0, 2].
+  rcubic::HybridOptions<double> opt;
+  opt.tolerance = 1e-11;
+  const auto sol =
+      rcubic::solve_hybrid(nearly_geodesic(1e-5), SO3<double>(), grid(0.1, 2, 19), opt);
   REQUIRE(sol.closed_form.size() == sol.samples.size());
   const auto closed = std::count(sol.closed_form.begin(), sol.closed_form.end(), true);
   CHECK(closed == sol.stats.closed_form_answers);
@@ -132,11 +189,22 @@ TEST_CASE("every solver's samples keep the invariants of eqs. 2 and 3 on Example
   rcubic::HybridOptions<double> hybrid_options;
   hybrid_options.tolerance = 1e-6;
   const auto hybrid = rcubic::solve_hybrid(ex9, SO3<double>(), times, hybrid_options);
+  // The closed-form answers' invariants: on nearly geodesic data, where the cost rule uses them.
+  const auto near = nearly_geodesic(1e-5);
+  const auto near_times = grid(0.1, 2, 19);
+  rcubic::HybridOptions<double> near_options;
+  near_options.tolerance = 1e-10;
+  const auto near_hybrid = rcubic::solve_hybrid(near, SO3<double>(), near_times, near_options);
+  rcubic::CvodeOptions tighter = tight;
+  tighter.rtol = 1e-13;
+  tighter.atol = 1e-16;
+  const auto near_cvode = rcubic::solve_cvode(near, SO3<double>(), near_times, tighter);
 
-  const auto check = [&](const char* name, const auto& samples, long closed_form_answers,
-                         double invariant_tol, double distance_tol) {
-    const auto w = rcubic::test::invariant_errors(ex9, samples);
-    const auto d = rcubic::test::max_distance(samples, cvode.samples);
+  const auto check = [&](const char* name, const LieQuadratic<double>& lq, const auto& samples,
+                         const auto& reference, long closed_form_answers, double invariant_tol,
+                         double distance_tol) {
+    const auto w = rcubic::test::invariant_errors(lq, samples);
+    const auto d = rcubic::test::max_distance(samples, reference);
     INFO(name << " (closed-form answers " << closed_form_answers << "): C " << w.C << ", eq. (3) "
               << w.third << ", c " << w.c << ", energy " << w.energy << ", orthonormality "
               << w.orthonormality << "; from CVODE: x " << d.x << ", V " << d.V << ", V' " << d.dV
@@ -156,12 +224,15 @@ TEST_CASE("every solver's samples keep the invariants of eqs. 2 and 3 on Example
   // The hybrid's closed-form answers are V^2 and its derivatives: within the tolerance in V
   // (and, as checked here, in V' and V''), so C = V'' - V' x V is within about the tolerance,
   // relative to |C|: tolerance / |C| = 1e-6 / 7.1e-3.
-  check("CVODE", cvode.samples, 0, 1e-9, 1e-14);
-  check("geometric fixed", fixed.samples, 0, 1e-9, 1e-9);
-  check("geometric adaptive", adaptive.samples, 0, 1e-9, 1e-9);
-  REQUIRE(hybrid.stats.closed_form_answers > 0);
-  check("hybrid", hybrid.samples, hybrid.stats.closed_form_answers,
+  check("CVODE", ex9, cvode.samples, cvode.samples, 0, 1e-9, 1e-14);
+  check("geometric fixed", ex9, fixed.samples, cvode.samples, 0, 1e-9, 1e-9);
+  check("geometric adaptive", ex9, adaptive.samples, cvode.samples, 0, 1e-9, 1e-9);
+  check("hybrid", ex9, hybrid.samples, cvode.samples, hybrid.stats.closed_form_answers,
         hybrid_options.tolerance / rcubic::norm(ex9.C()), hybrid_options.tolerance);
+  REQUIRE(near_hybrid.stats.closed_form_answers > 0);
+  check("hybrid (nearly geodesic)", near, near_hybrid.samples, near_cvode.samples,
+        near_hybrid.stats.closed_form_answers, near_options.tolerance / rcubic::norm(near.C()),
+        near_options.tolerance);
 }
 
 TEST_CASE("trusted_horizon is continuous and trusts the README data at tol 1e-6",
@@ -198,14 +269,13 @@ TEST_CASE("trusted_horizon is continuous and trusts the README data at tol 1e-6"
   INFO("true errors at the horizon: |V - V^2| " << true_v << ", ||x - x^||_F " << true_x);
   CHECK(true_v <= 1e-6);
   CHECK(true_x <= 1e-6);
-  // solve_hybrid at tol 1e-6 now answers the outputs inside the horizon of tol/2 from the
-  // closed forms.
+  // solve_hybrid at tol 1e-6 stays within it (the cost rule leaves these outputs to the
+  // integrator: a horizon of 0.05 holds 4 of them, which its scan costs more than).
   rcubic::HybridOptions<double> opt;
   opt.tolerance = 1e-6;
   const auto times = grid(0, 2, 200);
   const auto sol = rcubic::solve_hybrid(lq, SO3<double>(), times, opt);
   INFO("closed-form answers " << sol.stats.closed_form_answers << " of " << times.size());
-  CHECK(sol.stats.closed_form_answers > 0);
   const Worst w = compare(lq, SO3<double>(), times, sol);
   CHECK(w.x <= 1e-6);
   CHECK(w.V <= 1e-6);

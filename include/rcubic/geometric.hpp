@@ -42,10 +42,6 @@
 
 namespace rcubic {
 
-/// The former sample type of the geometric integrator, now the common state.
-template <class S>
-using GeometricSample [[deprecated("use rcubic::CubicState<S>")]] = CubicState<S>;
-
 struct GeometricStats {
   long steps = 0;           ///< accepted steps
   long rejected_steps = 0;  ///< steps rejected by the error test (adaptive driver only)
@@ -57,6 +53,10 @@ struct GeometricSolution {
   /// One per output time, in the same order; x is on SO(3) to rounding and never projected.
   std::vector<CubicState<S>> samples;
   GeometricStats stats;
+  /// The adaptive driver's proposal for the step after the last output time (as
+  /// GeometricAdaptiveOptions::initial_step it continues the integration where this one
+  /// stopped); 0 from the fixed driver.
+  S next_step = 0;
 };
 
 /// Options of `solve_geometric_fixed`.
@@ -69,10 +69,6 @@ struct GeometricFixedOptions {
   /// Most steps in one such interval, > 0 (checked for every interval before integrating).
   long max_steps_between_outputs = 10'000'000;
 };
-
-template <class S>
-using FixedStepOptions [[deprecated("use rcubic::GeometricFixedOptions<S>")]] =
-    GeometricFixedOptions<S>;
 
 /// Options of `solve_geometric_adaptive`. The tolerances bound the estimated LOCAL error of
 /// every step (as in CVODE): a step is accepted when
@@ -96,10 +92,6 @@ struct GeometricAdaptiveOptions {
   /// Solving ODEs I, sec. II.4). Raised to 32 eps max(|t0|, |t1|) if smaller.
   S initial_step = 0;
 };
-
-template <class S>
-using AdaptiveOptions [[deprecated("use rcubic::GeometricAdaptiveOptions<S>")]] =
-    GeometricAdaptiveOptions<S>;
 
 namespace detail {
 
@@ -185,6 +177,33 @@ S initial_step(const Jet<S>& y0, const Jet<S>& f0, S rtol, S atol) noexcept {
   const S h1 =
       dmax <= S(1e-15) ? std::max(S(1e-6), h0 * S(1e-3)) : std::pow(S(0.01) / dmax, S(1) / S(5));
   return std::min(S(100) * h0, h1);
+}
+
+/// Hairer's controller for an embedded pair of orders 4(3): the next step is the last one times
+/// kStepSafety err^(-1/4), clamped to [0.2, limit] (limit kStepGrowLimit, or 1 right after a
+/// rejection).
+template <class S>
+inline constexpr S kStepSafety = S(0.9);
+template <class S>
+inline constexpr S kStepGrowLimit = S(5);
+template <class S>
+S step_factor(S err, S limit) noexcept {
+  const S shrink_limit = S(0.2);
+  // At or below (safety / limit)^4 the factor is limit, without the pow: the common case of a
+  // step shortened to land on a close output time.
+  const S q = (limit / kStepSafety<S>)*(limit / kStepSafety<S>);
+  if (!(err > S(0)) || err * q * q <= S(1)) return limit;
+  return std::min(limit, std::max(shrink_limit, kStepSafety<S> * std::pow(err, S(-1) / S(4))));
+}
+
+/// The step the controller of `solve_geometric_adaptive` would settle on at y: initial_step's
+/// guess, corrected by one trial step's error estimate (two RKMK4 steps of work).
+template <class S>
+S estimated_step(const Jet<S>& y, S rtol, S atol) noexcept {
+  const Jet<S> k1 = cubic_rhs(y);
+  const S h0 = initial_step(y, k1, rtol, atol);
+  const S err = scaled_error(y, rkmk4_step<true>(y, k1, h0), rtol, atol);
+  return isfinite(err) ? h0 * step_factor(err, kStepGrowLimit<S>) : h0;
 }
 
 [[noreturn]] inline void throw_non_finite_state(double t) {
@@ -283,13 +302,8 @@ GeometricSolution<S> solve_geometric_adaptive(
                               options.initial_step);
   detail::validate_output_times(who, lq.t0(), times);
 
-  // Hairer's controller for an embedded pair of orders 4(3): h_new = h * 0.9 err^(-1/4),
-  // clamped to [0.2, 5] (no growth right after a rejection).
-  const S safety = S(0.9), shrink_limit = S(0.2), grow_limit = S(5);
-  const auto factor = [&](S err, S limit) {
-    if (!(err > S(0))) return limit;
-    return std::min(limit, std::max(shrink_limit, safety * std::pow(err, S(-1) / S(4))));
-  };
+  const S grow_limit = detail::kStepGrowLimit<S>;
+  const auto factor = detail::step_factor<S>;
 
   GeometricSolution<S> out;
   out.samples.reserve(times.size());
@@ -361,6 +375,7 @@ GeometricSolution<S> solve_geometric_adaptive(
     }
     out.samples.push_back(detail::make_geometric_sample(tout, y, x));
   }
+  out.next_step = h;
   return out;
 }
 

@@ -89,17 +89,19 @@ void validate_output_times(const char* who, S t0, std::span<const S> times) {
   S prev = t0;
   for (std::size_t i = 0; i < times.size(); ++i) {
     const S t = times[i];
+    if (detail::isfinite(t) && t >= t0 && (i == 0 || t > prev)) {
+      prev = t;
+      continue;
+    }
+    // The name is formed only for the message: the loop runs once per output.
     const std::string name = "times[" + std::to_string(i) + "]";
     if (!detail::isfinite(t)) throw_invalid(who, "non-finite ", name.c_str(), t);
     if (t < t0) {
       throw invalid_argument(
           prefixed(who, describe(name.c_str(), t) + " is before " + describe("t0", t0)));
     }
-    if (i > 0 && !(t > prev)) {
-      throw invalid_argument(
-          prefixed(who, "times are not strictly increasing at " + describe(name.c_str(), t)));
-    }
-    prev = t;
+    throw invalid_argument(
+        prefixed(who, "times are not strictly increasing at " + describe(name.c_str(), t)));
   }
 }
 

@@ -327,6 +327,20 @@ class NearlyGeodesic {
   /// @throws as x(t).
   [[nodiscard]] S trusted_horizon(S tol, S max_span) const;
 
+  /// The length of trusted_horizon's quadrature panels, 1/16 radian of rotation: over a span
+  /// it integrates ceil(span / horizon_panel()) of them if it trusts the whole span (fewer, plus
+  /// kHorizonBisections shorter ones, if it stops sooner). solve_hybrid weighs that cost
+  /// against the integrator's.
+  [[nodiscard]] constexpr S horizon_panel() const noexcept { return horizon_panel(d_, norm(V0_)); }
+  /// The same for the approximants about D of data with |D| = d and |V(t0)| = v, before they
+  /// are built.
+  [[nodiscard]] static constexpr S horizon_panel(S d, S v) noexcept {
+    return S(1) / (S(16) * rotation_rate(d, v));
+  }
+  /// Most quadrature panels trusted_horizon integrates beyond those of its span when the
+  /// horizon ends inside it (the bisection of the last panel).
+  static constexpr int kHorizonBisections = 6;
+
   // --- batch evaluation (approx/detail/batch_impl.hpp) ----------------------------------------
   /// V^2 at every t of `t` into `out` (same length), vectorised across t for double
   /// (approx/detail/approx_batch.hpp); the results equal V2(t) to rounding.
@@ -590,14 +604,11 @@ class NearlyGeodesic {
 
   /// Rate that sets the quadrature panels of the error indicators: one panel per radian of
   /// rotation of either the Phi functions (d) or the attitude (|V(t0)|).
-  constexpr S rotation_rate() const noexcept {
-    const S v = norm(V0_);
-    const S r = d_ > v ? d_ : v;
+  constexpr S rotation_rate() const noexcept { return rotation_rate(d_, norm(V0_)); }
+  static constexpr S rotation_rate(S d, S v) noexcept {
+    const S r = d > v ? d : v;
     return r > S(1e-300) ? r : S(1);
   }
-
-  /// Halvings of the last panel in trusted_horizon.
-  static constexpr int kHorizonBisections = 6;
 
   /// What the indicators integrate from t0: the state (Y3, Y3', Y3'') of the third-order term
   /// and zeta = int x^(s) (V^2(s) - Omega^(s)) ds (see ApproximationError).

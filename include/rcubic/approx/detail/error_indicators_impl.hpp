@@ -52,7 +52,7 @@ S NearlyGeodesic<S>::trusted_horizon(S tol, S max_span) const {
   // Panels of 1/16 radian: the indicators are checked at their ends, and the attitude error
   // can rise above tol and fall back within a quarter radian (an anchor of solve_hybrid on the
   // README data at tol 1e-6 did; the horizon then jumped past the bump).
-  const S h = S(1) / (S(16) * rotation_rate());
+  const S h = horizon_panel();
   // V by the conservative |Y2|/2 (an upper estimate of |V - V^2|), not by velocity2: with
   // velocity2 the attitude indicator alone set the horizon, and where it underestimates the
   // x^ error (3x at an anchor near t = 0.6 of solve_hybrid on the README data at tol 1e-6),
