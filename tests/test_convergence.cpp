@@ -469,3 +469,24 @@ TEST_CASE("the energy descent gives the same spline in any time unit", "[spline]
     CHECK(std::abs(sf.energy() * f * f * f - s.energy()) <= 1e-9 * s.energy());
   }
 }
+
+TEST_CASE("a direct solve still contracting at its budget is not cut off",
+          "[spline][hard][cvode][budget]") {
+  // 40 keyframes, 0.2 to 2.5 rad per interval, speed ratios up to 3, seed 33 (the first of
+  // seeds 1-199 whose direct solve was stopped by the count): Newton's residual is still
+  // falling at step 50 (4.8e-10 there, above the default tolerance), so it goes on past
+  // SplineOptions::max_iterations (the budget is a stagnation guard: a contraction by 10 over
+  // 3 steps continues). CVODE from the knot data checks the result.
+  const auto keys = rcubic::test::irregular_walk(2.5, 3, 33, 40);
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  const SplineCheck c = check_spline(s, keys);
+  INFO(s.iterations() << " steps, residual " << s.residual() << "; CVODE keyframe error "
+                      << c.keyframe << ", jumps " << c.jump << ", end V' " << c.ends);
+  CHECK(s.iterations() > rcubic::SplineOptions{}.max_iterations);
+  check_passes(s, c);
+  // It is the direct solve that converges (no globaliser): without them, the same steps.
+  rcubic::SplineOptions direct;
+  direct.globalise = false;
+  const CubicSpline d(keys, EndCondition::natural(), EndCondition::natural(), direct);
+  CHECK(d.iterations() == s.iterations());
+}

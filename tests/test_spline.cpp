@@ -634,11 +634,13 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
   CHECK_THROWS_AS(CubicSpline(keys, nat, nat, o), rcubic::invalid_argument);
   CHECK_THROWS_AS(HermiteSegment(1, SO3<double>(), V3{}, 1, SO3<double>(), V3{}),
                   rcubic::invalid_argument);
-  // Non-convergence: one iteration cannot reach 1e-10 from the warm start of 1 rad steps, and
-  // no iteration count reaches a tolerance below what double precision resolves.
+  // Non-convergence: one iteration cannot reach 1e-10 from the start of 1 rad steps (past the
+  // budget the solve goes on only while it contracts by 10 over 3 steps, and one step is not
+  // 3), and no iteration count reaches a tolerance below what double precision resolves.
   const auto hard = random_walk(10, 1.0, 8);
   rcubic::SplineOptions one;
   one.max_iterations = 1;
+  one.globalise = false;
   try {
     CubicSpline(hard, nat, nat, one);
     FAIL("no exception");
@@ -647,15 +649,16 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
     CHECK(e.residual() > 1e-10);
     CHECK_THAT(e.what(), Catch::Contains("iteration limit"));
   }
-  // A budget below the default disables the globalisers even when the direct solve fails
-  // before spending it (here its Newton system turns singular on a 424 s interval after two
+  // globalise = false leaves out the globalisers even when the direct solve fails before
+  // spending its budget (here its Newton system turns singular on a 424 s interval after two
   // steps): the error is the direct solve's, not the continuation's. (Found by the fuzzer,
-  // whose budget of 8 steps is meant to bound the work: the globalisers took 12-26 s there.)
+  // which bounds its work so: the globalisers took 12-26 s there.)
   {
     const std::vector<std::array<double, 4>> qs{{1, 0, 0, 0}, {0, 0, 1, 0}, {-0.5, 0.5, 0.5, -0.5}};
     const auto long_gap = rcubic::keyframes_from_quaternions(std::vector<double>{0, 1, 425}, qs);
     rcubic::SplineOptions eight;
     eight.max_iterations = 8;
+    eight.globalise = false;
     try {
       CubicSpline(long_gap, EndCondition::clamped(V3{0.4, -0.2, 0.1}),
                   EndCondition::clamped(V3{0, 0, 0.3}), eight);
@@ -905,5 +908,203 @@ TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocki
     CHECK(what.find("insert a keyframe") != std::string::npos);
     CHECK(what.find("respace the times") != std::string::npos);
     CHECK(e.residual() > 1e-10);
+  }
+}
+
+namespace {
+
+/// The issue-20 keyframe sets at time scale c: the 4-keyframe set (times 0, 0.2, 0.9, 2.7 through
+/// the identity and the xyz Euler rotations below), its closed loop (back to the identity at
+/// 3.4), and the 3-keyframe geodesic (0, 0.4, 0.8 rad about x); clamped ends get
+/// w0 = (0.3, -0.2, 0.5)/c and w1 = (0, 0.4, -0.1)/c.
+struct TimeUnitCase {
+  const char* name;
+  std::vector<double> t;
+  std::vector<SO3<double>> R;
+  const char* ends;  // "natural", "clamped" or "periodic"
+
+  [[nodiscard]] EndCondition start(double c) const {
+    if (std::string(ends) == "periodic") return EndCondition::periodic();
+    if (std::string(ends) == "clamped") return EndCondition::clamped(V3{0.3, -0.2, 0.5} / c);
+    return EndCondition::natural();
+  }
+  [[nodiscard]] EndCondition end(double c) const {
+    if (std::string(ends) == "periodic") return EndCondition::periodic();
+    if (std::string(ends) == "clamped") return EndCondition::clamped(V3{0, 0.4, -0.1} / c);
+    return EndCondition::natural();
+  }
+  [[nodiscard]] std::vector<Keyframe> keys(double c, double t0 = 0) const {
+    std::vector<Keyframe> k;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      k.push_back(Keyframe{t0 + t[i] * c, R[i]});
+    return k;
+  }
+  [[nodiscard]] CubicSpline<> spline(double c, double t0 = 0) const {
+    return CubicSpline<>(keys(c, t0), start(c), end(c));
+  }
+};
+
+SO3<double> xyz_euler(double a, double b, double c) {
+  return SO3<double>::exp(V3{a, 0, 0}) * SO3<double>::exp(V3{0, b, 0}) *
+         SO3<double>::exp(V3{0, 0, c});
+}
+
+std::vector<TimeUnitCase> time_unit_cases() {
+  const std::vector<SO3<double>> four{SO3<double>(), xyz_euler(0.9, 0.1, 0.2),
+                                      xyz_euler(0.2, 1.1, 0.5), xyz_euler(-0.4, 0.3, 1.4)};
+  std::vector<SO3<double>> loop = four;
+  loop.push_back(SO3<double>());
+  const std::vector<SO3<double>> geodesic{SO3<double>(), SO3<double>::exp(V3{0.4, 0, 0}),
+                                          SO3<double>::exp(V3{0.8, 0, 0})};
+  std::vector<TimeUnitCase> cases;
+  for (const char* ends : {"natural", "clamped"}) {
+    cases.push_back({"4 keyframes", {0, 0.2, 0.9, 2.7}, four, ends});
+    cases.push_back({"geodesic", {0, 0.4, 0.8}, geodesic, ends});
+  }
+  cases.push_back({"4 keyframes, closed", {0, 0.2, 0.9, 2.7, 3.4}, loop, "periodic"});
+  cases.push_back({"geodesic, closed",
+                   {0, 0.4, 0.8, 1.6},
+                   {geodesic[0], geodesic[1], geodesic[2], SO3<double>()},
+                   "periodic"});
+  return cases;
+}
+
+/// The largest difference of `s` (time scale c) from `ref` (c = 1) at 33 corresponding
+/// times: the attitude (rad), and V c, V' c^2, V'' c^3 relative to ref's largest |V|, |V'|,
+/// |V''|; and J c^3 relative to J (or, for a J of rounding size, to the size of J a rate of
+/// the keyframe angles would have, (angle / duration)^2 / duration).
+struct UnitDifference {
+  double attitude = 0, V = 0, dV = 0, ddV = 0, J = 0;
+};
+
+UnitDifference unit_difference(const CubicSpline<>& ref, const CubicSpline<>& s, double c) {
+  UnitDifference d;
+  double V = 0, dV = 0, ddV = 0;
+  const double t0 = ref.times().front(), tn = ref.times().back();
+  for (int j = 0; j <= 32; ++j) {
+    const double u = t0 + (tn - t0) * j / 32;
+    const auto a = ref.evaluate(u);
+    const auto b = s.evaluate(j == 32 ? s.times().back() : s.times().front() + (u - t0) * c);
+    d.attitude = std::max(d.attitude, rcubic::norm((a.x.inverse() * b.x).log()));
+    d.V = std::max(d.V, rcubic::norm(b.V * c - a.V));
+    d.dV = std::max(d.dV, rcubic::norm(b.dV * (c * c) - a.dV));
+    d.ddV = std::max(d.ddV, rcubic::norm(b.ddV * (c * c * c) - a.ddV));
+    V = std::max(V, rcubic::norm(a.V));
+    dV = std::max(dV, rcubic::norm(a.dV));
+    ddV = std::max(ddV, rcubic::norm(a.ddV));
+  }
+  d.V /= V;
+  d.dV /= std::max(dV, V / (tn - t0));
+  d.ddV /= std::max(ddV, V / ((tn - t0) * (tn - t0)));
+  const double J_scale = std::max(ref.energy(), V * V / (tn - t0));
+  d.J = std::abs(s.energy() * (c * c * c) - ref.energy()) / J_scale;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("the same spline in any time unit: c = 1e-100 to 1e100, every end condition",
+          "[spline][time_unit]") {
+  // A Riemannian cubic spline is invariant under t -> c t (V/c, V'/c^2, V''/c^3, J/c^3). The
+  // solver works in tau = (t - t_0) / T, T the power of two nearest the mean interval
+  // (spline/detail/time_scale.hpp), so that every tolerance is relative: the spline at c must
+  // be the one at c = 1 to rounding, with the same Newton steps. (Solved in the keyframes'
+  // units, the 4-keyframe set was 2.7e-9 rad off at 1e9, 6.7e-3 at 1e50 with natural ends,
+  // 0.16 rad with clamped ends at 1e50, and failed at c <= 1e-9 and c >= 1e90 blaming a
+  // segment.) From 1e-100 to 1e100 V'' / c^3 and J / c^3 are representable in double.
+  std::vector<int> exponents{-10, -9, 9, 20, 50, 90};
+  for (int k = -100; k <= 100; k += 10)
+    exponents.push_back(k);
+  for (const TimeUnitCase& tc : time_unit_cases()) {
+    const CubicSpline<> ref = tc.spline(1);
+    for (const int k : exponents) {
+      const double c = std::pow(10.0, k);
+      INFO(tc.name << ", " << tc.ends << " ends, c = 1e" << k);
+      const CubicSpline<> s = tc.spline(c);
+      const UnitDifference d = unit_difference(ref, s, c);
+      INFO("attitude " << d.attitude << " rad, V " << d.V << ", V' " << d.dV << ", V'' " << d.ddV
+                       << ", J " << d.J);
+      CHECK(d.attitude <= 1e-12);
+      CHECK(d.V <= 1e-10);
+      CHECK(d.dV <= 1e-10);
+      CHECK(d.ddV <= 1e-10);
+      CHECK(d.J <= 1e-10);
+      CHECK(s.iterations() == ref.iterations());
+      CHECK(s.residual() <= 1e-10);
+    }
+  }
+}
+
+TEST_CASE("time units beyond what double represents are rejected, not blamed on a segment",
+          "[spline][time_unit][errors]") {
+  // At c = 1e-150 V'' / c^3 and J / c^3 (about 1e450) are not representable: an
+  // invalid_argument saying so, not a convergence_error naming a segment. At c = 1e150 they
+  // underflow, and the attitude is still the c = 1 spline's.
+  for (const TimeUnitCase& tc : time_unit_cases()) {
+    INFO(tc.name << ", " << tc.ends << " ends");
+    try {
+      (void)tc.spline(1e-150);
+      FAIL("no exception");
+    } catch (const rcubic::invalid_argument& e) {
+      CHECK_THAT(e.what(), Catch::Contains("not representable"));
+    }
+    const CubicSpline<> ref = tc.spline(1);
+    const CubicSpline<> s = tc.spline(1e150);
+    CHECK(unit_difference(ref, s, 1e150).attitude <= 1e-12);
+    CHECK(s.iterations() == ref.iterations());
+  }
+}
+
+TEST_CASE("time offsets: keyframes at Unix time stamps give the spline at t_0 = 0",
+          "[spline][time_unit]") {
+  // Times 1.7e9 + (0, 0.25, 0.875, 2.75) s are exact in double, so t - t_0 is too, and the
+  // solver's problem is the one at t_0 = 0: the same spline, evaluated at the same offsets.
+  TimeUnitCase tc = time_unit_cases()[0];
+  tc.t = {0, 0.25, 0.875, 2.75};
+  for (const char* ends : {"natural", "clamped"}) {
+    tc.ends = ends;
+    const CubicSpline<> ref = tc.spline(1), s = tc.spline(1, 1.7e9);
+    INFO(ends);
+    for (int j = 0; j <= 22; ++j) {
+      const double u = 0.125 * j;
+      const auto a = ref.evaluate(u), b = s.evaluate(1.7e9 + u);
+      CHECK(rcubic::norm((a.x.inverse() * b.x).log()) <= 1e-12);
+      CHECK(rcubic::norm(a.V - b.V) <= 1e-10 * rcubic::norm(a.V));
+      CHECK(b.t == 1.7e9 + u);
+    }
+    CHECK(s.iterations() == ref.iterations());
+    CHECK(std::abs(s.energy() - ref.energy()) <= 1e-10 * ref.energy());
+    // The end slack is physical: 4 epsilon |t_n| past t_n is clamped to t_n.
+    const double tn = s.times().back();
+    CHECK(s.evaluate(std::nextafter(tn, 2 * tn)).t == tn);
+  }
+}
+
+TEST_CASE(
+    "a spline reported converged is right in any time unit: long double re-integrates "
+    "its knot data in the keyframes' units",
+    "[spline][time_unit][long_double][residual]") {
+  // The knot data segment_data() returns (physical units), integrated again in long double on
+  // the keyframe times themselves (not the solver's tau), must meet every condition to the
+  // solver's tolerance: the rotation mismatches, V's and V''s times the knot's time scale, the
+  // end conditions and the wrap. (Long double, because its exponent range holds the powers of
+  // the step length these units take: in double, s^40 underflows at s = 2e-10. Solved in the
+  // keyframes' units, the 4-keyframe set with clamped ends at c = 1e9 was reported converged
+  // while 4e-6 rad away from the spline at c = 1.)
+  REQUIRE(std::numeric_limits<long double>::digits > std::numeric_limits<double>::digits);
+  for (const TimeUnitCase& tc : time_unit_cases()) {
+    if (std::string(tc.name).find("4 keyframes") == std::string::npos) continue;
+    for (const double c : {1e-9, 1.0, 1e9}) {
+      const CubicSpline<> s = tc.spline(c);
+      std::vector<long double> hbar;
+      const auto pass = rcubic::test::exact_pass<long double>(s, tc.keys(c), hbar,
+                                                              rcubic::test::PassTime::physical);
+      const auto true_residual = static_cast<double>(pass.max_residual);
+      INFO(tc.name << ", " << tc.ends << " ends, c = " << c << ": residual() " << s.residual()
+                   << ", long double in the keyframes' units " << true_residual);
+      REQUIRE(pass.ok);
+      CHECK(true_residual <= 1e-10);
+      CHECK(std::abs(s.residual() - true_residual) <= 2e-12);
+    }
   }
 }

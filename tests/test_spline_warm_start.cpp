@@ -173,21 +173,31 @@ TEST_CASE("a poor warm start is abandoned for the flat start and finds the cold 
 
 TEST_CASE("a failed warm-started solve counts the abandoned warm steps in its error",
           "[spline][warm_start][errors]") {
-  // A budget of 3 steps (below the default, so the cold solve reports its first failure):
-  // the 10 rad/s warm start of the case above does not converge in 3 steps, nor does the cold
-  // solve, so the error's iterations() is both attempts' 3 + 3 (every Newton step taken).
+  // A tolerance below what double resolves (1e-300) and no globalisers: the 10 rad/s previous
+  // spline of the case above does not converge in the re-solve's 3 steps (a cap), nor does the
+  // solve from the initial guess (it stagnates at the rounding floor), so the error's
+  // iterations() is the re-solve's 3 plus the steps of that solve on its own (every Newton
+  // step taken).
   const auto keys = random_walk(6, 1.0, 95);
   const CubicSpline fast(keys, EndCondition::clamped(V3{10.0, 0.0, 0.0}),
                          EndCondition::clamped(V3{0.0, -10.0, 0.0}));
   rcubic::SplineOptions three;
   three.max_iterations = 3;
+  three.tolerance = 1e-300;
+  three.globalise = false;
+  int alone = -1;
+  try {
+    const CubicSpline cold(keys, EndCondition::natural(), EndCondition::natural(), three);
+  } catch (const rcubic::convergence_error& e) {
+    alone = e.iterations();
+  }
+  REQUIRE(alone > 0);
   bool threw = false;
   try {
     const CubicSpline warm(keys, EndCondition::natural(), EndCondition::natural(), three, fast);
   } catch (const rcubic::convergence_error& e) {
     threw = true;
-    CHECK(e.iterations() == 6);
-    CHECK(std::string(e.what()).find("iteration limit") != std::string::npos);
+    CHECK(e.iterations() == 3 + alone);
   }
   CHECK(threw);
 }

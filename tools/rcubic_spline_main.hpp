@@ -41,6 +41,7 @@ namespace rcubic::spline_tool {
 struct Limits {
   std::size_t max_times = rcubic::cli::kMaxTimes;                      ///< output times
   int max_newton_iterations = SplineOptions{}.max_iterations;          ///< of every spline solve
+  bool globalise = SplineOptions{}.globalise;                          ///< of every spline solve
   int max_retime_iterations = RetimeOptions{}.max_iterations;          ///< of --retime segments
   int max_time_iterations = TimeOptimisationOptions{}.max_iterations;  ///< of --optimise-times
 };
@@ -236,6 +237,7 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
     }
   }
   r.options.max_iterations = limits.max_newton_iterations;
+  r.options.globalise = limits.globalise;
   if (opts.count("--tol") != 0) {
     r.options.tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
     if (!(r.options.tolerance > 0)) throw usage_error("--tol must be > 0");
@@ -279,6 +281,7 @@ inline rcubic::CubicSpline<> fit(const Request& r, const std::vector<rcubic::Key
     rcubic::TimeOptimisationOptions o;
     o.max_iterations = limits.max_time_iterations;
     o.spline.max_iterations = limits.max_newton_iterations;
+    o.spline.globalise = limits.globalise;
     if (r.options.tolerance < o.spline.tolerance) o.spline.tolerance = r.options.tolerance;
     auto result = rcubic::optimise_times(spline, r.ends, o);
     if (!result.converged) {

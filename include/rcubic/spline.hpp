@@ -54,6 +54,7 @@
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/segment_flow.hpp"
 #include "spline/detail/shooting.hpp"
+#include "spline/detail/time_scale.hpp"
 #include "spline/options.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
@@ -106,31 +107,76 @@ inline void validate_options(const char* who, const SplineOptions& o) {
   require_positive_count(who, "SplineOptions::threads (must be >= 1)", o.threads);
 }
 
-/// J is summed from step polynomials in powers of the step length; for intervals so long that
-/// those powers overflow (fuzz finding: keys at t = 5 and t = 1e19) the sum is not finite, and
-/// the solve is rejected rather than returning J = NaN.
+/// The solver's time scale of keyframe times `t` (spline/detail/time_scale.hpp), and the
+/// times in it (`tau`).
+/// @throws rcubic::invalid_argument if t_n - t_0 is not finite, or two times are one in the
+///         solver's time (t_i - t_0 rounds to t_{i-1} - t_0: times far closer together than
+///         their distance from t_0 resolves).
 template <class S>
-void require_finite_energy(const char* who, S J) {
-  if (!std::isfinite(J)) {
+TimeScale<S> time_scale_of(const char* who, const std::vector<S>& t, std::vector<S>& tau) {
+  const S span = t.back() - t.front();
+  if (!std::isfinite(span)) {
+    throw invalid_argument(std::string(who) + ": " + describe("t_n - t_0", span) +
+                           " is not representable in the scalar type");
+  }
+  const TimeScale<S> scale = TimeScale<S>::of(t.front(), span, t.size() - 1);
+  tau.resize(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    tau[i] = scale.to_solver(t[i]);
+    if (i > 0 && !(tau[i] > tau[i - 1])) {
+      throw invalid_argument(std::string(who) + ": keyframes " + std::to_string(i - 1) + " and " +
+                             std::to_string(i) + " are too close together to resolve against " +
+                             describe("t_0", t.front()) + " (t_i - t_0 rounds to the same value)");
+    }
+  }
+  return scale;
+}
+
+/// The end condition in the solver's time: a clamped velocity times T.
+template <class S>
+BasicEndCondition<S> in_solver_time(const BasicEndCondition<S>& c, const TimeScale<S>& scale) {
+  BasicEndCondition<S> out = c;
+  if (c.is_clamped()) out.V = scale.to_solver(c.V, 1);
+  return out;
+}
+
+/// J and the knot data must be representable in physical units: J is summed from step
+/// polynomials in powers of the step length and mapped back by 1/T^3, V'' by 1/T^3 too; for
+/// intervals so long or so short that these overflow (fuzz finding: keys at t = 5 and
+/// t = 1e19) the solve is rejected rather than returning J = NaN or infinite rates.
+template <class S>
+void require_representable(const char* who, S J, const TimeScale<S>& scale,
+                           std::span<const KnotData<S>> knots) {
+  bool finite = std::isfinite(J);
+  for (const KnotData<S>& d : knots) {
+    finite = finite && isfinite(scale.to_physical(d.V, 1)) &&
+             isfinite(scale.to_physical(d.dV, 2)) && isfinite(scale.to_physical(d.ddV, 3));
+  }
+  if (!finite) {
     throw invalid_argument(
         std::string(who) +
-        ": the energy J is not representable in the scalar type for these keyframe "
-        "times (an interval is too long)");
+        ": the energy J or the angular rates are not representable in the scalar type for "
+        "these keyframe times (an interval is too long or too short)");
   }
 }
 
+/// The sample at physical time t from the solver's flow point p (in tau units).
 template <class S>
-BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p) {
-  return make_cubic_state(t, rotation_of(p.q), p.V, p.dV, p.ddV);
+BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p, const TimeScale<S>& scale) {
+  return make_cubic_state(t, rotation_of(p.q), scale.to_physical(p.V, 1),
+                          scale.to_physical(p.dV, 2), scale.to_physical(p.ddV, 3));
 }
 
 /// The sample at t, or at the end t is within the end slack of (its t is then that end's;
-/// spline/detail/piecewise_cubic.hpp states the rule).
+/// spline/detail/piecewise_cubic.hpp states the rule, in physical time). `c`'s steps are in
+/// the solver's time of `scale`.
 /// @throws rcubic::invalid_argument for t not finite or farther outside.
 template <class S>
-BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, S t, const char* who) {
+BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, const TimeScale<S>& scale, S t,
+                               const char* who) {
   const S tc = c.checked_time(t, who);
-  return make_sample(tc, c.evaluate_in(c.step_at(tc), tc));
+  const S tau = scale.to_solver(tc);
+  return make_sample(tc, c.evaluate_in(c.step_at(tau), tau), scale);
 }
 
 /// out[k] = sample_at(c, t[k], who) for every k, bitwise: the same step and the same
@@ -139,7 +185,7 @@ BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, S t, const char* who)
 /// O(1) a point, and times in any other order a binary search each.
 /// @throws rcubic::invalid_argument if the sizes differ or a time is rejected by sample_at.
 template <class S>
-void sample_all(const PiecewiseCubic<S>& c, std::span<const S> t,
+void sample_all(const PiecewiseCubic<S>& c, const TimeScale<S>& scale, std::span<const S> t,
                 std::span<BasicSplineSample<S>> out, const char* who) {
   if (t.size() != out.size()) {
     throw invalid_argument(std::string(who) + ": " + std::to_string(t.size()) +
@@ -150,8 +196,9 @@ void sample_all(const PiecewiseCubic<S>& c, std::span<const S> t,
   std::size_t step = 0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     const S tk = c.checked_time(t[k], who);
-    step = c.step_at(tk, step);
-    out[k] = make_sample(tk, c.evaluate_in(step, tk));
+    const S tau = scale.to_solver(tk);
+    step = c.step_at(tau, step);
+    out[k] = make_sample(tk, c.evaluate_in(step, tau), scale);
   }
 }
 
@@ -183,35 +230,40 @@ class HermiteSegment {
     }
     detail::require_finite(who, "V0", V0);
     detail::require_finite(who, "V1", V1);
-    const detail::ShootingProblem<S> pb({t0, t1}, {x0, x1}, BasicEndCondition<S>::clamped(V0),
-                                        BasicEndCondition<S>::clamped(V1));
+    std::vector<S> tau;
+    scale_ = detail::time_scale_of(who, std::vector<S>{t0, t1}, tau);
+    const Vec3<S> w0 = scale_.to_solver(V0, 1), w1 = scale_.to_solver(V1, 1);
+    const detail::ShootingProblem<S> pb(std::move(tau), {x0, x1}, BasicEndCondition<S>::clamped(w0),
+                                        BasicEndCondition<S>::clamped(w1));
     std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
     detail::StepStore<S> dense;
-    System system{t1 - t0, V1, detail::SegmentJacobian<S>::Zero()};
+    System system{pb.h[0], w1, detail::SegmentJacobian<S>::Zero()};
     iterations_ = detail::damped_newton(who, pb, z, options, dense, system, residual_);
     data_ = z[0];
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), t0, t1);
-    detail::require_finite_energy(who, cubic_.energy());
+    energy_ = scale_.to_physical(cubic_.energy(), 3);
+    detail::require_representable(who, energy_, scale_, std::span<const detail::KnotData<S>>(z));
   }
 
   /// The cubic at t in [t0, t1]; a t within 4 epsilon max(|t0|, |t1|) outside is evaluated
   /// at that end (CubicSpline::evaluate).
   /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1].
   [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::sample_at(cubic_, t, "HermiteSegment::evaluate");
+    return detail::sample_at(cubic_, scale_, t, "HermiteSegment::evaluate");
   }
   /// out[k] = evaluate(t[k]) for every k, bitwise (CubicSpline's batch evaluate).
   void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
-    detail::sample_all(cubic_, t, out, "HermiteSegment::evaluate");
+    detail::sample_all(cubic_, scale_, t, out, "HermiteSegment::evaluate");
   }
   /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
   [[nodiscard]] LieQuadratic<S> initial_data() const {
-    return LieQuadratic<S>(t0_, data_.V, data_.dV, data_.ddV);
+    return LieQuadratic<S>(t0_, scale_.to_physical(data_.V, 1), scale_.to_physical(data_.dV, 2),
+                           scale_.to_physical(data_.ddV, 3));
   }
   [[nodiscard]] S t0() const noexcept { return t0_; }
   [[nodiscard]] S t1() const noexcept { return t1_; }
   /// J = int_{t0}^{t1} |V'|^2 dt.
-  [[nodiscard]] S energy() const noexcept { return cubic_.energy(); }
+  [[nodiscard]] S energy() const noexcept { return energy_; }
   /// Newton iterations taken (0 if the warm start already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
@@ -249,8 +301,10 @@ class HermiteSegment {
   };
 
   S t0_, t1_;
-  detail::KnotData<S> data_;
-  detail::PiecewiseCubic<S> cubic_;
+  detail::TimeScale<S> scale_;
+  detail::KnotData<S> data_;         ///< in the solver's time (scale_)
+  detail::PiecewiseCubic<S> cubic_;  ///< its steps too
+  S energy_ = 0;
   S residual_ = 0;
   int iterations_ = 0;
 };
@@ -338,7 +392,11 @@ class CubicSpline {
     if (start.is_clamped()) detail::require_finite(who, "clamped start velocity", start.V);
     if (end.is_clamped()) detail::require_finite(who, "clamped end velocity", end.V);
     if (start.is_periodic() || end.is_periodic()) close_loop(who, start, end, R);
-    const detail::ShootingProblem<S> pb(std::move(t), std::move(R), start, end);
+    std::vector<S> tau;
+    scale_ = detail::time_scale_of(who, t, tau);
+    const detail::ShootingProblem<S> pb(std::move(tau), std::move(R),
+                                        detail::in_solver_time(start, scale_),
+                                        detail::in_solver_time(end, scale_));
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
     if (warm_start == nullptr) {
@@ -347,11 +405,13 @@ class CubicSpline {
       iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_,
                                          scaled_knot_data(who, pb, *warm_start));
     }
-    times_ = pb.t;
+    times_ = std::move(t);
     keys_ = pb.R;
     knots_ = std::move(z);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
-    detail::require_finite_energy(who, cubic_.energy());
+    energy_ = scale_.to_physical(cubic_.energy(), 3);
+    detail::require_representable(who, energy_, scale_,
+                                  std::span<const detail::KnotData<S>>(knots_));
     start_ = start;
     end_ = end;
   }
@@ -372,9 +432,11 @@ class CubicSpline {
                                "same rotations)");
       }
     }
+    // Both sets of knot data are in their own solver's time: the ratio of the intervals there
+    // is the physical one's (the scales' powers of two cancel).
     std::vector<detail::KnotData<S>> z(w.knots_.size());
     for (std::size_t i = 0; i < z.size(); ++i) {
-      const S k = pb.h[i] / (w.times_[i + 1] - w.times_[i]);
+      const S k = pb.h[i] / (w.scale_.to_solver(w.times_[i + 1]) - w.scale_.to_solver(w.times_[i]));
       const detail::KnotData<S>& d = w.knots_[i];
       z[i] = detail::KnotData<S>{d.V / k, d.dV / (k * k), d.ddV / (k * k * k)};
     }
@@ -396,7 +458,7 @@ class CubicSpline {
   /// @throws rcubic::invalid_argument for t not finite or farther outside [t_0, t_n] (no
   ///         extrapolation).
   [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::sample_at(cubic_, t, "CubicSpline::evaluate");
+    return detail::sample_at(cubic_, scale_, t, "CubicSpline::evaluate");
   }
 
   /// Batch evaluation: out[k] = evaluate(t[k]) for every k, bitwise equal (the same step of
@@ -407,7 +469,7 @@ class CubicSpline {
   /// @throws rcubic::invalid_argument if t.size() != out.size(), or for a time evaluate(t)
   ///         rejects.
   void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
-    detail::sample_all(cubic_, t, out, "CubicSpline::evaluate");
+    detail::sample_all(cubic_, scale_, t, out, "CubicSpline::evaluate");
   }
 
   /// Number of segments n (keyframes - 1).
@@ -420,10 +482,11 @@ class CubicSpline {
   /// [t_i, t_{i+1}] is the one with these initial data and x(t_i) = keyframe(i).
   [[nodiscard]] LieQuadratic<S> segment_data(std::size_t i) const {
     const auto& k = knots_.at(i);
-    return LieQuadratic<S>(times_[i], k.V, k.dV, k.ddV);
+    return LieQuadratic<S>(times_[i], scale_.to_physical(k.V, 1), scale_.to_physical(k.dV, 2),
+                           scale_.to_physical(k.ddV, 3));
   }
   /// J = int_{t_0}^{t_n} |V'|^2 dt.
-  [[nodiscard]] S energy() const noexcept { return cubic_.energy(); }
+  [[nodiscard]] S energy() const noexcept { return energy_; }
   /// Newton iterations taken (0 if the warm start already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
@@ -451,9 +514,11 @@ class CubicSpline {
 
   std::vector<S> times_;
   std::vector<SO3<S>> keys_;
-  std::vector<detail::KnotData<S>> knots_;
-  detail::PiecewiseCubic<S> cubic_;
+  detail::TimeScale<S> scale_;
+  std::vector<detail::KnotData<S>> knots_;  ///< in the solver's time (scale_)
+  detail::PiecewiseCubic<S> cubic_;         ///< its steps too
   BasicEndCondition<S> start_, end_;
+  S energy_ = 0;
   S residual_ = 0;
   int iterations_ = 0;
 };

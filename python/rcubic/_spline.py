@@ -89,10 +89,13 @@ class RotationSpline:
     are continuous across the wrap). threads (>= 1, else ValueError): the solve's integration
     passes split the segments over that many threads (SplineOptions::threads: ranges of at
     least 64 segments; the same spline to the tolerance, deterministic for a given number).
+    max_iterations: the Newton steps after which a solve stops unless it is still converging
+    (SplineOptions::max_iterations). globalise=False leaves out the continuation and the energy
+    descent where the direct solve stalls (SplineOptions::globalise): its error is raised.
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                 tolerance=1e-10, max_iterations=50, threads=1):
+                 tolerance=1e-10, max_iterations=50, threads=1, globalise=True):
         if w_frame not in ("body", "world"):
             raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
         times = as_float_array(times, "times", (None,))
@@ -102,7 +105,7 @@ class RotationSpline:
         v1 = _end_velocity(end, w1, "w1", "end")
         self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic",
                                     w_frame == "world", float(tolerance), int(max_iterations),
-                                    int(threads))
+                                    int(threads), bool(globalise))
         self.optimisation = None
 
     @classmethod

@@ -59,7 +59,7 @@ class SplineBinding {
   /// both ends periodic (then w0 and w1 must be None).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
                 const std::optional<Array>& w1, bool periodic, bool world_frame, double tolerance,
-                int max_iterations, int threads) {
+                int max_iterations, int threads, bool globalise) {
     const std::vector<double> t = times(times_in, "times");
     require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
     std::vector<Keyframe> keys(t.size());
@@ -86,7 +86,10 @@ class SplineBinding {
     const EndCondition end = periodic ? EndCondition::periodic()
                              : w1     ? clamp(vec3(*w1, "w1"))
                                       : EndCondition::natural();
-    options_ = SplineOptions{tolerance, max_iterations, threads};
+    options_ = SplineOptions{.tolerance = tolerance,
+                             .max_iterations = max_iterations,
+                             .threads = threads,
+                             .globalise = globalise};
     py::gil_scoped_release release;
     spline_.emplace(keys, start, end, options_);
   }
@@ -217,12 +220,13 @@ inline void bind_spline(py::module_& m) {
                             "The Riemannian cubic spline through keyframes (rcubic::CubicSpline); "
                             "use rcubic.RotationSpline.")
       .def(py::init<const Array&, const Array&, const std::optional<Array>&,
-                    const std::optional<Array>&, bool, bool, double, int, int>(),
+                    const std::optional<Array>&, bool, bool, double, int, int, bool>(),
            py::arg("times"), py::arg("matrices"), py::arg("w0") = py::none(),
            py::arg("w1") = py::none(), py::arg("periodic") = false, py::arg("world_frame") = false,
            py::arg("tolerance") = SplineOptions{}.tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
-           py::arg("threads") = SplineOptions{}.threads)
+           py::arg("threads") = SplineOptions{}.threads,
+           py::arg("globalise") = SplineOptions{}.globalise)
       .def("quaternions", &SplineBinding::quaternions, py::arg("times"))
       .def("matrices", &SplineBinding::matrices, py::arg("times"))
       .def("rates", &SplineBinding::rates, py::arg("times"), py::arg("order"),

@@ -71,7 +71,7 @@ def test_convergence_errors_are_rcubic_convergence_error_a_runtime_error():
     assert issubclass(rcubic.ConvergenceError, RuntimeError)
     t, keys = random_walk(20, 1.0, 2)
     with pytest.raises(rcubic.ConvergenceError, match="CubicSpline") as info:
-        rcubic.RotationSpline(t, keys, max_iterations=1)
+        rcubic.RotationSpline(t, keys, max_iterations=1, globalise=False)
     assert "iteration" in str(info.value)
 
 

@@ -23,10 +23,12 @@
 // --optimise-times at 8 (a larger --samples or --times, or a solve or optimisation that needs
 // more iterations, is a rejection, exit status 2, like every other bad input). Without the
 // iteration cap, 5 keyframes with one long interval took 5 s under ASan (50 iterations, each with
-// up to 40 line-search trials); valid keyframes converge in 2 to 5. A budget below the default
-// 50 also leaves out the solver's globalisers (the continuation in the angles and the energy
-// descent): while they still ran after a direct solve that failed early, 3 keyframes with a
-// 424 s interval took 12 s here, and an --optimise-times input over the 20 s timeout.
+// up to 40 line-search trials); valid keyframes converge in 2 to 5 (past the cap a solve goes on
+// only while its residual contracts by 10 over 3 steps, SplineOptions::max_iterations). Limits
+// also leaves out the solver's globalisers (SplineOptions::globalise = false: the continuation
+// in the angles and the energy descent): while they ran after a direct solve that failed early,
+// 3 keyframes with a 424 s interval took 12 s here, and an --optimise-times input over the 20 s
+// timeout.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -167,6 +169,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   rcubic::spline_tool::Limits limits;
   limits.max_times = kMaxTimes;
   limits.max_newton_iterations = kMaxNewtonIterations;
+  limits.globalise = false;
   limits.max_retime_iterations = kMaxPlanningIterations;
   limits.max_time_iterations = kMaxPlanningIterations;
   std::istringstream in(body);

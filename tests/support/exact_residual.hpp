@@ -3,31 +3,60 @@
 // exact pass (shoot at the default, exact accuracy) in double, as the solver did, and in long
 // double, whose truncation tolerance and rounding are both far below double's. Used by
 // tests/test_spline.cpp ("the reported residual is the true one") and by bench/bench_spline.cpp
-// (BM_spline_exact_residual, the hard irregular walks). Natural ends.
+// (BM_spline_exact_residual, the hard irregular walks). Any end conditions.
 
 #include <algorithm>
 #include <vector>
 
 #include <rcubic/spline.hpp>
+#include <rcubic/spline/detail/time_scale.hpp>
 
 namespace rcubic::test {
 
-/// The exact pass of `s`'s knot data in scalar T; `hbar` receives the knots' time scales.
+/// The time axis an exact pass integrates on: the solver's tau (spline/detail/time_scale.hpp,
+/// recomputed from the keyframe times: in double it is the solver's own pass) or the
+/// keyframes' physical time, from t_0 (an independent integration in another unit).
+enum class PassTime { solver, physical };
+
+/// The end condition `c` in scalar T.
+template <class T>
+BasicEndCondition<T> end_condition_as(const EndCondition& c) {
+  BasicEndCondition<T> out;
+  out.kind = static_cast<typename BasicEndCondition<T>::Kind>(c.kind);
+  out.V = Vec3<T>::cast(c.V);
+  return out;
+}
+
+/// The exact pass of `s`'s knot data in scalar T, with its end conditions; `hbar` receives the
+/// knots' time scales (in the pass's time).
 template <class T>
 detail::Shot<T> exact_pass(const CubicSpline<>& s, const std::vector<Keyframe>& keys,
-                           std::vector<T>& hbar) {
+                           std::vector<T>& hbar, PassTime time = PassTime::solver) {
   std::vector<T> t;
   std::vector<SO3<T>> R;
-  for (const Keyframe& k : keys) {
-    t.push_back(static_cast<T>(k.t));
-    R.push_back(SO3<T>::cast(k.R));
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    t.push_back(static_cast<T>(keys[i].t));
+    R.push_back(SO3<T>::cast(s.keyframe(i)));
   }
-  const auto natural = BasicEndCondition<T>::natural();
-  const detail::ShootingProblem<T> pb(t, R, natural, natural);
+  const auto scale = time == PassTime::solver
+                         ? detail::TimeScale<T>::of(t.front(), t.back() - t.front(), t.size() - 1)
+                         : detail::TimeScale<T>{t.front(), 0};
+  if (time == PassTime::solver) {
+    for (T& ti : t)
+      ti = scale.to_solver(ti);
+  }
+  auto in_time = [&](const EndCondition& c) {
+    BasicEndCondition<T> e = end_condition_as<T>(c);
+    if (e.is_clamped()) e.V = scale.to_solver(e.V, 1);
+    return e;
+  };
+  const detail::ShootingProblem<T> pb(t, R, in_time(s.start_condition()),
+                                      in_time(s.end_condition()));
   std::vector<detail::KnotData<T>> z(s.segments());
   for (std::size_t k = 0; k < z.size(); ++k) {
     const auto d = s.segment_data(k);
-    z[k] = {Vec3<T>::cast(d.V0()), Vec3<T>::cast(d.dV0()), Vec3<T>::cast(d.ddV0())};
+    z[k] = {scale.to_solver(Vec3<T>::cast(d.V0()), 1), scale.to_solver(Vec3<T>::cast(d.dV0()), 2),
+            scale.to_solver(Vec3<T>::cast(d.ddV0()), 3)};
   }
   detail::Shot<T> shot;
   detail::shoot<T, detail::NewtonSystem<T>>(pb, z, shot, nullptr);
@@ -47,12 +76,13 @@ struct ExactResidualCheck {
 /// quantities the residual compares: the rotation mismatch (radians), V at each segment end
 /// times hbar, V' times hbar^2.
 inline ExactResidualCheck check_exact_residual(const CubicSpline<>& s,
-                                               const std::vector<Keyframe>& keys) {
+                                               const std::vector<Keyframe>& keys,
+                                               PassTime time = PassTime::solver) {
   using L = long double;
   std::vector<double> hbar;
   std::vector<L> hbar_l;
-  const auto d = exact_pass<double>(s, keys, hbar);
-  const auto l = exact_pass<L>(s, keys, hbar_l);
+  const auto d = exact_pass<double>(s, keys, hbar, time);
+  const auto l = exact_pass<L>(s, keys, hbar_l, time);
   ExactResidualCheck c;
   c.integrated = d.ok && l.ok;
   c.reported = s.residual();

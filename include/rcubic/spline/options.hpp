@@ -70,12 +70,13 @@ struct SplineOptions {
   /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
   /// interior knot.
   double tolerance = 1e-10;
-  /// Newton iterations allowed (>= 1) for the direct solve (from the rotation-vector spline,
-  /// or the flat spline beyond 1.25 rad per interval and for periodic ends). If that stalls
-  /// far from the solution, the globalisers take their own budgets: 8 Newton steps per stage
-  /// of the continuation in the keyframe angles and 20 per Newton polish of the energy
-  /// descent (spline/detail/continuation.hpp, energy_descent.hpp). A budget below the default
-  /// 50 disables both, whether or not the direct solve spent it (its failure is reported).
+  /// Newton steps (>= 1) after which the direct solve (from the rotation-vector spline, or the
+  /// flat spline beyond 1.25 rad per interval and for periodic ends) stops unless it is still
+  /// converging: past this count it goes on while its residual fell by a factor of 10 over the
+  /// last 3 steps (a guard against stagnation, not a cliff: a contracting solve is not cut
+  /// off). The globalisers take their own budgets: 8 Newton steps per stage of the
+  /// continuation in the keyframe angles and 20 per Newton polish of the energy descent
+  /// (spline/detail/tuning.hpp).
   int max_iterations = 50;
   /// Threads (>= 1) over which each integration pass of the shooting solve splits the
   /// segments, in contiguous ranges of at least 64 segments (so a spline of fewer than 128
@@ -88,6 +89,12 @@ struct SplineOptions {
   /// which only the hardest keyframe sets reach, runs on the calling thread; its Newton
   /// polish takes this option.
   int threads = 1;
+  /// Where the direct solve stops far from the solution (its residual above 1e-6), the
+  /// globalisers take over: the continuation in the keyframe angles from the flat spline, then
+  /// Newton from minimisers of a discretised J (docs/architecture.md, "Globalisation"). false
+  /// reports the direct solve's failure as it is: bounded work (the globalisers can take
+  /// hundreds of Newton steps on the hardest sets), as a fuzzer or a real-time caller needs.
+  bool globalise = true;
 };
 
 }  // namespace rcubic

@@ -53,9 +53,6 @@ inline constexpr double kStageTolerance = 1e-6;
 /// A stage is accepted if Newton's correction |z - z_pred| is at most this fraction of the
 /// predicted step |z_pred - z_last| (scaled max-norms, see scaled_distance).
 inline constexpr double kBranchGuard = 0.5;
-/// SplineOptions::max_iterations's default: a smaller budget disables both globalisers (the
-/// continuation and the energy descent).
-inline constexpr int kDefaultIterations = 50;
 
 /// The max-norm distance of two sets of knot data in radians (V h, V' h^2, V'' h^3 with h the
 /// segment's length, as the residuals are scaled); `where` receives the knot that attains it.
@@ -103,7 +100,8 @@ bool branch_tangent(const ShootingProblem<S>& at, const ShootingProblem<S>& ahea
 
 /// The continuation in the keyframe angles (the header comment) for `pb`, after a direct
 /// attempt that took `spent` Newton steps, stopped at `direct_residual` and found `blocking`
-/// its worst segment. Each stage is allowed min(max_iterations, kStageIterations) steps.
+/// its worst segment. Each intermediate stage is allowed kStageIterations steps (a cap), the
+/// final one (the data) max_iterations as a guard.
 /// Returns the Newton steps taken in all (`spent` included).
 /// @throws rcubic::convergence_error (iterations(): every Newton step taken) naming the
 ///         segment whose knot data changed fastest along the branch at the stage where the
@@ -151,16 +149,18 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
     }
     std::vector<KnotData<S>> trial_z = predicted;
     NewtonSystem<S> system;
-    const SplineOptions stage_opt =
-        final_stage ? opt
-                    : SplineOptions{std::max(opt.tolerance, kStageTolerance),
-                                    std::min(opt.max_iterations, kStageIterations), opt.threads};
+    SplineOptions stage_opt = opt;
+    if (!final_stage) {
+      stage_opt.tolerance = std::max(opt.tolerance, kStageTolerance);
+      stage_opt.max_iterations = kStageIterations;
+    }
     S stage_residual = 0;
     bool accepted = false;
     S ratio = 0;  // Newton's correction / the predicted step (from the second stage on)
     try {
       total += damped_newton(who, stage, trial_z, stage_opt, final_stage ? dense : scratch, system,
-                             stage_residual, &blocking);
+                             stage_residual, &blocking,
+                             final_stage ? NewtonBudget::guard : NewtonBudget::cap);
       // On the branch, the correction is second order in the step (the tangent's error), so
       // a correction comparable to the step means Newton left the branch. The first stage,
       // from the flat spline (on the branch to first order in s), is not guarded.
@@ -215,8 +215,8 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
 
 /// Solves `pb` (the data, s = 1). First damped_newton from warm_start(pb) (the rotation-vector
 /// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends); if that stops
-/// far from the solution (residual above kStageTolerance, and not on an iteration budget below the
-/// default), the continuation in the keyframe angles (continue_in_angles, below); if that stops
+/// far from the solution (residual above kStageTolerance, and SplineOptions::globalise), the
+/// continuation in the keyframe angles (continue_in_angles, below); if that stops
 /// at a fold, Newton's method from minimisers of a discretised J (solve_by_descent,
 /// energy_descent.hpp). `z` receives the knot data, `dense` the final integration's steps;
 /// returns the Newton steps taken in all.
@@ -236,13 +236,10 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
       return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
     } catch (const convergence_error& e) {
       // Near the solution the failure is one of precision (a tolerance below what the scalar
-      // resolves), and a small iteration budget is the caller's choice: both are reported as
-      // they are. Otherwise Newton stalled far away: fall through to the globalisers.
-      if (e.residual() <= kStageTolerance) throw;
-      // (Whether or not the budget was spent: a direct solve that failed early on a small
-      // budget, its line search or an integration exhausted, used to fall through, and the
-      // globalisers then took up to 8 steps per stage over dozens of stages.)
-      if (opt.max_iterations < kDefaultIterations) throw;
+      // resolves), and without globalisers the caller asked for the direct solve's result:
+      // both are reported as they are. Otherwise Newton stalled far away: fall through to the
+      // globalisers.
+      if (e.residual() <= kStageTolerance || !opt.globalise) throw;
       spent = e.iterations();
       direct_residual = e.residual();
     }
@@ -282,7 +279,8 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
     warm_opt.max_iterations = std::min(opt.max_iterations, kWarmStartIterations);
     z = guess;
     try {
-      return damped_newton(who, pb, z, warm_opt, dense, system, residual);
+      return damped_newton(who, pb, z, warm_opt, dense, system, residual, nullptr,
+                           NewtonBudget::cap);
     } catch (const convergence_error& e) {
       spent = e.iterations();
     }

@@ -400,10 +400,11 @@ bool solve_by_descent(const char* who, const ShootingProblem<S>& pb, std::vector
     NewtonSystem<S> system;
     StepStore<S> store;
     S r = 0;
-    const SplineOptions polish{opt.tolerance, std::min(opt.max_iterations, kPolishIterations),
-                               opt.threads};
+    SplineOptions polish = opt;
+    polish.max_iterations = kPolishIterations;
     try {
-      newton_steps += damped_newton(who, pb, start, polish, store, system, r);
+      newton_steps +=
+          damped_newton(who, pb, start, polish, store, system, r, nullptr, NewtonBudget::cap);
       best_residual = std::min(best_residual, r);
       if (abs(stored_energy(store) - discrete) <= S(kPolishEnergyGap) * discrete) {
         z = std::move(start);

@@ -43,7 +43,10 @@ class PiecewiseCubic {
   PiecewiseCubic() = default;
 
   /// `store` holds steps that cover [t_begin, t_end] in order, each starting where the
-  /// previous one ends; the object takes it over.
+  /// previous one ends; the object takes it over. The steps may be in a time of their own
+  /// (the spline solver's tau, spline/detail/time_scale.hpp): then t_begin and t_end are the
+  /// physical ends, which checked_time and the end slack use, while step_at, evaluate_in and
+  /// energy() are in the steps' time.
   PiecewiseCubic(StepStore<S>&& store, S t_begin, S t_end)
       : store_(std::move(store)),
         t_begin_(t_begin),

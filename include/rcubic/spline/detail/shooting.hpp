@@ -614,6 +614,24 @@ inline constexpr S kFirstContraction = S(1e-3);
 template <class S>
 inline constexpr S kStartFlowTolerance = S(1e-7);
 
+/// The stagnation guard of damped_newton: past SplineOptions::max_iterations a solve goes on
+/// while its residual fell by kGuardContraction over the last kGuardWindow steps. A converging
+/// chord iteration contracts by 1e-2 or better a step, a linear one near a nearly singular
+/// Jacobian by 0.1-0.5 (issue 20's 40-keyframe set: 4.7e-8 to 5.6e-9 in its 51st step); a
+/// stagnating one, whose line search halves its steps, by 1 - 1e-4 lambda (Armijo). 10 over 3
+/// steps (0.46 a step) keeps the first two going and stops the third; the residual then bounds
+/// the steps taken: 3 log10(r_start / tolerance) past the budget.
+inline constexpr int kGuardWindow = 3;
+template <class S>
+inline constexpr S kGuardContraction = S(0.1);
+
+/// How damped_newton's step count SplineOptions::max_iterations ends a solve: as a guard
+/// against stagnation (past it the iteration goes on while its residual still contracts by
+/// kGuardContraction over kGuardWindow steps), or as a cap (a trial from a start that may be
+/// abandoned for another: a continuation stage, a re-solve from a previous spline, a polish
+/// of the energy descent).
+enum class NewtonBudget { guard, cap };
+
 /// Newton's method on the shooting residual, with the Jacobian reused while it serves
 /// (chord steps) and the flow integrated only as accurately as the iteration needs.
 ///
@@ -639,14 +657,17 @@ inline constexpr S kStartFlowTolerance = S(1e-7);
 ///   residual computed at kTaylorTolerance: the final residual is the exact one.
 /// @return the number of steps taken; `residual` receives the final max-norm of the scaled
 ///         residual; on failure `worst_segment` (if given) the segment named in the message.
-/// @throws rcubic::convergence_error if the tolerance is not reached within max_iterations,
+/// - Budget: past opt.max_iterations steps, a `guard` budget goes on while the residual fell by
+///   kGuardContraction over the last kGuardWindow steps (a converging iteration is not cut off;
+///   a stagnating one stops), a `cap` stops there.
+/// @throws rcubic::convergence_error if the tolerance is not reached within the budget,
 ///         the line search fails (the residual stagnates, e.g. below what the precision can
 ///         resolve), the Newton system is singular, or the start cannot be integrated. The
 ///         message names the segment with the largest residual.
 template <class S, class System>
 int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
                   const SplineOptions& opt, StepStore<S>& dense, System& system, S& residual,
-                  std::size_t* worst_segment = nullptr) {
+                  std::size_t* worst_segment = nullptr, NewtonBudget budget = NewtonBudget::guard) {
   constexpr S kRefresh = S(0.01);
   const S tol = static_cast<S>(opt.tolerance);
   const auto threads = static_cast<unsigned>(opt.threads);
@@ -709,6 +730,13 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     throw convergence_error(std::string(who) + ": the warm start cannot be integrated", 0,
                             static_cast<double>(cur.max_residual));
   }
+  // history[k]: the residual after k steps (the guard's window).
+  std::vector<S> history{cur.max_residual};
+  auto contracting = [&] {
+    return budget == NewtonBudget::guard && it >= kGuardWindow &&
+           cur.max_residual <=
+               kGuardContraction<S> * history[static_cast<std::size_t>(it - kGuardWindow)];
+  };
   bool linearised_here = cur.linearised;  // the system's Jacobian is at z
   bool have_dense = false;                // `dense` holds the integration at z
   S rate = kFirstContraction<S>;          // the last contraction r_new / r_old
@@ -724,7 +752,14 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     return trial.ok && trial.merit <= (1 - S(1e-4) * lambda) * cur.merit;
   };
   while (!(cur.exact && cur.max_residual <= tol)) {
-    if (it >= opt.max_iterations) fail("iteration limit reached");
+    if (it >= opt.max_iterations && !contracting()) {
+      fail(budget == NewtonBudget::cap
+               ? "iteration limit reached"
+               : "iteration limit reached, and the residual no longer contracts (by less than a "
+                 "factor " +
+                     std::to_string(static_cast<int>(1 / kGuardContraction<double>)) +
+                     " over the last " + std::to_string(kGuardWindow) + " steps)");
+    }
     const S r = cur.max_residual;
     if (r <= tol) {  // met at a loose accuracy: confirm at the exact one
       reserve_dense(cur);
@@ -778,6 +813,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     z.swap(zt);
     std::swap(cur, trial);
     ++it;
+    history.push_back(cur.max_residual);
   }
   if (!have_dense) {
     reserve_dense(cur);

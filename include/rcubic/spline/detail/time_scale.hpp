@@ -1,0 +1,63 @@
+#pragma once
+/// @file spline/detail/time_scale.hpp
+/// The solver's time: tau = (t - t_0) / T, with T = 2^e the power of two nearest (in log2) the
+/// mean interval (t_n - t_0) / n.
+///
+/// A Riemannian cubic spline is invariant under t -> c t (V -> V/c, V' -> V'/c^2,
+/// V'' -> V''/c^3, J -> J/c^3), so the solver works on the keyframes in tau, where the mean
+/// interval is within a factor sqrt(2) of 1 whatever the unit of t, and every tolerance,
+/// step limit and threshold of spline/detail/ means the same for every time unit. Results are
+/// mapped back at the boundary: a rate of order p (V: 1, V': 2, V'': 3, J: 3) in tau units is
+/// r / T^p in physical ones. T is a power of two so that this map is exact in both directions
+/// (a change of exponent; unless the result underflows into the subnormals or overflows), and
+/// knot data read out in physical units map back bitwise to the solver's. Times are not exact:
+/// t - t_0 rounds (once), the division by T does not.
+
+#include <cmath>
+#include <cstddef>
+
+#include "../../vec3.hpp"
+
+namespace rcubic::detail {
+
+template <class S>
+struct TimeScale {
+  S origin = 0;      ///< t_0
+  int exponent = 0;  ///< T = 2^exponent
+
+  /// The scale of keyframe times starting at `t0`, `segments` intervals spanning `span`
+  /// (finite and > 0): T = 2^round(log2(span / segments)).
+  static TimeScale of(S t0, S span, std::size_t segments) noexcept {
+    using std::frexp;
+    using std::sqrt;
+    int e = 0;
+    const S m = frexp(span / static_cast<S>(segments), &e);  // mean = m 2^e, 0.5 <= m < 1
+    return TimeScale{t0, m < sqrt(S(0.5)) ? e - 1 : e};
+  }
+
+  /// tau of a physical time t.
+  [[nodiscard]] S to_solver(S t) const noexcept {
+    using std::ldexp;
+    return ldexp(t - origin, -exponent);
+  }
+  /// A physical interval length in tau units (exact).
+  [[nodiscard]] S length_to_solver(S h) const noexcept {
+    using std::ldexp;
+    return ldexp(h, -exponent);
+  }
+  /// A rate of order p given in tau units (per tau^p), in physical units: r / T^p (exact).
+  [[nodiscard]] S to_physical(S r, int p) const noexcept {
+    using std::ldexp;
+    return ldexp(r, -p * exponent);
+  }
+  [[nodiscard]] Vec3<S> to_physical(const Vec3<S>& r, int p) const noexcept {
+    return Vec3<S>{to_physical(r[0], p), to_physical(r[1], p), to_physical(r[2], p)};
+  }
+  /// A physical rate of order p in tau units: r T^p (exact).
+  [[nodiscard]] Vec3<S> to_solver(const Vec3<S>& r, int p) const noexcept {
+    using std::ldexp;
+    return Vec3<S>{ldexp(r[0], p * exponent), ldexp(r[1], p * exponent), ldexp(r[2], p * exponent)};
+  }
+};
+
+}  // namespace rcubic::detail
