@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   while (s1 < 1 && ds >= 1e-5) {
     const double s = std::min(1.0, s1 + ds);
     const ShootingProblemD pb = problem(s);
-    Knots z = z1.empty() ? rcubic::detail::flat_warm_start(pb) : z1;
+    Knots z = z1.empty() ? rcubic::detail::flat_initial_guess(pb) : z1;
     if (!z1.empty()) {  // secant through (s0, z0) and (s1, z1); (0, 0) at first
       const double f = (s - s1) / (s1 - s0);
       for (std::size_t k = 0; k < z.size(); ++k) {

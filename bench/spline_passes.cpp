@@ -4,7 +4,7 @@
 // and without the variational equation, of the warm start and of one Newton direction (best
 // of 30 each); then the chord iteration from that start with every residual integrated at
 // the full accuracy (flow tolerance 1e-14) and the variational equation at 1e-3 and 1e-7,
-// from that start and from the refined one (refine_start): the contraction the Jacobian
+// from that start and from the refined one (refine_initial_guess): the contraction the Jacobian
 // strategy gets when no truncation error enters the residuals.
 // Not a benchmark (no repetitions or statistics): a breakdown.
 //
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   }
   const auto nat = rcubic::EndCondition::natural();
   const d::ShootingProblem<double> pb(t, R, nat, nat);
-  const std::vector<d::KnotData<double>> z = d::rotvec_warm_start(pb);
+  const std::vector<d::KnotData<double>> z = d::rotvec_initial_guess(pb);
   const std::span<const d::KnotData<double>> zs(z);
   d::NewtonSystem<double> system;
   d::NewtonSystem<double>* none = nullptr;
@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
 
   std::printf("n = %d, 0.5 rad walk, from the rotation-vector start (best of 30, CPU ms)\n", n);
   std::vector<d::KnotData<double>> start;
-  std::printf("%-52s %8.3f\n", "warm start (rotvec_warm_start)",
-              best_ms([&] { start = d::rotvec_warm_start(pb); }));
+  std::printf("%-52s %8.3f\n", "warm start (rotvec_initial_guess)",
+              best_ms([&] { start = d::rotvec_initial_guess(pb); }));
   for (double tol : {1e-14, 1e-13, 1e-12, 1e-10, 1e-8, 1e-7, 1e-6}) {
     d::FlowAccuracy<double> acc;
     acc.taylor = tol;
@@ -96,10 +96,10 @@ int main(int argc, char** argv) {
   std::printf("steps of the exact pass: %zu for %d segments\n", dense.steps.size(), n);
 
   std::vector<d::KnotData<double>> refined;
-  std::printf("%-52s %8.3f\n", "refinement (refine_start: a pass at 1e-4 and the step)",
+  std::printf("%-52s %8.3f\n", "refinement (refine_initial_guess: a pass at 1e-4 and the step)",
               best_ms([&] {
                 refined = start;
-                d::refine_start(pb, refined);
+                d::refine_initial_guess(pb, refined);
               }));
 
   // The chord iteration with exact residuals: one linearisation at the start, then steps
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   // start and from the refined one (the solver's).
   for (const bool refine : {false, true})
     for (double jac : {1e-3, 1e-7}) {
-      std::vector<d::KnotData<double>> zc = refine ? refined : d::rotvec_warm_start(pb);
+      std::vector<d::KnotData<double>> zc = refine ? refined : d::rotvec_initial_guess(pb);
       d::FlowAccuracy<double> lin;
       lin.jacobian = jac;
       d::shoot(pb, std::span<const d::KnotData<double>>(zc), shot, &system, nullptr, lin);

@@ -240,8 +240,12 @@ TEST_CASE(
         CHECK_FALSE(row.must_converge);
         CHECK(what.find("CubicSpline: no spline found on the branch continued from the flat "
                         "spline") == 0);
-        CHECK(what.find("] blocks it") != std::string::npos);
-        CHECK(what.find("insert a keyframe") != std::string::npos);
+        // A segment is blamed only at a fold; otherwise the message says no one segment
+        // blocks the branch (docs/architecture.md, "Budgets"). Either way it names one.
+        const bool fold = what.find("] blocks it: insert a keyframe") != std::string::npos;
+        const bool no_fold = what.find("no fold, so no one segment blocks it") != std::string::npos;
+        CHECK(fold != no_fold);
+        CHECK(what.find("segment ") != std::string::npos);
         CHECK(what.find("respace the times") != std::string::npos);
         CHECK(what.find("energy descent") != std::string::npos);
         CHECK(e.residual() > 1e-10);

@@ -1,5 +1,5 @@
-// The flat model of the shooting problem (flat_model_step, rcubic/spline/detail/shooting.hpp)
-// and the refinement of the direct solve's start with it (refine_start, warm_start.hpp).
+// The flat model of the shooting problem (flat_model_step, rcubic/spline/detail/flat_model.hpp)
+// and the refinement of the direct solve's start with it (refine_initial_guess, initial_guess.hpp).
 // The step is checked against the equations that define it (every segment's linearised
 // attitude and velocity conditions, V' continuity and the ends, with the flat segment map
 // written out here), not against its own tridiagonal solve; the refinement against exact
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <rcubic/spline.hpp>
-#include <rcubic/spline/detail/warm_start.hpp>
+#include <rcubic/spline/detail/initial_guess.hpp>
 
 #include "support/random_keyframes.hpp"
 #include "support/shooting_jacobian.hpp"
@@ -104,7 +104,7 @@ TEST_CASE("one flat model step solves the flat model's linearised conditions",
   }
 }
 
-TEST_CASE("refine_start contracts the rotation-vector start and keeps an exact one",
+TEST_CASE("refine_initial_guess contracts the rotation-vector start and keeps an exact one",
           "[spline][flat_model][warm_start]") {
   const auto nat = EndCondition::natural();
   // 0.1-0.6 rad walks at irregular times: the refined start's exact residual is at most half
@@ -114,14 +114,14 @@ TEST_CASE("refine_start contracts the rotation-vector start and keeps an exact o
        {std::pair{0.1, 1u}, std::pair{0.5, 2u}, std::pair{0.5, 3u}, std::pair{0.6, 4u}}) {
     const auto keys = walk(40, step, seed);
     const auto pb = shooting_problem(keys, nat, nat);
-    const Knots rotvec = detail::rotvec_warm_start(pb);
+    const Knots rotvec = detail::rotvec_initial_guess(pb);
     Knots refined = rotvec;
-    detail::refine_start(pb, refined);
+    detail::refine_initial_guess(pb, refined);
     const double before = residual(pb, rotvec), after = residual(pb, refined);
     INFO(step << " rad, seed " << seed << ": residual " << before << " -> " << after);
     REQUIRE(before <= detail::kRefineMaxResidual<double>);  // a start the refinement acts on
     CHECK(after <= 0.5 * before);
-    CHECK(max_difference(detail::warm_start(pb), refined) == 0.0);  // within the angle bound
+    CHECK(max_difference(detail::initial_guess(pb), refined) == 0.0);  // within the angle bound
     const double apart = max_difference(solve_from(pb, rotvec), solve_from(pb, refined));
     INFO("Newton from the two starts: knot data " << apart << " apart");
     CHECK(apart <= 1e-8);
@@ -135,8 +135,8 @@ TEST_CASE("refine_start contracts the rotation-vector start and keeps an exact o
     keys.push_back(Keyframe{t, SO3<double>::exp(t * w)});
   }
   const auto pb = shooting_problem(keys, EndCondition::clamped(w), EndCondition::clamped(w));
-  const Knots rotvec = detail::rotvec_warm_start(pb);
+  const Knots rotvec = detail::rotvec_initial_guess(pb);
   Knots refined = rotvec;
-  detail::refine_start(pb, refined);
+  detail::refine_initial_guess(pb, refined);
   CHECK(max_difference(refined, rotvec) == 0.0);
 }

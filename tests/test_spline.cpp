@@ -895,7 +895,9 @@ TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocki
           "[spline][hard][convergence_error]") {
   // 0.2-2.5 rad with speed ratios up to 30, seed 8: neither the continuation in the angles
   // nor the energy descent reaches a spline (docs/architecture.md, "where the solver still
-  // fails").
+  // fails"). The continuation's step collapses without a fold there (its solutions change at
+  // about the rate they did at the start), so the message names where they change fastest
+  // without calling that segment the cause (docs/architecture.md, "Budgets").
   const auto keys = rcubic::test::irregular_walk(2.5, 30, 8);
   try {
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
@@ -905,7 +907,8 @@ TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocki
     INFO(what);
     CHECK(what.find("CubicSpline: no spline found") == 0);
     CHECK(what.find("segment ") != std::string::npos);
-    CHECK(what.find("insert a keyframe") != std::string::npos);
+    CHECK(what.find("no fold, so no one segment blocks it") != std::string::npos);
+    CHECK(what.find("] blocks it") == std::string::npos);
     CHECK(what.find("respace the times") != std::string::npos);
     CHECK(e.residual() > 1e-10);
   }

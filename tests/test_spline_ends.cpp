@@ -150,7 +150,7 @@ TEST_CASE("periodic loops on which Newton stalls are solved by the continuation"
       R.push_back(k.R);
     }
     const rcubic::detail::ShootingProblem<double> pb(t, R, periodic, periodic);
-    auto z = rcubic::detail::flat_warm_start(pb);
+    auto z = rcubic::detail::flat_initial_guess(pb);
     rcubic::detail::StepStore<double> dense;
     rcubic::detail::NewtonSystem<double> system;
     double residual = 0;

@@ -1,4 +1,4 @@
-// The spline solver's warm start (rcubic/spline/detail/warm_start.hpp): the knot data of the
+// The spline solver's warm start (rcubic/spline/detail/initial_guess.hpp): the knot data of the
 // C^2 rotation-vector spline, checked against the independent implementation of that spline
 // in tests/support/rotvec_spline_baseline.hpp, exact on a geodesic, and landing on the same
 // spline (the same branch) as Newton's method from the flat start.
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <rcubic/spline.hpp>
-#include <rcubic/spline/detail/warm_start.hpp>
+#include <rcubic/spline/detail/initial_guess.hpp>
 
 #include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
@@ -43,7 +43,7 @@ TEST_CASE("the warm start is the rotation-vector spline of the test baseline",
   const auto keys = random_walk(30, 0.5, 11);
   const auto nat = EndCondition::natural();
   const auto pb = shooting_problem(keys, nat, nat);
-  const auto z = detail::rotvec_warm_start(pb, 40);
+  const auto z = detail::rotvec_initial_guess(pb, 40);
   const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
   double dv = 0, ddv = 0, dddv = 0;
   for (std::size_t k = 0; k < z.size(); ++k) {
@@ -62,7 +62,7 @@ TEST_CASE("the warm start is the rotation-vector spline of the test baseline",
   CHECK(dddv <= 1e-4);
   // The first passes of the fixed point are already close: the default (2 passes) is what
   // the solver starts from.
-  CHECK(max_difference(detail::rotvec_warm_start(pb), z) <= 1e-2);
+  CHECK(max_difference(detail::rotvec_initial_guess(pb), z) <= 1e-2);
 }
 
 TEST_CASE("the warm start is exact on a geodesic at constant speed with clamped ends",
@@ -76,7 +76,7 @@ TEST_CASE("the warm start is exact on a geodesic at constant speed with clamped 
   }
   for (const bool clamped : {false, true}) {
     const auto end = clamped ? EndCondition::clamped(w) : EndCondition::natural();
-    const auto z = detail::rotvec_warm_start(shooting_problem(keys, end, end));
+    const auto z = detail::rotvec_initial_guess(shooting_problem(keys, end, end));
     double err = 0;
     for (const auto& k : z)
       err =
@@ -107,15 +107,15 @@ TEST_CASE("Newton from the warm start lands on the spline Newton reaches from th
     const auto pb = shooting_problem(sets[i], nat, nat);
     std::vector<detail::KnotData<double>> flat;
     try {
-      flat = solve_from(pb, detail::flat_warm_start(pb));
+      flat = solve_from(pb, detail::flat_initial_guess(pb));
     } catch (const rcubic::convergence_error& e) {
       INFO("set " << i << ": " << e.what());
       REQUIRE(i >= 4);  // only a hard family may need the continuation
       continue;
     }
     hard += i >= 4 ? 1 : 0;
-    const auto warm = solve_from(pb, detail::rotvec_warm_start(pb));
-    const auto refined = solve_from(pb, detail::warm_start(pb));  // the solver's own start
+    const auto warm = solve_from(pb, detail::rotvec_initial_guess(pb));
+    const auto refined = solve_from(pb, detail::initial_guess(pb));  // the solver's own start
     INFO("set " << i << ": knot data differ by " << max_difference(flat, warm) << " and "
                 << max_difference(flat, refined));
     CHECK(max_difference(flat, warm) <= 1e-8);
@@ -130,14 +130,14 @@ TEST_CASE("beyond the angle bound the solver starts from the flat spline", "[spl
   // warm_start keeps the flat start beyond kRotvecStartMaxAngle.
   const auto nat = EndCondition::natural();
   const auto pb = shooting_problem(rcubic::test::irregular_walk(1.5, 3, 4), nat, nat);
-  const auto flat = solve_from(pb, detail::flat_warm_start(pb));
-  const auto rotvec = solve_from(pb, detail::rotvec_warm_start(pb));
+  const auto flat = solve_from(pb, detail::flat_initial_guess(pb));
+  const auto rotvec = solve_from(pb, detail::rotvec_initial_guess(pb));
   CHECK(max_difference(flat, rotvec) > 1e-3);  // two different splines
-  CHECK(max_difference(detail::warm_start(pb), detail::flat_warm_start(pb)) == 0.0);
-  // Within the bound: the rotation-vector start, refined by the flat model (refine_start;
+  CHECK(max_difference(detail::initial_guess(pb), detail::flat_initial_guess(pb)) == 0.0);
+  // Within the bound: the rotation-vector start, refined by the flat model (refine_initial_guess;
   // tests/test_flat_model.cpp).
   const auto short_chords = shooting_problem(random_walk(20, 0.5, 5), nat, nat);
-  auto refined = detail::rotvec_warm_start(short_chords);
-  detail::refine_start(short_chords, refined);
-  CHECK(max_difference(detail::warm_start(short_chords), refined) == 0.0);
+  auto refined = detail::rotvec_initial_guess(short_chords);
+  detail::refine_initial_guess(short_chords, refined);
+  CHECK(max_difference(detail::initial_guess(short_chords), refined) == 0.0);
 }

@@ -153,7 +153,7 @@ TEST_CASE("a poor warm start is abandoned for the flat start and finds the cold 
           "[spline][warm_start]") {
   // The warm starts were clamped to a spin at t_0 and t_n; the new spline is natural. At
   // 10 rad/s Newton from the warm start wandered to another critical spline in 23 steps before
-  // the warm start's step budget (kWarmStartIterations) existed.
+  // the warm start's step budget (kResolveIterations) existed.
   const auto keys = random_walk(6, 1.0, 95);
   const CubicSpline cold(keys, EndCondition::natural(), EndCondition::natural());
   int abandoned = 0;
@@ -163,7 +163,7 @@ TEST_CASE("a poor warm start is abandoned for the flat start and finds the cold 
                            EndCondition::clamped(V3{0.0, -spin, 0.0}));
     const CubicSpline warm(keys, EndCondition::natural(), EndCondition::natural(),
                            rcubic::SplineOptions{}, fast);
-    abandoned += warm.iterations() > rcubic::detail::kWarmStartIterations;
+    abandoned += warm.iterations() > rcubic::detail::kResolveIterations;
     const Difference d = difference(cold, warm);
     CHECK(d.knots <= 1e-8);  // the default tolerance 1e-10
     CHECK(d.attitude <= 1e-8);

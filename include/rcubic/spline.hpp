@@ -11,23 +11,26 @@
 /// shooting: Newton's method on the 9n unknowns V, V', V'' at the knots t_0..t_{n-1}, with the
 /// Jacobian from the variational equation (eq. 4, n = 1), reused across iterations while it serves
 /// (chord steps), a block-structured linear solve whose cost is linear in n, and a damped line
-/// search (spline/detail/shooting.hpp), started from the C^2 rotation-vector spline
-/// (spline/detail/warm_start.hpp; from the flat spline beyond 1.25 rad per interval and for
-/// periodic ends); where that stalls, continuation in the keyframe angles from the flat spline
-/// (spline/detail/continuation.hpp), and where that folds, Newton from a local minimiser of a
-/// discretised J (spline/detail/energy_descent.hpp). Each segment is
-/// integrated by a Taylor series method (spline/detail/segment_flow.hpp). docs/architecture.md
-/// ("Splines") explains the design.
+/// search (spline/detail/damped_newton.hpp), started from the initial guess, the C^2
+/// rotation-vector spline (spline/detail/initial_guess.hpp; the flat spline beyond 1.25 rad per
+/// interval and for periodic ends); where that stalls, continuation in the keyframe angles from
+/// the flat spline (spline/detail/continuation.hpp), and where that folds, Newton from a local
+/// minimiser of a discretised J (spline/detail/energy_descent.hpp); spline/detail/solve_spline.hpp
+/// is the driver. Each segment is integrated by a Taylor series method
+/// (spline/detail/segment_flow.hpp). docs/architecture.md ("Splines") explains the design.
 ///
 /// Units and conventions: t in any unit (seconds, say); V is the body angular velocity
 /// (x' = x hat(V)) in rad per that unit, V' in rad per unit^2, J in rad^2 per unit^3;
 /// quaternions are scalar-first (w, x, y, z). The scalar type S of `CubicSpline<S>` and
 /// `HermiteSegment<S>` is double by default (deduced from the keyframes); long double works
 /// too. Objects are immutable after construction: evaluation is const and touches no mutable
-/// state, so a spline may be shared read-only between threads.
+/// state, so a spline may be shared read-only between threads. The solver works in a
+/// nondimensional time (spline/detail/time_scale.hpp), so the spline is the same in any time
+/// unit: with times c t_i, V / c, V' / c^2, V'' / c^3 and J / c^3 to rounding, as long as these
+/// are representable in S.
 ///
 /// Branch choice. Keyframes are rotations, so q and -q (quaternions) are the same keyframe.
-/// Between consecutive keyframes the spline follows the branch of the warm start, which uses
+/// Between consecutive keyframes the spline follows the branch of the initial guess, which uses
 /// the principal logarithm of R_i^T R_{i+1}: the relative rotation by the angle in [0, pi].
 /// A relative rotation near pi is ambiguous (the two ways round are almost equally short);
 /// rcubic takes the principal one, and at exactly pi the axis whose largest-magnitude
@@ -50,10 +53,14 @@
 #include "error.hpp"
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
-#include "spline/detail/continuation.hpp"
+#include "spline/detail/damped_newton.hpp"
+#include "spline/detail/flat_model.hpp"
+#include "spline/detail/hermite_system.hpp"
+#include "spline/detail/input_checks.hpp"
 #include "spline/detail/piecewise_cubic.hpp"
-#include "spline/detail/segment_flow.hpp"
-#include "spline/detail/shooting.hpp"
+#include "spline/detail/problem.hpp"
+#include "spline/detail/sampling.hpp"
+#include "spline/detail/solve_spline.hpp"
 #include "spline/detail/time_scale.hpp"
 #include "spline/options.hpp"
 #include "validate.hpp"
@@ -99,111 +106,6 @@ using BasicSplineSample =
     CubicState<S>;  // V'' jumps at knots: the segment that starts at t is used
 using SplineSample = BasicSplineSample<double>;
 
-namespace detail {
-
-inline void validate_options(const char* who, const SplineOptions& o) {
-  require_positive(who, "SplineOptions::tolerance (must be finite and > 0)", o.tolerance);
-  require_positive_count(who, "SplineOptions::max_iterations (must be >= 1)", o.max_iterations);
-  require_positive_count(who, "SplineOptions::threads (must be >= 1)", o.threads);
-}
-
-/// The solver's time scale of keyframe times `t` (spline/detail/time_scale.hpp), and the
-/// times in it (`tau`).
-/// @throws rcubic::invalid_argument if t_n - t_0 is not finite, or two times are one in the
-///         solver's time (t_i - t_0 rounds to t_{i-1} - t_0: times far closer together than
-///         their distance from t_0 resolves).
-template <class S>
-TimeScale<S> time_scale_of(const char* who, const std::vector<S>& t, std::vector<S>& tau) {
-  const S span = t.back() - t.front();
-  if (!std::isfinite(span)) {
-    throw invalid_argument(std::string(who) + ": " + describe("t_n - t_0", span) +
-                           " is not representable in the scalar type");
-  }
-  const TimeScale<S> scale = TimeScale<S>::of(t.front(), span, t.size() - 1);
-  tau.resize(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    tau[i] = scale.to_solver(t[i]);
-    if (i > 0 && !(tau[i] > tau[i - 1])) {
-      throw invalid_argument(std::string(who) + ": keyframes " + std::to_string(i - 1) + " and " +
-                             std::to_string(i) + " are too close together to resolve against " +
-                             describe("t_0", t.front()) + " (t_i - t_0 rounds to the same value)");
-    }
-  }
-  return scale;
-}
-
-/// The end condition in the solver's time: a clamped velocity times T.
-template <class S>
-BasicEndCondition<S> in_solver_time(const BasicEndCondition<S>& c, const TimeScale<S>& scale) {
-  BasicEndCondition<S> out = c;
-  if (c.is_clamped()) out.V = scale.to_solver(c.V, 1);
-  return out;
-}
-
-/// J and the knot data must be representable in physical units: J is summed from step
-/// polynomials in powers of the step length and mapped back by 1/T^3, V'' by 1/T^3 too; for
-/// intervals so long or so short that these overflow (fuzz finding: keys at t = 5 and
-/// t = 1e19) the solve is rejected rather than returning J = NaN or infinite rates.
-template <class S>
-void require_representable(const char* who, S J, const TimeScale<S>& scale,
-                           std::span<const KnotData<S>> knots) {
-  bool finite = std::isfinite(J);
-  for (const KnotData<S>& d : knots) {
-    finite = finite && isfinite(scale.to_physical(d.V, 1)) &&
-             isfinite(scale.to_physical(d.dV, 2)) && isfinite(scale.to_physical(d.ddV, 3));
-  }
-  if (!finite) {
-    throw invalid_argument(
-        std::string(who) +
-        ": the energy J or the angular rates are not representable in the scalar type for "
-        "these keyframe times (an interval is too long or too short)");
-  }
-}
-
-/// The sample at physical time t from the solver's flow point p (in tau units).
-template <class S>
-BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p, const TimeScale<S>& scale) {
-  return make_cubic_state(t, rotation_of(p.q), scale.to_physical(p.V, 1),
-                          scale.to_physical(p.dV, 2), scale.to_physical(p.ddV, 3));
-}
-
-/// The sample at t, or at the end t is within the end slack of (its t is then that end's;
-/// spline/detail/piecewise_cubic.hpp states the rule, in physical time). `c`'s steps are in
-/// the solver's time of `scale`.
-/// @throws rcubic::invalid_argument for t not finite or farther outside.
-template <class S>
-BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, const TimeScale<S>& scale, S t,
-                               const char* who) {
-  const S tc = c.checked_time(t, who);
-  const S tau = scale.to_solver(tc);
-  return make_sample(tc, c.evaluate_in(c.step_at(tau), tau), scale);
-}
-
-/// out[k] = sample_at(c, t[k], who) for every k, bitwise: the same step and the same
-/// arithmetic. Every time is checked before anything is written (no partial result); the step
-/// of each time is found by walking from the previous time's, so non-decreasing times cost
-/// O(1) a point, and times in any other order a binary search each.
-/// @throws rcubic::invalid_argument if the sizes differ or a time is rejected by sample_at.
-template <class S>
-void sample_all(const PiecewiseCubic<S>& c, const TimeScale<S>& scale, std::span<const S> t,
-                std::span<BasicSplineSample<S>> out, const char* who) {
-  if (t.size() != out.size()) {
-    throw invalid_argument(std::string(who) + ": " + std::to_string(t.size()) +
-                           " times but room for " + std::to_string(out.size()) + " samples");
-  }
-  for (const S tk : t)
-    (void)c.checked_time(tk, who);
-  std::size_t step = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const S tk = c.checked_time(t[k], who);
-    const S tau = scale.to_solver(tk);
-    step = c.step_at(tau, step);
-    out[k] = make_sample(tk, c.evaluate_in(step, tau), scale);
-  }
-}
-
-}  // namespace detail
-
 /// The Riemannian cubic on [t0, t1] with x(t0) = x0, V(t0) = V0, x(t1) = x1, V(t1) = V1.
 ///
 /// Found by Newton's method on the 6 unknowns V'(t0), V''(t0) with the 6 x 6 Jacobian from
@@ -235,9 +137,9 @@ class HermiteSegment {
     const Vec3<S> w0 = scale_.to_solver(V0, 1), w1 = scale_.to_solver(V1, 1);
     const detail::ShootingProblem<S> pb(std::move(tau), {x0, x1}, BasicEndCondition<S>::clamped(w0),
                                         BasicEndCondition<S>::clamped(w1));
-    std::vector<detail::KnotData<S>> z = detail::flat_warm_start(pb);
+    std::vector<detail::KnotData<S>> z = detail::flat_initial_guess(pb);
     detail::StepStore<S> dense;
-    System system{pb.h[0], w1, detail::SegmentJacobian<S>::Zero()};
+    detail::HermiteNewtonSystem<S> system{pb.h[0], w1, detail::SegmentJacobian<S>::Zero()};
     iterations_ = detail::damped_newton(who, pb, z, options, dense, system, residual_);
     data_ = z[0];
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), t0, t1);
@@ -264,42 +166,12 @@ class HermiteSegment {
   [[nodiscard]] S t1() const noexcept { return t1_; }
   /// J = int_{t0}^{t1} |V'|^2 dt.
   [[nodiscard]] S energy() const noexcept { return energy_; }
-  /// Newton iterations taken (0 if the warm start already met the tolerance).
+  /// Newton iterations taken (0 if the initial guess already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
-  /// The 6 x 6 Newton system in (V'(t0), V''(t0)) with V(t0) fixed.
-  struct System {
-    S h;
-    Vec3<S> V1;
-    detail::SegmentJacobian<S> G;
-
-    bool linearise(const detail::ShootingProblem<S>&, std::span<const detail::KnotData<S>>,
-                   const detail::Shot<S>&, std::size_t, const detail::SegmentJacobian<S>& J) {
-      G = J;
-      return true;
-    }
-    void begin_linearisation(const detail::ShootingProblem<S>&) noexcept {}
-    /// Rows (rho, h (V(t1) - V1)) and unknowns (h^2 dV', h^3 dV''): both in radians.
-    bool direction(const detail::ShootingProblem<S>&, std::span<const detail::KnotData<S>>,
-                   const detail::Shot<S>& s, std::vector<detail::KnotData<S>>& dz) const {
-      detail::Mat6e<S> Hw;
-      Hw.template topRows<3>() =
-          detail::to_e(inverse_right_jacobian(s.rho[0])) * G.template block<3, 6>(0, 3);
-      Hw.template bottomRows<3>() = G.template block<3, 6>(3, 3);
-      detail::ScaledSegmentBlock<S> block;
-      if (!block.factorise(h, Hw)) return false;
-      detail::Vec6e<S> r;
-      r << detail::to_e(s.rho[0]), detail::to_e(s.ends[0].V - V1);
-      const detail::Vec6e<S> dw = block.solve(-r);
-      dz.assign(1, detail::KnotData<S>{Vec3<S>{}, detail::from_e(dw.template head<3>()),
-                                       detail::from_e(dw.template tail<3>())});
-      return isfinite(dz[0].dV) && isfinite(dz[0].ddV);
-    }
-  };
-
   S t0_, t1_;
   detail::TimeScale<S> scale_;
   detail::KnotData<S> data_;         ///< in the solver's time (scale_)
@@ -333,36 +205,37 @@ class CubicSpline {
               const SplineOptions& options = {})
       : CubicSpline(keys, start, end, options, nullptr) {}
 
-  /// The same spline, warm-started from `warm_start`: a spline through the same rotations
-  /// (keyframe i of `keys` is `warm_start.keyframe(i)`) at other times, such as the spline
+  /// The same spline, re-solved from `previous`: a spline through the same rotations
+  /// (keyframe i of `keys` is `previous.keyframe(i)`) at other times, such as the spline
   /// being retimed or the last iterate of a knot-time optimisation.
   ///
   /// A Riemannian cubic keeps its shape under t -> k t with V -> V/k, V' -> V'/k^2 and
-  /// V'' -> V''/k^3 (planning/retiming.hpp), so the knot data of `warm_start`'s segment i,
+  /// V'' -> V''/k^3 (planning/retiming.hpp), so the knot data of `previous`'s segment i,
   /// scaled with k_i = h_i (new) / h_i (old), start Newton's method (exact when every k_i is
   /// the same: no Newton step is taken then); a clamped start velocity is the one given.
-  /// Newton gets at most 10 steps from there (detail::kWarmStartIterations); if it has not
-  /// converged, the solve starts again as the other constructor's does (its cold start). The
+  /// Newton gets at most 10 steps from there (detail::kResolveIterations); if it has not
+  /// converged, the solve starts again as the other constructor's does (from its initial
+  /// guess). The
   /// result is then the spline the other constructor finds, to the solver's tolerance
   /// (tests/test_spline_warm_start.cpp), and only the cost differs. The step budget is a
   /// guard, not a proof: a start far from that spline (another end condition, very different
   /// times) that converges within 10 steps to another critical spline is not detected, so
-  /// the warm start should be a spline with the same end conditions at nearby times.
-  /// @throws as the other constructor, and rcubic::invalid_argument if `warm_start` has
+  /// `previous` should be a spline with the same end conditions at nearby times.
+  /// @throws as the other constructor, and rcubic::invalid_argument if `previous` has
   ///         another number of keyframes or a keyframe farther than 1e-6 (Frobenius norm of the
   ///         difference) from that of `keys`.
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
-              const CubicSpline& warm_start)
-      : CubicSpline(keys, start, end, options, &warm_start) {}
+              const CubicSpline& previous)
+      : CubicSpline(keys, start, end, options, &previous) {}
 
  private:
-  /// The solve behind both public constructors (warm_start may be null).
+  /// The solve behind both public constructors (previous may be null).
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
-              const CubicSpline* warm_start) {
+              const CubicSpline* previous) {
     constexpr const char* who = "CubicSpline";
     detail::validate_options(who, options);
     if (keys.size() < 2) {
@@ -399,11 +272,11 @@ class CubicSpline {
                                         detail::in_solver_time(end, scale_));
     std::vector<detail::KnotData<S>> z;
     detail::StepStore<S> dense;
-    if (warm_start == nullptr) {
+    if (previous == nullptr) {
       iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_);
     } else {
-      iterations_ = detail::solve_spline(who, pb, z, options, dense, residual_,
-                                         scaled_knot_data(who, pb, *warm_start));
+      iterations_ = detail::resolve_spline(who, pb, z, options, dense, residual_,
+                                           scaled_knot_data(who, pb, *previous));
     }
     times_ = std::move(t);
     keys_ = pb.R;
@@ -416,20 +289,20 @@ class CubicSpline {
     end_ = end;
   }
 
-  /// warm_start's knot data rescaled to pb's intervals (the warm-start constructor's comment).
+  /// previous's knot data rescaled to pb's intervals (the re-solving constructor's comment).
   static std::vector<detail::KnotData<S>> scaled_knot_data(const char* who,
                                                            const detail::ShootingProblem<S>& pb,
                                                            const CubicSpline& w) {
     if (w.times_.size() != pb.t.size()) {
-      throw invalid_argument(std::string(who) + ": the warm start has " +
+      throw invalid_argument(std::string(who) + ": the previous spline has " +
                              std::to_string(w.times_.size()) + " keyframes, not " +
                              std::to_string(pb.t.size()));
     }
     for (std::size_t i = 0; i < pb.R.size(); ++i) {
       if (!(frobenius_norm(w.keys_[i].matrix() - pb.R[i].matrix()) <= S(1e-6))) {
         throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) +
-                               " is not the warm start's (a warm start must go through the "
-                               "same rotations)");
+                               " is not the previous spline's (a spline is re-solved "
+                               "through the same rotations)");
       }
     }
     // Both sets of knot data are in their own solver's time: the ratio of the intervals there
@@ -487,7 +360,7 @@ class CubicSpline {
   }
   /// J = int_{t_0}^{t_n} |V'|^2 dt.
   [[nodiscard]] S energy() const noexcept { return energy_; }
-  /// Newton iterations taken (0 if the warm start already met the tolerance).
+  /// Newton iterations taken (0 if the initial guess already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }

@@ -33,7 +33,7 @@ echo "--- dpkg-deb -c $(basename "$deb")"
 contents=$(dpkg-deb -c "$deb" | awk '{print $NF}')
 echo "$contents"
 for f in ./usr/include/rcubic/rcubic.hpp ./usr/include/rcubic/version.hpp \
-         ./usr/include/rcubic/spline/detail/shooting.hpp \
+         ./usr/include/rcubic/spline/detail/damped_newton.hpp \
          ./usr/share/cmake/rcubic/rcubicConfig.cmake \
          ./usr/share/cmake/rcubic/rcubicConfigVersion.cmake \
          ./usr/share/cmake/rcubic/rcubicTargets.cmake \

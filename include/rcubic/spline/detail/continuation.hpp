@@ -2,7 +2,7 @@
 /// @file spline/detail/continuation.hpp
 /// The globalisation of the spline solve: continuation (homotopy) in the keyframe angles.
 ///
-/// Newton's method from the direct start (warm_start.hpp: the rotation-vector spline up to
+/// Newton's method from the direct start (initial_guess.hpp: the rotation-vector spline up to
 /// 1.25 rad per interval, else the flat spline) converges when the chords are moderate; on
 /// keyframes with large angles and irregular timing it can stagnate far from the solution.
 /// Then the keyframes are deformed toward the data: with the principal chords
@@ -32,27 +32,20 @@
 /// the periodic flat spline of the chords, and at s = 1 the loop closes exactly.
 
 #include <algorithm>
+#include <cstddef>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "../../error.hpp"
-#include "energy_descent.hpp"
-#include "shooting.hpp"
-#include "warm_start.hpp"
+#include "damped_newton.hpp"
+#include "flat_model.hpp"
+#include "newton_system.hpp"
+#include "problem.hpp"
+#include "shot.hpp"
+#include "tuning.hpp"
 
 namespace rcubic::detail {
-
-/// Smallest step in s before the continuation gives up.
-inline constexpr double kMinContinuationStep = 1.0 / 256;
-/// Newton steps allowed per intermediate stage, solved to kStageTolerance. From the tangent
-/// predictor a stage on the branch converges in a few steps; one that needs more has a step
-/// in s too long for the curve's bend, and halving it is cheaper than insisting.
-inline constexpr int kStageIterations = 8;
-inline constexpr double kStageTolerance = 1e-6;
-/// A stage is accepted if Newton's correction |z - z_pred| is at most this fraction of the
-/// predicted step |z_pred - z_last| (scaled max-norms, see scaled_distance).
-inline constexpr double kBranchGuard = 0.5;
 
 /// The max-norm distance of two sets of knot data in radians (V h, V' h^2, V'' h^3 with h the
 /// segment's length, as the residuals are scaled); `where` receives the knot that attains it.
@@ -112,14 +105,11 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
                        std::size_t blocking, double direct_residual) {
   int total = spent;
   const std::size_t n = pb.segments();
-  std::vector<Vec3<S>> theta(n);
-  for (std::size_t k = 0; k < n; ++k)
-    theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
   auto deformed = [&](S s) {
     std::vector<SO3<S>> R(n + 1);
     R[0] = pb.R[0];
     for (std::size_t k = 0; k < n; ++k)
-      R[k + 1] = R[k] * SO3<S>::exp(s * theta[k]);
+      R[k + 1] = R[k] * SO3<S>::exp(s * pb.theta[k]);
     R[n] = s == S(1) ? pb.R[n] : R[n];
     BasicEndCondition<S> a = pb.start, b = pb.end;
     a.V = a.V * s;  // clamped velocities deform with the angles
@@ -128,7 +118,7 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
   };
   // The last point on the branch, (s_done, z_done), and the tangent dz/ds there; the branch
   // starts at (0, 0).
-  S s_done = 0, ds = S(0.25);
+  S s_done = 0, ds = S(kFirstContinuationStep);
   std::vector<KnotData<S>> z_done, tangent;
   S first_slope = 0, last_slope = 0;  // |dz/ds| (scaled) at the first and the last stage
   StepStore<S> scratch;
@@ -138,7 +128,7 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
     const ShootingProblem<S> stage = final_stage ? pb : deformed(s);
     std::vector<KnotData<S>> predicted;
     if (z_done.empty()) {
-      predicted = flat_warm_start(stage);
+      predicted = flat_initial_guess(stage);
     } else {
       predicted = z_done;
       for (std::size_t k = 0; k < n; ++k) {
@@ -178,7 +168,7 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
     }
     std::vector<KnotData<S>> new_tangent;
     if (accepted) {
-      S eps = S(1e-4);
+      const S eps = S(kTangentStep);
       accepted = branch_tangent(stage, deformed(s + eps), eps, trial_z, system, new_tangent);
     }
     if (accepted) {
@@ -189,7 +179,7 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
       s_done = s;
       // The ratio is proportional to the step: aim the next one at kBranchGuard / 2.
       const S grow = ratio > 0 ? std::clamp(S(kBranchGuard / 2) / ratio, S(0.5), S(2)) : S(2);
-      ds = std::min(ds * grow, S(0.5));
+      ds = std::min(ds * grow, S(kMaxContinuationStep));
       continue;
     }
     ds /= 2;
@@ -205,90 +195,20 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
     os << who << ": no spline found on the branch continued from the flat spline: "
        << "continuation in the keyframe angles stopped at s = " << static_cast<double>(s_done)
        << " of 1 (step below " << kMinContinuationStep << "), where the solutions change "
-       << static_cast<double>(speedup) << " times faster with s than at the start"
-       << (speedup > S(3) ? " (as where the branch turns back, a fold)" : "") << "; segment "
-       << blocking << " [t = " << pb.t[blocking] << ", " << pb.t[blocking + 1]
-       << "] blocks it: insert a keyframe inside it or respace the times around it";
+       << static_cast<double>(speedup) << " times faster with s than at the start";
+    // Near a fold the tangent is the Jacobian's null vector, and the segment where it peaks is
+    // the one to change; without a fold the branch is not blocked by one segment.
+    if (speedup > S(kFoldSpeedup)) {
+      os << " (as where the branch turns back, a fold); segment " << blocking
+         << " [t = " << pb.t[blocking] << ", " << pb.t[blocking + 1]
+         << "] blocks it: insert a keyframe inside it or respace the times around it";
+    } else {
+      os << " (no fold, so no one segment blocks it; the solutions change fastest at segment "
+         << blocking << " [t = " << pb.t[blocking] << ", " << pb.t[blocking + 1]
+         << "]): insert keyframes or respace the times where the angles or the speeds between "
+         << "keyframes change most";
+    }
     throw convergence_error(os.str(), total, direct_residual);
-  }
-}
-
-/// Solves `pb` (the data, s = 1). First damped_newton from warm_start(pb) (the rotation-vector
-/// spline, or the flat spline beyond 1.25 rad per interval and for periodic ends); if that stops
-/// far from the solution (residual above kStageTolerance, and SplineOptions::globalise), the
-/// continuation in the keyframe angles (continue_in_angles, below); if that stops
-/// at a fold, Newton's method from minimisers of a discretised J (solve_by_descent,
-/// energy_descent.hpp). `z` receives the knot data, `dense` the final integration's steps;
-/// returns the Newton steps taken in all.
-/// @throws rcubic::convergence_error (iterations(): every Newton step taken, direct, continued
-///         and polished) with continue_in_angles's message (which segment blocks the branch,
-///         and what the user can do), when the descent does not converge either.
-template <class S>
-int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                 const SplineOptions& opt, StepStore<S>& dense, S& residual) {
-  int spent = 0;
-  std::size_t blocking = 0;    // the direct attempt's worst segment, until the branch says more
-  double direct_residual = 0;  // the smallest residual reached on the data (s = 1)
-  {
-    NewtonSystem<S> system;
-    z = warm_start(pb, static_cast<unsigned>(opt.threads));
-    try {
-      return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
-    } catch (const convergence_error& e) {
-      // Near the solution the failure is one of precision (a tolerance below what the scalar
-      // resolves), and without globalisers the caller asked for the direct solve's result:
-      // both are reported as they are. Otherwise Newton stalled far away: fall through to the
-      // globalisers.
-      if (e.residual() <= kStageTolerance || !opt.globalise) throw;
-      spent = e.iterations();
-      direct_residual = e.residual();
-    }
-  }
-  try {
-    return continue_in_angles(who, pb, z, opt, dense, residual, spent, blocking, direct_residual);
-  } catch (const convergence_error& e) {
-    int total = e.iterations();
-    S polished = 0;  // the smallest residual a polish of the descent reached
-    if (solve_by_descent(who, pb, z, opt, dense, residual, total, polished)) return total;
-    throw convergence_error(std::string(e.what()) +
-                                "; Newton's method from minimisers of a discretised J "
-                                "(energy descent) did not converge either",
-                            total, std::min(e.residual(), static_cast<double>(polished)));
-  }
-}
-
-/// Newton steps a warm start is given before it is abandoned for the cold solve: a start near
-/// the solution takes no more than the cold start's 4-8 (n = 100); one that needs more is far
-/// away, and Newton from there can reach another critical spline (a warm start clamped to a
-/// 10 rad/s spin did, in 23 steps: tests/test_spline_warm_start.cpp).
-inline constexpr int kWarmStartIterations = 10;
-
-/// Solves `pb` from `guess` (knot data near the solution: CubicSpline's warm start, a solved
-/// spline through the same keyframes rescaled per interval) by damped_newton with at most
-/// kWarmStartIterations steps; if that fails, by solve_spline above (the cold solve), so a
-/// poor guess costs time, not the solution. Returns the Newton steps taken in all (the
-/// abandoned ones included), and a convergence_error from the cold solve counts them too.
-template <class S>
-int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                 const SplineOptions& opt, StepStore<S>& dense, S& residual,
-                 const std::vector<KnotData<S>>& guess) {
-  int spent = 0;
-  {
-    NewtonSystem<S> system;
-    SplineOptions warm_opt = opt;
-    warm_opt.max_iterations = std::min(opt.max_iterations, kWarmStartIterations);
-    z = guess;
-    try {
-      return damped_newton(who, pb, z, warm_opt, dense, system, residual, nullptr,
-                           NewtonBudget::cap);
-    } catch (const convergence_error& e) {
-      spent = e.iterations();
-    }
-  }
-  try {
-    return spent + solve_spline(who, pb, z, opt, dense, residual);
-  } catch (const convergence_error& e) {
-    throw convergence_error(e.what(), spent + e.iterations(), e.residual());
   }
 }
 

@@ -10,7 +10,7 @@
 ///
 ///  - the curve is sampled at M equal sub-intervals of every interval, P_m at times tau_m
 ///    (m = 0..N, N = nM, P_{kM} = R_k fixed), starting from the C^2 rotation-vector spline of the
-///    principal chords (warm_start.hpp), so the descent starts on the branch rcubic documents;
+///    principal chords (initial_guess.hpp), so the descent starts on the branch rcubic documents;
 ///  - w_m = log(P_m^T P_{m+1}) / delta_m is the body angular velocity at the sub-interval's
 ///    midpoint to second order, and the discrete J is
 ///      J_M = sum_{m=1}^{N-1} |w_m - w_{m-1}|^2 / ((delta_{m-1} + delta_m) / 2),
@@ -52,38 +52,14 @@
 #include "../../so3_jacobians.hpp"
 #include "../../vec3.hpp"
 #include "banded_cholesky.hpp"
+#include "damped_newton.hpp"
+#include "initial_guess.hpp"
+#include "newton_system.hpp"
 #include "piecewise_cubic.hpp"
-#include "shooting.hpp"
-#include "warm_start.hpp"
+#include "problem.hpp"
+#include "tuning.hpp"
 
 namespace rcubic::detail {
-
-/// Sub-intervals per interval of the first descent, and of the finest.
-inline constexpr std::size_t kDescentFirstSamples = 32;
-inline constexpr std::size_t kDescentFinestSamples = 128;
-static_assert(kDescentFirstSamples >= 5, "knot_data_of fits five sub-interval velocities");
-/// Half-bandwidth of the normal equations: 3 unknowns a point, each residual coupling a
-/// point to its two neighbours either way.
-inline constexpr std::size_t kDescentBandwidth = 8;
-/// The largest rotation a sub-interval may take in the descent: a trial step that makes one
-/// larger than this and than the current curve's largest is rejected, so that w_m stays away
-/// from the logarithm's cut at pi, where J_M jumps. (A tighter bound, 2 pi / 3, and refining
-/// a start whose sub-intervals turn by more than 1 rad before descending it, each lost sets
-/// of the hard families that the coarse descent solves: 2.5 rad, ratio 10, seeds 6 and 8.)
-inline constexpr double kDescentMaxAngle = 3.0;
-/// Levenberg-Marquardt iterations at the first level, and at each refined one (which starts
-/// from the coarser minimiser, 20-100 iterations on the hard families); each is O(N), about
-/// 0.5 us per sample point. The cap bounds the cost of a failure: at M = 128 on 50 keyframes
-/// an iteration costs about 3 ms.
-inline constexpr int kDescentIterations = 400;
-inline constexpr int kRefinedDescentIterations = 100;
-/// The descent stops when its step moves no point by more than this (radians): far below
-/// the discretisation error, which is what limits the start's accuracy.
-inline constexpr double kDescentStepTolerance = 1e-9;
-/// Newton steps allowed from a descent's start, and the largest relative gap between the
-/// polished spline's J and the discrete J_M for it to count as the spline J_M approximates.
-inline constexpr int kPolishIterations = 20;
-inline constexpr double kPolishEnergyGap = 0.01;
 
 /// A curve sampled at M equal sub-intervals of every interval of `pb`.
 template <class S>
@@ -112,10 +88,10 @@ struct SampledCurve {
 
 /// The C^2 rotation-vector spline of `pb` sampled at M sub-intervals per interval: on interval
 /// k, R_k exp(Theta_k(s)) with Theta_k(s) = w s + c2 s^2 + c3 s^3 recovered from its knot data
-/// (rotvec_warm_start maps w, c2, c3 to V = w, V' = 2 c2, V'' = 6 c3 - w x c2).
+/// (rotvec_initial_guess maps w, c2, c3 to V = w, V' = 2 c2, V'' = 6 c3 - w x c2).
 template <class S>
 SampledCurve<S> sampled_rotvec_spline(const ShootingProblem<S>& pb, std::size_t M) {
-  const std::vector<KnotData<S>> z = rotvec_warm_start(pb);
+  const std::vector<KnotData<S>> z = rotvec_initial_guess(pb);
   SampledCurve<S> c;
   c.per_interval = M;
   const std::size_t n = pb.segments();

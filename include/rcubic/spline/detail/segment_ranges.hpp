@@ -1,7 +1,7 @@
 #pragma once
 /// @file spline/detail/segment_ranges.hpp
 /// The segments of one shooting pass split into contiguous ranges, run on up to
-/// SplineOptions::threads threads (shoot, shooting.hpp). Each segment's integration depends
+/// SplineOptions::threads threads (shoot, shot.hpp). Each segment's integration depends
 /// only on its own knot data, so the ranges are independent; what they share (the residual's
 /// sums, the dense output's order) is combined by the caller afterwards, in segment order.
 
@@ -11,15 +11,9 @@
 #include <thread>
 #include <vector>
 
-namespace rcubic::detail {
+#include "tuning.hpp"
 
-/// The fewest segments a range is given. A thread's start, wake-up and first touch of its
-/// stack cost tens of microseconds a pass, about a range's own work below some 100 segments
-/// (a plain pass costs about 1.3 us a segment at 0.5 rad): measured with 2 threads on 0.5 rad
-/// walks (docs/benchmarks.md, "Threads"), n = 100 built 11 % slower in 2 ranges than in 1,
-/// n = 200 the same, n = 400 and 1000 1.2-1.4 times faster. At 64 a spline of fewer than 128
-/// segments is built serially.
-inline constexpr std::size_t kMinSegmentsPerRange = 64;
+namespace rcubic::detail {
 
 /// How many ranges n segments are split into with `threads` threads: at most `threads`, and
 /// at most one per kMinSegmentsPerRange segments (at least 1).

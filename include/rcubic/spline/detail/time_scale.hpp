@@ -15,8 +15,13 @@
 
 #include <cmath>
 #include <cstddef>
+#include <string>
+#include <vector>
 
+#include "../../error.hpp"
+#include "../../validate.hpp"
 #include "../../vec3.hpp"
+#include "../options.hpp"
 
 namespace rcubic::detail {
 
@@ -59,5 +64,38 @@ struct TimeScale {
     return Vec3<S>{ldexp(r[0], p * exponent), ldexp(r[1], p * exponent), ldexp(r[2], p * exponent)};
   }
 };
+
+/// The solver's time scale of keyframe times `t` (spline/detail/time_scale.hpp), and the
+/// times in it (`tau`).
+/// @throws rcubic::invalid_argument if t_n - t_0 is not finite, or two times are one in the
+///         solver's time (t_i - t_0 rounds to t_{i-1} - t_0: times far closer together than
+///         their distance from t_0 resolves).
+template <class S>
+TimeScale<S> time_scale_of(const char* who, const std::vector<S>& t, std::vector<S>& tau) {
+  const S span = t.back() - t.front();
+  if (!std::isfinite(span)) {
+    throw invalid_argument(std::string(who) + ": " + describe("t_n - t_0", span) +
+                           " is not representable in the scalar type");
+  }
+  const TimeScale<S> scale = TimeScale<S>::of(t.front(), span, t.size() - 1);
+  tau.resize(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    tau[i] = scale.to_solver(t[i]);
+    if (i > 0 && !(tau[i] > tau[i - 1])) {
+      throw invalid_argument(std::string(who) + ": keyframes " + std::to_string(i - 1) + " and " +
+                             std::to_string(i) + " are too close together to resolve against " +
+                             describe("t_0", t.front()) + " (t_i - t_0 rounds to the same value)");
+    }
+  }
+  return scale;
+}
+
+/// The end condition in the solver's time: a clamped velocity times T.
+template <class S>
+BasicEndCondition<S> in_solver_time(const BasicEndCondition<S>& c, const TimeScale<S>& scale) {
+  BasicEndCondition<S> out = c;
+  if (c.is_clamped()) out.V = scale.to_solver(c.V, 1);
+  return out;
+}
 
 }  // namespace rcubic::detail

@@ -1,8 +1,8 @@
 #pragma once
-/// @file spline/detail/warm_start.hpp
-/// The spline solver's warm start: the knot data of the C^2 rotation-vector spline, which is
+/// @file spline/detail/initial_guess.hpp
+/// The spline solver's initial guess: the knot data of the C^2 rotation-vector spline, which is
 /// within O(angle^2) relative of the Riemannian cubic spline (its J within 5e-5 at 0.5 rad per
-/// interval), against first order for the flat start (`flat_warm_start`, shooting.hpp).
+/// interval), against first order for the flat start (`flat_initial_guess`, flat_model.hpp).
 ///
 /// On [t_k, t_{k+1}], x(t) = R_k exp(Theta_k(s)), s = t - t_k, with Theta_k the cubic in the
 /// rotation vector with Theta_k(0) = 0, Theta_k(h_k) = theta_k = log(R_k^T R_{k+1}) (the
@@ -31,7 +31,10 @@
 #include "../../mat3.hpp"
 #include "../../so3_jacobians.hpp"
 #include "../../vec3.hpp"
-#include "shooting.hpp"
+#include "flat_model.hpp"
+#include "problem.hpp"
+#include "shot.hpp"
+#include "tuning.hpp"
 
 namespace rcubic::detail {
 
@@ -81,12 +84,11 @@ Mat3<S> inverse_of(const Mat3<S>& a) noexcept {
 /// its nonlinear term N iterated `passes` times from N = 0 (1 solves the system with N = 0).
 /// Natural and clamped ends.
 template <class S>
-std::vector<KnotData<S>> rotvec_warm_start(const ShootingProblem<S>& pb, int passes = 2) {
+std::vector<KnotData<S>> rotvec_initial_guess(const ShootingProblem<S>& pb, int passes = 2) {
   const std::size_t n = pb.segments();
-  std::vector<Vec3<S>> theta(n);
+  const std::vector<Vec3<S>>& theta = pb.theta;
   std::vector<Mat3<S>> Jr(n), Jr_inv(n);
   for (std::size_t k = 0; k < n; ++k) {
-    theta[k] = (pb.R[k].inverse() * pb.R[k + 1]).log();
     Jr[k] = right_jacobian(theta[k]);
     Jr_inv[k] = inverse_right_jacobian(theta[k]);
   }
@@ -142,22 +144,7 @@ std::vector<KnotData<S>> rotvec_warm_start(const ShootingProblem<S>& pb, int pas
   return z;
 }
 
-/// The flow tolerance of the pass that refine_start integrates (the residual's truncation
-/// error was at most about twice it, far below the model step's own error at the starts it
-/// refines).
-template <class S>
-inline constexpr S kRefineFlowTolerance = S(1e-4);
-
-/// The largest start residual that refine_start acts on. On the ratio-10 hard families of
-/// tests/test_convergence.cpp (residuals 5-100) the model step is erratic (it multiplied some
-/// by 4) and moved the direct solve onto other critical splines. Below 0.5 it contracted every
-/// start tried: by 2.1-14 on 0.1-0.6 rad walks (tests/test_flat_model.cpp), 2.6 on the
-/// benchmarks' 1 rad walk (0.49), and on the 1 rad, ratio-3 family's starts below 0.5, where
-/// tests/test_spline_rotvec_start.cpp checks that Newton lands on the flat start's spline.
-template <class S>
-inline constexpr S kRefineMaxResidual = S(0.5);
-
-/// One step of the flat model (flat_model_step, shooting.hpp) on the residual of z integrated
+/// One step of the flat model (flat_model_step, flat_model.hpp) on the residual of z integrated
 /// at kRefineFlowTolerance: it contracts the rotation-vector start's residual by about 4 on
 /// 0.5 rad walks (0.055 to 0.013), so that the chord iteration from there contracts faster
 /// and needs one step fewer (docs/benchmarks.md). The model ignores the rotation coupling, so
@@ -168,7 +155,8 @@ inline constexpr S kRefineMaxResidual = S(0.5);
 /// tolerance on the benchmarks' 0.1-1 rad walks, the smaller the smaller the angles.) z is
 /// left alone if the pass fails. `threads` as for shoot (SplineOptions::threads).
 template <class S>
-void refine_start(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z, unsigned threads = 1) {
+void refine_initial_guess(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
+                          unsigned threads = 1) {
   Shot<S> shot;
   FlowAccuracy<S> accuracy;
   accuracy.taylor = kRefineFlowTolerance<S>;
@@ -186,9 +174,6 @@ void refine_start(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z, uns
   flat_model_step<S>(pb, z, shot.rho, V_end, dV_end);
 }
 
-/// The largest chord angle at which the direct solve starts from the rotation-vector spline.
-inline constexpr double kRotvecStartMaxAngle = 1.25;
-
 /// The start of the direct solve: the rotation-vector spline if every chord is at most
 /// kRotvecStartMaxAngle, else the flat spline. Why the bound: both starts use the principal
 /// chords, and up to 1 rad per interval Newton from either lands on the same spline on every
@@ -196,18 +181,18 @@ inline constexpr double kRotvecStartMaxAngle = 1.25;
 /// (irregular_walk(1.5, 3, 4)) Newton from the rotation-vector start converged to another
 /// critical point of J than from the flat start; the flat start keeps the branch documented
 /// in spline.hpp (continued from the flat spline) where the chords are large. Periodic ends
-/// take the flat start too: rotvec_warm_start solves the open (natural or clamped) system, and
-/// only flat_warm_start has the cyclic one.
+/// take the flat start too: rotvec_initial_guess solves the open (natural or clamped) system, and
+/// only flat_initial_guess has the cyclic one.
 template <class S>
-std::vector<KnotData<S>> warm_start(const ShootingProblem<S>& pb, unsigned threads = 1) {
+std::vector<KnotData<S>> initial_guess(const ShootingProblem<S>& pb, unsigned threads = 1) {
   using std::sqrt;
-  if (pb.periodic()) return flat_warm_start(pb);
+  if (pb.periodic()) return flat_initial_guess(pb);
   for (std::size_t k = 0; k < pb.segments(); ++k) {
-    const Vec3<S> theta = (pb.R[k].inverse() * pb.R[k + 1]).log();
-    if (!(sqrt(squared_norm(theta)) <= S(kRotvecStartMaxAngle))) return flat_warm_start(pb);
+    if (!(sqrt(squared_norm(pb.theta[k])) <= S(kRotvecStartMaxAngle)))
+      return flat_initial_guess(pb);
   }
-  std::vector<KnotData<S>> z = rotvec_warm_start(pb);
-  refine_start(pb, z, threads);
+  std::vector<KnotData<S>> z = rotvec_initial_guess(pb);
+  refine_initial_guess(pb, z, threads);
   return z;
 }
 
