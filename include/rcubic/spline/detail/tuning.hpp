@@ -141,10 +141,10 @@ inline constexpr double kStageTolerance = 1e-6;
 inline constexpr double kBranchGuard = 0.5;
 
 /// Newton steps a re-solve from a previous spline is given before it is abandoned for the
-/// solve from the initial guess: a start near
-/// the solution takes no more than a solve from the initial guess, 4-8 (n = 100); one that needs more is far
-/// away, and Newton from there can reach another critical spline (a previous spline clamped
-/// to a 10 rad/s spin did, in 23 steps: tests/test_spline_warm_start.cpp).
+/// solve from the initial guess: a start near the solution takes no more than that solve's
+/// 4-8 (n = 100); one that needs more is far away, and Newton from there can reach another
+/// critical spline (a previous spline clamped to a 10 rad/s spin did, in 23 steps:
+/// tests/test_spline_warm_start.cpp).
 inline constexpr int kResolveIterations = 10;
 
 /// Sub-intervals per interval of the first descent, and of the finest.
