@@ -23,27 +23,9 @@ import pathlib
 import re
 import sys
 
-# Hits in headers being rewritten on other branches (issue 23, part 2); empty this list once
-# they are merged. Each entry: (path under include/rcubic/, the matched text).
-ALLOWED = [
-    ("spline/detail/energy_descent.hpp", "1 %"),
-    ("spline/detail/energy_descent.hpp", "0.5 us"),
-    ("spline/detail/energy_descent.hpp", "3 ms"),
-    ("spline/detail/segment_flow.hpp", "3 %"),
-    ("spline/detail/segment_flow.hpp", "8 %"),
-    ("spline/detail/segment_flow.hpp", "1 %"),
-    ("spline/detail/segment_flow.hpp", "6 %"),
-    ("spline/detail/segment_flow.hpp", "19 %"),
-    ("spline/detail/segment_flow.hpp", "13 %"),
-    ("spline/detail/segment_ranges.hpp", "tens of microseconds"),
-    ("spline/detail/segment_ranges.hpp", "1.3 us"),
-    ("spline/detail/segment_ranges.hpp", "11 %"),
-    ("spline/detail/segment_ranges.hpp", "1.4 times faster"),
-    ("spline/detail/shooting.hpp", "30 %"),
-    ("spline/detail/shooting.hpp", "2 %"),
-    ("spline/options.hpp", "1.3 times faster"),
-    ("spline/options.hpp", "2-core"),
-]
+# Known hits owned by a pending change, each (path under include/rcubic/, the matched text);
+# empty when nothing is pending.
+ALLOWED: list = []
 
 # A number standing alone: not an exponent, index or the tail of a quotient ("H^2 s", "1/16").
 NUMBER = r"(?<![\w.^_/*])\d+(?:\.\d+)?(?:[eE][-+]?\d+)?"
