@@ -56,7 +56,9 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_segment_flow SOURCES test_segment_flow.cpp CVODE)
   rcubic_add_test(test_spline SOURCES test_spline.cpp CVODE)
   rcubic_add_test(test_spline_ends SOURCES test_spline_ends.cpp CVODE)
-  rcubic_add_test(test_spline_batch SOURCES test_spline_batch.cpp)
+  # Batch evaluation, batch fitting (fit_splines) and the knot data round trip.
+  rcubic_add_test(test_spline_batch SOURCES test_spline_batch.cpp test_fit_splines.cpp
+                  test_spline_knot_data.cpp)
   rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
   rcubic_add_test(test_spline_threads SOURCES test_spline_threads.cpp CVODE)
   rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE)

@@ -1,6 +1,7 @@
 // Objects documented as safe to share read-only between threads (docs/architecture.md, "Thread
 // safety") are evaluated from 8 threads at once, and splines are built with threads of their
-// own (SplineOptions::threads), and every result is compared bit for bit with
+// own (SplineOptions::threads) and in batches (fit_splines), and every result is compared bit
+// for bit with
 // the single-threaded one. CI runs this file under ThreadSanitizer (preset tsan), which reports
 // any data race even when the results happen to agree; the other builds run it as a unit test.
 //
@@ -23,6 +24,7 @@
 #endif
 #if __has_include(<rcubic/spline.hpp>)
 #include <rcubic/spline.hpp>
+#include <rcubic/spline/batch_fit.hpp>
 #endif
 
 namespace {
@@ -202,5 +204,46 @@ TEST_CASE("concurrency: CubicSplines built with SplineOptions::threads from 8 th
     }
     return out;
   });
+}
+
+// fit_splines: each of the 8 threads fits a batch of 12 splines on 3 worker threads of its own
+// (spline/batch_fit.hpp), and rebuilds one shared spline from its knot data; every result must
+// equal the serial fits bit for bit.
+TEST_CASE("concurrency: batches of splines fitted by fit_splines from 8 threads", "[concurrency]") {
+  std::vector<rcubic::SplineProblem> problems;
+  for (int p = 0; p < 12; ++p) {
+    rcubic::SplineProblem problem;
+    for (int i = 0; i <= 6 + p % 4; ++i) {
+      const double s = (0.2 + 0.03 * p) * i;
+      problem.keyframes.push_back(
+          {0.4 * i, rcubic::SO3<double>::exp(V3{s, 0.5 * std::sin(s + p), -0.2 * s})});
+    }
+    if (p % 2 == 1) problem.end = rcubic::EndCondition::clamped(V3{0.1, 0.0, -0.2});
+    problems.push_back(std::move(problem));
+  }
+  const rcubic::CubicSpline shared(problems[0].keyframes, rcubic::EndCondition::natural(),
+                                   rcubic::EndCondition::natural());
+  auto samples = [](const rcubic::CubicSpline<double>& s, std::vector<double>& out) {
+    for (int k = 0; k <= 64; ++k) {
+      const auto p = s.evaluate(s.times().back() * k / 64);
+      append(out, p.x);
+      append(out, p.V);
+    }
+    out.push_back(s.energy());
+  };
+  std::vector<double> serial;
+  for (const auto& p : problems)
+    samples(rcubic::CubicSpline<double>(p.keyframes, p.start, p.end, p.options), serial);
+  samples(shared, serial);
+  auto work = [&] {
+    std::vector<double> out;
+    for (const auto& s :
+         rcubic::fit_splines<double>(problems, rcubic::BatchFitOptions{.threads = 3}))
+      samples(s, out);
+    samples(rcubic::CubicSpline<double>(shared.knot_data()), out);
+    return out;
+  };
+  CHECK(work() == serial);  // on this thread (Catch2's assertions are not thread-safe)
+  check_shared(work);
 }
 #endif

@@ -11,6 +11,8 @@
 /// for input validation. All types derive from `rcubic::error`, itself a `std::runtime_error`,
 /// so `catch (const rcubic::error&)` catches everything the library throws on purpose.
 
+#include <cstddef>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -141,6 +143,43 @@ class convergence_error : public error {
  private:
   int iterations_;
   double residual_;
+};
+
+/// Knot data (rcubic/spline/knot_data.hpp) that are not a spline: a segment integrated from
+/// them misses the next keyframe, a continuity condition or an end condition by more than the
+/// tolerance (in the solver's scaled residual), or cannot be integrated. Carries that segment
+/// (the one with the largest residual) and the residual.
+class knot_data_mismatch : public invalid_argument {
+ public:
+  knot_data_mismatch(const std::string& what, std::size_t segment, double residual)
+      : invalid_argument(what), segment_(segment), residual_(residual) {}
+
+  /// The segment whose conditions have the largest residual (or that cannot be integrated).
+  [[nodiscard]] std::size_t segment() const noexcept { return segment_; }
+  /// The max-norm of the scaled residual (infinity if a segment cannot be integrated).
+  [[nodiscard]] double residual() const noexcept { return residual_; }
+
+ private:
+  std::size_t segment_;
+  double residual_;
+};
+
+/// A problem of a batch fit (rcubic/spline/batch_fit.hpp) failed. Carries its index in the
+/// batch and the exception it threw (`cause()`, for std::rethrow_exception); the message is
+/// "<who>: problem <index>: " followed by that exception's.
+class batch_error : public error {
+ public:
+  batch_error(const std::string& what, std::size_t index, std::exception_ptr cause)
+      : error(what), index_(index), cause_(std::move(cause)) {}
+
+  /// The index of the failed problem (the lowest failed one).
+  [[nodiscard]] std::size_t index() const noexcept { return index_; }
+  /// What its fit threw.
+  [[nodiscard]] const std::exception_ptr& cause() const noexcept { return cause_; }
+
+ private:
+  std::size_t index_;
+  std::exception_ptr cause_;
 };
 
 namespace detail {

@@ -16,6 +16,7 @@
 #include "planning.hpp"
 #include "so3.hpp"
 #include "spline.hpp"
+#include "spline/batch_fit.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
 #include "version.hpp"

@@ -51,9 +51,11 @@
 #include "lie_quadratic.hpp"
 #include "so3.hpp"
 #include "spline/detail/continuation.hpp"
+#include "spline/detail/knot_data_rebuild.hpp"
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/segment_flow.hpp"
 #include "spline/detail/shooting.hpp"
+#include "spline/knot_data.hpp"
 #include "spline/options.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
@@ -303,6 +305,35 @@ class CubicSpline {
               const CubicSpline& warm_start)
       : CubicSpline(keys, start, end, options, &warm_start) {}
 
+  /// The spline of `data` without a Newton solve: the knot data read out of a spline by
+  /// knot_data(), here or in another process (spline/knot_data.hpp). Every segment is
+  /// integrated from its knot data by the solver's final pass, with data.options.threads as
+  /// the solve split it, so a spline rebuilt from another's knot data has its dense output
+  /// and evaluates, integrates J and reports residual() bit for bit like it; iterations() is 0.
+  /// The data are checked: the segments must meet the next keyframes, V and V' must be
+  /// continuous and the end conditions hold, all within data.options.tolerance in the
+  /// solver's scaled residual (SplineOptions::tolerance).
+  /// @throws rcubic::invalid_argument for malformed data (sizes that do not match, fewer
+  ///         than 2 knot times, non-finite numbers, times not strictly increasing, periodic
+  ///         ends at one end only or with a last rotation other than the first) or bad options;
+  ///         rcubic::not_a_rotation for a rotation matrix not orthonormal to 64 epsilon.
+  /// @throws rcubic::knot_data_mismatch (an invalid_argument) naming the segment with the
+  ///         largest residual if the data are not a spline to the tolerance.
+  explicit CubicSpline(const BasicSplineKnotData<S>& data) {
+    constexpr const char* who = "CubicSpline (from knot data)";
+    detail::validate_options(who, data.options);
+    detail::RebuiltSpline<S> r = detail::rebuild_from_knot_data(who, data);
+    times_ = std::move(r.problem.t);
+    keys_ = std::move(r.problem.R);
+    knots_ = std::move(r.knots);
+    cubic_ = detail::PiecewiseCubic<S>(std::move(r.dense), times_.front(), times_.back());
+    detail::require_finite_energy(who, cubic_.energy());
+    start_ = data.start;
+    end_ = data.end;
+    options_ = data.options;
+    residual_ = r.residual;
+  }
+
  private:
   /// The solve behind both public constructors (warm_start may be null).
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
@@ -354,6 +385,7 @@ class CubicSpline {
     detail::require_finite_energy(who, cubic_.energy());
     start_ = start;
     end_ = end;
+    options_ = options;
   }
 
   /// warm_start's knot data rescaled to pb's intervals (the warm-start constructor's comment).
@@ -386,6 +418,23 @@ class CubicSpline {
   /// The end conditions the spline was built with, as given (a world-frame clamp stays one).
   [[nodiscard]] const BasicEndCondition<S>& start_condition() const noexcept { return start_; }
   [[nodiscard]] const BasicEndCondition<S>& end_condition() const noexcept { return end_; }
+  /// The options of the solve (kept for a rebuild from knot_data()).
+  [[nodiscard]] const SplineOptions& options() const noexcept { return options_; }
+
+  /// The knot data: times, keyframes, V, V', V'' of every segment at its start, the end
+  /// conditions and the options. CubicSpline(knot_data()) is this spline, bit for bit.
+  [[nodiscard]] BasicSplineKnotData<S> knot_data() const {
+    BasicSplineKnotData<S> d{times_, keys_, {}, {}, {}, start_, end_, options_};
+    d.V.reserve(knots_.size());
+    d.dV.reserve(knots_.size());
+    d.ddV.reserve(knots_.size());
+    for (const detail::KnotData<S>& k : knots_) {
+      d.V.push_back(k.V);
+      d.dV.push_back(k.dV);
+      d.ddV.push_back(k.ddV);
+    }
+    return d;
+  }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment).
@@ -424,7 +473,8 @@ class CubicSpline {
   }
   /// J = int_{t_0}^{t_n} |V'|^2 dt.
   [[nodiscard]] S energy() const noexcept { return cubic_.energy(); }
-  /// Newton iterations taken (0 if the warm start already met the tolerance).
+  /// Newton iterations taken (0 if the warm start already met the tolerance, or rebuilt from
+  /// knot data).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
@@ -454,6 +504,7 @@ class CubicSpline {
   std::vector<detail::KnotData<S>> knots_;
   detail::PiecewiseCubic<S> cubic_;
   BasicEndCondition<S> start_, end_;
+  SplineOptions options_{};
   S residual_ = 0;
   int iterations_ = 0;
 };
