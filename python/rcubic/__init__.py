@@ -1,7 +1,9 @@
 """rcubic: Riemannian cubics in SO(3).
 
 RotationSpline   the C^2 Riemannian cubic spline, called as scipy's RotationSpline; planning:
-                 max_rate, max_acceleration, retimed, optimise_times, energy_gradient
+                 max_rate, max_acceleration, retimed, optimise_times, energy_gradient; pickles
+                 (and deep-copies) through its knot data, without a solve
+fit_splines      many RotationSplines fitted in one call on C++ threads, the GIL released
 solve            a cubic from initial data by CVODE, the geometric integrator or the closed forms
 NearlyGeodesic   the closed-form approximants V^1, V^2, x^ and their error estimate
 
@@ -10,8 +12,9 @@ spline's Newton iteration does not converge, RuntimeError when an integrator fai
 """
 
 from ._core import ConvergenceError, __version__, has_cvode
+from ._fit import fit_splines
 from ._solve import ErrorEstimate, NearlyGeodesic, Solution, solve
 from ._spline import Extremum, RotationSpline, TimeOptimisation
 
-__all__ = ["RotationSpline", "Extremum", "TimeOptimisation", "solve", "NearlyGeodesic", "Solution", "ErrorEstimate",
+__all__ = ["RotationSpline", "fit_splines", "Extremum", "TimeOptimisation", "solve", "NearlyGeodesic", "Solution", "ErrorEstimate",
            "ConvergenceError", "has_cvode", "__version__"]

@@ -6,7 +6,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from . import _core
+from . import _core, _pickle
 from ._arrays import as_float_array, as_matrices, as_times
 
 _KINDS = ("natural", "clamped", "periodic")
@@ -77,6 +77,21 @@ def _count(value, name):
     return int(value)
 
 
+def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
+                   tolerance=1e-10, max_iterations=50, threads=1):
+    """RotationSpline's arguments checked and converted into those of rcubic._core.Spline (and
+    of each problem of rcubic.fit_splines)."""
+    if w_frame not in ("body", "world"):
+        raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
+    times = as_float_array(times, "times", (None,))
+    matrices = as_matrices(rotations, "rotations", len(times))
+    start, end = _end_kinds(bc)
+    v0 = _end_velocity(start, w0, "w0", "start")
+    v1 = _end_velocity(end, w1, "w1", "end")
+    return (times, matrices, v0, v1, start == "periodic", w_frame == "world", float(tolerance),
+            int(max_iterations), int(threads))
+
+
 class RotationSpline:
     """The C^2 Riemannian cubic spline through the keyframes (critical for J = int |V'|^2 dt).
 
@@ -93,17 +108,21 @@ class RotationSpline:
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
                  tolerance=1e-10, max_iterations=50, threads=1):
-        if w_frame not in ("body", "world"):
-            raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
-        times = as_float_array(times, "times", (None,))
-        matrices = as_matrices(rotations, "rotations", len(times))
-        start, end = _end_kinds(bc)
-        v0 = _end_velocity(start, w0, "w0", "start")
-        v1 = _end_velocity(end, w1, "w1", "end")
-        self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic",
-                                    w_frame == "world", float(tolerance), int(max_iterations),
-                                    int(threads))
+        self._spline = _core.Spline(*core_arguments(times, rotations, bc, w0, w1, w_frame=w_frame,
+                                                    tolerance=tolerance,
+                                                    max_iterations=max_iterations,
+                                                    threads=threads))
         self.optimisation = None
+
+    def __getstate__(self):
+        """The pickled state (protocol 2 and up, copy.deepcopy): the rcubic version and the
+        knot data; unpickling rebuilds the spline from them without a solve, bit for bit this
+        one (rcubic._pickle)."""
+        return _pickle.spline_state(self._spline, self.optimisation)
+
+    def __setstate__(self, state):
+        self._spline = _pickle.spline_from_state(state, "RotationSpline")
+        self.optimisation = state.get("optimisation")
 
     @classmethod
     def _wrap(cls, core, optimisation=None):

@@ -8,6 +8,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <exception>
+#include <stdexcept>
+
 #include <rcubic/error.hpp>
 
 namespace rcubic::python {
@@ -26,6 +29,19 @@ inline void register_errors(py::module_& m) {
     }
   });
   py::register_exception<convergence_error>(m, "ConvergenceError", PyExc_RuntimeError);
+}
+
+/// The Python exception object the translators above make of `error` (a C++ exception caught
+/// earlier, e.g. in a batch fit): it is rethrown inside a call from C++ into a bound function,
+/// whose dispatcher translates it, and comes back as error_already_set. Needs the GIL.
+inline py::object python_exception(const std::exception_ptr& error) {
+  const py::cpp_function rethrow([error]() { std::rethrow_exception(error); });
+  try {
+    rethrow();
+  } catch (py::error_already_set& e) {
+    return e.value();
+  }
+  throw std::logic_error("python_exception: the rethrow returned");
 }
 
 }  // namespace rcubic::python

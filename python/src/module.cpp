@@ -6,6 +6,8 @@
 #include <rcubic/version.hpp>
 
 #include "errors.hpp"
+#include "fit_binding.hpp"
+#include "knot_data_binding.hpp"
 #include "solve_binding.hpp"
 #include "spline_binding.hpp"
 
@@ -14,5 +16,7 @@ PYBIND11_MODULE(_core, m) {
   rcubic::python::register_errors(m);
   rcubic::python::bind_spline(m);
   rcubic::python::bind_solve(m);
+  rcubic::python::bind_knot_data(m);
+  rcubic::python::bind_fit(m);
   m.attr("__version__") = RCUBIC_VERSION_STRING;
 }

@@ -23,6 +23,7 @@
 #include <rcubic/spline.hpp>
 
 #include "arrays.hpp"
+#include "spline_problem.hpp"
 
 namespace rcubic::python {
 
@@ -54,41 +55,15 @@ struct TimeOptimisationReport {
 
 class SplineBinding {
  public:
-  /// `times` (n,), `matrices` (n, 3, 3); a given `w0` / `w1` (3,) clamps that end, None leaves
-  /// it natural (body angular velocities, or world ones with `world_frame`); `periodic` makes
-  /// both ends periodic (then w0 and w1 must be None).
+  /// The fit of spline_problem(...) (spline_problem.hpp: the same arguments).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
                 const std::optional<Array>& w1, bool periodic, bool world_frame, double tolerance,
                 int max_iterations, int threads) {
-    const std::vector<double> t = times(times_in, "times");
-    require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
-    std::vector<Keyframe> keys(t.size());
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      Mat3<double> m;
-      for (std::size_t j = 0; j < 9; ++j)
-        m.m[j] = matrices.data()[9 * i + j];
-      try {
-        keys[i] = Keyframe{t[i], SO3<double>::from_matrix(m)};
-      } catch (const not_a_rotation& e) {
-        throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
-      }
-    }
-    if (periodic && (w0 || w1)) {
-      throw invalid_argument("periodic ends take no end velocities (w0, w1 must be None)");
-    }
-    // world_frame: w0, w1 are world angular velocities (EndCondition::clamped_world).
-    auto clamp = [world_frame](const Vec3<double>& w) {
-      return world_frame ? EndCondition::clamped_world(w) : EndCondition::clamped(w);
-    };
-    const EndCondition start = periodic ? EndCondition::periodic()
-                               : w0     ? clamp(vec3(*w0, "w0"))
-                                        : EndCondition::natural();
-    const EndCondition end = periodic ? EndCondition::periodic()
-                             : w1     ? clamp(vec3(*w1, "w1"))
-                                      : EndCondition::natural();
-    options_ = SplineOptions{tolerance, max_iterations, threads};
+    const SplineProblem p = spline_problem(times_in, matrices, w0, w1, periodic, world_frame,
+                                           tolerance, max_iterations, threads);
+    options_ = p.options;
     py::gil_scoped_release release;
-    spline_.emplace(keys, start, end, options_);
+    spline_.emplace(p.keyframes, p.start, p.end, p.options);
   }
 
   /// A spline made by a planning function (it keeps its end conditions itself).

@@ -240,7 +240,8 @@ def main_thread_progress_during(call):
     return duration, (max(inside) - min(inside)) if inside else 0.0
 
 
-@pytest.mark.parametrize("what", ["evaluate", "build", "solve", "extrema", "retime", "optimise"])
+@pytest.mark.parametrize("what", ["evaluate", "build", "solve", "extrema", "retime", "optimise",
+                                  "fit_splines"])
 def test_long_calls_release_the_gil(what):
     # Each check is ONE call lasting well over the interpreter's switch interval (5 ms): between
     # several short calls the main thread would run even if each call held the GIL.
@@ -255,7 +256,10 @@ def test_long_calls_release_the_gil(what):
         "extrema": lambda: big_spline.max_acceleration(),
         "retime": lambda: s.retimed(max_rate=0.5),
         "optimise": lambda: s.optimise_times(max_iterations=3),
+        "fit_splines": lambda: rcubic.fit_splines(batch, threads=2),
     }
+    if what == "fit_splines":  # the arguments are read with the GIL, the fits run without it
+        batch = [(t, keys.as_matrix()) for t, keys in (random_walk(50, 0.5, k) for k in range(300))]
     if what == "extrema":
         big_spline = rcubic.RotationSpline(*big)
     duration, span = main_thread_progress_during(calls[what])

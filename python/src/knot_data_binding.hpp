@@ -1,0 +1,104 @@
+#pragma once
+// rcubic._core.knot_data and rcubic._core.spline_from_knot_data: a spline's knot data
+// (rcubic::CubicSpline::knot_data, spline/knot_data.hpp) as numpy arrays and plain numbers,
+// and the spline rebuilt from them without a solve (the GIL released), for the pickling of
+// rcubic.RotationSpline (python/rcubic/_pickle.py). Every number crosses as a float64, so
+// the rebuilt spline is the pickled one bit for bit.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <rcubic/spline.hpp>
+
+#include "arrays.hpp"
+#include "spline_binding.hpp"
+
+namespace rcubic::python {
+
+/// (n, 3) array of the vectors.
+inline Output vector_rows(const std::vector<Vec3<double>>& v) {
+  Output out = new_array({static_cast<py::ssize_t>(v.size()), 3});
+  for (std::size_t i = 0; i < v.size(); ++i)
+    store(out.mutable_data() + 3 * i, v[i]);
+  return out;
+}
+
+/// The vectors of an (n, 3) array.
+inline std::vector<Vec3<double>> rows_of(const Array& a, const char* name) {
+  require_shape(a, {-1, 3}, name);
+  std::vector<Vec3<double>> v(static_cast<std::size_t>(a.shape(0)));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = Vec3<double>{a.data()[3 * i], a.data()[3 * i + 1], a.data()[3 * i + 2]};
+  return v;
+}
+
+/// The end condition called `kind` (EndCondition::name()) with velocity `V`.
+inline EndCondition end_condition(const std::string& kind, const Array& V, const char* which) {
+  const Vec3<double> v = vec3(V, which);
+  using Kind = EndCondition::Kind;
+  for (const Kind k : {Kind::natural, Kind::clamped, Kind::clamped_world, Kind::periodic}) {
+    const EndCondition e{k, v};
+    if (kind == e.name()) return e;
+  }
+  throw invalid_argument(std::string(which) + ": unknown end condition '" + kind +
+                         "' (natural, clamped, clamped_world or periodic)");
+}
+
+/// (times (n+1,), rotations (n+1, 3, 3), V, dV, ddV (n, 3), start kind, start velocity (3,),
+/// end kind, end velocity (3,), tolerance, max_iterations, threads).
+inline py::tuple knot_data(const SplineBinding& s) {
+  const SplineKnotData d = s.spline().knot_data();
+  Output times = new_array({static_cast<py::ssize_t>(d.times.size())});
+  std::copy(d.times.begin(), d.times.end(), times.mutable_data());
+  Output rotations = new_array({static_cast<py::ssize_t>(d.rotations.size()), 3, 3});
+  for (std::size_t i = 0; i < d.rotations.size(); ++i)
+    store(rotations.mutable_data() + 9 * i, d.rotations[i]);
+  Output w0 = new_array({3}), w1 = new_array({3});
+  store(w0.mutable_data(), d.start.V);
+  store(w1.mutable_data(), d.end.V);
+  return py::make_tuple(times, rotations, vector_rows(d.V), vector_rows(d.dV), vector_rows(d.ddV),
+                        d.start.name(), w0, d.end.name(), w1, d.options.tolerance,
+                        d.options.max_iterations, d.options.threads);
+}
+
+/// The spline of knot_data's fields, checked and integrated by CubicSpline's constructor from
+/// knot data (no solve). The matrices are taken as they are (that constructor checks them).
+inline SplineBinding spline_from_knot_data(const Array& times_in, const Array& rotations,
+                                           const Array& V, const Array& dV, const Array& ddV,
+                                           const std::string& start, const Array& start_velocity,
+                                           const std::string& end, const Array& end_velocity,
+                                           double tolerance, int max_iterations, int threads) {
+  SplineKnotData d;
+  d.times = times(times_in, "times");
+  require_shape(rotations, {static_cast<py::ssize_t>(d.times.size()), 3, 3}, "rotations");
+  d.rotations.resize(d.times.size());
+  for (std::size_t i = 0; i < d.rotations.size(); ++i) {
+    Mat3<double> m;
+    std::copy(rotations.data() + 9 * i, rotations.data() + 9 * i + 9, m.m.begin());
+    d.rotations[i] = SO3<double>::from_orthonormal_unchecked(m);
+  }
+  d.V = rows_of(V, "V");
+  d.dV = rows_of(dV, "dV");
+  d.ddV = rows_of(ddV, "ddV");
+  d.start = end_condition(start, start_velocity, "start");
+  d.end = end_condition(end, end_velocity, "end");
+  d.options = SplineOptions{tolerance, max_iterations, threads};
+  py::gil_scoped_release release;
+  Spline s(d);
+  return SplineBinding(std::move(s), d.options);
+}
+
+inline void bind_knot_data(py::module_& m) {
+  m.def("knot_data", &knot_data, py::arg("spline"));
+  m.def("spline_from_knot_data", &spline_from_knot_data, py::arg("times"), py::arg("rotations"),
+        py::arg("V"), py::arg("dV"), py::arg("ddV"), py::arg("start"), py::arg("start_velocity"),
+        py::arg("end"), py::arg("end_velocity"), py::arg("tolerance"), py::arg("max_iterations"),
+        py::arg("threads"));
+}
+
+}  // namespace rcubic::python

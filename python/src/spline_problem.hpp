@@ -1,0 +1,61 @@
+#pragma once
+// The arguments of rcubic._core.Spline (and of each problem of _core.fit_splines) as the C++
+// rcubic::SplineProblem: keyframes from times and rotation matrices, end conditions, options.
+// Read with the GIL held (numpy buffers); the fit then runs without it.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <rcubic/spline.hpp>
+#include <rcubic/spline/batch_fit.hpp>
+
+#include "arrays.hpp"
+
+namespace rcubic::python {
+
+/// `times` (n,), `matrices` (n, 3, 3); a given `w0` / `w1` (3,) clamps that end, None leaves
+/// it natural (body angular velocities, or world ones with `world_frame`); `periodic` makes
+/// both ends periodic (then w0 and w1 must be None).
+/// @throws rcubic::invalid_argument for a wrong shape, rcubic::not_a_rotation naming the
+///         keyframe.
+inline SplineProblem spline_problem(const Array& times_in, const Array& matrices,
+                                    const std::optional<Array>& w0, const std::optional<Array>& w1,
+                                    bool periodic, bool world_frame, double tolerance,
+                                    int max_iterations, int threads) {
+  const std::vector<double> t = times(times_in, "times");
+  require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
+  SplineProblem p;
+  p.keyframes.resize(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    Mat3<double> m;
+    for (std::size_t j = 0; j < 9; ++j)
+      m.m[j] = matrices.data()[9 * i + j];
+    try {
+      p.keyframes[i] = Keyframe{t[i], SO3<double>::from_matrix(m)};
+    } catch (const not_a_rotation& e) {
+      throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  if (periodic && (w0 || w1)) {
+    throw invalid_argument("periodic ends take no end velocities (w0, w1 must be None)");
+  }
+  // world_frame: w0, w1 are world angular velocities (EndCondition::clamped_world).
+  auto clamp = [world_frame](const Vec3<double>& w) {
+    return world_frame ? EndCondition::clamped_world(w) : EndCondition::clamped(w);
+  };
+  p.start = periodic ? EndCondition::periodic()
+            : w0     ? clamp(vec3(*w0, "w0"))
+                     : EndCondition::natural();
+  p.end = periodic ? EndCondition::periodic()
+          : w1     ? clamp(vec3(*w1, "w1"))
+                   : EndCondition::natural();
+  p.options = SplineOptions{tolerance, max_iterations, threads};
+  return p;
+}
+
+}  // namespace rcubic::python
