@@ -75,7 +75,7 @@ def main():
         import distributed
         began = time.perf_counter()
         cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
-                                           dashboard_address=None)
+                                           dashboard_address=":0")
         client = distributed.Client(cluster)
         client.run(rcubic.fit_splines, data[:2])  # the workers import rcubic
         start_seconds = time.perf_counter() - began

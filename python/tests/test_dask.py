@@ -24,7 +24,7 @@ def test_fits_mapped_over_a_local_cluster_are_the_serial_fits_bit_for_bit():
     trajectories = [(t, keys.as_matrix()) for t, keys in trajectories]
     partitions = [trajectories[i:i + 50] for i in range(0, len(trajectories), 50)]
     with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         worker_pids = set(client.run(os.getpid).values())
         futures = client.map(rcubic.fit_splines, partitions)
