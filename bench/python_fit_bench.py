@@ -7,7 +7,8 @@ rcubic.fit_splines over partitions, in trajectories per second.
 round runs every configuration once, in turn, so that they see the same machine load; the
 table gives the median of --rounds rounds and each row's ratio to the Python loop, taken within
 each round (the median of the per-round ratios). The cluster is started once, before the
-rounds, and its start is reported apart. Two Dask rows: "gathered" brings every spline back
+rounds, and its start is reported apart; the Dask rows map rcubic.fit_splines over the
+partitions, which travel with the tasks. Two Dask rows: "gathered" brings every spline back
 to the client (pickled on the worker, rebuilt from its knot data on the client: no solve, but
 the exact integration pass), "reduced on the workers" sends back one number a spline (its
 energy), as a pipeline that keeps the splines where they were fitted does. Also measured:
@@ -23,6 +24,7 @@ import pickle
 import platform
 import statistics
 import time
+import warnings
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -73,6 +75,7 @@ def main():
     start_seconds = None
     if not args.no_dask:
         import distributed
+        warnings.filterwarnings("ignore", "Large object of size")  # see dask_gathered
         began = time.perf_counter()
         cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
                                            dashboard_address=":0")
@@ -80,6 +83,9 @@ def main():
         client.run(rcubic.fit_splines, data[:2])  # the workers import rcubic
         start_seconds = time.perf_counter() - began
 
+        # The partitions travel in the task graph (about 1 MB each at the defaults: distributed
+        # suggests client.scatter, but mapping over scattered partitions with fresh keys
+        # crashed the workers of distributed 2022.12 here).
         def dask_gathered():
             return [s for part in client.gather(client.map(rcubic.fit_splines, partitions,
                                                            pure=False)) for s in part]

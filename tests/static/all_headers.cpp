@@ -50,6 +50,12 @@ template class rcubic::CubicSpline<double>;
 template class rcubic::CubicSpline<long double>;
 template class rcubic::HermiteSegment<double>;
 template class rcubic::HermiteSegment<long double>;
+// Batch fits (spline/batch_fit.hpp, included by rcubic.hpp).
+template class rcubic::BasicFitResult<double>;
+template std::vector<rcubic::CubicSpline<double>> rcubic::fit_splines<double>(
+    std::span<const rcubic::BasicSplineProblem<double>>, const rcubic::BatchFitOptions&);
+template std::vector<rcubic::BasicFitResult<double>> rcubic::try_fit_splines<double>(
+    std::span<const rcubic::BasicSplineProblem<double>>, const rcubic::BatchFitOptions&);
 
 namespace rcubic_static {
 
