@@ -57,11 +57,13 @@
 #include "spline/detail/flat_model.hpp"
 #include "spline/detail/hermite_system.hpp"
 #include "spline/detail/input_checks.hpp"
+#include "spline/detail/knot_data_rebuild.hpp"
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/problem.hpp"
 #include "spline/detail/sampling.hpp"
 #include "spline/detail/solve_spline.hpp"
 #include "spline/detail/time_scale.hpp"
+#include "spline/knot_data.hpp"
 #include "spline/options.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
@@ -230,6 +232,38 @@ class CubicSpline {
               const CubicSpline& previous)
       : CubicSpline(keys, start, end, options, &previous) {}
 
+  /// The spline of `data` without a Newton solve: the knot data read out of a spline by
+  /// knot_data(), here or in another process (spline/knot_data.hpp). Every segment is
+  /// integrated from its knot data by the solver's final pass, with data.options.threads as
+  /// the solve split it, so a spline rebuilt from another's knot data has its dense output
+  /// and evaluates, integrates J and reports residual() bit for bit like it; iterations() is 0.
+  /// The data are checked: the segments must meet the next keyframes, V and V' must be
+  /// continuous and the end conditions hold, all within data.options.tolerance in the
+  /// solver's scaled residual (SplineOptions::tolerance).
+  /// @throws rcubic::invalid_argument for malformed data (sizes that do not match, fewer
+  ///         than 2 knot times, non-finite numbers, times not strictly increasing, periodic
+  ///         ends at one end only or with a last rotation other than the first) or bad options;
+  ///         rcubic::not_a_rotation for a rotation matrix not orthonormal to 64 epsilon.
+  /// @throws rcubic::knot_data_mismatch (an invalid_argument) naming the segment with the
+  ///         largest residual if the data are not a spline to the tolerance.
+  explicit CubicSpline(const BasicSplineKnotData<S>& data) {
+    constexpr const char* who = "CubicSpline (from knot data)";
+    detail::validate_options(who, data.options);
+    detail::RebuiltSpline<S> r = detail::rebuild_from_knot_data(who, data);
+    times_ = data.times;
+    keys_ = std::move(r.problem.R);
+    scale_ = r.scale;
+    knots_ = std::move(r.knots);
+    cubic_ = detail::PiecewiseCubic<S>(std::move(r.dense), times_.front(), times_.back());
+    energy_ = scale_.to_physical(cubic_.energy(), 3);
+    detail::require_representable(who, energy_, scale_,
+                                  std::span<const detail::KnotData<S>>(knots_));
+    start_ = data.start;
+    end_ = data.end;
+    options_ = data.options;
+    residual_ = r.residual;
+  }
+
  private:
   /// The solve behind both public constructors (previous may be null).
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
@@ -287,6 +321,7 @@ class CubicSpline {
                                   std::span<const detail::KnotData<S>>(knots_));
     start_ = start;
     end_ = end;
+    options_ = options;
   }
 
   /// previous's knot data rescaled to pb's intervals (the re-solving constructor's comment).
@@ -321,6 +356,23 @@ class CubicSpline {
   /// The end conditions the spline was built with, as given (a world-frame clamp stays one).
   [[nodiscard]] const BasicEndCondition<S>& start_condition() const noexcept { return start_; }
   [[nodiscard]] const BasicEndCondition<S>& end_condition() const noexcept { return end_; }
+  /// The options of the solve (kept for a rebuild from knot_data()).
+  [[nodiscard]] const SplineOptions& options() const noexcept { return options_; }
+
+  /// The knot data: times, keyframes, V, V', V'' of every segment at its start, the end
+  /// conditions and the options. CubicSpline(knot_data()) is this spline, bit for bit.
+  [[nodiscard]] BasicSplineKnotData<S> knot_data() const {
+    BasicSplineKnotData<S> d{times_, keys_, {}, {}, {}, start_, end_, options_};
+    d.V.reserve(knots_.size());
+    d.dV.reserve(knots_.size());
+    d.ddV.reserve(knots_.size());
+    for (const detail::KnotData<S>& k : knots_) {  // exact: scale_ is a power of two
+      d.V.push_back(scale_.to_physical(k.V, 1));
+      d.dV.push_back(scale_.to_physical(k.dV, 2));
+      d.ddV.push_back(scale_.to_physical(k.ddV, 3));
+    }
+    return d;
+  }
 
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment).
@@ -360,7 +412,8 @@ class CubicSpline {
   }
   /// J = int_{t_0}^{t_n} |V'|^2 dt.
   [[nodiscard]] S energy() const noexcept { return energy_; }
-  /// Newton iterations taken (0 if the initial guess already met the tolerance).
+  /// Newton iterations taken (0 if the initial guess already met the tolerance, or rebuilt
+  /// from knot data).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
@@ -392,6 +445,7 @@ class CubicSpline {
   detail::PiecewiseCubic<S> cubic_;         ///< its steps too
   BasicEndCondition<S> start_, end_;
   S energy_ = 0;
+  SplineOptions options_{};
   S residual_ = 0;
   int iterations_ = 0;
 };
