@@ -50,6 +50,12 @@ if(RCUBIC_BUILD_TESTS)
   add_test(NAME python_pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${_pytest_env}" LABELS python)
+  # scipy's own RotationSpline tests, where Debian installs them, against rcubic's
+  # (tests/scipy_rotation_spline.py; exit status 77 = skipped: the file is absent).
+  add_test(NAME python_scipy_suite
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/scipy_rotation_spline.py)
+  set_tests_properties(python_scipy_suite PROPERTIES ENVIRONMENT "${_pytest_env}" LABELS python
+    SKIP_RETURN_CODE 77)
   if(RCUBIC_INSTALL)
     # cmake --install of the python component into a scratch prefix, then an import from there
     # with the build tree out of sys.path; and the same directory under CMAKE_INSTALL_PREFIX is

@@ -54,6 +54,8 @@
 #include "spline/detail/piecewise_cubic.hpp"
 #include "spline/detail/segment_flow.hpp"
 #include "spline/detail/shooting.hpp"
+#include "spline/detail/spline_evaluation.hpp"
+#include "spline/extrapolation.hpp"
 #include "spline/options.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
@@ -124,31 +126,48 @@ BasicSplineSample<S> make_sample(S t, const FlowPoint<S>& p) {
   return make_cubic_state(t, rotation_of(p.q), p.V, p.dV, p.ddV);
 }
 
-/// The sample at t, or at the end t is within the end slack of (its t is then that end's;
-/// spline/detail/piecewise_cubic.hpp states the rule).
-/// @throws rcubic::invalid_argument for t not finite or farther outside.
+/// Whether t is evaluated by continuing an end cubic: outside [t_0, t_n] and finite, with
+/// Extrapolation::continue_cubic.
 template <class S>
-BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, S t, const char* who) {
+bool continues(const PiecewiseCubic<S>& c, S t, Extrapolation extrapolation) noexcept {
+  return extrapolation == Extrapolation::continue_cubic && std::isfinite(t) &&
+         (t < c.t_begin() || t > c.t_end());
+}
+
+/// The sample at t: in [t_0, t_n] (or at the end t is within the end slack of: its t is then
+/// that end's; spline/detail/piecewise_cubic.hpp states the rule) the dense output; outside,
+/// with Extrapolation::continue_cubic, the end cubic continued.
+/// @throws rcubic::invalid_argument for t not finite, or farther outside without
+///         continue_cubic (or too far for it: spline/detail/end_extrapolation.hpp).
+template <class S>
+BasicSplineSample<S> sample_at(const PiecewiseCubic<S>& c, const ContinuedEnds<S>& ends, S t,
+                               Extrapolation extrapolation, const char* who) {
+  if (continues(c, t, extrapolation)) return make_sample(t, ends.continued(t, who));
   const S tc = c.checked_time(t, who);
   return make_sample(tc, c.evaluate_in(c.step_at(tc), tc));
 }
 
-/// out[k] = sample_at(c, t[k], who) for every k, bitwise: the same step and the same
-/// arithmetic. Every time is checked before anything is written (no partial result); the step
-/// of each time is found by walking from the previous time's, so non-decreasing times cost
-/// O(1) a point, and times in any other order a binary search each.
+/// out[k] = sample_at(c, ends, t[k], extrapolation, who) for every k, bitwise: the same step
+/// and the same arithmetic. Every time is checked before anything is written (no partial
+/// result); the step of each time is found by walking from the previous time's, so
+/// non-decreasing times cost O(1) a point, and times in any other order a binary search each.
 /// @throws rcubic::invalid_argument if the sizes differ or a time is rejected by sample_at.
 template <class S>
-void sample_all(const PiecewiseCubic<S>& c, std::span<const S> t,
-                std::span<BasicSplineSample<S>> out, const char* who) {
+void sample_all(const PiecewiseCubic<S>& c, const ContinuedEnds<S>& ends, std::span<const S> t,
+                std::span<BasicSplineSample<S>> out, Extrapolation extrapolation, const char* who) {
   if (t.size() != out.size()) {
     throw invalid_argument(std::string(who) + ": " + std::to_string(t.size()) +
                            " times but room for " + std::to_string(out.size()) + " samples");
   }
-  for (const S tk : t)
-    (void)c.checked_time(tk, who);
+  for (const S tk : t) {
+    if (!continues(c, tk, extrapolation)) (void)c.checked_time(tk, who);
+  }
   std::size_t step = 0;
   for (std::size_t k = 0; k < t.size(); ++k) {
+    if (continues(c, t[k], extrapolation)) {
+      out[k] = make_sample(t[k], ends.continued(t[k], who));
+      continue;
+    }
     const S tk = c.checked_time(t[k], who);
     step = c.step_at(tk, step);
     out[k] = make_sample(tk, c.evaluate_in(step, tk));
@@ -190,19 +209,27 @@ class HermiteSegment {
     System system{t1 - t0, V1, detail::SegmentJacobian<S>::Zero()};
     iterations_ = detail::damped_newton(who, pb, z, options, dense, system, residual_);
     data_ = z[0];
+    const std::array<S, 2> times{t0, t1};
+    const std::array<SO3<S>, 2> keys{x0, x1};
+    ends_ = detail::correct_knots(dense, std::span<const S>(times), std::span<const SO3<S>>(keys),
+                                  std::span<const detail::KnotData<S>>(z), &V1, nullptr);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), t0, t1);
     detail::require_finite_energy(who, cubic_.energy());
   }
 
-  /// The cubic at t in [t0, t1]; a t within 4 epsilon max(|t0|, |t1|) outside is evaluated
-  /// at that end (CubicSpline::evaluate).
-  /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1].
-  [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::sample_at(cubic_, t, "HermiteSegment::evaluate");
+  /// The cubic at t in [t0, t1], meeting x1 and V1 at t1 to rounding (CubicSpline::evaluate
+  /// says how); a t within 4 epsilon max(|t0|, |t1|) outside is evaluated at that end, and
+  /// with Extrapolation::continue_cubic a time farther outside on the cubic continued.
+  /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1] without
+  ///         continue_cubic.
+  [[nodiscard]] BasicSplineSample<S> evaluate(S t,
+                                              Extrapolation extrapolation = Extrapolation::none) const {
+    return detail::sample_at(cubic_, ends_, t, extrapolation, "HermiteSegment::evaluate");
   }
-  /// out[k] = evaluate(t[k]) for every k, bitwise (CubicSpline's batch evaluate).
-  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
-    detail::sample_all(cubic_, t, out, "HermiteSegment::evaluate");
+  /// out[k] = evaluate(t[k], extrapolation) for every k, bitwise (CubicSpline's batch evaluate).
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out,
+                Extrapolation extrapolation = Extrapolation::none) const {
+    detail::sample_all(cubic_, ends_, t, out, extrapolation, "HermiteSegment::evaluate");
   }
   /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
   [[nodiscard]] LieQuadratic<S> initial_data() const {
@@ -251,6 +278,7 @@ class HermiteSegment {
   S t0_, t1_;
   detail::KnotData<S> data_;
   detail::PiecewiseCubic<S> cubic_;
+  detail::ContinuedEnds<S> ends_;
   S residual_ = 0;
   int iterations_ = 0;
 };
@@ -350,6 +378,13 @@ class CubicSpline {
     times_ = pb.t;
     keys_ = pb.R;
     knots_ = std::move(z);
+    // The end condition the last segment's end is corrected to (spline_evaluation.hpp).
+    const Vec3<S> zero{};
+    const bool periodic = end.is_periodic(), clamped = end.is_clamped();
+    ends_ = detail::correct_knots(dense, std::span<const S>(times_), std::span<const SO3<S>>(keys_),
+                                  std::span<const detail::KnotData<S>>(knots_),
+                                  periodic ? &knots_[0].V : clamped ? &pb.end.V : nullptr,
+                                  periodic ? &knots_[0].dV : clamped ? nullptr : &zero);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
     detail::require_finite_energy(who, cubic_.energy());
     start_ = start;
@@ -390,24 +425,38 @@ class CubicSpline {
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment).
   ///
+  /// The evaluated curve: on each segment the integrated cubic from its knot data (the dense
+  /// output of the solve) with the knot correction of spline/detail/knot_correction.hpp, a
+  /// rotation vector of the size of the solver's residual that vanishes with its first two
+  /// derivatives at the segment's start and takes the segment's end to keyframe i + 1 and to
+  /// the next segment's V, V' (at t_n: to R_n and the end condition, V' = 0, the clamped V,
+  /// or across the wrap V_0, V'_0). So x(t_i) = R_i at every keyframe, and x, V, V' are
+  /// continuous across the knots, to rounding (tests/test_spline_batch.cpp).
+  ///
   /// End clamping: a t outside [t_0, t_n] by at most 4 epsilon max(|t_0|, |t_n|) (4 to 8 ulps
   /// of the larger end, the rounding of a computed time such as t_0 + k dt; epsilon of S) is
-  /// evaluated at that end, and the sample's t is the end's. Decided exactly.
-  /// @throws rcubic::invalid_argument for t not finite or farther outside [t_0, t_n] (no
-  ///         extrapolation).
-  [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::sample_at(cubic_, t, "CubicSpline::evaluate");
+  /// evaluated at that end, and the sample's t is the end's. Decided exactly. With
+  /// Extrapolation::continue_cubic every finite t outside [t_0, t_n] is evaluated on the end
+  /// segment's cubic continued from the curve's state at t_0 or t_n (spline/extrapolation.hpp);
+  /// the cost grows with the distance from the end.
+  /// @throws rcubic::invalid_argument for t not finite, or farther outside [t_0, t_n] without
+  ///         continue_cubic (or too far for it: more than 2000 Taylor steps).
+  [[nodiscard]] BasicSplineSample<S> evaluate(S t,
+                                              Extrapolation extrapolation = Extrapolation::none) const {
+    return detail::sample_at(cubic_, ends_, t, extrapolation, "CubicSpline::evaluate");
   }
 
-  /// Batch evaluation: out[k] = evaluate(t[k]) for every k, bitwise equal (the same step of
-  /// the dense output and the same arithmetic). Non-decreasing times cost O(1) a point: each
-  /// one's step is found by walking forward from the previous one's, instead of a binary
-  /// search; times in any order work (a search for each time behind its predecessor). All
-  /// times are checked before anything is written, so on a throw `out` is untouched.
+  /// Batch evaluation: out[k] = evaluate(t[k], extrapolation) for every k, bitwise equal (the
+  /// same step of the dense output, the same correction and the same arithmetic).
+  /// Non-decreasing times cost O(1) a point: each one's step is found by walking forward from
+  /// the previous one's, instead of a binary search; times in any order work (a search for
+  /// each time behind its predecessor). All times are checked before anything is written, so
+  /// on a throw `out` is untouched.
   /// @throws rcubic::invalid_argument if t.size() != out.size(), or for a time evaluate(t)
   ///         rejects.
-  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
-    detail::sample_all(cubic_, t, out, "CubicSpline::evaluate");
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out,
+                Extrapolation extrapolation = Extrapolation::none) const {
+    detail::sample_all(cubic_, ends_, t, out, extrapolation, "CubicSpline::evaluate");
   }
 
   /// Number of segments n (keyframes - 1).
@@ -453,6 +502,7 @@ class CubicSpline {
   std::vector<SO3<S>> keys_;
   std::vector<detail::KnotData<S>> knots_;
   detail::PiecewiseCubic<S> cubic_;
+  detail::ContinuedEnds<S> ends_;
   BasicEndCondition<S> start_, end_;
   S residual_ = 0;
   int iterations_ = 0;

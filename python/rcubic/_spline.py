@@ -9,12 +9,13 @@ from scipy.spatial.transform import Rotation
 from . import _core
 from ._arrays import as_float_array, as_matrices, as_times
 
-_KINDS = ("natural", "clamped", "periodic")
+_KINDS = ("natural", "clamped", "chord", "periodic")
 
 
 def _end_kinds(bc):
-    """(start, end) kinds from bc: 'natural', 'clamped', 'periodic', 'natural-clamped',
-    'clamped-natural' or a pair such as ('natural', 'clamped')."""
+    """(start, end) kinds from bc: 'natural', 'clamped', 'chord', 'periodic', 'natural-clamped',
+    'clamped-natural' or a pair such as ('natural', 'clamped') (any two of natural, clamped,
+    chord)."""
     if isinstance(bc, str):
         kinds = tuple(bc.split("-")) if "-" in bc else (bc, bc)
     else:
@@ -24,14 +25,26 @@ def _end_kinds(bc):
             raise ValueError(f"bc must be a string or a pair of strings, got {bc!r}") from None
     if len(kinds) != 2 or any(not isinstance(k, str) or k not in _KINDS for k in kinds):
         raise ValueError(
-            "bc must be 'natural', 'clamped', 'periodic', 'natural-clamped', 'clamped-natural' or "
-            f"a pair of 'natural' / 'clamped', got {bc!r}")
+            "bc must be 'natural', 'clamped', 'chord', 'periodic', 'natural-clamped', "
+            f"'clamped-natural' or a pair of 'natural' / 'clamped' / 'chord', got {bc!r}")
     if "periodic" in kinds and kinds != ("periodic", "periodic"):
         raise ValueError(f"periodic ends must be periodic at both ends, got bc={bc!r}")
     return kinds
 
 
+def _chord_rate(matrices, times, end):
+    """The body angular velocity of the geodesic over the first (end 0) or last interval:
+    log(R_i^T R_{i+1}) / h_i (scipy's RotationSpline clamps its ends to these)."""
+    i = 0 if end == 0 else len(times) - 2
+    rv = Rotation.from_matrix(matrices[i].T @ matrices[i + 1]).as_rotvec()
+    return np.ascontiguousarray(rv / (times[i + 1] - times[i]))
+
+
 def _end_velocity(kind, w, name, which):
+    if kind == "chord":
+        if w is not None:
+            raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a chord one)")
+        return None
     if kind != "clamped":
         if w is not None:
             raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a {kind} one)")
@@ -71,6 +84,12 @@ def _limit(value, name):
     return float(value)
 
 
+def _flag(value, name):
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {type(value).__name__}")
+    return bool(value)
+
+
 def _count(value, name):
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
@@ -83,16 +102,23 @@ class RotationSpline:
     Called as scipy.spatial.transform.RotationSpline(times, rotations); rotations is a scipy
     Rotation or an (n, 3, 3) array of rotation matrices. bc: 'natural' (V' = 0 at both ends),
     'clamped' (V = w0 at t_0, V = w1 at t_n: body angular velocities in rad per time unit, or
-    world ones, omega = x V, with w_frame='world'), a mix
+    world ones, omega = x V, with w_frame='world'), 'chord' (scipy's ends: V clamped to the
+    chord rate log(R_0^T R_1) / h_0 at t_0 and log(R_{n-1}^T R_n) / h_{n-1} at t_n), a mix
     ('natural', 'clamped') / 'natural-clamped' and the reverse, or 'periodic' (a closed loop:
     the first and last rotations must be the same to 1e-6 rad, else ValueError; x, V and V'
     are continuous across the wrap). threads (>= 1, else ValueError): the solve's integration
     passes split the segments over that many threads (SplineOptions::threads: ranges of at
     least 64 segments; the same spline to the tolerance, deterministic for a given number).
+
+    extrapolate (default True, as scipy's): outside [t_0, t_n] the end segment's cubic is
+    continued (Extrapolation::continue_cubic); False: ValueError there. The curve meets every
+    keyframe, and x, V, V' are continuous across the knots, to rounding (the knot correction
+    of CubicSpline::evaluate). Attributes as scipy's: times, rotations (the keyframes, a
+    Rotation).
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                 tolerance=1e-10, max_iterations=50, threads=1):
+                 tolerance=1e-10, max_iterations=50, threads=1, extrapolate=True):
         if w_frame not in ("body", "world"):
             raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
         times = as_float_array(times, "times", (None,))
@@ -100,38 +126,54 @@ class RotationSpline:
         start, end = _end_kinds(bc)
         v0 = _end_velocity(start, w0, "w0", "start")
         v1 = _end_velocity(end, w1, "w1", "end")
+        if "chord" in (start, end):
+            if len(times) < 2:
+                raise ValueError(f"need at least 2 keyframes, got {len(times)}")
+            if w_frame != "body":
+                raise ValueError("chord ends are body angular velocities (w_frame must be 'body')")
+            v0 = _chord_rate(matrices, times, 0) if start == "chord" else v0
+            v1 = _chord_rate(matrices, times, 1) if end == "chord" else v1
         self._spline = _core.Spline(times, matrices, v0, v1, start == "periodic",
                                     w_frame == "world", float(tolerance), int(max_iterations),
                                     int(threads))
+        self.extrapolate = _flag(extrapolate, "extrapolate")
         self.optimisation = None
 
     @classmethod
-    def _wrap(cls, core, optimisation=None):
+    def _wrap(cls, core, extrapolate, optimisation=None):
         self = cls.__new__(cls)
         self._spline = core
+        self.extrapolate = extrapolate
         self.optimisation = optimisation
         return self
 
-    def __call__(self, times, order=0, frame="body"):
+    def _extrapolates(self, extrapolate):
+        return self.extrapolate if extrapolate is None else _flag(extrapolate, "extrapolate")
+
+    def __call__(self, times, order=0, frame="body", extrapolate=None):
         """As scipy's: order 0 gives a Rotation (a single one for a scalar time); orders 1 and 2
         the angular velocity and acceleration, shape (n, 3) or (3,). frame 'body' (default, as
-        scipy's): V and V'; 'world': x V and x V'. A time within 4 eps max(|t_0|, |t_n|) outside
-        [t_0, t_n] is taken as that end; farther outside, ValueError."""
+        scipy's): V and V'; 'world': x V and x V'. Outside [t_0, t_n] the end cubics continued
+        if extrapolate (None: the spline's own setting), else ValueError (a time within
+        4 eps max(|t_0|, |t_n|) outside is taken as that end). The quaternions of a batch are
+        sign-continuous in the order given (no flip between neighbours; the first has w >= 0)."""
         if frame not in ("body", "world"):
             raise ValueError(f"frame must be 'body' or 'world', got {frame!r}")
         if order not in (0, 1, 2) or isinstance(order, bool):
             raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
         t, scalar = as_times(times)
+        e = self._extrapolates(extrapolate)
         if order == 0:
-            r = Rotation.from_quat(self._spline.quaternions(t))
+            r = Rotation.from_quat(self._spline.quaternions(t, e))
             return r[0] if scalar else r
-        out = self._spline.rates(t, order, frame == "world")
+        out = self._spline.rates(t, order, frame == "world", e)
         return out[0] if scalar else out
 
-    def matrices(self, times):
-        """The attitude as rotation matrices, (n, 3, 3) or (3, 3) for a scalar time."""
+    def matrices(self, times, extrapolate=None):
+        """The attitude as rotation matrices, (n, 3, 3) or (3, 3) for a scalar time
+        (extrapolate as for a call)."""
         t, scalar = as_times(times)
-        out = self._spline.matrices(t)
+        out = self._spline.matrices(t, self._extrapolates(extrapolate))
         return out[0] if scalar else out
 
     @property
@@ -153,6 +195,11 @@ class RotationSpline:
     def times(self):
         """The knot times t_0..t_n."""
         return self._spline.times
+
+    @property
+    def rotations(self):
+        """The keyframes as a Rotation (with periodic ends the last is exactly the first)."""
+        return Rotation.from_matrix(self._spline.keyframes)
 
     def max_rate(self):
         """The exact max |V| over [t_0, t_n] (a certified root search on V.V', not sampling) as
@@ -177,7 +224,8 @@ class RotationSpline:
         accel = _limit(max_acceleration, "max_acceleration")
         if rate is None and accel is None:
             raise ValueError("retimed needs max_rate, max_acceleration or both")
-        return RotationSpline._wrap(self._spline.retimed(rate, accel, method == "uniform"))
+        return RotationSpline._wrap(self._spline.retimed(rate, accel, method == "uniform"),
+                                    self.extrapolate)
 
     def optimise_times(self, gradient_tolerance=1e-9, max_iterations=200):
         """A new RotationSpline with t_0, t_n, the rotations and the end conditions kept and the
@@ -190,7 +238,7 @@ class RotationSpline:
         core, r = self._spline.optimise_times(tol, _count(max_iterations, "max_iterations"))
         report = TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
                                   r.relative_gradient, r.iterations, r.converged)
-        return RotationSpline._wrap(core, report)
+        return RotationSpline._wrap(core, self.extrapolate, report)
 
     def energy_gradient(self):
         """dJ/dt_i for the interior knots i = 1..n-1, shape (n-1,): the jump of

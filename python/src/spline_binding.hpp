@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -19,6 +20,7 @@
 #include <rcubic/planning/extrema.hpp>
 #include <rcubic/planning/knot_times.hpp>
 #include <rcubic/planning/retiming.hpp>
+#include <rcubic/planning/sampling.hpp>
 #include <rcubic/planning/world_rates.hpp>
 #include <rcubic/spline.hpp>
 
@@ -51,6 +53,18 @@ struct TimeOptimisationReport {
   int iterations;
   bool converged;
 };
+
+/// Batches are evaluated in chunks of this many times.
+inline constexpr std::size_t kChunk = 256;
+
+/// A chunk writer (SplineBinding::evaluate's `write`) from a writer of one sample.
+template <class WriteOne>
+auto each(WriteOne write_one) {
+  return [write_one](std::span<const Sample> samples, std::size_t, double* out, std::size_t item) {
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      write_one(samples[k], out + item * k);
+  };
+}
 
 class SplineBinding {
  public:
@@ -97,36 +111,64 @@ class SplineBinding {
 
   [[nodiscard]] const Spline& spline() const { return *spline_; }
 
-  /// (m,) times -> (m, 4) unit quaternions, scalar LAST (scipy's order), w >= 0.
-  [[nodiscard]] Output quaternions(const Array& t_in) const {
-    return evaluate(t_in, {4}, [](const Sample& s, double* out) {
-      const auto q = s.x.quaternion();
-      out[0] = q[1];
-      out[1] = q[2];
-      out[2] = q[3];
-      out[3] = q[0];
-    });
+  /// (m,) times -> (m, 4) unit quaternions, scalar LAST (scipy's order): the sign-continuous
+  /// stream in the order given (rcubic::make_sign_continuous: the first has w >= 0, each next
+  /// one the sign nearer its predecessor).
+  [[nodiscard]] Output quaternions(const Array& t_in, bool extrapolate) const {
+    // The last quaternion of the previous chunk goes first in the next one's buffer, so that
+    // the stream is continuous across chunks.
+    std::array<std::array<double, 4>, kChunk + 1> q;
+    return evaluate(
+        t_in, {4}, extrapolate,
+        [&q](std::span<const Sample> samples, std::size_t first, double* out, std::size_t) {
+          const std::size_t lead = first == 0 ? 0 : 1;
+          if (lead == 1) q[0] = q[kChunk];
+          for (std::size_t k = 0; k < samples.size(); ++k)
+            q[lead + k] = samples[k].x.quaternion();
+          make_sign_continuous(std::span(q).first(lead + samples.size()));
+          for (std::size_t k = 0; k < samples.size(); ++k) {
+            const auto& c = q[lead + k];
+            double* o = out + 4 * k;
+            o[0] = c[1];
+            o[1] = c[2];
+            o[2] = c[3];
+            o[3] = c[0];
+          }
+          q[kChunk] = q[lead + samples.size() - 1];
+        });
   }
 
   /// (m,) times -> (m, 3, 3) rotation matrices.
-  [[nodiscard]] Output matrices(const Array& t_in) const {
-    return evaluate(t_in, {3, 3}, [](const Sample& s, double* out) { store(out, s.x); });
+  [[nodiscard]] Output matrices(const Array& t_in, bool extrapolate) const {
+    return evaluate(t_in, {3, 3}, extrapolate, each([](const Sample& s, double* out) {
+                      store(out, s.x);
+                    }));
   }
 
   /// (m,) times -> (m, 3): the angular velocity (order 1) or acceleration (order 2), in the
-  /// body frame (V, V') or the world frame (x V, x V').
-  [[nodiscard]] Output rates(const Array& t_in, int order, bool world) const {
+  /// body frame (V, V') or the world frame (x V, x V'). `extrapolate` as for evaluate.
+  [[nodiscard]] Output rates(const Array& t_in, int order, bool world,
+                             bool extrapolate) const {
     if (order != 1 && order != 2) {
       throw invalid_argument("rates: order must be 1 or 2, got " + std::to_string(order));
     }
-    return evaluate(t_in, {3}, [order, world](const Sample& s, double* out) {
+    return evaluate(t_in, {3}, extrapolate, each([order, world](const Sample& s, double* out) {
       if (world) {
         const auto w = world_rates(s);  // omega = x V, omega' = x V'
         store(out, order == 1 ? w.omega : w.domega);
       } else {
         store(out, order == 1 ? s.V : s.dV);
       }
-    });
+    }));
+  }
+
+  /// (n + 1, 3, 3): the keyframes (with periodic ends the last is the first).
+  [[nodiscard]] Output keyframes() const {
+    const std::size_t n = spline_->segments() + 1;
+    Output out = new_array({static_cast<py::ssize_t>(n), 3, 3});
+    for (std::size_t i = 0; i < n; ++i)
+      store(out.mutable_data() + 9 * i, spline_->keyframe(i));
+    return out;
   }
 
   /// Exact max |V| / max |V'| over [t_0, t_n] (planning/extrema.hpp).
@@ -174,14 +216,20 @@ class SplineBinding {
   }
 
  private:
+  /// Evaluates the times in chunks (`extrapolate`: outside [t_0, t_n] the end cubics
+  /// continued, else ValueError); write(samples, first, out, item) stores the chunk that
+  /// starts at time index `first` at `out` (that time's item; `item` doubles per time).
   template <class Write>
-  Output evaluate(const Array& t_in, std::vector<py::ssize_t> item_shape, Write write) const {
+  Output evaluate(const Array& t_in, std::vector<py::ssize_t> item_shape,
+                  bool extrapolate, Write write) const {
+    const Extrapolation extrapolation =
+        extrapolate ? Extrapolation::continue_cubic : Extrapolation::none;
     const std::vector<double> t = times(t_in, "times");
     std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(t.size())};
-    py::ssize_t item = 1;
+    std::size_t item = 1;
     for (const auto d : item_shape) {
       shape.push_back(d);
-      item *= d;
+      item *= static_cast<std::size_t>(d);
     }
     Output out = new_array(shape);
     double* p = out.mutable_data();
@@ -189,13 +237,12 @@ class SplineBinding {
       py::gil_scoped_release release;
       // Through the batch member in chunks, so that sorted times walk the steps (O(1) a
       // point) without a sample buffer as long as the array.
-      constexpr std::size_t kChunk = 256;
       std::vector<Sample> chunk(std::min(kChunk, t.size()));
       for (std::size_t i = 0; i < t.size(); i += kChunk) {
         const std::size_t m = std::min(kChunk, t.size() - i);
-        spline_->evaluate(std::span<const double>(t).subspan(i, m), std::span(chunk).first(m));
-        for (std::size_t k = 0; k < m; ++k)
-          write(chunk[k], p + static_cast<std::size_t>(item) * (i + k));
+        const auto samples = std::span(chunk).first(m);
+        spline_->evaluate(std::span<const double>(t).subspan(i, m), samples, extrapolation);
+        write(std::span<const Sample>(samples), i, p + item * i, item);
       }
     }
     return out;
@@ -223,10 +270,13 @@ inline void bind_spline(py::module_& m) {
            py::arg("tolerance") = SplineOptions{}.tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
            py::arg("threads") = SplineOptions{}.threads)
-      .def("quaternions", &SplineBinding::quaternions, py::arg("times"))
-      .def("matrices", &SplineBinding::matrices, py::arg("times"))
+      .def("quaternions", &SplineBinding::quaternions, py::arg("times"),
+           py::arg("extrapolate") = false)
+      .def("matrices", &SplineBinding::matrices, py::arg("times"),
+           py::arg("extrapolate") = false)
       .def("rates", &SplineBinding::rates, py::arg("times"), py::arg("order"),
-           py::arg("world") = false)
+           py::arg("world") = false, py::arg("extrapolate") = false)
+      .def_property_readonly("keyframes", &SplineBinding::keyframes)
       .def("max_rate", &SplineBinding::max_rate)
       .def("max_acceleration", &SplineBinding::max_acceleration)
       .def("retimed", &SplineBinding::retimed, py::arg("max_rate"), py::arg("max_acceleration"),

@@ -1,0 +1,148 @@
+#pragma once
+/// @file spline/detail/knot_correction.hpp
+/// The correction that makes an evaluated spline meet its keyframes and its knot data to
+/// rounding.
+///
+/// Newton's method leaves the integrated end state (x~, V~, V~') of segment i at t_{i+1} off the
+/// keyframe R_{i+1} and the next segment's start data (V_{i+1}, V'_{i+1}) by the solver's
+/// residual. The evaluated curve on [t_i, t_{i+1}] is the integrated one (x~, V~, V~', V~'')
+/// corrected by a rotation vector delta(t) whose value and first two derivatives vanish at t_i:
+///
+///   x   = x~ exp(hat(delta)),
+///   V   = V~ + V~ x delta + delta',
+///   V'  = V~' + V~' x delta + V~ x delta' + delta'',
+///   V'' = V~'' + V~'' x delta + 2 V~' x delta' + V~ x delta'' + delta''',
+///
+/// the body angular velocity of x~ exp(hat(delta)) and its derivatives to first order in delta
+/// (the terms left out are O(|delta| (|delta| + |delta'| + |delta''|)), below rounding for the
+/// residuals of the default tolerance). delta(t) = u^3 (A + u (B + u C)), u = t - t_i, is the
+/// quintic whose value and first two derivatives at t_{i+1} make (x, V, V') there equal the
+/// targets. It is of the size of the residual (rotation mismatch E0 = log(x~^T R_{i+1}), and
+/// h (V mismatch), h^2 (V' mismatch) in radians), so the evaluated curve differs from the
+/// integrated cubic by no more than the residual allows. exp(hat(delta)) is taken as the
+/// normalised quaternion (1, delta / 2), which is exact to O(|delta|^3).
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "../../so3.hpp"
+#include "../../vec3.hpp"
+#include "segment_flow.hpp"
+
+namespace rcubic::detail {
+
+/// delta(t) = u^3 (A + u (B + u C)) on one segment, u = t - t0.
+template <class S>
+struct KnotCorrection {
+  S t0 = 0;
+  Vec3<S> A{}, B{}, C{};
+};
+
+/// log(q^* r) for unit-or-not q and unit r: the body rotation vector from q's rotation to
+/// r's, through the shorter way (q and -q are the same rotation).
+template <class S>
+Vec3<S> relative_rotation_vector(const Quat<S>& q, const Quat<S>& r) noexcept {
+  const Quat<S> a = q.normalised();
+  // a^* r = (a.w r.w + u.v, a.w v - r.w u - u x v) with a = (a.w, u), r = (r.w, v).
+  const Vec3<S> u{a.x, a.y, a.z}, v{r.x, r.y, r.z};
+  S w = a.w * r.w + dot(u, v);
+  Vec3<S> e = a.w * v - r.w * u - cross(u, v);
+  if (w < 0) {
+    w = -w;
+    e = -e;
+  }
+  const S n = norm(e);
+  return n > 0 ? (S(2) * std::atan2(n, w) / n) * e : Vec3<S>{};
+}
+
+/// The correction on [t0, t0 + h] that takes the integrated end state `end` (at t0 + h) to the
+/// attitude of the unit quaternion `R` (the next segment's start quaternion, so that the two
+/// meet where both are evaluated) and the rates V, dV (the next knot's, or the end
+/// condition's: pass end.V or end.dV for a rate that is free there).
+template <class S>
+KnotCorrection<S> fit_knot_correction(S t0, S h, const FlowPoint<S>& end, const Quat<S>& R,
+                                      const Vec3<S>& V, const Vec3<S>& dV) {
+  // The end values of delta, h delta' and h^2 delta'' (first-order formulas of the file comment).
+  const Vec3<S> E0 = relative_rotation_vector(end.q, R);
+  const Vec3<S> E1 = h * (V - end.V - cross(end.V, E0));
+  const Vec3<S> E2 = h * h * (dV - end.dV - cross(end.dV, E0)) - h * cross(end.V, E1);
+  // p(s) = s^3 (a + s (b + s c)) with p(1) = E0, p'(1) = E1, p''(1) = E2 (s = u / h).
+  const Vec3<S> a = S(10) * E0 - S(4) * E1 + S(0.5) * E2;
+  const Vec3<S> b = S(-15) * E0 + S(7) * E1 - E2;
+  const Vec3<S> c = S(6) * E0 - S(3) * E1 + S(0.5) * E2;
+  const S h3 = h * h * h;
+  return KnotCorrection<S>{t0, a / h3, b / (h3 * h), c / (h3 * h * h)};
+}
+
+/// The lowest order a corrected step needs: delta's degree.
+inline constexpr std::uint32_t kKnotCorrectionOrder = 5;
+
+/// Adds the correction k to the polynomials of the step `rec` (coefficients c[0..order], order
+/// >= kKnotCorrectionOrder), in place: with delta(t0 + w) = sum_m D_m w^m (m <= 5) about the
+/// step's start, V gains V~ x delta + delta' and q gains q~ (0, delta / 2) (x~ exp(hat(delta))
+/// to first order; normalised where evaluated), both truncated at the step's order. A product
+/// term v_j x D_m (q_j D_m) is left out where, over the step, all the later j together are
+/// below 1e-3 ulp of V's largest term (of a unit q): the correction is of the size of the
+/// residual, so only the leading terms of the series matter in it.
+template <class S>
+void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec, Coef<S>* c) noexcept {
+  const S u = rec.t0 - k.t0, L = rec.length;
+  // D_m = sum_{n >= m} binom(n, m) P_n u^(n - m) for delta = P_3 u^3 + P_4 u^4 + P_5 u^5.
+  const S u2 = u * u;
+  std::array<Vec3<S>, kKnotCorrectionOrder + 1> D;
+  D[0] = u2 * u * (k.A + u * (k.B + u * k.C));
+  D[1] = u2 * (S(3) * k.A + u * (S(4) * k.B + S(5) * u * k.C));
+  D[2] = u * (S(3) * k.A + u * (S(6) * k.B + S(10) * u * k.C));
+  D[3] = k.A + u * (S(4) * k.B + S(10) * u * k.C);
+  D[4] = k.B + S(5) * u * k.C;
+  D[5] = k.C;
+  const std::size_t p = rec.order;
+  // Suffix maxima over the step of the series' terms: tail_v[j] = max_{i >= j} |v_i| L^i.
+  std::array<S, kTaylorMaxOrder + 2> tail_v{}, tail_q{};
+  {
+    std::array<S, kTaylorMaxOrder + 1> Lj;
+    Lj[0] = 1;
+    for (std::size_t j = 1; j <= p; ++j)
+      Lj[j] = Lj[j - 1] * L;
+    for (std::size_t j = p + 1; j-- > 0;) {
+      const Quat<S>& q = c[j].q;
+      const S mq = std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
+      tail_v[j] = std::max(tail_v[j + 1], max_abs(c[j].v) * Lj[j]);
+      tail_q[j] = std::max(tail_q[j + 1], mq * Lj[j]);
+    }
+  }
+  constexpr S kNegligible = S(1e-3) * std::numeric_limits<S>::epsilon();
+  const S floor_v = kNegligible * tail_v[0], floor_q = kNegligible;
+  std::array<Vec3<S>, kTaylorMaxOrder + 1> dv{};
+  std::array<Quat<S>, kTaylorMaxOrder + 1> dq;
+  dq.fill(Quat<S>{0, 0, 0, 0});
+  for (std::size_t n = 0; n + 1 <= std::min<std::size_t>(p, kKnotCorrectionOrder); ++n)
+    dv[n] = static_cast<S>(n + 1) * D[n + 1];  // delta'
+  S Lm = 1;
+  for (std::size_t m = 0; m <= kKnotCorrectionOrder; ++m, Lm *= L) {
+    const S dm = max_abs(D[m]) * Lm;
+    if (dm == 0) continue;
+    const Vec3<S> half = S(0.5) * D[m];
+    for (std::size_t j = 0; j + m <= p; ++j) {
+      const bool need_v = tail_v[j] * dm > floor_v, need_q = tail_q[j] * dm > floor_q;
+      if (!need_v && !need_q) break;
+      if (need_v) dv[j + m] += cross(c[j].v, D[m]);
+      if (need_q) {
+        const Quat<S> r = c[j].q.times_pure(half);
+        Quat<S>& d = dq[j + m];
+        d = Quat<S>{d.w + r.w, d.x + r.x, d.y + r.y, d.z + r.z};
+      }
+    }
+  }
+  for (std::size_t n = 0; n <= p; ++n) {
+    c[n].v += dv[n];
+    c[n].q = Quat<S>{c[n].q.w + dq[n].w, c[n].q.x + dq[n].x, c[n].q.y + dq[n].y,
+                     c[n].q.z + dq[n].z};
+  }
+}
+
+}  // namespace rcubic::detail
