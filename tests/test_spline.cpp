@@ -250,10 +250,19 @@ TEST_CASE("each segment satisfies the Lie quadratic equation inside", "[spline]"
       worst_fd = std::max(worst_fd, rcubic::norm(dddV - rcubic::cross(p.ddV, p.V)));
     }
   }
+  // The evaluated curve is the integrated cubic with the knot correction, which changes V''
+  // by at most (120 |E0| + 60 |E1| + 12 |E2|) / h^3 <= 192 residual / h^3 (h = 1 here;
+  // spline/detail/knot_correction.hpp), and so |V''|^2 by twice |V''| times that.
+  double max_ddV = 0;
+  for (std::size_t i = 0; i < s.segments(); ++i)
+    max_ddV = std::max(max_ddV, rcubic::norm(s.segment_data(i).ddV0()));
+  const double correction = 192 * s.residual();
   INFO("max |V'' - V' x V - C| = " << worst_C << ", max ||V''|^2 - c| = " << worst_c
-                                   << ", max |V'''(central difference) - V'' x V| = " << worst_fd);
-  CHECK(worst_C <= 1e-10);
-  CHECK(worst_c <= 1e-10);
+                                   << ", max |V'''(central difference) - V'' x V| = " << worst_fd
+                                   << "; residual " << s.residual());
+  CHECK(worst_C <= 1e-10 + 2 * correction);
+  CHECK(worst_c <= 1e-10 + 2 * (max_ddV + correction) * correction);
+
   CHECK(worst_fd <= 1e-7);  // the difference quotient's own error is ~ d^2 |V^(5)| / 6
 }
 

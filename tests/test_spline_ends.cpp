@@ -7,13 +7,16 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <rcubic/cvode.hpp>
 #include <rcubic/spline.hpp>
 #include <string>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
+#include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
+#include "support/random_keyframes.hpp"
 
 using rcubic::CubicSpline;
 using rcubic::EndCondition;
@@ -327,4 +330,61 @@ TEST_CASE("a long double periodic spline reproduces the double one", "[spline][e
   CHECK(sl.residual() <= 1e-15L);
   CHECK(diff <= 1e-12);
   CHECK(static_cast<double>(rcubic::norm(a.dV - b.dV)) <= 1e-14);
+}
+
+TEST_CASE("Extrapolation::continue_cubic is the end cubic continued (CVODE from the end state)",
+          "[spline][ends][extrapolation][cvode]") {
+  // Past t_n: CVODE from the evaluated state at t_n (x, V, V', V'') must give what the
+  // continued spline gives. Before t_0, where CVODE cannot run backward: CVODE from the
+  // continued state at t_0 - d forward to t_0 must arrive at keyframe 0 and the knot data.
+  // A large-angle walk, natural, clamped and a hard irregular set; one and two intervals out.
+  constexpr auto cont = rcubic::Extrapolation::continue_cubic;
+  const auto walk = rcubic::test::random_walk(6, 1.2, 41, 0.8, -1.0);
+  const auto hard = rcubic::test::irregular_walk(2.5, 3, 3, 10);
+  const CubicSpline natural(walk, EndCondition::natural(), EndCondition::natural());
+  const CubicSpline clamped(walk, EndCondition::clamped(V3{0.3, -0.6, 0.2}),
+                            EndCondition::clamped(V3{-0.2, 0.5, 0.4}));
+  const CubicSpline irregular(hard, EndCondition::natural(), EndCondition::natural());
+  for (const auto* s : {&natural, &clamped, &irregular}) {
+    const auto t = s->times();
+    const double a = t.front(), b = t.back();
+    const double h0 = t[1] - a, hn = b - t[t.size() - 2];
+    const rcubic::SplineSample e = s->evaluate(b);
+    const std::vector<double> after{b + 0.5 * hn, b + hn, b + 2 * hn};
+    const auto ref = rcubic::solve_cvode(LieQuadratic<double>(b, e.V, e.dV, e.ddV), e.x, after,
+                                         rcubic::test::reference_cvode_options());
+    double forward = 0;
+    for (std::size_t k = 0; k < after.size(); ++k) {
+      const auto c = s->evaluate(after[k], cont);
+      const auto& r = ref.samples[k];
+      forward = std::max({forward, dist(c.x, r.x), rcubic::norm(c.V - r.V) * hn,
+                          rcubic::norm(c.dV - r.dV) * hn * hn,
+                          rcubic::norm(c.ddV - r.ddV) * hn * hn * hn});
+    }
+    double backward = 0;
+    for (const double d : {0.5 * h0, h0, 2 * h0}) {
+      const auto c = s->evaluate(a - d, cont);
+      const auto back =
+          rcubic::solve_cvode(LieQuadratic<double>(a - d, c.V, c.dV, c.ddV), c.x,
+                              std::vector<double>{a}, rcubic::test::reference_cvode_options())
+              .samples.back();
+      const LieQuadratic<double> z = s->segment_data(0);
+      backward =
+          std::max({backward, dist(back.x, s->keyframe(0)), rcubic::norm(back.V - z.V0()) * h0,
+                    rcubic::norm(back.dV - z.dV0()) * h0 * h0,
+                    rcubic::norm(back.ddV - z.ddV0()) * h0 * h0 * h0});
+    }
+    INFO("largest scaled difference from CVODE: forward " << forward << ", backward " << backward);
+    CHECK(forward <= 1e-10);
+    CHECK(backward <= 1e-10);
+    // x, V, V' and V'' continue smoothly through t_n: one ulp on, the continued state is the
+    // end's up to rounding and the curve's own change over that ulp dt.
+    const double ulp = std::nextafter(b, 2 * std::abs(b) + 1), dt = ulp - b;
+    const auto just = s->evaluate(ulp, cont);
+    const double eps = std::numeric_limits<double>::epsilon();
+    CHECK(dist(just.x, e.x) <= 8 * eps + 2 * rcubic::norm(e.V) * dt);  // Frobenius
+    INFO("V'' step " << rcubic::norm(just.ddV - e.ddV) << " of " << rcubic::norm(e.ddV));
+    CHECK(rcubic::norm(just.ddV - e.ddV) <=
+          8 * eps * rcubic::norm(e.ddV) + 2 * rcubic::norm(e.dddV) * dt);
+  }
 }

@@ -222,8 +222,8 @@ class HermiteSegment {
   /// with Extrapolation::continue_cubic a time farther outside on the cubic continued.
   /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1] without
   ///         continue_cubic.
-  [[nodiscard]] BasicSplineSample<S> evaluate(S t,
-                                              Extrapolation extrapolation = Extrapolation::none) const {
+  [[nodiscard]] BasicSplineSample<S> evaluate(
+      S t, Extrapolation extrapolation = Extrapolation::none) const {
     return detail::sample_at(cubic_, ends_, t, extrapolation, "HermiteSegment::evaluate");
   }
   /// out[k] = evaluate(t[k], extrapolation) for every k, bitwise (CubicSpline's batch evaluate).
@@ -383,8 +383,12 @@ class CubicSpline {
     const bool periodic = end.is_periodic(), clamped = end.is_clamped();
     ends_ = detail::correct_knots(dense, std::span<const S>(times_), std::span<const SO3<S>>(keys_),
                                   std::span<const detail::KnotData<S>>(knots_),
-                                  periodic ? &knots_[0].V : clamped ? &pb.end.V : nullptr,
-                                  periodic ? &knots_[0].dV : clamped ? nullptr : &zero);
+                                  periodic  ? &knots_[0].V
+                                  : clamped ? &pb.end.V
+                                            : nullptr,
+                                  periodic  ? &knots_[0].dV
+                                  : clamped ? nullptr
+                                            : &zero);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
     detail::require_finite_energy(who, cubic_.energy());
     start_ = start;
@@ -427,11 +431,12 @@ class CubicSpline {
   ///
   /// The evaluated curve: on each segment the integrated cubic from its knot data (the dense
   /// output of the solve) with the knot correction of spline/detail/knot_correction.hpp, a
-  /// rotation vector of the size of the solver's residual that vanishes with its first two
-  /// derivatives at the segment's start and takes the segment's end to keyframe i + 1 and to
-  /// the next segment's V, V' (at t_n: to R_n and the end condition, V' = 0, the clamped V,
-  /// or across the wrap V_0, V'_0). So x(t_i) = R_i at every keyframe, and x, V, V' are
-  /// continuous across the knots, to rounding (tests/test_spline_batch.cpp).
+  /// rotation vector of the size of the solver's residual that vanishes with its first three
+  /// derivatives at the segment's start (where x, V, V', V'' are keyframe i and
+  /// segment_data(i) exactly) and takes the segment's end to keyframe i + 1 and to the next
+  /// segment's V, V' (at t_n: to R_n and the end condition, V' = 0, the clamped V, or across
+  /// the wrap V_0, V'_0). So x(t_i) = R_i at every keyframe, and x, V, V' are continuous
+  /// across the knots, to rounding (tests/test_spline_batch.cpp).
   ///
   /// End clamping: a t outside [t_0, t_n] by at most 4 epsilon max(|t_0|, |t_n|) (4 to 8 ulps
   /// of the larger end, the rounding of a computed time such as t_0 + k dt; epsilon of S) is
@@ -441,8 +446,8 @@ class CubicSpline {
   /// the cost grows with the distance from the end.
   /// @throws rcubic::invalid_argument for t not finite, or farther outside [t_0, t_n] without
   ///         continue_cubic (or too far for it: more than 2000 Taylor steps).
-  [[nodiscard]] BasicSplineSample<S> evaluate(S t,
-                                              Extrapolation extrapolation = Extrapolation::none) const {
+  [[nodiscard]] BasicSplineSample<S> evaluate(
+      S t, Extrapolation extrapolation = Extrapolation::none) const {
     return detail::sample_at(cubic_, ends_, t, extrapolation, "CubicSpline::evaluate");
   }
 

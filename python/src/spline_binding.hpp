@@ -140,26 +140,24 @@ class SplineBinding {
 
   /// (m,) times -> (m, 3, 3) rotation matrices.
   [[nodiscard]] Output matrices(const Array& t_in, bool extrapolate) const {
-    return evaluate(t_in, {3, 3}, extrapolate, each([](const Sample& s, double* out) {
-                      store(out, s.x);
-                    }));
+    return evaluate(t_in, {3, 3}, extrapolate,
+                    each([](const Sample& s, double* out) { store(out, s.x); }));
   }
 
   /// (m,) times -> (m, 3): the angular velocity (order 1) or acceleration (order 2), in the
   /// body frame (V, V') or the world frame (x V, x V'). `extrapolate` as for evaluate.
-  [[nodiscard]] Output rates(const Array& t_in, int order, bool world,
-                             bool extrapolate) const {
+  [[nodiscard]] Output rates(const Array& t_in, int order, bool world, bool extrapolate) const {
     if (order != 1 && order != 2) {
       throw invalid_argument("rates: order must be 1 or 2, got " + std::to_string(order));
     }
     return evaluate(t_in, {3}, extrapolate, each([order, world](const Sample& s, double* out) {
-      if (world) {
-        const auto w = world_rates(s);  // omega = x V, omega' = x V'
-        store(out, order == 1 ? w.omega : w.domega);
-      } else {
-        store(out, order == 1 ? s.V : s.dV);
-      }
-    }));
+                      if (world) {
+                        const auto w = world_rates(s);  // omega = x V, omega' = x V'
+                        store(out, order == 1 ? w.omega : w.domega);
+                      } else {
+                        store(out, order == 1 ? s.V : s.dV);
+                      }
+                    }));
   }
 
   /// (n + 1, 3, 3): the keyframes (with periodic ends the last is the first).
@@ -220,8 +218,8 @@ class SplineBinding {
   /// continued, else ValueError); write(samples, first, out, item) stores the chunk that
   /// starts at time index `first` at `out` (that time's item; `item` doubles per time).
   template <class Write>
-  Output evaluate(const Array& t_in, std::vector<py::ssize_t> item_shape,
-                  bool extrapolate, Write write) const {
+  Output evaluate(const Array& t_in, std::vector<py::ssize_t> item_shape, bool extrapolate,
+                  Write write) const {
     const Extrapolation extrapolation =
         extrapolate ? Extrapolation::continue_cubic : Extrapolation::none;
     const std::vector<double> t = times(t_in, "times");
@@ -272,8 +270,7 @@ inline void bind_spline(py::module_& m) {
            py::arg("threads") = SplineOptions{}.threads)
       .def("quaternions", &SplineBinding::quaternions, py::arg("times"),
            py::arg("extrapolate") = false)
-      .def("matrices", &SplineBinding::matrices, py::arg("times"),
-           py::arg("extrapolate") = false)
+      .def("matrices", &SplineBinding::matrices, py::arg("times"), py::arg("extrapolate") = false)
       .def("rates", &SplineBinding::rates, py::arg("times"), py::arg("order"),
            py::arg("world") = false, py::arg("extrapolate") = false)
       .def_property_readonly("keyframes", &SplineBinding::keyframes)

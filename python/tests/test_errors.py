@@ -18,7 +18,7 @@ def test_invalid_arguments_are_value_errors_with_the_cpp_message():
     t, keys = random_walk(4, 0.5, 1)
     s = rcubic.RotationSpline(t, keys)
     with pytest.raises(ValueError, match=r"CubicSpline::evaluate: t = 4 is outside \[0, 3\]"):
-        s(4.0)
+        s(4.0, extrapolate=False)  # outside: extrapolated by default, as scipy
     with pytest.raises(ValueError, match="keyframe times must be strictly increasing"):
         rcubic.RotationSpline([0.0, 2.0, 1.0, 3.0], keys)
     with pytest.raises(ValueError, match="need at least 2 keyframes"):

@@ -10,12 +10,13 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def run_example(index):
-    """What the README's index-th ```python block prints, and the block printed after it."""
-    text = (ROOT / "README.md").read_text()
+def run_example(index, page="README.md"):
+    """What the index-th ```python block of `page` prints, and the block printed after it."""
+    text = (ROOT / page).read_text()
     blocks = re.findall(r"```python\n(.*?)```\n\nprints\n\n```\n(.*?)```", text, re.S)
     assert len(blocks) > index, "README.md lacks a ```python block followed by its output"
     code, printed = blocks[index]
+    assert not re.search(r"^\s*$", printed.splitlines()[0] if printed else "")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out == printed, (out, printed)
@@ -42,3 +43,18 @@ def test_readme_planning_example():
     assert rate <= 1.0 and accel <= 2.0  # the example's limits, at the printed precision
     before, after = map(float, re.search(rf"J = {number} -> {number}", out).groups())
     assert after < before
+
+
+def test_coming_from_scipy_script_before_and_after_the_swap():
+    # docs/coming_from_scipy.md: the scipy script and the same with rcubic's RotationSpline
+    # imported instead (only the import differs) print what the page shows.
+    page = "docs/coming_from_scipy.md"
+    text = (ROOT / page).read_text()
+    before, after = re.findall(r"```python\n(.*?)```", text, re.S)[:2]
+    swap = ("from scipy.spatial.transform import Rotation, RotationSpline\n",
+            "from scipy.spatial.transform import Rotation\nfrom rcubic import RotationSpline\n")
+    assert swap[0] in before and before.replace(*swap) == after
+    scipy_out, rcubic_out = run_example(0, page), run_example(1, page)
+    assert scipy_out != rcubic_out
+    # Both print the keyframe times and count as scipy does.
+    assert scipy_out.splitlines()[-1] == rcubic_out.splitlines()[-1] == "[0. 2. 3. 5.] 4"

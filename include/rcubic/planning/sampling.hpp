@@ -7,7 +7,7 @@
 /// and fixed-rate samplers (whose times are sorted) cost O(1) a point: the step polynomials,
 /// and no binary search. A spline type without a batch member is sampled one `evaluate(t)` at
 /// a time. Times within a few ulps outside [t_0, t_n] are clamped to the end as by
-/// `CubicSpline::evaluate`.
+/// `CubicSpline::evaluate`; `sample` continues the end cubics beyond on request.
 
 #include <array>
 #include <cmath>
@@ -17,24 +17,39 @@
 #include <vector>
 
 #include "../error.hpp"
+#include "../spline/extrapolation.hpp"
 
 namespace rcubic {
 
-/// out[k] = spline.evaluate(t[k]). Any order of t; non-decreasing t costs O(1) a point.
+/// out[k] = spline.evaluate(t[k], extrapolation). Any order of t; non-decreasing t costs O(1)
+/// a point. With Extrapolation::continue_cubic a time outside [t_0, t_n] is evaluated on the
+/// end cubic continued (spline/extrapolation.hpp); a spline type whose evaluate takes no
+/// Extrapolation accepts only Extrapolation::none.
 /// @throws rcubic::invalid_argument if the sizes differ, and what evaluate throws (a time
-///         outside [t_0, t_n]). Through the batch member, nothing is written then; a spline
-///         type without one has `out` written up to the failing time.
+///         outside [t_0, t_n] without continue_cubic). Through the batch member, nothing is
+///         written then; a spline type without one has `out` written up to the failing time.
 template <class Spline, class Sample>
-void sample(const Spline& spline, std::span<const double> t, std::span<Sample> out) {
+void sample(const Spline& spline, std::span<const double> t, std::span<Sample> out,
+            Extrapolation extrapolation = Extrapolation::none) {
   if (t.size() != out.size()) {
     throw invalid_argument("sample: " + std::to_string(t.size()) + " times but room for " +
                            std::to_string(out.size()) + " samples");
   }
-  if constexpr (requires { spline.evaluate(t, out); }) {
-    spline.evaluate(t, out);
-  } else {
+  if constexpr (requires { spline.evaluate(t, out, extrapolation); }) {
+    spline.evaluate(t, out, extrapolation);
+  } else if constexpr (requires { spline.evaluate(t[0], extrapolation); }) {
     for (std::size_t k = 0; k < t.size(); ++k)
-      out[k] = spline.evaluate(t[k]);
+      out[k] = spline.evaluate(t[k], extrapolation);
+  } else {
+    if (extrapolation != Extrapolation::none) {
+      throw invalid_argument("sample: this spline type has no extrapolation");
+    }
+    if constexpr (requires { spline.evaluate(t, out); }) {
+      spline.evaluate(t, out);
+    } else {
+      for (std::size_t k = 0; k < t.size(); ++k)
+        out[k] = spline.evaluate(t[k]);
+    }
   }
 }
 

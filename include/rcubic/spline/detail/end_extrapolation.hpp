@@ -23,7 +23,7 @@ namespace rcubic::detail {
 template <class S>
 struct CubicEnd {
   S t = 0;
-  Quat<S> q;          ///< attitude, unit
+  Quat<S> q;           ///< attitude, unit
   Vec3<S> V, dV, ddV;  ///< the end segment's body rates at t
   /// The time scale of the truncation measure (the end segment's length): the flow keeps its
   /// error below kTaylorTolerance in the units of that segment's residual.

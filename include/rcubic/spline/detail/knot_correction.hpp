@@ -6,7 +6,8 @@
 /// Newton's method leaves the integrated end state (x~, V~, V~') of segment i at t_{i+1} off the
 /// keyframe R_{i+1} and the next segment's start data (V_{i+1}, V'_{i+1}) by the solver's
 /// residual. The evaluated curve on [t_i, t_{i+1}] is the integrated one (x~, V~, V~', V~'')
-/// corrected by a rotation vector delta(t) whose value and first two derivatives vanish at t_i:
+/// corrected by a rotation vector delta(t) whose value and first three derivatives vanish at
+/// t_i, so that the curve's x, V, V', V'' there are keyframe i and the knot data exactly:
 ///
 ///   x   = x~ exp(hat(delta)),
 ///   V   = V~ + V~ x delta + delta',
@@ -15,17 +16,22 @@
 ///
 /// the body angular velocity of x~ exp(hat(delta)) and its derivatives to first order in delta
 /// (the terms left out are O(|delta| (|delta| + |delta'| + |delta''|)), below rounding for the
-/// residuals of the default tolerance). delta(t) = u^3 (A + u (B + u C)), u = t - t_i, is the
-/// quintic whose value and first two derivatives at t_{i+1} make (x, V, V') there equal the
+/// residuals of the default tolerance). delta(t) = u^4 (A + u (B + u C)), u = t - t_i, is the
+/// sextic whose value and first two derivatives at t_{i+1} make (x, V, V') there equal the
 /// targets. It is of the size of the residual (rotation mismatch E0 = log(x~^T R_{i+1}), and
 /// h (V mismatch), h^2 (V' mismatch) in radians), so the evaluated curve differs from the
-/// integrated cubic by no more than the residual allows. exp(hat(delta)) is taken as the
-/// normalised quaternion (1, delta / 2), which is exact to O(|delta|^3).
+/// integrated cubic by no more than the residual allows; V'' jumps at t_{i+1} by up to
+/// 120 |E0| / h^3 more than the cubics' own jump. exp(hat(delta)) is taken as the normalised
+/// quaternion (1, delta / 2), which is exact to O(|delta|^3).
+///
+/// The correction is added to the polynomials of the segment's Taylor steps once, at
+/// construction (fold_knot_correction): the corrected curve is again the dense output, its V'
+/// and V'' are the derivatives of its V (the formulas above), and evaluation costs what it did.
 
 #include <algorithm>
 #include <array>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -35,7 +41,7 @@
 
 namespace rcubic::detail {
 
-/// delta(t) = u^3 (A + u (B + u C)) on one segment, u = t - t0.
+/// delta(t) = u^4 (A + u (B + u C)) on one segment, u = t - t0.
 template <class S>
 struct KnotCorrection {
   S t0 = 0;
@@ -70,36 +76,38 @@ KnotCorrection<S> fit_knot_correction(S t0, S h, const FlowPoint<S>& end, const 
   const Vec3<S> E0 = relative_rotation_vector(end.q, R);
   const Vec3<S> E1 = h * (V - end.V - cross(end.V, E0));
   const Vec3<S> E2 = h * h * (dV - end.dV - cross(end.dV, E0)) - h * cross(end.V, E1);
-  // p(s) = s^3 (a + s (b + s c)) with p(1) = E0, p'(1) = E1, p''(1) = E2 (s = u / h).
-  const Vec3<S> a = S(10) * E0 - S(4) * E1 + S(0.5) * E2;
-  const Vec3<S> b = S(-15) * E0 + S(7) * E1 - E2;
-  const Vec3<S> c = S(6) * E0 - S(3) * E1 + S(0.5) * E2;
-  const S h3 = h * h * h;
-  return KnotCorrection<S>{t0, a / h3, b / (h3 * h), c / (h3 * h * h)};
+  // p(s) = s^4 (a + s (b + s c)) with p(1) = E0, p'(1) = E1, p''(1) = E2 (s = u / h).
+  const Vec3<S> a = S(15) * E0 - S(5) * E1 + S(0.5) * E2;
+  const Vec3<S> b = S(-24) * E0 + S(9) * E1 - E2;
+  const Vec3<S> c = S(10) * E0 - S(4) * E1 + S(0.5) * E2;
+  const S h2 = h * h, h4 = h2 * h2;
+  return KnotCorrection<S>{t0, a / h4, b / (h4 * h), c / (h4 * h2)};
 }
 
 /// The lowest order a corrected step needs: delta's degree.
-inline constexpr std::uint32_t kKnotCorrectionOrder = 5;
+inline constexpr std::uint32_t kKnotCorrectionOrder = 6;
 
 /// Adds the correction k to the polynomials of the step `rec` (coefficients c[0..order], order
-/// >= kKnotCorrectionOrder), in place: with delta(t0 + w) = sum_m D_m w^m (m <= 5) about the
+/// >= kKnotCorrectionOrder), in place: with delta(t0 + w) = sum_m D_m w^m (m <= 6) about the
 /// step's start, V gains V~ x delta + delta' and q gains q~ (0, delta / 2) (x~ exp(hat(delta))
 /// to first order; normalised where evaluated), both truncated at the step's order. A product
 /// term v_j x D_m (q_j D_m) is left out where, over the step, all the later j together are
 /// below 1e-3 ulp of V's largest term (of a unit q): the correction is of the size of the
 /// residual, so only the leading terms of the series matter in it.
 template <class S>
-void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec, Coef<S>* c) noexcept {
+void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec,
+                          Coef<S>* c) noexcept {
   const S u = rec.t0 - k.t0, L = rec.length;
-  // D_m = sum_{n >= m} binom(n, m) P_n u^(n - m) for delta = P_3 u^3 + P_4 u^4 + P_5 u^5.
+  // D_m = sum_{n >= m} binom(n, m) P_n u^(n - m) for delta = P_4 u^4 + P_5 u^5 + P_6 u^6.
   const S u2 = u * u;
   std::array<Vec3<S>, kKnotCorrectionOrder + 1> D;
-  D[0] = u2 * u * (k.A + u * (k.B + u * k.C));
-  D[1] = u2 * (S(3) * k.A + u * (S(4) * k.B + S(5) * u * k.C));
-  D[2] = u * (S(3) * k.A + u * (S(6) * k.B + S(10) * u * k.C));
-  D[3] = k.A + u * (S(4) * k.B + S(10) * u * k.C);
-  D[4] = k.B + S(5) * u * k.C;
-  D[5] = k.C;
+  D[0] = (u2 * u2) * (k.A + u * (k.B + u * k.C));
+  D[1] = (u2 * u) * (S(4) * k.A + u * (S(5) * k.B + S(6) * u * k.C));
+  D[2] = u2 * (S(6) * k.A + u * (S(10) * k.B + S(15) * u * k.C));
+  D[3] = u * (S(4) * k.A + u * (S(10) * k.B + S(20) * u * k.C));
+  D[4] = k.A + u * (S(5) * k.B + S(15) * u * k.C);
+  D[5] = k.B + S(6) * u * k.C;
+  D[6] = k.C;
   const std::size_t p = rec.order;
   // Suffix maxima over the step of the series' terms: tail_v[j] = max_{i >= j} |v_i| L^i.
   std::array<S, kTaylorMaxOrder + 2> tail_v{}, tail_q{};
@@ -110,7 +118,8 @@ void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec, 
       Lj[j] = Lj[j - 1] * L;
     for (std::size_t j = p + 1; j-- > 0;) {
       const Quat<S>& q = c[j].q;
-      const S mq = std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
+      const S mq =
+          std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
       tail_v[j] = std::max(tail_v[j + 1], max_abs(c[j].v) * Lj[j]);
       tail_q[j] = std::max(tail_q[j + 1], mq * Lj[j]);
     }
@@ -140,8 +149,8 @@ void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec, 
   }
   for (std::size_t n = 0; n <= p; ++n) {
     c[n].v += dv[n];
-    c[n].q = Quat<S>{c[n].q.w + dq[n].w, c[n].q.x + dq[n].x, c[n].q.y + dq[n].y,
-                     c[n].q.z + dq[n].z};
+    c[n].q =
+        Quat<S>{c[n].q.w + dq[n].w, c[n].q.x + dq[n].x, c[n].q.y + dq[n].y, c[n].q.z + dq[n].z};
   }
 }
 

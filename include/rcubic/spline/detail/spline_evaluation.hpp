@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -39,7 +40,8 @@ void raise_orders(StepStore<S>& store) {
     low = low || r.order < kKnotCorrectionOrder;
   if (!low) return;
   StepStore<S> raised;
-  raised.reserve(store.steps.size(), store.coefs.size() + kKnotCorrectionOrder * store.steps.size());
+  raised.reserve(store.steps.size(),
+                 store.coefs.size() + kKnotCorrectionOrder * store.steps.size());
   for (const StepRecord<S>& r : store.steps) {
     const auto order = std::max(r.order, kKnotCorrectionOrder);
     raised.steps.push_back(
@@ -59,7 +61,8 @@ void raise_orders(StepStore<S>& store) {
 /// @return the states at t_0 (the knot data) and t_n (the corrected curve's).
 template <class S, class Knot>
 ContinuedEnds<S> correct_knots(StepStore<S>& store, std::span<const S> t, std::span<const SO3<S>> R,
-                            std::span<const Knot> z, const Vec3<S>* end_V, const Vec3<S>* end_dV) {
+                               std::span<const Knot> z, const Vec3<std::type_identity_t<S>>* end_V,
+                               const Vec3<std::type_identity_t<S>>* end_dV) {
   raise_orders(store);
   const std::size_t n = z.size();
   ContinuedEnds<S> ends;
