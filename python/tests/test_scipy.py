@@ -192,6 +192,11 @@ def test_extrapolated_rates_are_the_derivatives_of_the_continued_attitude(walk):
     assert (np.linalg.norm(s(tt, 2) - fd_acc, axis=1) <= 1e-9 * scale).all()
     one = np.array([s(u, 1) for u in tt])
     assert np.array_equal(one, s(tt, 1))
+    # frame="world" beyond the ends too: omega = x V, omega' = x V'.
+    x = s.matrices(tt)
+    for order in (1, 2):
+        world = np.einsum("nij,nj->ni", x, s(tt, order))
+        assert np.abs(s(tt, order, frame="world") - world).max() <= 1e-13 * np.abs(world).max()
     assert np.array_equal(np.array([s.matrices(u) for u in tt]), s.matrices(tt))
 
 
