@@ -64,6 +64,8 @@
 #include "spline/detail/solve_spline.hpp"
 #include "spline/detail/time_scale.hpp"
 #include "spline/knot_data.hpp"
+#include "spline/detail/spline_evaluation.hpp"
+#include "spline/extrapolation.hpp"
 #include "spline/options.hpp"
 #include "validate.hpp"
 #include "vec3.hpp"
@@ -144,20 +146,27 @@ class HermiteSegment {
     detail::HermiteNewtonSystem<S> system{pb.h[0], w1, detail::SegmentJacobian<S>::Zero()};
     iterations_ = detail::damped_newton(who, pb, z, options, dense, system, residual_);
     data_ = z[0];
+    // The knot correction in the solver's time, as the dense output is (spline_evaluation.hpp).
+    ends_ = detail::correct_knots(dense, std::span<const S>(pb.t), std::span<const SO3<S>>(pb.R),
+                                  std::span<const detail::KnotData<S>>(z), &w1, nullptr);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), t0, t1);
     energy_ = scale_.to_physical(cubic_.energy(), 3);
     detail::require_representable(who, energy_, scale_, std::span<const detail::KnotData<S>>(z));
   }
 
-  /// The cubic at t in [t0, t1]; a t within 4 epsilon max(|t0|, |t1|) outside is evaluated
-  /// at that end (CubicSpline::evaluate).
-  /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1].
-  [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::sample_at(cubic_, scale_, t, "HermiteSegment::evaluate");
+  /// The cubic at t in [t0, t1], meeting x1 and V1 at t1 to rounding (CubicSpline::evaluate
+  /// says how); a t within 4 epsilon max(|t0|, |t1|) outside is evaluated at that end, and
+  /// with Extrapolation::continue_cubic a time farther outside on the cubic continued.
+  /// @throws rcubic::invalid_argument for t not finite or farther outside [t0, t1] without
+  ///         continue_cubic.
+  [[nodiscard]] BasicSplineSample<S> evaluate(
+      S t, Extrapolation extrapolation = Extrapolation::none) const {
+    return detail::sample_at(cubic_, scale_, ends_, t, extrapolation, "HermiteSegment::evaluate");
   }
-  /// out[k] = evaluate(t[k]) for every k, bitwise (CubicSpline's batch evaluate).
-  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
-    detail::sample_all(cubic_, scale_, t, out, "HermiteSegment::evaluate");
+  /// out[k] = evaluate(t[k], extrapolation) for every k, bitwise (CubicSpline's batch evaluate).
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out,
+                Extrapolation extrapolation = Extrapolation::none) const {
+    detail::sample_all(cubic_, scale_, ends_, t, out, extrapolation, "HermiteSegment::evaluate");
   }
   /// (t0, V(t0), V'(t0), V''(t0)): the initial data of the cubic.
   [[nodiscard]] LieQuadratic<S> initial_data() const {
@@ -178,6 +187,7 @@ class HermiteSegment {
   detail::TimeScale<S> scale_;
   detail::KnotData<S> data_;         ///< in the solver's time (scale_)
   detail::PiecewiseCubic<S> cubic_;  ///< its steps too
+  detail::ContinuedEnds<S> ends_;    ///< in the solver's time too
   S energy_ = 0;
   S residual_ = 0;
   int iterations_ = 0;
@@ -251,9 +261,10 @@ class CubicSpline {
     detail::validate_options(who, data.options);
     detail::RebuiltSpline<S> r = detail::rebuild_from_knot_data(who, data);
     times_ = data.times;
-    keys_ = std::move(r.problem.R);
     scale_ = r.scale;
     knots_ = std::move(r.knots);
+    ends_ = corrected_knots(r.problem, r.dense);
+    keys_ = std::move(r.problem.R);
     cubic_ = detail::PiecewiseCubic<S>(std::move(r.dense), times_.front(), times_.back());
     energy_ = scale_.to_physical(cubic_.energy(), 3);
     detail::require_representable(who, energy_, scale_,
@@ -315,6 +326,7 @@ class CubicSpline {
     times_ = std::move(t);
     keys_ = pb.R;
     knots_ = std::move(z);
+    ends_ = corrected_knots(pb, dense);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
     energy_ = scale_.to_physical(cubic_.energy(), 3);
     detail::require_representable(who, energy_, scale_,
@@ -322,6 +334,24 @@ class CubicSpline {
     start_ = start;
     end_ = end;
     options_ = options;
+  }
+
+  /// Folds the knot correction into `dense` (spline/detail/spline_evaluation.hpp), in the
+  /// solver's time as `dense` and knots_ are: the last segment's end goes to the end
+  /// condition (V' = 0, the clamped V, or across the wrap V_0, V'_0).
+  /// @return the states the ends are continued from.
+  detail::ContinuedEnds<S> corrected_knots(const detail::ShootingProblem<S>& pb,
+                                           detail::StepStore<S>& dense) const {
+    const Vec3<S> zero{};
+    const bool periodic = pb.end.is_periodic(), clamped = pb.end.is_clamped();
+    return detail::correct_knots(dense, std::span<const S>(pb.t), std::span<const SO3<S>>(pb.R),
+                                 std::span<const detail::KnotData<S>>(knots_),
+                                 periodic  ? &knots_[0].V
+                                 : clamped ? &pb.end.V
+                                           : nullptr,
+                                 periodic  ? &knots_[0].dV
+                                 : clamped ? nullptr
+                                           : &zero);
   }
 
   /// previous's knot data rescaled to pb's intervals (the re-solving constructor's comment).
@@ -377,24 +407,39 @@ class CubicSpline {
   /// The spline at t in [t_0, t_n]. At a knot, V'' is that of the segment starting there
   /// (at t_n, of the last segment).
   ///
+  /// The evaluated curve: on each segment the integrated cubic from its knot data (the dense
+  /// output of the solve) with the knot correction of spline/detail/knot_correction.hpp, a
+  /// rotation vector of the size of the solver's residual that vanishes with its first three
+  /// derivatives at the segment's start (where x, V, V', V'' are keyframe i and
+  /// segment_data(i) exactly) and takes the segment's end to keyframe i + 1 and to the next
+  /// segment's V, V' (at t_n: to R_n and the end condition, V' = 0, the clamped V, or across
+  /// the wrap V_0, V'_0). So x(t_i) = R_i at every keyframe, and x, V, V' are continuous
+  /// across the knots, to rounding (tests/test_spline_batch.cpp).
+  ///
   /// End clamping: a t outside [t_0, t_n] by at most 4 epsilon max(|t_0|, |t_n|) (4 to 8 ulps
   /// of the larger end, the rounding of a computed time such as t_0 + k dt; epsilon of S) is
-  /// evaluated at that end, and the sample's t is the end's. Decided exactly.
-  /// @throws rcubic::invalid_argument for t not finite or farther outside [t_0, t_n] (no
-  ///         extrapolation).
-  [[nodiscard]] BasicSplineSample<S> evaluate(S t) const {
-    return detail::sample_at(cubic_, scale_, t, "CubicSpline::evaluate");
+  /// evaluated at that end, and the sample's t is the end's. Decided exactly. With
+  /// Extrapolation::continue_cubic every finite t outside [t_0, t_n] is evaluated on the end
+  /// segment's cubic continued from the curve's state at t_0 or t_n (spline/extrapolation.hpp);
+  /// the cost grows with the distance from the end.
+  /// @throws rcubic::invalid_argument for t not finite, or farther outside [t_0, t_n] without
+  ///         continue_cubic (or too far for it: more than 2000 Taylor steps).
+  [[nodiscard]] BasicSplineSample<S> evaluate(
+      S t, Extrapolation extrapolation = Extrapolation::none) const {
+    return detail::sample_at(cubic_, scale_, ends_, t, extrapolation, "CubicSpline::evaluate");
   }
 
-  /// Batch evaluation: out[k] = evaluate(t[k]) for every k, bitwise equal (the same step of
-  /// the dense output and the same arithmetic). Non-decreasing times cost O(1) a point: each
-  /// one's step is found by walking forward from the previous one's, instead of a binary
-  /// search; times in any order work (a search for each time behind its predecessor). All
-  /// times are checked before anything is written, so on a throw `out` is untouched.
+  /// Batch evaluation: out[k] = evaluate(t[k], extrapolation) for every k, bitwise equal (the
+  /// same step of the dense output, the same correction and the same arithmetic).
+  /// Non-decreasing times cost O(1) a point: each one's step is found by walking forward from
+  /// the previous one's, instead of a binary search; times in any order work (a search for
+  /// each time behind its predecessor). All times are checked before anything is written, so
+  /// on a throw `out` is untouched.
   /// @throws rcubic::invalid_argument if t.size() != out.size(), or for a time evaluate(t)
   ///         rejects.
-  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out) const {
-    detail::sample_all(cubic_, scale_, t, out, "CubicSpline::evaluate");
+  void evaluate(std::span<const S> t, std::span<BasicSplineSample<S>> out,
+                Extrapolation extrapolation = Extrapolation::none) const {
+    detail::sample_all(cubic_, scale_, ends_, t, out, extrapolation, "CubicSpline::evaluate");
   }
 
   /// Number of segments n (keyframes - 1).
@@ -443,6 +488,7 @@ class CubicSpline {
   detail::TimeScale<S> scale_;
   std::vector<detail::KnotData<S>> knots_;  ///< in the solver's time (scale_)
   detail::PiecewiseCubic<S> cubic_;         ///< its steps too
+  detail::ContinuedEnds<S> ends_;           ///< in the solver's time too
   BasicEndCondition<S> start_, end_;
   S energy_ = 0;
   SplineOptions options_{};

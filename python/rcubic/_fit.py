@@ -4,17 +4,21 @@ released (rcubic::try_fit_splines / fit_splines, include/rcubic/spline/batch_fit
 from collections.abc import Mapping
 
 from . import _core
-from ._spline import RotationSpline, _count, core_arguments
+from ._spline import RotationSpline, _count, _flag, core_arguments
 
 
 def _arguments(problem, defaults):
-    """core_arguments of one problem: a (times, rotations) pair (any sequence of
-    RotationSpline's positional arguments) or a dict of RotationSpline's arguments, over
-    `defaults`."""
+    """core_arguments of one problem and its extrapolate flag: a (times, rotations) pair (any
+    sequence of RotationSpline's positional arguments) or a dict of RotationSpline's
+    arguments, over `defaults`."""
     if isinstance(problem, Mapping):
-        return core_arguments(**{**defaults, **problem})
+        merged = {**defaults, **problem}
+        extrapolate = _flag(merged.pop("extrapolate", True), "extrapolate")
+        return core_arguments(**merged), extrapolate
     if isinstance(problem, (tuple, list)):
-        return core_arguments(*problem, **defaults)
+        merged = dict(defaults)
+        extrapolate = _flag(merged.pop("extrapolate", True), "extrapolate")
+        return core_arguments(*problem, **merged), extrapolate
     raise TypeError("a problem must be a (times, rotations) tuple or a dict of RotationSpline's "
                     f"arguments, got {type(problem).__name__}")
 
@@ -36,7 +40,8 @@ def fit_splines(problems, threads=1, errors="raise", **defaults):
     with the GIL released: each the same, bit for bit, as RotationSpline(**problem) alone.
 
     A problem is a (times, rotations) tuple or a dict of RotationSpline's arguments (times,
-    rotations, bc, w0, w1, w_frame, tolerance, max_iterations, threads: a problem's `threads`
+    rotations, bc, w0, w1, w_frame, tolerance, max_iterations, threads, globalise, extrapolate:
+    a problem's `threads`
     splits its own segments, SplineOptions::threads); `defaults` are RotationSpline keyword
     arguments for every problem (bc, w_frame, tolerance, max_iterations), which a dict
     overrides. errors="raise" (default): a problem that fails raises its exception (the same
@@ -49,17 +54,20 @@ def fit_splines(problems, threads=1, errors="raise", **defaults):
         raise ValueError(f"errors must be 'raise' or 'return', got {errors!r}")
     threads = _count(threads, "threads")
     stop = errors == "raise"
-    results, arguments = [], []
+    results, arguments, extrapolate = [], [], []
     unreadable = None  # with errors="raise": the first problem whose arguments are rejected
     for i, problem in enumerate(problems):
         try:
-            arguments.append(_arguments(problem, defaults))
+            core, flag = _arguments(problem, defaults)
+            arguments.append(core)
+            extrapolate.append(flag)
             results.append(None)
         except Exception as e:
             if stop:
                 unreadable = (i, e)
                 break
             arguments.append(None)
+            extrapolate.append(True)
             results.append(e)
     fitted = _core.fit_splines(arguments, threads, stop)
     for i, r in enumerate(fitted):
@@ -68,7 +76,7 @@ def fit_splines(problems, threads=1, errors="raise", **defaults):
                 raise _with_index(r, i) from r
             results[i] = r
         elif r is not None:
-            results[i] = RotationSpline._wrap(r)
+            results[i] = RotationSpline._wrap(r, extrapolate[i])
     if unreadable is not None:  # every problem before it was fitted
         raise _with_index(unreadable[1], unreadable[0]) from unreadable[1]
     return results
