@@ -32,6 +32,7 @@
 #include "../../so3_jacobians.hpp"
 #include "../../vec3.hpp"
 #include "flat_model.hpp"
+#include "newton_system.hpp"
 #include "problem.hpp"
 #include "shot.hpp"
 #include "tuning.hpp"
