@@ -75,3 +75,9 @@ target_link_libraries(rcubic-spline-passes PRIVATE rcubic::rcubic rcubic_warning
 add_executable(rcubic-fold-diagnosis fold_diagnosis.cpp)
 target_link_libraries(rcubic-fold-diagnosis PRIVATE rcubic::rcubic rcubic_warnings)
 target_include_directories(rcubic-fold-diagnosis PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+# `cmake --build --preset bench --target rcubic-knot-times`: optimise_times and retimed with
+# their defaults on issue 20's mild walks and slew (docs/benchmarks.md, "Knot times").
+add_executable(rcubic-knot-times knot_times_study.cpp)
+target_link_libraries(rcubic-knot-times PRIVATE rcubic::rcubic rcubic_warnings)
+target_include_directories(rcubic-knot-times PRIVATE ${PROJECT_SOURCE_DIR}/tests)

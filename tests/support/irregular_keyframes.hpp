@@ -13,10 +13,10 @@
 namespace rcubic::test {
 
 /// The hard families of issue 10: 50 keyframes (or `count`), angle per interval uniform in
-/// [0.2, amax], mean angular speed (angle / interval) a clamped random walk in log with
+/// [amin, amax], mean angular speed (angle / interval) a clamped random walk in log with
 /// adjacent ratios up to `ratio` (so intervals spread over up to two decades).
 inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, unsigned seed,
-                                                    int count = 50) {
+                                                    int count = 50, double amin = 0.2) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0, 1);
   std::normal_distribution<double> g(0, 1);
@@ -29,7 +29,7 @@ inline std::vector<rcubic::Keyframe> irregular_walk(double amax, double ratio, u
   double t = 0, log_speed = 0;
   for (int i = 0; i < count; ++i) {
     keys.push_back({t, R});
-    const double a = 0.2 + (amax - 0.2) * U(rng);
+    const double a = amin + (amax - amin) * U(rng);
     if (i > 0) log_speed += std::log(ratio) * (2 * U(rng) - 1);
     log_speed = std::clamp(log_speed, -std::log(ratio), std::log(ratio));
     R = R * rcubic::SO3<double>::exp(a * unit());

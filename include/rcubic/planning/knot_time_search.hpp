@@ -1,0 +1,322 @@
+#pragma once
+/// @file knot_time_search.hpp
+/// `minimise_over_knot_times`: a quasi-Newton minimiser of an energy J(t_0..t_n) over the
+/// interior knot times with t_0 and t_n fixed, generic over the objective (the attitude
+/// spline's J in knot_times.hpp; any sum of such energies, e.g. J_att + J_pos / rho^2 for a
+/// pose, through the same interface).
+///
+/// Variables. The intervals are h_k = T e^{z_k} / sum_j e^{z_j}, T = t_n - t_0 (a softmax of
+/// z in R^n): every z gives increasing times with the total kept, and J, which grows like
+/// h_k^-3 as an interval shrinks, is near quadratic in log h_k, with comparable curvature in
+/// every coordinate. J(z + c 1) = J(z), so the z-gradient sums to zero; from dJ/dt_i,
+///   dJ/dh_k = sum_{i > k} dJ/dt_i,   dJ/dz_k = h_k (dJ/dh_k - sum_j (h_j / T) dJ/dh_j).
+/// Curvature. The first model is the Hessian in z from forward differences of the exact
+/// gradient (n evaluations, each warm-started next to the current point), symmetrised and
+/// shifted to positive definite; BFGS updates it after every accepted step. It is rebuilt
+/// after an accepted step that does not halve the relative gradient (far from the minimum,
+/// where J changes by factors and so does its curvature), and when a line search fails or the
+/// direction is not a descent. Near the minimum the steps are Newton steps on a
+/// BFGS-corrected difference Hessian and converge superlinearly without further rebuilds.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../error.hpp"
+
+namespace rcubic {
+
+/// What an objective returns at one set of knot times.
+template <class Point>
+struct KnotTimeValue {
+  Point point;                   ///< whatever the objective computed there (e.g. the spline)
+  double energy = 0;             ///< J
+  std::vector<double> gradient;  ///< dJ/dt_i for the interior knots i = 1..n-1 (entry i-1)
+  /// > 0: the relative gradient is max_i |dJ/dt_i| / gradient_scale (for a spline, max_k |H_k|,
+  /// the quantities whose jumps the gradient is; a sum of energies takes the largest of theirs,
+  /// each weighted as in the sum).
+  double gradient_scale = 1;
+};
+
+/// When `minimise_over_knot_times` stops.
+struct KnotTimeStopping {
+  double gradient_tolerance = 1e-9;  ///< converged when the relative gradient is <= this (> 0)
+  int max_iterations = 100;          ///< quasi-Newton iterations allowed (>= 1)
+};
+
+template <class Point>
+struct KnotTimeMinimum {
+  KnotTimeValue<Point> value;    ///< the objective at the last accepted times
+  std::vector<double> times;     ///< those times t_0..t_n (t_0, t_n as given)
+  double relative_gradient = 0;  ///< max_i |dJ/dt_i| / gradient_scale there
+  int iterations = 0;            ///< quasi-Newton iterations taken
+  int evaluations = 0;           ///< objective calls (line-search trials and Hessian columns)
+  bool converged = false;        ///< relative_gradient <= gradient_tolerance
+};
+
+namespace detail {
+
+inline double relative_gradient_of(const std::vector<double>& g, double scale) {
+  double r = 0;
+  for (double v : g)
+    r = std::max(r, std::abs(v));
+  return scale > 0 ? r / scale : 0.0;
+}
+
+/// Knot times from the softmax variables z (see the file comment), t_0 and t_n exact.
+inline std::vector<double> times_of(const std::vector<double>& z, double t0, double tn) {
+  const double zmax = *std::max_element(z.begin(), z.end());
+  std::vector<double> w(z.size());
+  double sum = 0;
+  for (std::size_t k = 0; k < z.size(); ++k)
+    sum += w[k] = std::exp(z[k] - zmax);
+  std::vector<double> t(z.size() + 1);
+  t[0] = t0;
+  double acc = 0;
+  for (std::size_t k = 0; k + 1 < z.size(); ++k) {
+    acc += w[k];
+    t[k + 1] = t0 + (tn - t0) * (acc / sum);
+  }
+  t.back() = tn;
+  return t;
+}
+
+/// dJ/dz from dJ/dt_i at times t (the file comment).
+inline std::vector<double> softmax_gradient(const std::vector<double>& gt,
+                                            const std::vector<double>& t) {
+  const std::size_t n = t.size() - 1;
+  const double T = t.back() - t.front();
+  std::vector<double> gh(n, 0.0);  // dJ/dh_k = sum_{i > k} dJ/dt_i
+  for (std::size_t k = n - 1; k-- > 0;)
+    gh[k] = gh[k + 1] + gt[k];
+  double mean = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    mean += (t[k + 1] - t[k]) / T * gh[k];
+  std::vector<double> gz(n);
+  for (std::size_t k = 0; k < n; ++k)
+    gz[k] = (t[k + 1] - t[k]) * (gh[k] - mean);
+  return gz;
+}
+
+/// The inverse of the symmetric part of `H` (n x n, row-major) after adding mu 1 1^T / n (the
+/// flat direction of z, along which steps do nothing) and the smallest shift tau I, tau from
+/// 1e-8 times the mean diagonal up, that makes it positive definite (Cholesky).
+inline std::vector<double> positive_definite_inverse(std::vector<double> H, std::size_t n) {
+  double diag = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    diag += std::abs(H[i * n + i]);
+  diag = std::max(diag / static_cast<double>(n), 1e-300);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      H[i * n + j] = H[j * n + i] = 0.5 * (H[i * n + j] + H[j * n + i]);
+  }
+  for (std::size_t i = 0; i < n * n; ++i)
+    H[i] += diag / static_cast<double>(n);
+  std::vector<double> L(n * n);
+  for (double tau = 0;; tau = tau == 0 ? 1e-8 * diag : 10 * tau) {
+    bool ok = true;
+    for (std::size_t j = 0; j < n && ok; ++j) {
+      for (std::size_t i = j; i < n; ++i) {
+        double s = H[i * n + j] + (i == j ? tau : 0.0);
+        for (std::size_t k = 0; k < j; ++k)
+          s -= L[i * n + k] * L[j * n + k];
+        if (i == j) {
+          if (!(s > 0)) {
+            ok = false;
+            break;
+          }
+          L[j * n + j] = std::sqrt(s);
+        } else {
+          L[i * n + j] = s / L[j * n + j];
+        }
+      }
+    }
+    if (ok) break;
+  }
+  std::vector<double> inv(n * n, 0.0);
+  std::vector<double> col(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    for (std::size_t i = 0; i < n; ++i) {  // L y = e_c
+      double s = i == c ? 1.0 : 0.0;
+      for (std::size_t k = 0; k < i; ++k)
+        s -= L[i * n + k] * col[k];
+      col[i] = s / L[i * n + i];
+    }
+    for (std::size_t i = n; i-- > 0;) {  // L^T x = y
+      double s = col[i];
+      for (std::size_t k = i + 1; k < n; ++k)
+        s -= L[k * n + i] * col[k];
+      col[i] = s / L[i * n + i];
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      inv[i * n + c] = col[i];
+  }
+  return inv;
+}
+
+}  // namespace detail
+
+/// Minimises J over t_1..t_{n-1} of `times` (t_0, t_n kept), from `start`, the objective's
+/// value at `times`. `objective(std::span<const double> t, const Point& near)` returns the
+/// KnotTimeValue<Point> at times t (increasing, t_0 and t_n as given); `near` is the latest
+/// accepted point, for a warm start. It throws an rcubic::error where it has no value (the
+/// step is then shortened).
+///
+/// Iteration (variables and curvature model in the file comment): the direction -H^-1 g in z,
+/// the step cut to at most 1 in every z_k (no interval changes by more than a factor e^2), and
+/// a backtracking line search (halving, at most 30 trials) for the Armijo condition (c = 1e-4),
+/// or, once J's decrease is below what the evaluations resolve (1e-12 relative), for a smaller
+/// gradient max-norm. Stops when the relative gradient is <= `stopping.gradient_tolerance`
+/// (converged), when a line search fails right after a rebuilt Hessian, or after
+/// `stopping.max_iterations`.
+/// @throws rcubic::invalid_argument for bad stopping options or times.
+template <class Point, class Objective>
+KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vector<double> times,
+                                                KnotTimeValue<Point> start,
+                                                const KnotTimeStopping& stopping = {}) {
+  constexpr const char* who = "minimise_over_knot_times";
+  if (!(stopping.gradient_tolerance > 0) || stopping.max_iterations < 1) {
+    throw invalid_argument(std::string(who) +
+                           ": KnotTimeStopping needs gradient_tolerance > 0 and "
+                           "max_iterations >= 1");
+  }
+  const std::size_t n = times.size() < 2 ? 0 : times.size() - 1;  // intervals
+  if (n == 0 || start.gradient.size() + 1 != n) {
+    throw invalid_argument(std::string(who) +
+                           ": needs at least two knot times and one gradient entry per interior "
+                           "knot");
+  }
+  KnotTimeMinimum<Point> result{std::move(start), std::move(times), 0, 0, 0, false};
+  auto& cur = result.value;
+  auto& t = result.times;
+  auto relative = [](const KnotTimeValue<Point>& v) {
+    return detail::relative_gradient_of(v.gradient, v.gradient_scale);
+  };
+  auto max_abs = [](const std::vector<double>& v) {
+    double r = 0;
+    for (double x : v)
+      r = std::max(r, std::abs(x));
+    return r;
+  };
+  auto finish = [&]() {
+    result.relative_gradient = relative(cur);
+    result.converged = result.relative_gradient <= stopping.gradient_tolerance;
+    return std::move(result);
+  };
+  if (n < 2) return finish();
+
+  const double t0 = t.front(), tn = t.back();
+  std::vector<double> z(n);
+  for (std::size_t k = 0; k < n; ++k)
+    z[k] = std::log(t[k + 1] - t[k]);
+  std::vector<double> g = detail::softmax_gradient(cur.gradient, t);
+  std::vector<double> Hinv;  // inverse Hessian model in z, n x n row-major; empty: rebuild
+
+  auto evaluate = [&](const std::vector<double>& zt) -> std::optional<KnotTimeValue<Point>> {
+    ++result.evaluations;
+    const std::vector<double> tt = detail::times_of(zt, t0, tn);
+    try {
+      return objective(std::span<const double>(tt), cur.point);
+    } catch (const rcubic::error&) {
+      return std::nullopt;
+    }
+  };
+  // Forward differences of the exact z-gradient, step 1e-4 in each z_k.
+  auto rebuild_model = [&] {
+    constexpr double dz = 1e-4;
+    std::vector<double> H(n * n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::vector<double> zk = z;
+      zk[k] += dz;
+      const auto v = evaluate(zk);
+      if (!v) {
+        H[k * n + k] = 1;  // no column: unit curvature (the line search scales the step)
+        continue;
+      }
+      const auto gk = detail::softmax_gradient(v->gradient, detail::times_of(zk, t0, tn));
+      for (std::size_t i = 0; i < n; ++i)
+        H[i * n + k] = (gk[i] - g[i]) / dz;
+    }
+    Hinv = detail::positive_definite_inverse(std::move(H), n);
+  };
+
+  bool fresh = false;  // Hinv was rebuilt since the last accepted step
+  for (; result.iterations < stopping.max_iterations; ++result.iterations) {
+    if (relative(cur) <= stopping.gradient_tolerance) break;
+    if (Hinv.empty()) {
+      rebuild_model();
+      fresh = true;
+    }
+    std::vector<double> d(n, 0.0);
+    double slope = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j)
+        d[i] -= Hinv[i * n + j] * g[j];
+      slope += g[i] * d[i];
+    }
+    if (!(slope < 0)) {
+      if (fresh) break;  // even the rebuilt model gives no descent (g is at its noise)
+      Hinv.clear();
+      continue;
+    }
+    double alpha = std::min(1.0, 1.0 / std::max(max_abs(d), 1e-300));
+    bool accepted = false;
+    for (int ls = 0; ls < 30 && !accepted; ++ls, alpha /= 2) {
+      std::vector<double> zn(n);
+      for (std::size_t i = 0; i < n; ++i)
+        zn[i] = z[i] + alpha * d[i];
+      auto trial = evaluate(zn);
+      if (!trial) continue;
+      const bool armijo = trial->energy <= cur.energy + 1e-4 * alpha * slope;
+      const bool noise = trial->energy <= cur.energy + 1e-12 * std::abs(cur.energy) &&
+                         max_abs(trial->gradient) < max_abs(cur.gradient);
+      if (!(armijo || noise)) continue;
+      std::vector<double> tt = detail::times_of(zn, t0, tn);
+      const std::vector<double> gn = detail::softmax_gradient(trial->gradient, tt);
+      // BFGS update of the inverse Hessian with s = zn - z, y = gn - g (skipped unless s'y > 0).
+      std::vector<double> s(n), y(n), Hy(n, 0.0);
+      double sy = 0, yHy = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        s[i] = zn[i] - z[i];
+        y[i] = gn[i] - g[i];
+        sy += s[i] * y[i];
+      }
+      if (sy > 0) {
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::size_t j = 0; j < n; ++j)
+            Hy[i] += Hinv[i * n + j] * y[j];
+          yHy += y[i] * Hy[i];
+        }
+        const double rho = 1 / sy;
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::size_t j = 0; j < n; ++j) {
+            Hinv[i * n + j] +=
+                -rho * (Hy[i] * s[j] + s[i] * Hy[j]) + (rho * rho * yHy + rho) * s[i] * s[j];
+          }
+        }
+      }
+      const double before = relative(cur);
+      z = std::move(zn);
+      t = std::move(tt);
+      g = gn;
+      cur = std::move(*trial);
+      accepted = true;
+      // A step that does not halve the relative gradient: the model does not describe J here.
+      if (relative(cur) > 0.5 * before) Hinv.clear();
+    }
+    if (!accepted) {
+      if (fresh) break;  // no acceptable step even along the rebuilt model's direction
+      Hinv.clear();
+    } else {
+      fresh = false;
+    }
+  }
+  return finish();
+}
+
+}  // namespace rcubic
