@@ -37,11 +37,11 @@ struct Limits {
 };
 
 struct RetimeOptions {
-  /// `retimed` stops when one iteration shortens the best duration by less than this
-  /// (relative), or when every segment is within this of its limit.
+  /// `retimed` has converged when every segment is within this (relative) of its limit.
   double tolerance = 1e-4;
-  /// Iterations (each a spline solve) allowed to `retimed`, >= 1.
-  int max_iterations = 30;
+  /// Iterations (each a spline solve) allowed to `retimed`, >= 1: a guard against
+  /// stagnation, above what the iteration needs (docs/benchmarks.md, "Knot times").
+  int max_iterations = 500;
   /// Options of every spline solve.
   SplineOptions spline{};
 };
@@ -53,6 +53,7 @@ struct Retiming {
   std::vector<double> factors;  ///< new interval / old interval, per interval
   double uniform_duration = 0;  ///< t_n - t_0 of `retimed_uniform` with the same limits
   int iterations = 0;           ///< solves taken by the iteration (not counting the last)
+  bool converged = false;       ///< every segment within RetimeOptions::tolerance of its limit
 };
 
 namespace detail {
@@ -146,12 +147,16 @@ Spline retimed_uniform(const Spline& spline, const Limits& limits,
 /// attained (the file comment), and its duration r sum(h) is a candidate. Iteration m:
 ///  1. solve the spline with intervals h (the first iterate is the given spline), take r_i, r,
 ///     and keep the candidate h r if it is the shortest so far;
-///  2. shrink every slack interval: h_i <- h_i (r_i / r)^(1/2), the factor clamped to
-///     [1/2, 1] (segments at their limit keep their length; the square root damps the
-///     coupling through the neighbours' peaks).
-/// Stopping rule: stop when an iteration shortens the best duration by less than
-/// `options.tolerance` (relative), when every r_i >= (1 - tolerance) r, or after
-/// `options.max_iterations` solves. The best candidate is then solved once more; if its
+///  2. shrink every slack interval: h_i <- h_i r_i / r, the factor clamped to [1/2, 1]
+///     (segments at their limit keep their length). A segment's own peaks scale like 1 / h_i
+///     with its length (the file comment), so alone it would reach its limit in one step; the
+///     coupling through the neighbours' peaks (|V| and |V'| are continuous at a knot, where
+///     two segments can share their peak) is what makes this iterate.
+/// Stopping rule: converged when every r_i >= (1 - tolerance) r (no segment has slack left to
+/// remove: the iteration's fixed point), else after `options.max_iterations` solves
+/// (`converged` false). The best duration is no stopping rule: it has plateaus, over which it
+/// gains nothing for several iterations before it falls again (docs/benchmarks.md, "Knot
+/// times"). The best candidate is then solved once more; if its
 /// exact peaks exceed a limit (by the solve's tolerance) it is stretched uniformly by that
 /// ratio (and 1e-12 more) and solved again, so the returned spline respects the limits to the
 /// rounding of the exact extrema. The first candidate is the uniform retiming, so the result is
@@ -201,6 +206,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
   std::vector<double> best;
   double best_T = 0, uniform_T = 0;
   int iterations = 0;
+  bool converged = false;
   std::optional<Spline> current;
   // Runs at least once (max_iterations >= 1 is checked above), so `best` is never empty.
   for (int m = 0;; ++m) {
@@ -215,23 +221,18 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
     detail::require_motion(who, rmax);
     const double T = rmax * duration(f, h0);
     if (m == 0) uniform_T = T;
-    const double improvement = best.empty() ? 1.0 : (best_T - T) / best_T;
     if (best.empty() || T < best_T) {
       best_T = T;
       best = f;
       for (auto& v : best)
         v *= rmax;
     }
-    bool saturated = true;
+    converged = true;
     for (std::size_t i = 0; i < n; ++i) {
-      const double shrink = std::clamp(std::sqrt(r[i] / rmax), 0.5, 1.0);
-      saturated = saturated && r[i] >= (1 - options.tolerance) * rmax;
-      f[i] *= shrink;
+      converged = converged && r[i] >= (1 - options.tolerance) * rmax;
+      f[i] *= std::clamp(r[i] / rmax, 0.5, 1.0);
     }
-    if (saturated || (m > 0 && improvement < options.tolerance) ||
-        m + 1 >= options.max_iterations) {
-      break;
-    }
+    if (converged || m >= options.max_iterations) break;
   }
 
   // Solve the best candidate; stretch uniformly while rounding in the solve leaves a limit
@@ -244,7 +245,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
     const double k = *std::max_element(r.begin(), r.end());
     if (k <= 1) {
       if (duration(best, h0) > uniform_T) break;  // never longer than uniform
-      return Retiming<Spline>{std::move(s), best, uniform_T, iterations};
+      return Retiming<Spline>{std::move(s), best, uniform_T, iterations, converged};
     }
     // The next solve, warm-started from this one uniformly stretched, reproduces its peaks
     // divided by the stretch to rounding, so a stretch of exactly k would leave the ratio at
@@ -256,7 +257,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
   const double k = uniform_time_scale(spline, limits);
   std::vector<double> uf(n, k);
   return Retiming<Spline>{retimed_uniform(spline, limits, ends, options.spline), uf, uniform_T,
-                          iterations};
+                          iterations, converged};
 }
 
 }  // namespace rcubic
