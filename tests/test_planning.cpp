@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "support/cvode_reference.hpp"
+#include "support/planning_keyframes.hpp"
 #include "support/random.hpp"
 
 using CubicSpline = rcubic::CubicSpline<>;
@@ -333,6 +334,41 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("per-interval retiming iterates until every segment is at a limit",
+          "[planning][retime]") {
+  // Issue 20's 12-keyframe slew with limits at 60 % of its peaks: stopped after 29 solves (of
+  // a budget of 30) with slack left, 0.1 % longer than converged.
+  const auto keys = rcubic::test::slew_keys();
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
+  const rcubic::Limits limits{0.6 * rcubic::max_rate(s).value,
+                              0.6 * rcubic::max_acceleration(s).value};
+  const auto r = rcubic::retimed(s, limits);
+  const double T = r.spline.times().back() - r.spline.times()[0];
+  CAPTURE(T, r.uniform_duration, r.iterations);
+  CHECK(r.converged);
+  CHECK(r.iterations < rcubic::RetimeOptions{}.max_iterations);
+  CHECK(T < 0.5 * r.uniform_duration);
+  // The limits from the exact maxima, one of them attained.
+  const double rate = rcubic::max_rate(r.spline).value;
+  const double accel = rcubic::max_acceleration(r.spline).value;
+  CHECK(rate <= *limits.max_rate * (1 + 1e-12));
+  CHECK(accel <= *limits.max_acceleration * (1 + 1e-12));
+  CHECK(std::max(rate / *limits.max_rate, accel / *limits.max_acceleration) >= 1 - 1e-9);
+  // Converged: every segment at a limit, to the tolerance (twice it: the returned spline is the
+  // best candidate, solved again), in its peaks from CVODE on its knot data (brute_max, 400
+  // points and a refinement), which also respect the limits.
+  const double tol = rcubic::RetimeOptions{}.tolerance;
+  for (std::size_t i = 0; i < r.spline.segments(); ++i) {
+    const double seg_rate = brute_max(r.spline, i, 400, true).first;
+    const double seg_accel = brute_max(r.spline, i, 400, false).first;
+    const double ratio =
+        std::max(seg_rate / *limits.max_rate, std::sqrt(seg_accel / *limits.max_acceleration));
+    CAPTURE(i, seg_rate, seg_accel, ratio);
+    CHECK(ratio <= 1 + 1e-9);
+    CHECK(ratio >= 1 - 2 * tol);
+  }
+}
+
 TEST_CASE("per-interval retiming with clamped ends divides the end velocities by their factors",
           "[planning][retime]") {
   const auto keys = random_keys(4, 1.0, 31);
@@ -344,7 +380,12 @@ TEST_CASE("per-interval retiming with clamped ends divides the end velocities by
   REQUIRE(r.factors.size() == s.segments());
   CHECK(rcubic::norm(r.spline.evaluate(r.spline.times()[0]).V - v0 / r.factors.front()) <=
         1e-9 * rcubic::norm(v0));
-  CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <= 1e-12);
+  // The clamp holds to the solve: its velocity mismatch times the interval is part of the
+  // scaled residual (SplineOptions::tolerance).
+  const double h_last = r.spline.times().back() - r.spline.times()[r.spline.segments() - 1];
+  CHECK(r.spline.residual() <= rcubic::SplineOptions{}.tolerance);
+  CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <=
+        r.spline.residual() / h_last);
   CHECK(rcubic::max_rate(r.spline).value <= *limits.max_rate * (1 + 1e-12));
   CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
   for (std::size_t i = 0; i < s.segments(); ++i) {
@@ -382,6 +423,37 @@ TEST_CASE("dJ/dt_i is the jump of H = 2 <V, C> - |V'|^2 and matches central diff
   }
 }
 
+/// Checks, independently of the optimiser, that the times of `r` are a local minimum of J over
+/// the interior knot times: cold solves (energy_at) at t_i -+ a thousandth of the adjacent
+/// interval give a higher J, and central differences of J at a ten-thousandth give a gradient
+/// below 1e-6 max_k |H_k| (they match the exact gradient to that at a generic point, the
+/// gradient test above, and the gradient before the optimisation is of order max_k |H_k|).
+template <class Optimisation>
+void check_local_minimum(const Optimisation& r, const rcubic::SplineEnds& ends) {
+  std::vector<double> t(r.spline.times().begin(), r.spline.times().end());
+  const double J = energy_at(r.spline, t, ends);
+  CHECK(std::abs(J - r.energy_after) <= 1e-9 * J);
+  double H = 0;
+  for (std::size_t k = 0; k < r.spline.segments(); ++k)
+    H = std::max(H, std::abs(2 * r.spline.segment_data(k).energy_invariant()));
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+    for (const double sign : {-1.0, 1.0}) {
+      std::vector<double> tt = t;
+      tt[i] += sign * 1e-3 * (sign > 0 ? t[i + 1] - t[i] : t[i] - t[i - 1]);
+      const double Jm = energy_at(r.spline, tt, ends);
+      CAPTURE(i, sign, J, Jm);
+      CHECK(Jm > J);
+    }
+    const double h = 1e-4 * std::min(t[i + 1] - t[i], t[i] - t[i - 1]);
+    std::vector<double> tp = t, tm = t;
+    tp[i] += h;
+    tm[i] -= h;
+    const double fd = (energy_at(r.spline, tp, ends) - energy_at(r.spline, tm, ends)) / (2 * h);
+    CAPTURE(i, fd, H);
+    CHECK(std::abs(fd) <= 1e-6 * H);
+  }
+}
+
 TEST_CASE("optimise_times reaches a minimum of J over the interior knot times",
           "[planning][optimise]") {
   const auto keys = random_keys(6, 0.9, 7, 0.3, 2.5);
@@ -396,16 +468,28 @@ TEST_CASE("optimise_times reaches a minimum of J over the interior knot times",
   CHECK(r.spline.times()[0] == s.times()[0]);
   CHECK(r.spline.times().back() == s.times().back());
   REQUIRE(r.gradient.size() == s.segments() - 1);
-  std::vector<double> t(r.spline.times().begin(), r.spline.times().end());
-  const double J = energy_at(r.spline, t);
-  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
-    for (const double sign : {-1.0, 1.0}) {
-      std::vector<double> tt = t;
-      tt[i] += sign * 1e-3 * (sign > 0 ? t[i + 1] - t[i] : t[i] - t[i - 1]);
-      const double Jm = energy_at(r.spline, tt);
-      CAPTURE(i, sign, J, Jm);
-      CHECK(Jm > J);
-    }
+  check_local_minimum(r, {});
+}
+
+TEST_CASE("optimise_times converges with its defaults in at most 40 iterations on mild data",
+          "[planning][optimise]") {
+  // Issue 20's families (tests/support/planning_keyframes.hpp; rcubic-knot-times runs all of
+  // them): the first mild walk, where the BFGS iteration in the times stopped at 200 iterations
+  // with a relative gradient of 0.0145, and the 12-keyframe slew at rest at both ends (76).
+  const rcubic::SplineEnds rest{EndCondition::clamped(V3{}), EndCondition::clamped(V3{})};
+  const std::vector<std::pair<std::vector<Keyframe>, rcubic::SplineEnds>> cases{
+      {rcubic::test::mild_walk(1), rcubic::SplineEnds{}}, {rcubic::test::slew_keys(), rest}};
+  for (const auto& [keys, ends] : cases) {
+    const CubicSpline s(keys, ends.start, ends.end);
+    const auto r = rcubic::optimise_times(s);
+    CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_gradient, r.iterations,
+            r.solves);
+    CHECK(r.converged);
+    CHECK(r.iterations <= 40);
+    CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
+    CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline));
+    CHECK(r.energy_after < 0.5 * r.energy_before);
+    check_local_minimum(r, ends);
   }
 }
 
