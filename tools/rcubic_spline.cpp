@@ -7,7 +7,8 @@
 //   rcubic-spline --version   prints "rcubic-spline <version>" (rcubic::version), exit status 0
 //
 // On success: the table on stdout and exactly one line "energy=<J> iterations=<k>
-// residual=<r> duration=<T> max_rate=<max |V|> max_accel=<max |V'|>" on stderr. On any bad
+// residual=<r> duration=<T> max_rate=<max |V|> max_accel=<max |V'|> opt_iterations=<m>
+// retime_iterations=<s>" on stderr. On any bad
 // input or failure: exit status 2, one line on stderr starting "rcubic-spline:", nothing on
 // stdout (the table is built in memory and printed only when complete) and no --knots-out
 // file; without arguments, the usage on stderr and exit status 2. The logic is in

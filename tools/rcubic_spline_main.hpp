@@ -79,13 +79,14 @@ inline constexpr const char* kDetails =
     "  --tol R       Newton tolerance on the scaled residual (default 1e-10), > 0\n"
     "  --normalize   accept quaternions whose norm is off 1 by more than 1e-6, as q / |q|\n"
     "  --optimise-times  keep t_0 and t_n and move the interior knot times to minimise J\n"
-    "                (exact gradient, BFGS; its solves use the tighter of --tol and 1e-12);\n"
-    "                not converging is an error\n"
+    "                (exact gradient, quasi-Newton in the log intervals; its solves use the\n"
+    "                tighter of --tol and 1e-12); not converging is an error\n"
     "  --max-rate W  retime so that |V| <= W everywhere (W > 0, rad per time unit)\n"
     "  --max-accel A retime so that |V'| <= A everywhere (A > 0, rad per time unit^2)\n"
     "  --retime M    how to retime to the limits: uniform (one factor on every interval, one\n"
     "                limit attained) or segments (default: a factor per interval, never\n"
-    "                longer than uniform); needs --max-rate or --max-accel. t_0 is kept; a\n"
+    "                longer than uniform, iterated until every segment is at a limit; not\n"
+    "                converging is an error); needs --max-rate or --max-accel. t_0 is kept; a\n"
     "                clamped end velocity is divided by its interval's factor. Runs after\n"
     "                --optimise-times. --samples and --times refer to the new times.\n"
     "  --frame F     body (default): w, a, j are V, V', V''; world: omega = x V,\n"
@@ -94,7 +95,9 @@ inline constexpr const char* kDetails =
     "                retiming) as t,qw,qx,qy,qz, 17 significant digits; --keys reads it back\n"
     "\n"
     "On success stderr gets one line: energy=<J> iterations=<k> residual=<r> duration=<t_n - t_0>\n"
-    "max_rate=<max |V|> max_accel=<max |V'|>, the maxima exact over [t_0, t_n] (not sampled).\n"
+    "max_rate=<max |V|> max_accel=<max |V'|> opt_iterations=<m> retime_iterations=<s>, the\n"
+    "maxima exact over [t_0, t_n] (not sampled), m the --optimise-times iterations and s the\n"
+    "--retime segments solves (0 when not asked for).\n"
     "Exit status: 0 on success, 2 on bad input or non-convergence (one line on stderr);\n"
     "without arguments the usage goes to stderr with exit status 2.\n";
 
@@ -271,16 +274,23 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
   return r;
 }
 
+/// The spline the request asks for, and the planning iterations that made it.
+struct Fit {
+  rcubic::CubicSpline<> spline;
+  int opt_iterations = 0;     ///< optimise_times' quasi-Newton iterations (0 without it)
+  int retime_iterations = 0;  ///< retimed's solves (0 without --retime segments)
+};
+
 /// The spline the request asks for: fitted, then with optimised knot times, then retimed.
-inline rcubic::CubicSpline<> fit(const Request& r, const std::vector<rcubic::Keyframe>& keys,
-                                 const Limits& limits) {
-  rcubic::CubicSpline<> spline(keys, r.ends.start, r.ends.end, r.options);
+/// Either planning iteration not converging is an error.
+inline Fit fit(const Request& r, const std::vector<rcubic::Keyframe>& keys, const Limits& limits) {
+  Fit f{rcubic::CubicSpline<>(keys, r.ends.start, r.ends.end, r.options)};
   if (r.optimise_times) {
     rcubic::TimeOptimisationOptions o;
     o.max_iterations = limits.max_time_iterations;
     o.spline.max_iterations = limits.max_newton_iterations;
     if (r.options.tolerance < o.spline.tolerance) o.spline.tolerance = r.options.tolerance;
-    auto result = rcubic::optimise_times(spline, r.ends, o);
+    auto result = rcubic::optimise_times(f.spline, r.ends, o);
     if (!result.converged) {
       throw usage_error("--optimise-times: did not converge in " +
                         std::to_string(result.iterations) + " iterations (" +
@@ -288,21 +298,30 @@ inline rcubic::CubicSpline<> fit(const Request& r, const std::vector<rcubic::Key
                         " above " + rcubic::detail::describe("tolerance", o.gradient_tolerance) +
                         ")");
     }
-    spline = std::move(result.spline);
+    f.spline = std::move(result.spline);
+    f.opt_iterations = result.iterations;
   }
   if (r.limits) {
     // The retimed spline's end velocities are the clamped ones divided by the end intervals'
     // factors (planning/retiming.hpp); `r.ends` stays the one the fitted spline was built with.
     if (r.retime_uniform) {
-      spline = rcubic::retimed_uniform(spline, *r.limits, r.ends, r.options);
+      f.spline = rcubic::retimed_uniform(f.spline, *r.limits, r.ends, r.options);
     } else {
       rcubic::RetimeOptions o;
       o.max_iterations = limits.max_retime_iterations;
       o.spline = r.options;
-      spline = rcubic::retimed(spline, *r.limits, r.ends, o).spline;
+      auto result = rcubic::retimed(f.spline, *r.limits, r.ends, o);
+      if (!result.converged) {
+        throw usage_error("--retime segments: did not converge in " +
+                          std::to_string(result.iterations) +
+                          " iterations (a segment has slack above " +
+                          rcubic::detail::describe("tolerance", o.tolerance) + ")");
+      }
+      f.spline = std::move(result.spline);
+      f.retime_iterations = result.iterations;
     }
   }
-  return spline;
+  return f;
 }
 
 /// The CSV table at `times`, sampled by the spline's batch evaluate (sorted times cost O(1)
@@ -367,7 +386,8 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
   if (keys.size() < 2) {
     throw usage_error("--keys: need at least 2 keyframes, got " + std::to_string(keys.size()));
   }
-  const rcubic::CubicSpline<> spline = fit(r, keys, limits);
+  const Fit fitted = fit(r, keys, limits);
+  const rcubic::CubicSpline<>& spline = fitted.spline;
 
   // The output times, on the final spline's time axis.
   const double ta = spline.times().front(), tb = spline.times().back();
@@ -400,11 +420,12 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
     if (r.knots_out) std::remove(r.knots_out->c_str());
     throw;
   }
-  char summary[256];
+  char summary[320];
   std::snprintf(summary, sizeof summary,
                 "energy=%.17g iterations=%d residual=%.3g duration=%.17g max_rate=%.17g "
-                "max_accel=%.17g\n",
-                spline.energy(), spline.iterations(), spline.residual(), tb - ta, rate, accel);
+                "max_accel=%.17g opt_iterations=%d retime_iterations=%d\n",
+                spline.energy(), spline.iterations(), spline.residual(), tb - ta, rate, accel,
+                fitted.opt_iterations, fitted.retime_iterations);
   err << summary << std::flush;
   return 0;
 }

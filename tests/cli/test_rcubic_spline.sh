@@ -2,7 +2,7 @@
 # The command-line contract of rcubic-spline (see tools/rcubic_spline.cpp and the README):
 #  - success: CSV on stdout (header with at least t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3), exit 0 and
 #    exactly one stderr line "energy=<J> iterations=<k> residual=<r> duration=<T>
-#    max_rate=<W> max_accel=<A>";
+#    max_rate=<W> max_accel=<A> opt_iterations=<m> retime_iterations=<s>";
 #  - bad input or failure: exit 2, exactly one stderr line starting "rcubic-spline:", nothing
 #    on stdout;
 #  - no arguments: the usage on stderr, exit 2, nothing on stdout.
@@ -30,7 +30,7 @@ EOF
 printf 't, qw, qx, qy, qz\r\n0,1,0,0,0\r\n1,-0.8775825618903728,-0.479425538604203,0,0\r\n2,0.5,0.5,0.5,0.5\r\n3, 0, 0, -1, 0\r\n4.5,-0.5,0.5,0.5,-0.5\r\n\r\n' >"$tmp/flipped.csv"
 
 num='[0-9.e+-]+'
-success_line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num\$"
+success_line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num opt_iterations=[0-9]+ retime_iterations=[0-9]+\$"
 run_ok() {  # label, arguments...: runs, checks exit 0, header and the stderr line
   local label=$1
   shift

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # rcubic-spline's planning options, from outside: --max-rate/--max-accel/--retime,
 # --optimise-times, --knots-out, --frame and --normalize, and the summary line's duration,
-# max_rate and max_accel. Every effect is checked against a value the tool does not print
+# max_rate, max_accel, opt_iterations and retime_iterations. Every effect is checked against a value the tool does not print
 # itself:
 #  - the limits against the maxima of the printed samples (brute force), the exact maxima
 #    against the same samples (never below them, and within the sampling error of them);
@@ -39,7 +39,7 @@ EOF
 k=(--keys "$tmp/keys.csv")
 
 num='[0-9.e+-]+'
-success_line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num\$"
+success_line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num opt_iterations=[0-9]+ retime_iterations=[0-9]+\$"
 run_ok() {  # label, output file, arguments...: runs, checks exit 0 and the stderr line
   local label=$1 out=$2
   shift 2
@@ -221,6 +221,27 @@ for row in 3 4 5; do
         le "$Jopt" "$Jm" && [ "$Jm" != "$Jopt" ] || fail "moving knot $((row - 1)) by $sign e-3 lowered J: $Jm < $Jopt"; }
   done
 done
+
+# --- opt_iterations= and retime_iterations= on the summary line ---------------------------------
+# 0 for what was not asked for; --optimise-times converges in at most 40 iterations (its
+# solves are counted by the library: at least one), --retime segments in at least one solve;
+# uniform retiming is not iterated.
+count_is() {  # output file, field, low, high
+  local v
+  v=$(field "$1" "$2")
+  [ -n "$v" ] && [ "$v" -ge "$3" ] && [ "$v" -le "$4" ] || fail "$1: $2=$v not in [$3, $4]"
+}
+count_is "$tmp/plain" opt_iterations 0 0
+count_is "$tmp/plain" retime_iterations 0 0
+count_is "$tmp/ko_optimised" opt_iterations 1 40
+count_is "$tmp/ko_optimised" retime_iterations 0 0
+count_is "$tmp/ko_optimised-retimed" opt_iterations 1 40
+count_is "$tmp/ko_optimised-retimed" retime_iterations 1 500
+count_is "$tmp/ko_segments" opt_iterations 0 0
+count_is "$tmp/ko_segments" retime_iterations 1 500
+count_is "$tmp/u_rate" retime_iterations 0 0
+echo "summary counts: opt_iterations=$(field "$tmp/ko_optimised" opt_iterations)," \
+  "retime_iterations=$(field "$tmp/ko_segments" retime_iterations)"
 
 # --- --frame world ----------------------------------------------------------------------------
 times=2,2.3,2.9999,3.0001,3.7,4.4,5.2,6.1,6.5

@@ -13,7 +13,7 @@
 //  - status 0: the usage (--help) and an empty stderr, or the CSV header followed by at least
 //    one row of 14 finite numbers with a unit quaternion (to 1e-6) on stdout and exactly one
 //    stderr line "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W>
-//    max_accel=<A>", all finite, T, W and A >= 0.
+//    max_accel=<A> opt_iterations=<m> retime_iterations=<s>", all finite, T, W and A >= 0.
 // The work per input is bounded so that libFuzzer's timeout cannot fire: inputs with more
 // than 16 lines in the CSV body (an upper bound on the keyframes) or whose --keys is not "-"
 // (a file: the fuzzer must not read the filesystem, e.g. /dev/zero) are skipped before the
@@ -95,8 +95,8 @@ double field(const char*& p, const std::string& name, const char* what) {
   return finite_number(p, what);
 }
 
-/// "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W> max_accel=<A>\n" and
-/// nothing else.
+/// "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W> max_accel=<A>
+/// opt_iterations=<m> retime_iterations=<s>\n" and nothing else.
 void check_summary(const std::string& err) {
   require(!err.empty() && err.back() == '\n' && err.find('\n') == err.size() - 1,
           "success: stderr is not exactly one line");
@@ -117,6 +117,15 @@ void check_summary(const std::string& err) {
   const double W = field(p, "max_rate", "success: no finite max_rate=");
   const double A = field(p, "max_accel", "success: no finite max_accel=");
   require(W >= 0 && A >= 0, "success: a negative maximum", W < 0 ? W : A);
+  for (const char* name : {"opt_iterations", "retime_iterations"}) {
+    const std::string key = std::string(" ") + name + "=";
+    require(std::string(p).rfind(key, 0) == 0, "success: no opt_iterations= or retime_iterations=");
+    p += key.size();
+    const long m = std::strtol(p, &stop, 10);
+    require(stop != p && m >= 0, "success: a planning iteration count is not a count",
+            static_cast<double>(m));
+    p = stop;
+  }
   require(*p == '\n', "success: trailing characters on the stderr line");
 }
 
