@@ -384,8 +384,7 @@ TEST_CASE("per-interval retiming with clamped ends divides the end velocities by
   // scaled residual (SplineOptions::tolerance).
   const double h_last = r.spline.times().back() - r.spline.times()[r.spline.segments() - 1];
   CHECK(r.spline.residual() <= rcubic::SplineOptions{}.tolerance);
-  CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <=
-        r.spline.residual() / h_last);
+  CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <= r.spline.residual() / h_last);
   CHECK(rcubic::max_rate(r.spline).value <= *limits.max_rate * (1 + 1e-12));
   CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
   for (std::size_t i = 0; i < s.segments(); ++i) {

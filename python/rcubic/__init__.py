@@ -11,7 +11,8 @@ spline's Newton iteration does not converge, RuntimeError when an integrator fai
 
 from ._core import ConvergenceError, __version__, has_cvode
 from ._solve import ErrorEstimate, NearlyGeodesic, Solution, solve
-from ._spline import Extremum, RotationSpline, TimeOptimisation
+from ._spline import Extremum, Retiming, RotationSpline, TimeOptimisation
 
-__all__ = ["RotationSpline", "Extremum", "TimeOptimisation", "solve", "NearlyGeodesic", "Solution", "ErrorEstimate",
-           "ConvergenceError", "has_cvode", "__version__"]
+__all__ = ["RotationSpline", "Extremum", "Retiming", "TimeOptimisation", "solve",
+           "NearlyGeodesic", "Solution", "ErrorEstimate", "ConvergenceError", "has_cvode",
+           "__version__"]

@@ -51,12 +51,26 @@ class Extremum(NamedTuple):
 
 class TimeOptimisation(NamedTuple):
     """What RotationSpline.optimise_times did: J before and after, dJ/dt_i (i = 1..n-1) at the
-    result, max |dJ/dt_i| / max |H_k| (scale-free), quasi-Newton iterations, and whether that
-    relative gradient reached gradient_tolerance."""
+    result, max |dJ/dt_i| / max |H_k| (scale-free), quasi-Newton iterations, spline solves, and
+    whether that relative gradient reached gradient_tolerance (if not, the spline is the last
+    accepted iterate)."""
     energy_before: float
     energy_after: float
     gradient: np.ndarray
     relative_gradient: float
+    iterations: int
+    solves: int
+    converged: bool
+
+
+class Retiming(NamedTuple):
+    """What RotationSpline.retimed did: the factors new interval / old interval, the duration
+    t_n - t_0 of the uniform retiming with the same limits, the iterations (spline solves) and
+    whether the iteration converged (every segment within 1e-4 of a limit; a uniform retiming
+    is exact: 0 iterations, converged). Not converged, the spline still respects the limits
+    and is never longer than the uniform one, but has slack left."""
+    factors: np.ndarray
+    uniform_duration: float
     iterations: int
     converged: bool
 
@@ -104,12 +118,14 @@ class RotationSpline:
                                     w_frame == "world", float(tolerance), int(max_iterations),
                                     int(threads))
         self.optimisation = None
+        self.retiming = None
 
     @classmethod
-    def _wrap(cls, core, optimisation=None):
+    def _wrap(cls, core, optimisation=None, retiming=None):
         self = cls.__new__(cls)
         self._spline = core
         self.optimisation = optimisation
+        self.retiming = retiming
         return self
 
     def __call__(self, times, order=0, frame="body"):
@@ -168,28 +184,32 @@ class RotationSpline:
         |V'| <= max_acceleration everywhere (either limit may be omitted, not both).
         method 'uniform': every interval stretched by the one factor k that attains a limit
         (exact: time scaling maps a cubic to a cubic); 'segments' (default): one factor per
-        interval, never longer in total than 'uniform'. The end conditions are kept (a clamped
-        velocity is divided by its interval's factor). Bad limits or method: ValueError;
-        non-numbers: TypeError."""
+        interval, never longer in total than 'uniform', iterated until every segment is at a
+        limit. The end conditions are kept (a clamped velocity is divided by its interval's
+        factor). Its `retiming` attribute is a Retiming (factors, iterations, converged, ...).
+        Bad limits or method: ValueError; non-numbers: TypeError."""
         if method not in ("segments", "uniform"):
             raise ValueError(f"method must be 'segments' or 'uniform', got {method!r}")
         rate = _limit(max_rate, "max_rate")
         accel = _limit(max_acceleration, "max_acceleration")
         if rate is None and accel is None:
             raise ValueError("retimed needs max_rate, max_acceleration or both")
-        return RotationSpline._wrap(self._spline.retimed(rate, accel, method == "uniform"))
+        core, r = self._spline.retimed(rate, accel, method == "uniform")
+        report = Retiming(np.array(r.factors), r.uniform_duration, r.iterations, r.converged)
+        return RotationSpline._wrap(core, retiming=report)
 
-    def optimise_times(self, gradient_tolerance=1e-9, max_iterations=200):
+    def optimise_times(self, gradient_tolerance=1e-9, max_iterations=100):
         """A new RotationSpline with t_0, t_n, the rotations and the end conditions kept and the
-        interior knot times moved to minimise J (BFGS with the exact gradient dJ/dt_i). Its
-        `optimisation` attribute is a TimeOptimisation (J before and after, the gradient, ...).
+        interior knot times moved to minimise J (quasi-Newton in the logarithms of the
+        intervals, with the exact gradient dJ/dt_i). Its `optimisation` attribute is a
+        TimeOptimisation (J before and after, the gradient, iterations, converged, ...).
         gradient_tolerance > 0 and max_iterations >= 1, else ValueError."""
         tol = _limit(gradient_tolerance, "gradient_tolerance")
         if tol is None:
             raise TypeError("gradient_tolerance must be a real number, got None")
         core, r = self._spline.optimise_times(tol, _count(max_iterations, "max_iterations"))
         report = TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
-                                  r.relative_gradient, r.iterations, r.converged)
+                                  r.relative_gradient, r.iterations, r.solves, r.converged)
         return RotationSpline._wrap(core, report)
 
     def energy_gradient(self):

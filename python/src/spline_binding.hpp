@@ -49,6 +49,16 @@ struct TimeOptimisationReport {
   std::vector<double> gradient;
   double relative_gradient;
   int iterations;
+  int solves;
+  bool converged;
+};
+
+/// What a retiming reports besides the spline (Retiming without it; a uniform retiming is one
+/// factor for every interval, exact, with no iteration).
+struct RetimingReport {
+  std::vector<double> factors;
+  double uniform_duration;
+  int iterations;
   bool converged;
 };
 
@@ -142,15 +152,24 @@ class SplineBinding {
   /// The spline retimed to the limits: one factor for all intervals (`uniform`) or one per
   /// interval (planning/retiming.hpp), with this spline's end conditions (planning takes the
   /// spline's own; a clamped velocity is divided by its interval's factor) and solver options.
-  [[nodiscard]] SplineBinding retimed(std::optional<double> rate, std::optional<double> accel,
-                                      bool uniform) const {
+  [[nodiscard]] std::pair<SplineBinding, RetimingReport> retimed(std::optional<double> rate,
+                                                                 std::optional<double> accel,
+                                                                 bool uniform) const {
     const Limits limits{rate, accel};
     py::gil_scoped_release release;
-    if (uniform)
-      return SplineBinding(retimed_uniform(*spline_, limits, std::nullopt, options_), options_);
+    if (uniform) {
+      Spline s = retimed_uniform(*spline_, limits, std::nullopt, options_);
+      const double k = uniform_time_scale(*spline_, limits);
+      const auto t = spline_->times();
+      RetimingReport report{std::vector<double>(spline_->segments(), k), k * (t.back() - t.front()),
+                            0, true};
+      return {SplineBinding(std::move(s), options_), std::move(report)};
+    }
     RetimeOptions options;
     options.spline = options_;
-    return SplineBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
+    auto r = rcubic::retimed(*spline_, limits, std::nullopt, options);
+    RetimingReport report{std::move(r.factors), r.uniform_duration, r.iterations, r.converged};
+    return {SplineBinding(std::move(r.spline), options_), std::move(report)};
   }
 
   /// Interior knot times moved to minimise J (planning/knot_times.hpp); t_0, t_n, the
@@ -163,7 +182,8 @@ class SplineBinding {
     py::gil_scoped_release release;
     auto r = rcubic::optimise_times(*spline_, std::nullopt, options);
     TimeOptimisationReport report{r.energy_before,     r.energy_after, std::move(r.gradient),
-                                  r.relative_gradient, r.iterations,   r.converged};
+                                  r.relative_gradient, r.iterations,   r.solves,
+                                  r.converged};
     return {SplineBinding(std::move(r.spline), options.spline), std::move(report)};
   }
 
@@ -212,7 +232,13 @@ inline void bind_spline(py::module_& m) {
       .def_readonly("gradient", &TimeOptimisationReport::gradient)
       .def_readonly("relative_gradient", &TimeOptimisationReport::relative_gradient)
       .def_readonly("iterations", &TimeOptimisationReport::iterations)
+      .def_readonly("solves", &TimeOptimisationReport::solves)
       .def_readonly("converged", &TimeOptimisationReport::converged);
+  py::class_<RetimingReport>(m, "RetimingReport")
+      .def_readonly("factors", &RetimingReport::factors)
+      .def_readonly("uniform_duration", &RetimingReport::uniform_duration)
+      .def_readonly("iterations", &RetimingReport::iterations)
+      .def_readonly("converged", &RetimingReport::converged);
   py::class_<SplineBinding>(m, "Spline",
                             "The Riemannian cubic spline through keyframes (rcubic::CubicSpline); "
                             "use rcubic.RotationSpline.")

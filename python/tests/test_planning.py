@@ -119,6 +119,16 @@ def test_retimed_respects_the_limits_and_keeps_t0_and_the_keyframes(spline, limi
                 ratios.append(value / limits[name])
         attained.append(max(ratios))
     assert attained[0] == pytest.approx(1.0, abs=1e-9)  # uniform: one limit attained
+    # the reports: the factors are the new intervals over the old ones; uniform is exact, the
+    # per-segment iteration converged
+    for new in (uniform, segments):
+        assert isinstance(new.retiming, rcubic.Retiming)
+        np.testing.assert_allclose(new.retiming.factors, np.diff(new.times) / np.diff(t0),
+                                   rtol=1e-12)
+        assert new.retiming.uniform_duration == pytest.approx(uniform.times[-1] - t0[0],
+                                                              rel=1e-12)
+    assert uniform.retiming.iterations == 0 and uniform.retiming.converged
+    assert segments.retiming.converged and segments.retiming.iterations >= 1
     assert segments.times[-1] <= uniform.times[-1] * (1 + 1e-12)
     # uniform: every interval stretched by the same factor
     k = np.diff(uniform.times) / np.diff(t0)
@@ -187,6 +197,46 @@ def test_optimise_times_lowers_j_to_a_minimum_over_the_interior_knots():
             moved[i] += sign * 1e-3 * h
             J = rcubic.RotationSpline(moved, keys, tolerance=1e-12).energy
             assert J > o.energy, (i, sign, J - o.energy)
+
+
+def mild_walk(seed, n_keys=30):
+    """Issue 20's mild data, drawn here: angle per interval uniform in [0.3, 1.2] rad, mean
+    angular speed a clamped random walk in log with adjacent ratios up to 2."""
+    rng = np.random.default_rng(seed)
+    angles = rng.uniform(0.3, 1.2, n_keys - 1)
+    log_speed = np.clip(np.cumsum(np.log(2.0) * rng.uniform(-1, 1, n_keys - 1)), -np.log(2.0),
+                        np.log(2.0))
+    axes = rng.normal(size=(n_keys - 1, 3))
+    axes *= (angles / np.linalg.norm(axes, axis=1))[:, None]
+    rotations = [Rotation.from_rotvec(rng.normal(size=3))]
+    for a in axes:
+        rotations.append(rotations[-1] * Rotation.from_rotvec(a))
+    t = np.concatenate([[0.0], np.cumsum(angles / np.exp(log_speed))])
+    return t, Rotation.concatenate(rotations)
+
+
+def test_optimise_times_converges_on_mild_data_and_says_when_it_does_not():
+    t, keys = mild_walk(4)
+    s = rcubic.RotationSpline(t, keys)
+    o = s.optimise_times()
+    report = o.optimisation
+    assert report.converged
+    assert 1 <= report.iterations <= 40
+    assert report.solves > report.iterations
+    assert report.relative_gradient <= 1e-9
+    # a local minimum, checked on splines rebuilt here at perturbed times
+    tt = o.times
+    for i in range(1, len(tt) - 1):
+        for sign in (-1, 1):
+            moved = tt.copy()
+            h = (tt[i + 1] - tt[i]) if sign > 0 else (tt[i] - tt[i - 1])
+            moved[i] += sign * 1e-3 * h
+            assert rcubic.RotationSpline(moved, keys, tolerance=1e-12).energy > o.energy, (i, sign)
+    # one iteration is not enough, and the report says so
+    short = s.optimise_times(max_iterations=1).optimisation
+    assert not short.converged and short.iterations == 1
+    assert short.relative_gradient > 1e-9
+    assert short.energy_after < short.energy_before
 
 
 def test_energy_gradient_matches_central_differences_of_j():
