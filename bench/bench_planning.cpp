@@ -1,8 +1,8 @@
 // Planning on splines (issue 11), 100 keyframes: the exact extrema, retimed_uniform, retimed,
-// optimise_times, and sampling per point: through `sample`, and the spline's batch evaluate
-// on sorted and shuffled times against one evaluate(t) per point. Counters give what
-// each call achieved (duration ratios, J before and after, iterations), so that the cost is
-// read next to the result.
+// optimise_times (and both on issue 20's knot-time families), and sampling per point: through
+// `sample`, and the spline's batch evaluate on sorted and shuffled times against one evaluate(t)
+// per point. Counters give what each call achieved (duration ratios, J before and after,
+// iterations), so that the cost is read next to the result.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,6 +11,8 @@
 #include <rcubic/planning.hpp>
 #include <rcubic/spline.hpp>
 #include <vector>
+
+#include "support/planning_keyframes.hpp"
 
 namespace {
 
@@ -41,9 +43,11 @@ const rcubic::CubicSpline<>& planning_spline() {
 }
 
 /// Limits at 60 % of the spline's own peaks, so that both bind somewhere.
-rcubic::Limits planning_limits() {
-  const auto& s = planning_spline();
+rcubic::Limits limits_for(const rcubic::CubicSpline<>& s) {
   return rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value};
+}
+rcubic::Limits planning_limits() {
+  return limits_for(planning_spline());
 }
 
 double duration(const rcubic::CubicSpline<>& s) {
@@ -79,20 +83,23 @@ void BM_planning_retimed_uniform_100(benchmark::State& state) {
   state.counters["duration_ratio"] = duration(rcubic::retimed_uniform(s, limits)) / duration(s);
 }
 
-void BM_planning_retimed_100(benchmark::State& state) {
-  const auto& s = planning_spline();
-  const auto limits = planning_limits();
+/// retimed on `s` with its defaults; counters: the solves, whether it converged, and the
+/// duration against the uniform retiming's.
+void run_retimed(benchmark::State& state, const rcubic::CubicSpline<>& s,
+                 const rcubic::Limits& limits) {
   for (auto _ : state) {
     const auto r = rcubic::retimed(s, limits);
     benchmark::DoNotOptimize(r.spline.energy());
   }
   const auto r = rcubic::retimed(s, limits);
   state.counters["solves"] = r.iterations;
+  state.counters["converged"] = r.converged;
   state.counters["duration_vs_uniform"] = duration(r.spline) / r.uniform_duration;
 }
 
-void BM_planning_optimise_times_100(benchmark::State& state) {
-  const auto& s = planning_spline();
+/// optimise_times on `s` with its defaults; counters: J before and after, the relative
+/// gradient, iterations, solves, whether it converged.
+void run_optimise_times(benchmark::State& state, const rcubic::CubicSpline<>& s) {
   for (auto _ : state) {
     const auto r = rcubic::optimise_times(s);
     benchmark::DoNotOptimize(r.energy_after);
@@ -101,8 +108,43 @@ void BM_planning_optimise_times_100(benchmark::State& state) {
   state.counters["J_before"] = r.energy_before;
   state.counters["J_after"] = r.energy_after;
   state.counters["relative_gradient"] = r.relative_gradient;
-  state.counters["bfgs_iterations"] = r.iterations;
+  state.counters["iterations"] = r.iterations;
+  state.counters["solves"] = r.solves;
   state.counters["converged"] = r.converged;
+}
+
+void BM_planning_retimed_100(benchmark::State& state) {
+  run_retimed(state, planning_spline(), planning_limits());
+}
+
+void BM_planning_optimise_times_100(benchmark::State& state) {
+  run_optimise_times(state, planning_spline());
+}
+
+/// Issue 20's knot-time families (tests/support/planning_keyframes.hpp): seeds 1-5 of the mild
+/// 30-keyframe walk (natural ends), 6 the 12-keyframe slew with natural ends, 7 at rest at both
+/// ends.
+rcubic::CubicSpline<> knot_time_case(std::int64_t which) {
+  using rcubic::EndCondition;
+  if (which <= 5) {
+    return {rcubic::test::mild_walk(static_cast<unsigned>(which)), EndCondition::natural(),
+            EndCondition::natural()};
+  }
+  const auto end = which == 6 ? EndCondition::natural() : EndCondition::clamped(V3{});
+  return {rcubic::test::slew_keys(), end, end};
+}
+
+/// optimise_times with its defaults on the family.
+void BM_planning_optimise_times_family(benchmark::State& state) {
+  run_optimise_times(state, knot_time_case(state.range(0)));
+}
+
+/// retimed with its defaults on the family, limits at 60 % of the spline's peaks.
+void BM_planning_retimed_family(benchmark::State& state) {
+  const auto s = knot_time_case(state.range(0));
+  run_retimed(
+      state, s,
+      rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value});
 }
 
 /// sample_uniform of 10^4 sorted points; items = points, so the time per item is per point.
@@ -168,6 +210,8 @@ BENCHMARK(BM_planning_extrema_100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_planning_retimed_uniform_100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_planning_retimed_100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_planning_optimise_times_100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_planning_optimise_times_family)->DenseRange(1, 7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_planning_retimed_family)->DenseRange(1, 7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_planning_sample_per_point_100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sampling_batch_sorted_100)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sampling_evaluate_per_point_100)
