@@ -10,8 +10,9 @@
 /// h_k^-3 as an interval shrinks, is near quadratic in log h_k, with comparable curvature in
 /// every coordinate. J(z + c 1) = J(z), so the z-gradient sums to zero; from dJ/dt_i,
 ///   dJ/dh_k = sum_{i > k} dJ/dt_i,   dJ/dz_k = h_k (dJ/dh_k - sum_j (h_j / T) dJ/dh_j).
-/// Curvature. The first model is the Hessian in z from forward differences of the exact
-/// gradient (n evaluations, each warm-started next to the current point), symmetrised and
+/// Curvature. The first model is the Hessian in t from forward differences of the exact
+/// gradient, banded (kKnotTimeHessianHalfWidth: 2 b + 1 evaluations, each warm-started next to
+/// the current point, whatever n), taken to z by the chain rule (detail::softmax_hessian) and
 /// shifted to positive definite; BFGS updates it after every accepted step. It is rebuilt
 /// after an accepted step that does not halve the relative gradient (far from the minimum,
 /// where J changes by factors and so does its curvature), and when a line search fails or the
@@ -59,6 +60,13 @@ struct KnotTimeMinimum {
   bool converged = false;        ///< relative_gradient <= gradient_tolerance
 };
 
+/// Half-width b of the band of the Hessian in t that minimise_over_knot_times measures: a knot
+/// time's effect on the gradient decays geometrically along the spline (by 2 - sqrt 3 = 0.27 a
+/// knot for Euclidean cubic splines on even knots), so entries b + 1 = 5 knots away are about
+/// 0.1 % of the diagonal's, and 2 b + 1 = 9 evaluations give the whole band. With at most
+/// 3 (2 b + 1) interior knots every column is measured on its own.
+inline constexpr std::size_t kKnotTimeHessianHalfWidth = 4;
+
 namespace detail {
 
 inline double relative_gradient_of(const std::vector<double>& g, double scale) {
@@ -101,6 +109,56 @@ inline std::vector<double> softmax_gradient(const std::vector<double>& gt,
   for (std::size_t k = 0; k < n; ++k)
     gz[k] = (t[k + 1] - t[k]) * (gh[k] - mean);
   return gz;
+}
+
+/// The Hessian in z (the file comment) from the Hessian `Ht` in the interior times
+/// ((n-1) x (n-1), row-major, symmetrised here) and the gradient `gt` there, by the chain rule
+/// through h = T p(z), p the softmax, and t_i = t_0 + sum_{k<i} h_k:
+///   d2J/dz2 = A H_h A + T [diag(q - s p) - q p^T - p q^T + 2 s p p^T],
+/// A = T (diag(p) - p p^T), H_h[k][l] = sum_{i>k, j>l} Ht[i][j], q_k = p_k dJ/dh_k, s = sum q_k.
+inline std::vector<double> softmax_hessian(const std::vector<double>& Ht,
+                                           const std::vector<double>& gt,
+                                           const std::vector<double>& t) {
+  const std::size_t n = t.size() - 1, m = n - 1;
+  const double T = t.back() - t.front();
+  std::vector<double> p(n);
+  for (std::size_t k = 0; k < n; ++k)
+    p[k] = (t[k + 1] - t[k]) / T;
+  // H_h by suffix sums: interior knot i (entry i-1) lies after intervals 0..i-1.
+  std::vector<double> Hh(n * n, 0.0);
+  for (std::size_t k = n - 1; k-- > 0;) {
+    for (std::size_t l = n - 1; l-- > 0;) {
+      const double sym = 0.5 * (Ht[k * m + l] + Ht[l * m + k]);
+      Hh[k * n + l] = sym + Hh[(k + 1) * n + l] + Hh[k * n + l + 1] - Hh[(k + 1) * n + l + 1];
+    }
+  }
+  std::vector<double> gh(n, 0.0);  // dJ/dh_k = sum_{i > k} dJ/dt_i
+  for (std::size_t k = n - 1; k-- > 0;)
+    gh[k] = gh[k + 1] + gt[k];
+  // A H_h A = T^2 (D M D - D M p p^T - p p^T M D + (p^T M p) p p^T), D = diag(p), M = H_h.
+  std::vector<double> Mp(n, 0.0);
+  double pMp = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t l = 0; l < n; ++l)
+      Mp[k] += Hh[k * n + l] * p[l];
+    pMp += p[k] * Mp[k];
+  }
+  std::vector<double> q(n);
+  double s = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    s += q[k] = p[k] * gh[k];
+  std::vector<double> H(n * n);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t c = 0; c < n; ++c) {
+      const double chain = T * T *
+                           (p[a] * Hh[a * n + c] * p[c] - p[a] * Mp[a] * p[c] -
+                            p[a] * Mp[c] * p[c] + pMp * p[a] * p[c]);
+      const double curvature =
+          T * ((a == c ? q[a] - s * p[a] : 0.0) - q[a] * p[c] - p[a] * q[c] + 2 * s * p[a] * p[c]);
+      H[a * n + c] = chain + curvature;
+    }
+  }
+  return H;
 }
 
 /// The inverse of the symmetric part of `H` (n x n, row-major) after adding mu 1 1^T / n (the
@@ -226,23 +284,38 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
       return std::nullopt;
     }
   };
-  // Forward differences of the exact z-gradient, step 1e-4 in each z_k.
+  // The Hessian in t from forward differences of the exact gradient, banded: knots 2b + 1
+  // apart move together (each by 1e-4 of its shorter interval), and the change of dJ/dt_j
+  // within b of a moved knot is read as that knot's column. Then the chain rule to z.
   auto rebuild_model = [&] {
-    constexpr double dz = 1e-4;
-    std::vector<double> H(n * n, 0.0);
-    for (std::size_t k = 0; k < n; ++k) {
-      std::vector<double> zk = z;
-      zk[k] += dz;
-      const auto v = evaluate(zk);
-      if (!v) {
-        H[k * n + k] = 1;  // no column: unit curvature (the line search scales the step)
-        continue;
+    const std::size_t m = n - 1;  // interior knots
+    // Up to 3 bands of knots, every column on its own (then the Hessian is exact).
+    const std::size_t b =
+        m > 3 * (2 * kKnotTimeHessianHalfWidth + 1) ? kKnotTimeHessianHalfWidth : m;
+    const std::size_t w = b == m ? m : 2 * b + 1;
+    std::vector<double> Ht(m * m, 0.0);
+    for (std::size_t c = 0; c < std::min(w, m); ++c) {
+      std::vector<double> tt = t, dt(m, 0.0);
+      for (std::size_t i = c; i < m; i += w) {
+        dt[i] = 1e-4 * std::min(t[i + 1] - t[i], t[i + 2] - t[i + 1]);
+        tt[i + 1] += dt[i];
       }
-      const auto gk = detail::softmax_gradient(v->gradient, detail::times_of(zk, t0, tn));
-      for (std::size_t i = 0; i < n; ++i)
-        H[i * n + k] = (gk[i] - g[i]) / dz;
+      ++result.evaluations;
+      std::optional<KnotTimeValue<Point>> v;
+      try {
+        v = objective(std::span<const double>(tt), cur.point);
+      } catch (const rcubic::error&) {
+      }
+      for (std::size_t i = c; i < m; i += w) {
+        if (!v) {
+          Ht[i * m + i] = 1;  // no column: unit curvature (the line search scales the step)
+          continue;
+        }
+        for (std::size_t j = i > b ? i - b : 0; j < std::min(m, i + b + 1); ++j)
+          Ht[j * m + i] = (v->gradient[j] - cur.gradient[j]) / dt[i];
+      }
     }
-    Hinv = detail::positive_definite_inverse(std::move(H), n);
+    Hinv = detail::positive_definite_inverse(detail::softmax_hessian(Ht, cur.gradient, t), n);
   };
 
   bool fresh = false;  // Hinv was rebuilt since the last accepted step
