@@ -6,12 +6,14 @@
 /// - planning/world_rates.hpp: omega = x V, omega' = x V', omega'' = x (V'' + V x V');
 /// - planning/retiming.hpp: `Limits`, `retimed_uniform`, `retimed` (per-interval);
 /// - planning/knot_times.hpp: the exact gradient dJ/dt_i and `optimise_times`;
+/// - planning/knot_time_search.hpp: `minimise_over_knot_times`, generic over the objective;
 /// - planning/sampling.hpp: batch and uniform sampling, sign-continuous quaternion streams;
 /// - planning/eigen_io.hpp: keyframes from Eigen quaternions or matrices, samples as Eigen.
 /// docs/architecture.md ("Planning") explains the methods.
 
 #include "planning/eigen_io.hpp"
 #include "planning/extrema.hpp"
+#include "planning/knot_time_search.hpp"
 #include "planning/knot_times.hpp"
 #include "planning/retiming.hpp"
 #include "planning/sampling.hpp"
