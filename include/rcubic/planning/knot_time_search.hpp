@@ -275,9 +275,9 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
   std::vector<double> g = detail::softmax_gradient(cur.gradient, t);
   std::vector<double> Hinv;  // inverse Hessian model in z, n x n row-major; empty: rebuild
 
-  auto evaluate = [&](const std::vector<double>& zt) -> std::optional<KnotTimeValue<Point>> {
+  // The objective at times tt, or nothing where it has no value.
+  auto evaluate = [&](const std::vector<double>& tt) -> std::optional<KnotTimeValue<Point>> {
     ++result.evaluations;
-    const std::vector<double> tt = detail::times_of(zt, t0, tn);
     try {
       return objective(std::span<const double>(tt), cur.point);
     } catch (const rcubic::error&) {
@@ -300,12 +300,7 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
         dt[i] = 1e-4 * std::min(t[i + 1] - t[i], t[i + 2] - t[i + 1]);
         tt[i + 1] += dt[i];
       }
-      ++result.evaluations;
-      std::optional<KnotTimeValue<Point>> v;
-      try {
-        v = objective(std::span<const double>(tt), cur.point);
-      } catch (const rcubic::error&) {
-      }
+      const auto v = evaluate(tt);
       for (std::size_t i = c; i < m; i += w) {
         if (!v) {
           Ht[i * m + i] = 1;  // no column: unit curvature (the line search scales the step)
@@ -343,13 +338,13 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
       std::vector<double> zn(n);
       for (std::size_t i = 0; i < n; ++i)
         zn[i] = z[i] + alpha * d[i];
-      auto trial = evaluate(zn);
+      std::vector<double> tt = detail::times_of(zn, t0, tn);
+      auto trial = evaluate(tt);
       if (!trial) continue;
       const bool armijo = trial->energy <= cur.energy + 1e-4 * alpha * slope;
       const bool noise = trial->energy <= cur.energy + 1e-12 * std::abs(cur.energy) &&
                          max_abs(trial->gradient) < max_abs(cur.gradient);
       if (!(armijo || noise)) continue;
-      std::vector<double> tt = detail::times_of(zn, t0, tn);
       const std::vector<double> gn = detail::softmax_gradient(trial->gradient, tt);
       // BFGS update of the inverse Hessian with s = zn - z, y = gn - g (skipped unless s'y > 0).
       std::vector<double> s(n), y(n), Hy(n, 0.0);
