@@ -10,6 +10,7 @@
 #include <rcubic/cvode.hpp>
 #include <rcubic/planning.hpp>
 #include <rcubic/spline.hpp>
+#include <tuple>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
@@ -426,16 +427,18 @@ TEST_CASE("dJ/dt_i is the jump of H = 2 <V, C> - |V'|^2 and matches central diff
 /// the interior knot times: cold solves (energy_at) at t_i -+ a thousandth of the adjacent
 /// interval give a higher J, and central differences of J at a ten-thousandth give a gradient
 /// below 1e-6 max_k |H_k| (they match the exact gradient to that at a generic point, the
-/// gradient test above, and the gradient before the optimisation is of order max_k |H_k|).
+/// gradient test above, and the gradient before the optimisation is of order max_k |H_k|), at
+/// every `stride`-th interior knot from the first (4 cold solves each).
 template <class Optimisation>
-void check_local_minimum(const Optimisation& r, const rcubic::SplineEnds& ends) {
+void check_local_minimum(const Optimisation& r, const rcubic::SplineEnds& ends,
+                         std::size_t stride = 1) {
   std::vector<double> t(r.spline.times().begin(), r.spline.times().end());
   const double J = energy_at(r.spline, t, ends);
   CHECK(std::abs(J - r.energy_after) <= 1e-9 * J);
   double H = 0;
   for (std::size_t k = 0; k < r.spline.segments(); ++k)
     H = std::max(H, std::abs(2 * r.spline.segment_data(k).energy_invariant()));
-  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+  for (std::size_t i = 1; i + 1 < t.size(); i += stride) {
     for (const double sign : {-1.0, 1.0}) {
       std::vector<double> tt = t;
       tt[i] += sign * 1e-3 * (sign > 0 ? t[i + 1] - t[i] : t[i] - t[i - 1]);
@@ -472,13 +475,16 @@ TEST_CASE("optimise_times reaches a minimum of J over the interior knot times",
 
 TEST_CASE("optimise_times converges with its defaults in at most 40 iterations on mild data",
           "[planning][optimise]") {
-  // Issue 20's families (tests/support/planning_keyframes.hpp; rcubic-knot-times runs all of
-  // them): the first mild walk, where the BFGS iteration in the times stopped at 200 iterations
-  // with a relative gradient of 0.0145, and the 12-keyframe slew at rest at both ends (76).
+  // Issue 20's families (tests/support/planning_keyframes.hpp; rcubic-knot-times and the
+  // benchmark rows BM_planning_optimise_times_family run all of them): the first mild walk,
+  // where the BFGS iteration in the times stopped at 200 iterations with a relative gradient
+  // of 0.0145 (the minimum checked at every 7th knot: the cold solves of 30 keyframes are the
+  // cost of this test under the sanitizers), and the 12-keyframe slew at rest at both ends (76
+  // iterations), checked at every knot.
   const rcubic::SplineEnds rest{EndCondition::clamped(V3{}), EndCondition::clamped(V3{})};
-  const std::vector<std::pair<std::vector<Keyframe>, rcubic::SplineEnds>> cases{
-      {rcubic::test::mild_walk(1), rcubic::SplineEnds{}}, {rcubic::test::slew_keys(), rest}};
-  for (const auto& [keys, ends] : cases) {
+  const std::vector<std::tuple<std::vector<Keyframe>, rcubic::SplineEnds, std::size_t>> cases{
+      {rcubic::test::mild_walk(1), rcubic::SplineEnds{}, 7}, {rcubic::test::slew_keys(), rest, 1}};
+  for (const auto& [keys, ends, stride] : cases) {
     const CubicSpline s(keys, ends.start, ends.end);
     const auto r = rcubic::optimise_times(s);
     CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_gradient, r.iterations,
@@ -488,7 +494,7 @@ TEST_CASE("optimise_times converges with its defaults in at most 40 iterations o
     CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
     CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline));
     CHECK(r.energy_after < 0.5 * r.energy_before);
-    check_local_minimum(r, ends);
+    check_local_minimum(r, ends, stride);
   }
 }
 
