@@ -10,7 +10,6 @@
 #include <rcubic/cvode.hpp>
 #include <rcubic/planning.hpp>
 #include <rcubic/spline.hpp>
-#include <tuple>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
@@ -427,18 +426,16 @@ TEST_CASE("dJ/dt_i is the jump of H = 2 <V, C> - |V'|^2 and matches central diff
 /// the interior knot times: cold solves (energy_at) at t_i -+ a thousandth of the adjacent
 /// interval give a higher J, and central differences of J at a ten-thousandth give a gradient
 /// below 1e-6 max_k |H_k| (they match the exact gradient to that at a generic point, the
-/// gradient test above, and the gradient before the optimisation is of order max_k |H_k|), at
-/// every `stride`-th interior knot from the first (4 cold solves each).
+/// gradient test above, and the gradient before the optimisation is of order max_k |H_k|).
 template <class Optimisation>
-void check_local_minimum(const Optimisation& r, const rcubic::SplineEnds& ends,
-                         std::size_t stride = 1) {
+void check_local_minimum(const Optimisation& r, const rcubic::SplineEnds& ends) {
   std::vector<double> t(r.spline.times().begin(), r.spline.times().end());
   const double J = energy_at(r.spline, t, ends);
   CHECK(std::abs(J - r.energy_after) <= 1e-9 * J);
   double H = 0;
   for (std::size_t k = 0; k < r.spline.segments(); ++k)
     H = std::max(H, std::abs(2 * r.spline.segment_data(k).energy_invariant()));
-  for (std::size_t i = 1; i + 1 < t.size(); i += stride) {
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
     for (const double sign : {-1.0, 1.0}) {
       std::vector<double> tt = t;
       tt[i] += sign * 1e-3 * (sign > 0 ? t[i + 1] - t[i] : t[i] - t[i - 1]);
@@ -473,18 +470,16 @@ TEST_CASE("optimise_times reaches a minimum of J over the interior knot times",
   check_local_minimum(r, {});
 }
 
-TEST_CASE("optimise_times converges with its defaults in at most 40 iterations on mild data",
+TEST_CASE("optimise_times converges with its defaults in at most 40 iterations on a slew",
           "[planning][optimise]") {
-  // Issue 20's families (tests/support/planning_keyframes.hpp; rcubic-knot-times and the
-  // benchmark rows BM_planning_optimise_times_family run all of them): the first mild walk,
-  // where the BFGS iteration in the times stopped at 200 iterations with a relative gradient
-  // of 0.0145 (the minimum checked at every 7th knot: the cold solves of 30 keyframes are the
-  // cost of this test under the sanitizers), and the 12-keyframe slew at rest at both ends (76
-  // iterations), checked at every knot.
+  // Issue 20's 12-keyframe slew at rest at both ends (tests/support/planning_keyframes.hpp),
+  // where the BFGS iteration in the times took 76 iterations. The mild 30-keyframe walks, 3 of
+  // 5 not converged in 200 iterations there, are the benchmark rows
+  // BM_planning_optimise_times_family/1-5 and rcubic-knot-times (their cold solves cost this
+  // test 45 s under the sanitizers), and python/tests/test_planning.py draws one.
   const rcubic::SplineEnds rest{EndCondition::clamped(V3{}), EndCondition::clamped(V3{})};
-  const std::vector<std::tuple<std::vector<Keyframe>, rcubic::SplineEnds, std::size_t>> cases{
-      {rcubic::test::mild_walk(1), rcubic::SplineEnds{}, 7}, {rcubic::test::slew_keys(), rest, 1}};
-  for (const auto& [keys, ends, stride] : cases) {
+  for (const auto& [keys, ends] : {std::pair{rcubic::test::slew_keys(), rest},
+                                   std::pair{rcubic::test::slew_keys(), rcubic::SplineEnds{}}}) {
     const CubicSpline s(keys, ends.start, ends.end);
     const auto r = rcubic::optimise_times(s);
     CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_gradient, r.iterations,
@@ -494,7 +489,7 @@ TEST_CASE("optimise_times converges with its defaults in at most 40 iterations o
     CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
     CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline));
     CHECK(r.energy_after < 0.5 * r.energy_before);
-    check_local_minimum(r, ends, stride);
+    check_local_minimum(r, ends);
   }
 }
 
