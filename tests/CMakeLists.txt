@@ -60,6 +60,7 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
   rcubic_add_test(test_spline_threads SOURCES test_spline_threads.cpp CVODE)
   rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE)
+  rcubic_add_test(test_pose SOURCES test_pose.cpp)
 
   # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).
   find_program(RCUBIC_VALGRIND valgrind)

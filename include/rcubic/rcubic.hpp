@@ -14,6 +14,7 @@
 #include "lie_quadratic.hpp"
 #include "mat3.hpp"
 #include "planning.hpp"
+#include "pose.hpp"
 #include "so3.hpp"
 #include "spline.hpp"
 #include "validate.hpp"

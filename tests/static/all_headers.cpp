@@ -12,6 +12,7 @@
 #include <rcubic/lie_quadratic.hpp>
 #include <rcubic/mat3.hpp>
 #include <rcubic/planning.hpp>
+#include <rcubic/pose.hpp>
 #include <rcubic/rcubic.hpp>
 #include <rcubic/so3.hpp>
 #include <rcubic/validate.hpp>
@@ -50,6 +51,11 @@ template class rcubic::CubicSpline<double>;
 template class rcubic::CubicSpline<long double>;
 template class rcubic::HermiteSegment<double>;
 template class rcubic::HermiteSegment<long double>;
+template class rcubic::EuclideanCubicSpline<float>;
+template class rcubic::EuclideanCubicSpline<double>;
+template class rcubic::EuclideanCubicSpline<long double>;
+template class rcubic::PoseSpline<double>;
+template class rcubic::PoseSpline<long double>;
 
 namespace rcubic_static {
 

@@ -30,10 +30,18 @@
 
 namespace rcubic {
 
-/// Actuator limits; either may be absent, not both.
+/// Actuator limits; any may be absent, not all. The linear ones need a spline with a position
+/// part (rcubic::PoseSpline, rcubic/pose.hpp), whose p' and p'' scale under t -> k t as V and
+/// V' do (p'/k, p''/k^2), so every formula below holds for them unchanged.
 struct Limits {
-  std::optional<double> max_rate;          ///< bound on |V| = |omega|, rad per time unit, > 0
-  std::optional<double> max_acceleration;  ///< bound on |V'| = |omega'|, rad per unit^2, > 0
+  /// bound on |V| = |omega|, rad per time unit, > 0
+  std::optional<double> max_rate = std::nullopt;
+  /// bound on |V'| = |omega'|, rad per unit^2, > 0
+  std::optional<double> max_acceleration = std::nullopt;
+  /// bound on |p'|, length per time unit, > 0
+  std::optional<double> max_speed = std::nullopt;
+  /// bound on |p''|, length per unit^2, > 0
+  std::optional<double> max_linear_acceleration = std::nullopt;
 };
 
 struct RetimeOptions {
@@ -58,8 +66,10 @@ struct Retiming {
 namespace detail {
 
 inline void validate_limits(const char* who, const Limits& l) {
-  if (!l.max_rate && !l.max_acceleration) {
-    throw invalid_argument(std::string(who) + ": Limits has neither max_rate nor max_acceleration");
+  if (!l.max_rate && !l.max_acceleration && !l.max_speed && !l.max_linear_acceleration) {
+    throw invalid_argument(std::string(who) +
+                           ": Limits has none of max_rate, max_acceleration, max_speed and "
+                           "max_linear_acceleration");
   }
   auto check = [&](const std::optional<double>& v, const char* name) {
     if (v && !(std::isfinite(*v) && *v > 0)) {
@@ -70,15 +80,61 @@ inline void validate_limits(const char* who, const Limits& l) {
   };
   check(l.max_rate, "max_rate");
   check(l.max_acceleration, "max_acceleration");
+  check(l.max_speed, "max_speed");
+  check(l.max_linear_acceleration, "max_linear_acceleration");
 }
 
-/// The time-scale factor that brings peaks (rate, accel) exactly to the limits: the
-/// smallest k with rate / k <= max_rate and accel / k^2 <= max_acceleration.
-inline double scale_for(const Limits& l, double rate, double accel) noexcept {
+/// The peaks of one segment that the limits bound (0 where the limit is absent).
+struct Peaks {
+  double rate = 0, acceleration = 0, speed = 0, linear_acceleration = 0;
+};
+
+/// The time-scale factor that brings the peaks exactly to the limits: the smallest k with
+/// rate / k <= max_rate, accel / k^2 <= max_acceleration, and the same for speed and linear
+/// acceleration.
+inline double scale_for(const Limits& l, const Peaks& p) noexcept {
   double k = 0;
-  if (l.max_rate) k = std::max(k, rate / *l.max_rate);
-  if (l.max_acceleration) k = std::max(k, std::sqrt(accel / *l.max_acceleration));
+  if (l.max_rate) k = std::max(k, p.rate / *l.max_rate);
+  if (l.max_acceleration) k = std::max(k, std::sqrt(p.acceleration / *l.max_acceleration));
+  if (l.max_speed) k = std::max(k, p.speed / *l.max_speed);
+  if (l.max_linear_acceleration) {
+    k = std::max(k, std::sqrt(p.linear_acceleration / *l.max_linear_acceleration));
+  }
   return k;
+}
+
+/// scale_for of every segment, from the exact per-segment extrema of the limited quantities.
+/// The linear extrema are found by argument-dependent lookup (rcubic/pose/linear_extrema.hpp
+/// for rcubic::PoseSpline); a spline type without them rejects linear limits.
+template <class Spline>
+std::vector<double> segment_scales(const char* who, const Spline& s, const Limits& limits) {
+  const std::size_t n = s.segments();
+  std::vector<Peaks> p(n);
+  auto take = [&](const std::vector<Extremum>& e, double Peaks::*field) {
+    for (std::size_t i = 0; i < n; ++i)
+      p[i].*field = e[i].value;
+  };
+  if (limits.max_rate) take(segment_max_rates(s), &Peaks::rate);
+  if (limits.max_acceleration) take(segment_max_accelerations(s), &Peaks::acceleration);
+  if (limits.max_speed || limits.max_linear_acceleration) {
+    if constexpr (requires {
+                    segment_max_speeds(s);
+                    segment_max_linear_accelerations(s);
+                  }) {
+      if (limits.max_speed) take(segment_max_speeds(s), &Peaks::speed);
+      if (limits.max_linear_acceleration) {
+        take(segment_max_linear_accelerations(s), &Peaks::linear_acceleration);
+      }
+    } else {
+      throw invalid_argument(std::string(who) +
+                             ": Limits::max_speed and max_linear_acceleration need a spline with "
+                             "positions (rcubic::PoseSpline)");
+    }
+  }
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i)
+    r[i] = scale_for(limits, p[i]);
+  return r;
 }
 
 /// Knot times t_0 + sum_{j<i} factor_j h_j, and the end conditions with clamped velocities
@@ -92,11 +148,17 @@ std::vector<double> scaled_times(const Spline& s, const std::vector<double>& fac
     r[i + 1] = r[i] + factor[i] * (t[i + 1] - t[i]);
   return r;
 }
-inline SplineEnds scaled_ends(const SplineEnds& e, double first, double last) {
-  SplineEnds r = e;
-  if (r.start.is_clamped()) r.start.V = r.start.V / first;  // body or world frame alike
-  if (r.end.is_clamped()) r.end.V = r.end.V / last;
-  return r;
+/// (A spline type's own end conditions scale themselves: planning/detail/rebuild.hpp.)
+template <class Ends>
+Ends scaled_ends(const Ends& e, double first, double last) {
+  if constexpr (requires { e.scaled(first, last); }) {
+    return e.scaled(first, last);
+  } else {
+    Ends r = e;
+    if (r.start.is_clamped()) r.start.V = r.start.V / first;  // body or world frame alike
+    if (r.end.is_clamped()) r.end.V = r.end.V / last;
+    return r;
+  }
 }
 
 inline void require_motion(const char* who, double k) {
@@ -115,8 +177,8 @@ template <class Spline>
 double uniform_time_scale(const Spline& spline, const Limits& limits) {
   constexpr const char* who = "uniform_time_scale";
   detail::validate_limits(who, limits);
-  const double k = detail::scale_for(limits, limits.max_rate ? max_rate(spline).value : 0,
-                                     limits.max_acceleration ? max_acceleration(spline).value : 0);
+  const std::vector<double> r = detail::segment_scales(who, spline, limits);
+  const double k = *std::max_element(r.begin(), r.end());
   detail::require_motion(who, k);
   return k;
 }
@@ -131,7 +193,7 @@ template <class Spline>
 Spline retimed_uniform(const Spline& spline, const Limits& limits,
                        const std::optional<SplineEnds>& given_ends = std::nullopt,
                        const SplineOptions& options = {}) {
-  const SplineEnds ends = detail::resolve_ends("retimed_uniform", spline, given_ends);
+  const auto ends = detail::resolve_ends("retimed_uniform", spline, given_ends);
   const double k = uniform_time_scale(spline, limits);
   const std::vector<double> f(spline.segments(), k);
   return detail::rebuild(spline, detail::scaled_times(spline, f), detail::scaled_ends(ends, k, k),
@@ -171,17 +233,9 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
     throw invalid_argument(std::string(who) +
                            ": RetimeOptions needs 0 < tolerance < 1 and max_iterations >= 1");
   }
-  const SplineEnds ends = detail::resolve_ends(who, spline, given_ends);
+  const auto ends = detail::resolve_ends(who, spline, given_ends);
   const std::size_t n = spline.segments();
-  auto ratios = [&](const Spline& s) {
-    const auto rates = limits.max_rate ? segment_max_rates(s) : std::vector<Extremum>(n);
-    const auto accels =
-        limits.max_acceleration ? segment_max_accelerations(s) : std::vector<Extremum>(n);
-    std::vector<double> r(n);
-    for (std::size_t i = 0; i < n; ++i)
-      r[i] = detail::scale_for(limits, rates[i].value, accels[i].value);
-    return r;
-  };
+  auto ratios = [&](const Spline& s) { return detail::segment_scales(who, s, limits); };
   const auto h0 = [&] {
     const auto t = spline.times();
     std::vector<double> h(n);
@@ -255,8 +309,8 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
   }
   const double k = uniform_time_scale(spline, limits);
   std::vector<double> uf(n, k);
-  return Retiming<Spline>{retimed_uniform(spline, limits, ends, options.spline), uf, uniform_T,
-                          iterations};
+  return Retiming<Spline>{retimed_uniform(spline, limits, given_ends, options.spline), uf,
+                          uniform_T, iterations};
 }
 
 }  // namespace rcubic

@@ -6,6 +6,11 @@
 /// latest iterate, rescaled per interval to the new times. The end conditions are the spline's
 /// own (`start_condition()`, `end_condition()`), so periodic and world-frame clamped ends
 /// survive a rebuild.
+///
+/// A spline type that carries more than an attitude (rcubic::PoseSpline) supplies its own end
+/// conditions, `planning_ends()` (a type with `scaled(first, last)`, the action of a time
+/// scaling on them), and its own rebuild, `rebuilt(t, ends, options, warm)`; planning then uses
+/// those, and takes no end conditions from the caller for it.
 
 #include <cmath>
 #include <cstddef>
@@ -38,23 +43,31 @@ std::vector<double> knot_times(const Spline& s) {
   return std::vector<double>(t.begin(), t.end());
 }
 
-/// The spline's own end conditions.
+/// The spline's own end conditions (`planning_ends()` where the spline type has it).
 template <class Spline>
-SplineEnds ends_of(const Spline& s) {
-  return SplineEnds{s.start_condition(), s.end_condition()};
+auto ends_of(const Spline& s) {
+  if constexpr (requires { s.planning_ends(); }) {
+    return s.planning_ends();
+  } else {
+    return SplineEnds{s.start_condition(), s.end_condition()};
+  }
 }
 
 /// The same rotations at times `t` (t.size() == segments() + 1), with end conditions `ends`,
 /// warm-started from `warm` (a spline through the same rotations; `s` itself by default). The
 /// warm start changes the cost, not the spline (to the solve's tolerance).
-template <class Spline>
-Spline rebuild(const Spline& s, std::span<const double> t, const SplineEnds& ends,
+template <class Spline, class Ends>
+Spline rebuild(const Spline& s, std::span<const double> t, const Ends& ends,
                const SplineOptions& options, const Spline* warm = nullptr) {
-  std::vector<Keyframe> keys;
-  keys.reserve(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i)
-    keys.push_back(Keyframe{t[i], s.keyframe(i)});
-  return Spline(keys, ends.start, ends.end, options, warm != nullptr ? *warm : s);
+  if constexpr (requires { s.rebuilt(t, ends, options, s); }) {
+    return s.rebuilt(t, ends, options, warm != nullptr ? *warm : s);
+  } else {
+    std::vector<Keyframe> keys;
+    keys.reserve(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i)
+      keys.push_back(Keyframe{t[i], s.keyframe(i)});
+    return Spline(keys, ends.start, ends.end, options, warm != nullptr ? *warm : s);
+  }
 }
 
 /// Throws invalid_argument if `ends` cannot be the end conditions `s` was built with: a
@@ -95,11 +108,19 @@ void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
 }
 
 /// The end conditions to rebuild with: `given` (checked against the spline), or the spline's own.
+/// A spline type with its own `planning_ends()` takes none from the caller.
 template <class Spline>
-SplineEnds resolve_ends(const char* who, const Spline& s, const std::optional<SplineEnds>& given) {
+auto resolve_ends(const char* who, const Spline& s, const std::optional<SplineEnds>& given)
+    -> decltype(ends_of(s)) {
   if (!given) return ends_of(s);
-  check_ends(who, s, *given);
-  return *given;
+  if constexpr (requires { s.planning_ends(); }) {
+    throw invalid_argument(std::string(who) +
+                           ": this spline type's end conditions are its own (it carries more "
+                           "than an attitude): give none");
+  } else {
+    check_ends(who, s, *given);
+    return *given;
+  }
 }
 
 }  // namespace detail

@@ -1,0 +1,408 @@
+// Pose splines (rcubic/pose.hpp) against independent values: the tridiagonal solves against
+// Eigen's dense LU, the Euclidean spline against exact cubics (which the clamped spline must
+// reproduce) and its own defining conditions, the attitude part against CubicSpline alone,
+// the linear extrema against refined dense sampling, and retimed pose splines against their
+// limits. The position part against scipy's CubicSpline: python/tests/test_pose.py.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <rcubic/pose.hpp>
+#include <span>
+#include <vector>
+
+#include "support/random.hpp"
+
+using rcubic::EndCondition;
+using rcubic::EuclideanCubicSpline;
+using rcubic::Keyframe;
+using rcubic::LinearEndCondition;
+using rcubic::PoseEndCondition;
+using rcubic::PoseSpline;
+using rcubic::SO3;
+using V3 = rcubic::Vec3<double>;
+
+namespace {
+
+struct PoseKeys {
+  std::vector<Keyframe> keys;
+  std::vector<V3> positions;
+};
+
+/// A random walk in attitude and position, intervals in [0.5, 2] (uneven).
+PoseKeys random_pose_keys(int n, std::uint32_t seed, double t0 = 0.3) {
+  rcubic::test::Random rng(seed);
+  PoseKeys k;
+  SO3<double> R = SO3<double>::exp(rng.vec(2.0));
+  V3 p = rng.vec(3.0);
+  double t = t0;
+  for (int i = 0; i <= n; ++i) {
+    k.keys.push_back(Keyframe{t, R});
+    k.positions.push_back(p);
+    R = R * SO3<double>::exp(rng.vec_with_norm(0.3, 1.0));
+    p = p + rng.vec_with_norm(0.5, 2.0);
+    t += rng.uniform(0.5, 2.0);
+  }
+  return k;
+}
+
+std::vector<double> times_of(const std::vector<Keyframe>& keys) {
+  std::vector<double> t;
+  for (const auto& k : keys)
+    t.push_back(k.t);
+  return t;
+}
+
+double dist(const V3& a, const V3& b) {
+  return rcubic::norm(a - b);
+}
+
+}  // namespace
+
+TEST_CASE("tridiagonal and cyclic tridiagonal solves match a dense LU", "[pose][solver]") {
+  rcubic::test::Random rng(5);
+  for (std::size_t m : {1u, 2u, 3u, 4u, 9u}) {
+    for (const bool cyclic : {false, true}) {
+      std::vector<double> lo(m), di(m), up(m), x(m);
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<int>(m), static_cast<int>(m));
+      Eigen::VectorXd b(static_cast<int>(m));
+      for (std::size_t i = 0; i < m; ++i) {
+        lo[i] = rng.uniform(0.1, 1.0);
+        up[i] = rng.uniform(0.1, 1.0);
+        di[i] = lo[i] + up[i] + rng.uniform(0.1, 1.0);
+        x[i] = rng.uniform(-1.0, 1.0);
+        b(static_cast<int>(i)) = x[i];
+        const int r = static_cast<int>(i);
+        A(r, r) += di[i];
+        if (i > 0) A(r, r - 1) += lo[i];
+        if (i + 1 < m) A(r, r + 1) += up[i];
+      }
+      if (cyclic) {
+        A(0, static_cast<int>(m) - 1) += lo[0];
+        A(static_cast<int>(m) - 1, 0) += up[m - 1];
+        rcubic::detail::solve_cyclic_tridiagonal(std::span<const double>(lo),
+                                                 std::span<const double>(di),
+                                                 std::span<const double>(up), std::span(x));
+      } else {
+        rcubic::detail::solve_tridiagonal(std::span<const double>(lo), std::span<const double>(di),
+                                          std::span<const double>(up), std::span(x));
+      }
+      const Eigen::VectorXd ref = A.partialPivLu().solve(b);
+      CAPTURE(m, cyclic);
+      for (std::size_t i = 0; i < m; ++i)
+        CHECK(std::abs(x[i] - ref(static_cast<int>(i))) <= 1e-14);
+    }
+  }
+}
+
+TEST_CASE("the clamped Euclidean spline reproduces a cubic and the natural one a line",
+          "[pose][euclidean]") {
+  // p(t) = a + b t + c t^2 + d t^3 is C^2 and cubic on every interval, so with its own end
+  // velocities it is the clamped spline (the unique solution of the system).
+  const V3 a{1, -2, 0.5}, b{0.3, 0.1, -0.7}, c{-0.2, 0.4, 0.05}, d{0.03, -0.01, 0.02};
+  auto cubic = [&](double t) { return a + t * (b + t * (c + t * d)); };
+  auto dcubic = [&](double t) { return b + t * (2.0 * c + 3.0 * t * d); };
+  const std::vector<double> t{-1.0, -0.2, 0.5, 2.0, 2.3, 4.0};
+  std::vector<V3> p;
+  for (double ti : t)
+    p.push_back(cubic(ti));
+  const EuclideanCubicSpline<double> s(t, p, LinearEndCondition::clamped(dcubic(t.front())),
+                                       LinearEndCondition::clamped(dcubic(t.back())));
+  double worst = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double tk = t.front() + (t.back() - t.front()) * k / 400;
+    const auto e = s.evaluate(tk);
+    worst = std::max({worst, dist(e.p, cubic(tk)), dist(e.dp, dcubic(tk)),
+                      dist(e.ddp, 2.0 * c + 6.0 * tk * d), dist(e.dddp, 6.0 * d)});
+  }
+  CHECK(worst <= 1e-13);
+  // A line: natural ends (p'' = 0) hold, so it is the natural spline.
+  std::vector<V3> line;
+  for (double ti : t)
+    line.push_back(a + ti * b);
+  const EuclideanCubicSpline<double> l(t, line, LinearEndCondition::natural(),
+                                       LinearEndCondition::natural());
+  CHECK(l.energy() <= 1e-28);
+  for (std::size_t i = 0; i <= l.segments(); ++i)
+    CHECK(rcubic::norm(l.moment(i)) <= 1e-14);
+  CHECK(dist(l.evaluate(1.1).dp, b) <= 1e-14);
+}
+
+TEST_CASE("the Euclidean spline is C^2 at the knots and across a periodic wrap, with its ends",
+          "[pose][euclidean]") {
+  const auto k = random_pose_keys(7, 11);
+  const std::vector<double> t = times_of(k.keys);
+  std::vector<V3> loop = k.positions;
+  loop.back() = loop.front();
+  const V3 v0{0.5, -1, 2}, v1{0, 0.3, -0.4};
+  struct Case {
+    LinearEndCondition start, end;
+    const std::vector<V3>* p;
+  };
+  for (const Case& c :
+       {Case{LinearEndCondition::natural(), LinearEndCondition::natural(), &k.positions},
+        Case{LinearEndCondition::clamped(v0), LinearEndCondition::natural(), &k.positions},
+        Case{LinearEndCondition::natural(), LinearEndCondition::clamped(v1), &k.positions},
+        Case{LinearEndCondition::periodic(), LinearEndCondition::periodic(), &loop}}) {
+    const EuclideanCubicSpline<double> s(t, *c.p, c.start, c.end);
+    const std::size_t n = s.segments();
+    CAPTURE(c.start.name(), c.end.name());
+    for (std::size_t i = 0; i <= n; ++i) {
+      // the left segment's cubic at t_i against the right one's (or across the wrap)
+      const bool wrap = c.start.is_periodic() && (i == 0 || i == n);
+      const auto left = s.evaluate_in(i == 0 ? n - 1 : i - 1, i == 0 ? t[n] : t[i]);
+      const auto right = s.evaluate_in(i == n ? 0 : i, i == n ? t[0] : t[i]);
+      CHECK(dist(s.evaluate_in(i == n ? n - 1 : i, t[i]).p, (*c.p)[i]) <= 1e-13);
+      if ((i > 0 && i < n) || wrap) {
+        CHECK(dist(left.p, right.p) <= 1e-13);
+        CHECK(dist(left.dp, right.dp) <= 1e-13);
+        CHECK(dist(left.ddp, right.ddp) <= 1e-13);
+      }
+    }
+    const auto e0 = s.evaluate(t.front());
+    const auto e1 = s.evaluate(t.back());
+    if (c.start.is_clamped()) CHECK(dist(e0.dp, v0) <= 1e-13);
+    if (c.end.is_clamped()) CHECK(dist(e1.dp, v1) <= 1e-13);
+    if (c.start.kind == LinearEndCondition::Kind::natural) CHECK(rcubic::norm(e0.ddp) <= 1e-13);
+    if (c.end.kind == LinearEndCondition::Kind::natural) CHECK(rcubic::norm(e1.ddp) <= 1e-13);
+    // J by Simpson's rule on each segment (exact: |p''|^2 is quadratic there).
+    double J = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double h = t[i + 1] - t[i];
+      auto f = [&](double u) { return rcubic::squared_norm(s.evaluate_in(i, t[i] + u).ddp); };
+      J += h / 6 * (f(0) + 4 * f(h / 2) + f(h));
+    }
+    CHECK(std::abs(J - s.energy()) <= 1e-13 * J);
+  }
+}
+
+TEST_CASE("a pose spline's attitude is the CubicSpline alone and its position the Euclidean one",
+          "[pose]") {
+  const auto k = random_pose_keys(6, 21);
+  const V3 w0{0.2, -0.1, 0.3}, v1{1, 0, -1};
+  const PoseEndCondition start{EndCondition::clamped_world(w0), LinearEndCondition::natural()};
+  const PoseEndCondition end{EndCondition::natural(), LinearEndCondition::clamped(v1)};
+  const PoseSpline<double> s(k.keys, k.positions, start, end);
+  const rcubic::CubicSpline<double> a(k.keys, start.attitude, end.attitude);
+  const std::vector<double> t = times_of(k.keys);
+  const EuclideanCubicSpline<double> p(t, k.positions, start.position, end.position);
+  CHECK(s.attitude().energy() == a.energy());
+  CHECK(s.position_energy() == p.energy());
+  CHECK(s.energy(2.0) == a.energy() + p.energy() / 4);
+  std::vector<double> ts;
+  for (int j = 0; j <= 300; ++j)
+    ts.push_back(j == 300 ? t.back() : t.front() + (t.back() - t.front()) * j / 300);
+  for (double tk : t)
+    ts.push_back(tk);  // knots, out of order: the batch searches backwards too
+  std::vector<rcubic::PoseSample> batch(ts.size());
+  s.evaluate(ts, batch);
+  for (std::size_t j = 0; j < ts.size(); ++j) {
+    const auto e = s.evaluate(ts[j]);
+    const auto ea = a.evaluate(ts[j]);
+    const auto ep = p.evaluate(ts[j]);
+    CHECK(e.x.matrix() == ea.x.matrix());
+    CHECK(e.V == ea.V);
+    CHECK(e.dV == ea.dV);
+    CHECK(e.ddV == ea.ddV);
+    CHECK(e.p == ep.p);
+    CHECK(e.dp == ep.dp);
+    CHECK(e.ddp == ep.ddp);
+    CHECK(e.dddp == ep.dddp);
+    CHECK(batch[j].p == e.p);
+    CHECK(batch[j].dddp == e.dddp);
+    CHECK(batch[j].x.matrix() == e.x.matrix());
+    CHECK(batch[j].ddV == e.ddV);
+    const auto b = rcubic::linear_body_rates(e);
+    CHECK(dist(e.x * b.velocity, e.dp) <= 1e-14 * (1 + rcubic::norm(e.dp)));
+  }
+  CHECK(dist(s.evaluate(t.back()).dp, v1) <= 1e-13);
+  CHECK(dist(s.evaluate(t.front()).x * s.evaluate(t.front()).V, w0) <= 1e-9);
+  const auto eig = rcubic::to_eigen(s.evaluate(1.0));
+  CHECK(eig.p.x() == s.evaluate(1.0).p[0]);
+  CHECK((eig.attitude.R - rcubic::to_eigen(s.evaluate(1.0).x)).norm() == 0.0);
+}
+
+TEST_CASE("pose splines reject bad positions and end conditions with clear errors",
+          "[pose][errors]") {
+  const auto k = random_pose_keys(4, 3);
+  const auto nat = PoseEndCondition::natural();
+  using Catch::Matchers::Contains;
+  std::vector<V3> short_p(k.positions.begin(), k.positions.end() - 1);
+  CHECK_THROWS_WITH(PoseSpline<double>(k.keys, short_p, nat, nat),
+                    Contains("4 positions for 5 keyframes"));
+  std::vector<V3> bad = k.positions;
+  bad[2][1] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(PoseSpline<double>(k.keys, bad, nat, nat), Contains("position of keyframe 2"));
+  const PoseEndCondition clamp{EndCondition::natural(), LinearEndCondition::clamped(V3{1, 0, 0})};
+  CHECK_THROWS_WITH(PoseSpline<double>(k.keys, std::vector<V3>{}, clamp, nat),
+                    Contains("needs positions"));
+  const PoseEndCondition inf_clamp{EndCondition::natural(),
+                                   LinearEndCondition::clamped(V3{0, HUGE_VAL, 0})};
+  CHECK_THROWS_WITH(PoseSpline<double>(k.keys, k.positions, nat, inf_clamp),
+                    Contains("clamped end linear velocity"));
+  // Periodic: the rotations close, the positions do not.
+  std::vector<Keyframe> loop = k.keys;
+  loop.back().R = loop.front().R;
+  const auto per = PoseEndCondition::periodic();
+  CHECK_THROWS_WITH(PoseSpline<double>(loop, k.positions, per, per),
+                    Contains("first and last positions to be the same"));
+  const PoseEndCondition half{EndCondition::periodic(), LinearEndCondition::natural()};
+  CHECK_THROWS_WITH(PoseSpline<double>(loop, k.positions, half, half),
+                    Contains("close both parts"));
+  CHECK_THROWS_AS(PoseSpline<double>(k.keys, k.positions, nat, nat).energy(0.0),
+                  rcubic::invalid_argument);
+  // The attitude spline cannot take linear limits.
+  const rcubic::CubicSpline<double> a(k.keys, EndCondition::natural(), EndCondition::natural());
+  CHECK_THROWS_WITH(rcubic::retimed_uniform(a, rcubic::Limits{.max_speed = 1.0}),
+                    Contains("need a spline with positions"));
+  // A pose spline takes no end conditions from the caller.
+  const PoseSpline<double> s(k.keys, k.positions, nat, nat);
+  CHECK_THROWS_WITH(
+      rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = 1.0}, rcubic::SplineEnds{}),
+      Contains("give none"));
+}
+
+namespace {
+
+/// max over a segment of |p'| (speed) or |p''| by 2000 samples refined by 2000 more around the
+/// best one: a lower bound of the true maximum, within (h/2000)^2 |f''| of it.
+double sampled_linear_max(const PoseSpline<double>& s, std::size_t i, bool speed) {
+  const double a = s.times()[i], b = s.times()[i + 1];
+  auto f = [&](double t) {
+    const auto e = s.position().evaluate_in(i, t);
+    return rcubic::norm(speed ? e.dp : e.ddp);
+  };
+  double best = -1, where = a;
+  for (int j = 0; j <= 2000; ++j) {
+    const double t = j == 2000 ? b : a + (b - a) * j / 2000;
+    if (f(t) > best) best = f(t), where = t;
+  }
+  const double lo = std::max(a, where - (b - a) / 2000), hi = std::min(b, where + (b - a) / 2000);
+  for (int j = 0; j <= 2000; ++j)
+    best = std::max(best, f(lo + (hi - lo) * j / 2000));
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("exact max |p'| and |p''| match refined dense sampling", "[pose][extrema]") {
+  const auto k = random_pose_keys(6, 31);
+  const PoseEndCondition start{EndCondition::natural(), LinearEndCondition::clamped(V3{3, 0, 1})};
+  const PoseSpline<double> s(k.keys, k.positions, start, PoseEndCondition::natural());
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const auto sp = rcubic::max_speed(s, i);
+    const auto ac = rcubic::max_linear_acceleration(s, i);
+    const double ref_sp = sampled_linear_max(s, i, true), ref_ac = sampled_linear_max(s, i, false);
+    CAPTURE(i, sp.value, ref_sp, ac.value, ref_ac);
+    CHECK(sp.value >= ref_sp * (1 - 1e-14));
+    CHECK(sp.value <= ref_sp * (1 + 1e-9));
+    CHECK(ac.value >= ref_ac * (1 - 1e-14));
+    CHECK(ac.value <= ref_ac * (1 + 1e-9));
+    CHECK(std::abs(rcubic::norm(s.position().evaluate_in(i, sp.t).dp) - sp.value) <=
+          1e-14 * sp.value);
+  }
+  double largest = 0;
+  for (const auto& e : rcubic::segment_max_speeds(s))
+    largest = std::max(largest, e.value);
+  CHECK(rcubic::max_speed(s).value == largest);
+  // the attitude extrema take the pose spline as they take its attitude
+  CHECK(rcubic::max_rate(s).value == rcubic::max_rate(s.attitude()).value);
+  CHECK(rcubic::max_acceleration(s).value == rcubic::max_acceleration(s.attitude()).value);
+}
+
+namespace {
+
+/// Peaks of |V|, |V'|, |p'|, |p''| from 400 samples per segment (the batch evaluation, with
+/// both ends of every segment by its own cubic).
+rcubic::detail::Peaks sampled_peaks(const PoseSpline<double>& s) {
+  rcubic::detail::Peaks p;
+  std::vector<double> ts;
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const double a = s.times()[i], b = s.times()[i + 1];
+    for (int j = 0; j < 400; ++j)
+      ts.push_back(a + (b - a) * j / 400);
+  }
+  ts.push_back(s.times().back());
+  std::vector<rcubic::PoseSample> out(ts.size());
+  s.evaluate(ts, out);
+  for (const auto& e : out) {
+    p.rate = std::max(p.rate, rcubic::norm(e.V));
+    p.acceleration = std::max(p.acceleration, rcubic::norm(e.dV));
+    p.speed = std::max(p.speed, rcubic::norm(e.dp));
+    p.linear_acceleration = std::max(p.linear_acceleration, rcubic::norm(e.ddp));
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("retimed pose splines respect every limit, from samples and from the exact maxima",
+          "[pose][retime]") {
+  const auto k = random_pose_keys(6, 41);
+  const PoseEndCondition start{EndCondition::clamped(V3{0.1, 0.2, -0.1}),
+                               LinearEndCondition::clamped(V3{0.5, 0.5, 0})};
+  const PoseSpline<double> s(k.keys, k.positions, start, PoseEndCondition::natural());
+  const double rate = rcubic::max_rate(s).value, accel = rcubic::max_acceleration(s).value;
+  const double speed = rcubic::max_speed(s).value;
+  const double lin = rcubic::max_linear_acceleration(s).value;
+  using L = rcubic::Limits;
+  for (const L& limits : {L{.max_speed = 0.5 * speed}, L{.max_linear_acceleration = 0.4 * lin},
+                          L{.max_rate = 0.7 * rate, .max_speed = 0.6 * speed},
+                          L{0.8 * rate, 0.5 * accel, 0.7 * speed, 0.3 * lin}}) {
+    const PoseSpline<double> u = rcubic::retimed_uniform(s, limits);
+    const auto r = rcubic::retimed(s, limits);
+    const double Tu = u.times().back() - u.times().front();
+    const double T = r.spline.times().back() - r.spline.times().front();
+    CAPTURE(T, Tu, r.iterations);
+    CHECK(T <= Tu * (1 + 1e-12));
+    CHECK(u.times().front() == s.times().front());
+    for (const PoseSpline<double>* p : {&u, &r.spline}) {
+      for (std::size_t i = 0; i <= s.segments(); ++i) {
+        CHECK(p->keyframe(i).matrix() == s.keyframe(i).matrix());
+        CHECK(p->keyframe_position(i) == s.keyframe_position(i));
+      }
+      const auto sampled = sampled_peaks(*p);
+      const rcubic::detail::Peaks exact{
+          rcubic::max_rate(*p).value, rcubic::max_acceleration(*p).value,
+          rcubic::max_speed(*p).value, rcubic::max_linear_acceleration(*p).value};
+      auto within = [](const std::optional<double>& limit, double sampled_v, double exact_v) {
+        if (!limit) return true;
+        return sampled_v <= *limit * (1 + 1e-9) && exact_v <= *limit * (1 + 1e-9) &&
+               sampled_v <= exact_v * (1 + 1e-9);
+      };
+      CHECK(within(limits.max_rate, sampled.rate, exact.rate));
+      CHECK(within(limits.max_acceleration, sampled.acceleration, exact.acceleration));
+      CHECK(within(limits.max_speed, sampled.speed, exact.speed));
+      CHECK(within(limits.max_linear_acceleration, sampled.linear_acceleration,
+                   exact.linear_acceleration));
+    }
+    // uniform: one limit attained; the clamped velocities divided by the factor
+    const double kf = rcubic::uniform_time_scale(s, limits);
+    const double attained = rcubic::detail::scale_for(
+        limits, {rcubic::max_rate(u).value, rcubic::max_acceleration(u).value,
+                 rcubic::max_speed(u).value, rcubic::max_linear_acceleration(u).value});
+    CHECK(std::abs(attained - 1) <= 1e-9);
+    CHECK(dist(u.evaluate(u.times().front()).dp, V3{0.5, 0.5, 0} / kf) <= 1e-13);
+    CHECK(dist(u.start_condition().position.v, V3{0.5, 0.5, 0} / kf) <= 1e-15);
+  }
+}
+
+TEST_CASE("periodic pose splines close both parts and stay periodic under retiming",
+          "[pose][periodic]") {
+  auto k = random_pose_keys(5, 51);
+  k.keys.back().R = k.keys.front().R;
+  k.positions.back() = k.positions.front();
+  const auto per = PoseEndCondition::periodic();
+  const PoseSpline<double> s(k.keys, k.positions, per, per);
+  const auto a = s.evaluate(s.times().front());
+  const auto b = s.evaluate(s.times().back());
+  CHECK(dist(a.dp, b.dp) <= 1e-12);
+  CHECK(dist(a.ddp, b.ddp) <= 1e-12);
+  const auto r =
+      rcubic::retimed(s, rcubic::Limits{.max_speed = 1.0, .max_linear_acceleration = 0.5});
+  CHECK(r.spline.start_condition().is_periodic());
+  CHECK(rcubic::max_speed(r.spline).value <= 1.0 * (1 + 1e-9));
+  CHECK(rcubic::max_linear_acceleration(r.spline).value <= 0.5 * (1 + 1e-9));
+}
