@@ -102,6 +102,11 @@ if(RCUBIC_BUILD_TOOLS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_planning.sh
             $<TARGET_FILE:rcubic-spline>)
   set_tests_properties(rcubic_spline_planning_cli PROPERTIES LABELS cli)
+  # Keys with positions: the pose spline (issue 22).
+  add_test(NAME rcubic_spline_pose_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_pose.sh
+            $<TARGET_FILE:rcubic-spline>)
+  set_tests_properties(rcubic_spline_pose_cli PROPERTIES LABELS cli)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with

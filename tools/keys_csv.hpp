@@ -1,6 +1,7 @@
 #pragma once
-// The keyframe CSV of rcubic-spline, "t,qw,qx,qy,qz" with scalar-first quaternions: read by
-// --keys and written by --knots-out (so that a written file read back is the same keyframes).
+// The keyframe CSV of rcubic-spline, "t,qw,qx,qy,qz" with scalar-first quaternions, or
+// "t,qw,qx,qy,qz,px,py,pz" with positions too (a pose spline): read by --keys and written by
+// --knots-out (so that a written file read back is the same keyframes).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,10 +9,12 @@
 #include <cstdio>
 #include <istream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <rcubic/error.hpp>
 #include <rcubic/spline.hpp>
+#include <rcubic/vec3.hpp>
 
 #include "cli_args.hpp"
 
@@ -20,6 +23,7 @@ namespace rcubic::spline_tool {
 using rcubic::cli::usage_error;
 
 inline constexpr const char* kKeysHeader = "t,qw,qx,qy,qz";
+inline constexpr const char* kPoseKeysHeader = "t,qw,qx,qy,qz,px,py,pz";
 /// How far |q| may be from 1 without --normalize (the library's keyframe tolerance; the
 /// message below says 1e-6).
 inline constexpr double kUnitTolerance = 1e-6;
@@ -57,15 +61,23 @@ inline std::array<double, 4> unit_quaternion(std::array<double, 4> q, bool norma
   return q;
 }
 
-/// Reads "t,qw,qx,qy,qz" rows; blank lines are skipped, anything else malformed is an error
-/// naming the line. With `normalize`, quaternions off unit by more than 1e-6 are normalised.
-inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::string& name,
-                                               bool normalize) {
+/// The keyframes of a --keys file, and their positions if it has the px,py,pz columns.
+struct KeysFile {
+  std::vector<rcubic::Keyframe> keys;
+  std::vector<rcubic::Vec3<double>> positions;  ///< empty for t,qw,qx,qy,qz
+};
+
+/// Reads "t,qw,qx,qy,qz" rows, or "t,qw,qx,qy,qz,px,py,pz" rows after that header; blank lines
+/// are skipped, anything else malformed is an error naming the line. With `normalize`,
+/// quaternions off unit by more than 1e-6 are normalised. Positions are checked by the library.
+inline KeysFile read_keys(std::istream& in, const std::string& name, bool normalize) {
   std::string line;
   std::size_t line_no = 0;
   bool header = false;
+  bool poses = false;
   std::vector<double> times;
   std::vector<std::array<double, 4>> quats;
+  std::vector<rcubic::Vec3<double>> positions;
   while (std::getline(in, line)) {
     ++line_no;
     const std::string row = trim(line);
@@ -75,11 +87,12 @@ inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::stri
       for (char c : row) {
         if (c != ' ' && c != '\t') compact += c;
       }
-      if (compact != kKeysHeader) {
+      if (compact != kKeysHeader && compact != kPoseKeysHeader) {
         throw usage_error(name + ": line " + std::to_string(line_no) + ": expected the header " +
-                          kKeysHeader + ", got '" + row + "'");
+                          kKeysHeader + " (or " + kPoseKeysHeader + "), got '" + row + "'");
       }
       header = true;
+      poses = compact == kPoseKeysHeader;
       continue;
     }
     std::vector<double> v;
@@ -93,16 +106,19 @@ inline std::vector<rcubic::Keyframe> read_keys(std::istream& in, const std::stri
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
-    if (v.size() != 5) {
-      throw usage_error(where + ": expected 5 fields t,qw,qx,qy,qz, got " +
+    const std::size_t fields = poses ? 8 : 5;
+    if (v.size() != fields) {
+      throw usage_error(where + ": expected " + std::to_string(fields) + " fields " +
+                        (poses ? kPoseKeysHeader : kKeysHeader) + ", got " +
                         std::to_string(v.size()));
     }
     times.push_back(v[0]);
     quats.push_back(unit_quaternion({v[1], v[2], v[3], v[4]}, normalize, where));
+    if (poses) positions.push_back(rcubic::Vec3<double>{v[5], v[6], v[7]});
   }
   if (in.bad()) throw usage_error(name + ": read error");
   if (!header) throw usage_error(name + ": empty (expected the header t,qw,qx,qy,qz)");
-  return rcubic::keyframes_from_quaternions(times, quats);
+  return KeysFile{rcubic::keyframes_from_quaternions(times, quats), std::move(positions)};
 }
 
 /// Makes q the sign of the previous quaternion (q and -q are the same rotation), so that a
@@ -125,10 +141,13 @@ inline void put(std::string& out, double v, bool first = false) {
 }
 
 /// The spline's knots as the --keys CSV: its times and keyframe rotations, the quaternion
-/// signs continuous from row to row.
+/// signs continuous from row to row, and the positions of a pose spline.
 template <class Spline>
 std::string format_keys(const Spline& spline) {
-  std::string text = std::string(kKeysHeader) + "\n";
+  constexpr bool poses = requires {
+    spline.keyframe_position(0);
+  };
+  std::string text = std::string(poses ? kPoseKeysHeader : kKeysHeader) + "\n";
   const auto t = spline.times();
   std::array<double, 4> prev{1, 0, 0, 0};
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -138,6 +157,10 @@ std::string format_keys(const Spline& spline) {
     put(text, t[i], true);
     for (double c : q)
       put(text, c);
+    if constexpr (poses) {
+      for (std::size_t k = 0; k < 3; ++k)
+        put(text, spline.keyframe_position(i)[k]);
+    }
     text += '\n';
   }
   return text;

@@ -29,6 +29,7 @@
 #include <rcubic/planning/knot_times.hpp>
 #include <rcubic/planning/retiming.hpp>
 #include <rcubic/planning/world_rates.hpp>
+#include <rcubic/pose.hpp>
 #include <rcubic/spline.hpp>
 
 #include "cli_args.hpp"
@@ -53,6 +54,8 @@ inline constexpr const char* kSynopsis =
     "                     [--w0 a,b,c] [--w1 a,b,c] (--samples N | --times LIST) [--tol R]\n"
     "                     [--normalize] [--optimise-times] [--max-rate W] [--max-accel A]\n"
     "                     [--retime uniform|segments] [--frame body|world] [--knots-out FILE]\n"
+    "                     [--v0 a,b,c] [--v1 a,b,c] [--max-speed S] [--max-linear-accel L]\n"
+    "                     [--length-scale RHO]\n"
     "       rcubic-spline --help | --version\n";
 
 inline constexpr const char* kDetails =
@@ -92,6 +95,17 @@ inline constexpr const char* kDetails =
     "                omega' = x V', omega'' = x (V'' + V x V')\n"
     "  --knots-out FILE  also write the keyframes used (times after optimisation and\n"
     "                retiming) as t,qw,qx,qy,qz, 17 significant digits; --keys reads it back\n"
+    "\n"
+    "Poses: keys with the header t,qw,qx,qy,qz,px,py,pz give a pose spline: the attitude as\n"
+    "above and the position p the Euclidean cubic spline through the same knots (critical for\n"
+    "J = int |V'|^2 + |p''|^2 / rho^2 dt). The rows gain px,py,pz,dpx,dpy,dpz,ddpx,ddpy,ddpz\n"
+    "(p, p', p'', world frame whatever --frame says), --knots-out writes the positions, and\n"
+    "  --v0 a,b,c    p' at t_0 (world frame) for a clamped start; a clamped end takes --w0,\n"
+    "  --v1 a,b,c    --v0 or both (resp. --w1, --v1), a part without one is natural there\n"
+    "  --max-speed S         retime so that |p'| <= S everywhere (S > 0, length per time unit)\n"
+    "  --max-linear-accel L  retime so that |p''| <= L everywhere (one time law for both parts)\n"
+    "  --length-scale RHO    rho > 0 in J for --optimise-times (default 1)\n"
+    "and the summary line ends with max_speed=<max |p'|> max_linear_accel=<max |p''|>.\n"
     "\n"
     "On success stderr gets one line: energy=<J> iterations=<k> residual=<r> duration=<t_n - t_0>\n"
     "max_rate=<max |V|> max_accel=<max |V'|>, the maxima exact over [t_0, t_n] (not sampled).\n"
@@ -204,26 +218,33 @@ struct Request {
   bool retime_uniform = false;
   bool world_frame = false;
   std::optional<std::string> knots_out;
+  std::optional<rcubic::Vec3<double>> v0, v1;  ///< --v0, --v1 (keys with positions only)
+  std::optional<double> length_scale;          ///< --length-scale (keys with positions only)
 };
 
 inline Request parse_request(const std::map<std::string, std::string>& opts, const Limits& limits) {
   Request r;
   const std::string& bc = required(opts, "--bc");
   r.bc = &parse_boundary(bc);
-  auto end_condition = [&](const EndChoice& end, const char* option, const char* which) {
+  // A clamped end takes V (--w0 / --w1), and with positions p' (--v0 / --v1) instead or too.
+  auto end_condition = [&](const EndChoice& end, const char* option, const char* linear,
+                           const char* which, std::optional<rcubic::Vec3<double>>& v) {
     const bool given = opts.count(option) != 0;
-    if (!end.takes_velocity && given) {
-      throw usage_error(std::string(option) + " is only valid with a clamped " + which + " (--bc " +
-                        bc + ")");
+    const bool linear_given = opts.count(linear) != 0;
+    if (!end.takes_velocity && (given || linear_given)) {
+      throw usage_error(std::string(given ? option : linear) + " is only valid with a clamped " +
+                        which + " (--bc " + bc + ")");
     }
-    if (end.takes_velocity && !given) {
+    if (end.takes_velocity && !given && !linear_given) {
       throw usage_error(std::string("--bc ") + bc + " needs " + option + " (V at the " + which +
                         ")");
     }
+    if (linear_given) v = vec3(opts.at(linear), linear);
+    if (end.takes_velocity && !given) return rcubic::EndCondition::natural();
     return end.make(given ? vec3(opts.at(option), option) : rcubic::Vec3<double>{});
   };
-  r.ends.start = end_condition(r.bc->start, "--w0", "start");
-  r.ends.end = end_condition(r.bc->end, "--w1", "end");
+  r.ends.start = end_condition(r.bc->start, "--w0", "--v0", "start", r.v0);
+  r.ends.end = end_condition(r.bc->end, "--w1", "--v1", "end", r.v1);
   if ((opts.count("--samples") != 0) == (opts.count("--times") != 0)) {
     throw usage_error("give exactly one of --samples N and --times LIST");
   }
@@ -247,13 +268,27 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
   if (opts.count("--max-accel") != 0) {
     l.max_acceleration = parse_limit(opts.at("--max-accel"), "--max-accel");
   }
-  if (l.max_rate || l.max_acceleration) r.limits = l;
+  if (opts.count("--max-speed") != 0) {
+    l.max_speed = parse_limit(opts.at("--max-speed"), "--max-speed");
+  }
+  if (opts.count("--max-linear-accel") != 0) {
+    l.max_linear_acceleration = parse_limit(opts.at("--max-linear-accel"), "--max-linear-accel");
+  }
+  if (l.max_rate || l.max_acceleration || l.max_speed || l.max_linear_acceleration) r.limits = l;
+  if (opts.count("--length-scale") != 0) {
+    r.length_scale = parse_limit(opts.at("--length-scale"), "--length-scale");
+    if (!r.optimise_times) throw usage_error("--length-scale is only valid with --optimise-times");
+  }
   if (opts.count("--retime") != 0) {
     const std::string& m = opts.at("--retime");
     if (m != "uniform" && m != "segments") {
       throw usage_error("--retime: expected uniform or segments, got '" + m + "'");
     }
-    if (!r.limits) throw usage_error("--retime " + m + " needs --max-rate W or --max-accel A");
+    if (!r.limits) {
+      throw usage_error("--retime " + m +
+                        " needs --max-rate W or --max-accel A (or, for poses, --max-speed S or "
+                        "--max-linear-accel L)");
+    }
     r.retime_uniform = m == "uniform";
   }
   if (opts.count("--frame") != 0) {
@@ -305,17 +340,53 @@ inline rcubic::CubicSpline<> fit(const Request& r, const std::vector<rcubic::Key
   return spline;
 }
 
+/// The pose spline the request asks for (keys with positions): fitted, then retimed with one
+/// time law for attitude and position.
+inline rcubic::PoseSpline<> fit_pose(const Request& r, const KeysFile& file, const Limits& limits) {
+  const bool periodic = r.ends.start.is_periodic();
+  auto end = [&](const rcubic::EndCondition& e, const std::optional<rcubic::Vec3<double>>& v) {
+    if (periodic) return rcubic::PoseEndCondition::periodic();
+    return rcubic::PoseEndCondition{
+        e, v ? rcubic::LinearEndCondition::clamped(*v) : rcubic::LinearEndCondition::natural()};
+  };
+  rcubic::PoseSpline<> spline(file.keys, file.positions, end(r.ends.start, r.v0),
+                              end(r.ends.end, r.v1), r.options);
+  if (r.optimise_times) {
+    throw usage_error(
+        "--optimise-times: not available for keys with positions (the pose objective waits for "
+        "the generic knot-time optimiser)");
+  }
+  if (r.limits) {
+    if (r.retime_uniform) {
+      spline = rcubic::retimed_uniform(spline, *r.limits, std::nullopt, r.options);
+    } else {
+      rcubic::RetimeOptions o;
+      o.max_iterations = limits.max_retime_iterations;
+      o.spline = r.options;
+      spline = rcubic::retimed(spline, *r.limits, std::nullopt, o).spline;
+    }
+  }
+  return spline;
+}
+
 /// The CSV table at `times`, sampled by the spline's batch evaluate (sorted times cost O(1)
 /// each; a time a few ulps past an end is clamped to it, and the row gives the end's time).
 /// @throws rcubic::invalid_argument for a time outside the spline's range.
-inline std::string format_table(const rcubic::CubicSpline<>& spline,
-                                const std::vector<double>& times, bool world_frame) {
-  std::vector<rcubic::SplineSample> samples(times.size());
-  spline.evaluate(std::span<const double>(times), std::span<rcubic::SplineSample>(samples));
-  std::string table = "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3\n";
+/// A pose spline's rows end with px,py,pz,dpx,dpy,dpz,ddpx,ddpy,ddpz (world frame).
+template <class Spline>
+std::string format_table(const Spline& spline, const std::vector<double>& times, bool world_frame) {
+  using Sample = decltype(spline.evaluate(0.0));
+  constexpr bool poses = requires(const Sample& s) {
+    s.ddp;
+  };
+  std::vector<Sample> samples(times.size());
+  spline.evaluate(std::span<const double>(times), std::span<Sample>(samples));
+  std::string table = poses ? "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3,px,py,pz,dpx,dpy,dpz,ddpx,"
+                              "ddpy,ddpz\n"
+                            : "t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3,j1,j2,j3\n";
   table.reserve(table.size() + times.size() * 14 * 25);
   std::array<double, 4> prev{1, 0, 0, 0};
-  for (const rcubic::SplineSample& s : samples) {
+  for (const Sample& s : samples) {
     std::array<double, 4> q = s.x.quaternion();  // w >= 0
     continue_sign(q, prev);
     prev = q;
@@ -331,44 +402,45 @@ inline std::string format_table(const rcubic::CubicSpline<>& spline,
       for (std::size_t i = 0; i < 3; ++i)
         put(table, v[i]);
     }
+    if constexpr (poses) {
+      for (const auto& v : {s.p, s.dp, s.ddp}) {
+        for (std::size_t i = 0; i < 3; ++i)
+          put(table, v[i]);
+      }
+    }
     table += '\n';
   }
   return table;
 }
 
-/// The tool without its error handling: returns 0 with the table in `out` and the summary line
-/// in `err`, or throws (usage_error, rcubic::error, or anything else that escapes).
-inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std::ostream& out,
-                        std::ostream& err, const Limits& limits) {
-  if (argc <= 1) {
-    err << kSynopsis << std::flush;
-    return 2;
-  }
-  const auto opts = rcubic::cli::parse_options(
-      argc, argv,
-      {"--keys", "--bc", "--w0", "--w1", "--samples", "--times", "--tol", "--max-rate",
-       "--max-accel", "--retime", "--frame", "--knots-out"},
-      {"--normalize", "--optimise-times"});
-  if (opts.count("--help") != 0) {
-    out << kUsage;  // as before: a failed write of the usage is not an error
-    return 0;
-  }
-  const Request r = parse_request(opts, limits);
-
-  std::vector<rcubic::Keyframe> keys;
-  if (r.keys == "-") {
-    keys = read_keys(in, "stdin", r.normalize);
+/// J of the spline: J_att + J_pos / rho^2 for a pose spline (rho = --length-scale, 1 unless
+/// given).
+template <class Spline>
+double energy_of(const Spline& spline, const Request& r) {
+  if constexpr (requires { spline.position_energy(); }) {
+    return spline.energy(r.length_scale.value_or(1.0));
   } else {
-    std::ifstream file_in(r.keys);
-    if (!file_in) throw usage_error("--keys: cannot open '" + r.keys + "'");
-    keys = read_keys(file_in, r.keys, r.normalize);
+    return spline.energy();
   }
-  // Sizes and times are checked by CubicSpline; --samples needs t_0 and t_n first.
-  if (keys.size() < 2) {
-    throw usage_error("--keys: need at least 2 keyframes, got " + std::to_string(keys.size()));
-  }
-  const rcubic::CubicSpline<> spline = fit(r, keys, limits);
+}
 
+/// " max_speed=<max |p'|> max_linear_accel=<max |p''|>" for a pose spline, "" otherwise.
+template <class Spline>
+std::string linear_summary(const Spline& spline) {
+  if constexpr (requires { rcubic::max_speed(spline); }) {
+    char text[128];
+    std::snprintf(text, sizeof text, " max_speed=%.17g max_linear_accel=%.17g",
+                  rcubic::max_speed(spline).value, rcubic::max_linear_acceleration(spline).value);
+    return text;
+  } else {
+    return "";
+  }
+}
+
+/// Samples `spline` at the requested times and writes the table, the --knots-out file and the
+/// summary line; returns 0 or throws.
+template <class Spline>
+int finish(const Spline& spline, const Request& r, std::ostream& out, std::ostream& err) {
   // The output times, on the final spline's time axis.
   const double ta = spline.times().front(), tb = spline.times().back();
   std::vector<double> times = r.times;
@@ -403,10 +475,56 @@ inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std
   char summary[256];
   std::snprintf(summary, sizeof summary,
                 "energy=%.17g iterations=%d residual=%.3g duration=%.17g max_rate=%.17g "
-                "max_accel=%.17g\n",
-                spline.energy(), spline.iterations(), spline.residual(), tb - ta, rate, accel);
-  err << summary << std::flush;
+                "max_accel=%.17g",
+                energy_of(spline, r), spline.iterations(), spline.residual(), tb - ta, rate, accel);
+  err << summary << linear_summary(spline) << '\n' << std::flush;
   return 0;
+}
+
+/// The tool without its error handling: returns 0 with the table in `out` and the summary line
+/// in `err`, or throws (usage_error, rcubic::error, or anything else that escapes).
+inline int run_or_throw(int argc, const char* const* argv, std::istream& in, std::ostream& out,
+                        std::ostream& err, const Limits& limits) {
+  if (argc <= 1) {
+    err << kSynopsis << std::flush;
+    return 2;
+  }
+  const auto opts = rcubic::cli::parse_options(
+      argc, argv,
+      {"--keys", "--bc", "--w0", "--w1", "--samples", "--times", "--tol", "--max-rate",
+       "--max-accel", "--retime", "--frame", "--knots-out", "--v0", "--v1", "--max-speed",
+       "--max-linear-accel", "--length-scale"},
+      {"--normalize", "--optimise-times"});
+  if (opts.count("--help") != 0) {
+    out << kUsage;  // as before: a failed write of the usage is not an error
+    return 0;
+  }
+  const Request r = parse_request(opts, limits);
+
+  KeysFile file;
+  if (r.keys == "-") {
+    file = read_keys(in, "stdin", r.normalize);
+  } else {
+    std::ifstream file_in(r.keys);
+    if (!file_in) throw usage_error("--keys: cannot open '" + r.keys + "'");
+    file = read_keys(file_in, r.keys, r.normalize);
+  }
+  // Sizes and times are checked by CubicSpline; --samples needs t_0 and t_n first.
+  if (file.keys.size() < 2) {
+    throw usage_error("--keys: need at least 2 keyframes, got " + std::to_string(file.keys.size()));
+  }
+  if (!file.positions.empty()) return finish(fit_pose(r, file, limits), r, out, err);
+  const char* linear = r.v0                                            ? "--v0"
+                       : r.v1                                          ? "--v1"
+                       : r.length_scale                                ? "--length-scale"
+                       : r.limits && r.limits->max_speed               ? "--max-speed"
+                       : r.limits && r.limits->max_linear_acceleration ? "--max-linear-accel"
+                                                                       : nullptr;
+  if (linear != nullptr) {
+    throw usage_error(std::string(linear) +
+                      " needs positions: keys with the header t,qw,qx,qy,qz,px,py,pz");
+  }
+  return finish(fit(r, file.keys, limits), r, out, err);
 }
 
 /// The tool: the exit status, with the output and the messages written to `out` and `err`.

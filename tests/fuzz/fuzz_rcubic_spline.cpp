@@ -95,7 +95,8 @@ double field(const char*& p, const std::string& name, const char* what) {
   return finite_number(p, what);
 }
 
-/// "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W> max_accel=<A>\n" and
+/// "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W> max_accel=<A>\n" (with
+/// " max_speed=<S> max_linear_accel=<L>" before the newline for keys with positions) and
 /// nothing else.
 void check_summary(const std::string& err) {
   require(!err.empty() && err.back() == '\n' && err.find('\n') == err.size() - 1,
@@ -117,6 +118,11 @@ void check_summary(const std::string& err) {
   const double W = field(p, "max_rate", "success: no finite max_rate=");
   const double A = field(p, "max_accel", "success: no finite max_accel=");
   require(W >= 0 && A >= 0, "success: a negative maximum", W < 0 ? W : A);
+  if (*p != '\n') {  // keys with positions: the linear maxima follow
+    const double S = field(p, "max_speed", "success: no finite max_speed=");
+    const double L = field(p, "max_linear_accel", "success: no finite max_linear_accel=");
+    require(S >= 0 && L >= 0, "success: a negative maximum", S < 0 ? S : L);
+  }
   require(*p == '\n', "success: trailing characters on the stderr line");
 }
 
