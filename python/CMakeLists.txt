@@ -20,7 +20,7 @@ endif()
 add_custom_target(rcubic_python ALL DEPENDS rcubic_python_core)
 
 # The pure-Python part is copied next to the extension (configure_file re-runs when it changes).
-set(RCUBIC_PYTHON_SOURCES __init__.py _arrays.py _spline.py _solve.py)
+set(RCUBIC_PYTHON_SOURCES __init__.py _arrays.py _spline.py _solve.py _pose.py)
 foreach(_file IN LISTS RCUBIC_PYTHON_SOURCES)
   configure_file(rcubic/${_file} ${CMAKE_CURRENT_BINARY_DIR}/rcubic/${_file} COPYONLY)
 endforeach()

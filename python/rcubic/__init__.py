@@ -2,6 +2,9 @@
 
 RotationSpline   the C^2 Riemannian cubic spline, called as scipy's RotationSpline; planning:
                  max_rate, max_acceleration, retimed, optimise_times, energy_gradient
+PoseSpline       attitude and position through one set of keyframes (the attitude a
+                 RotationSpline, the position the Euclidean cubic spline), retimed to angular
+                 and linear limits with one time law
 solve            a cubic from initial data by CVODE, the geometric integrator or the closed forms
 NearlyGeodesic   the closed-form approximants V^1, V^2, x^ and their error estimate
 
@@ -10,8 +13,9 @@ spline's Newton iteration does not converge, RuntimeError when an integrator fai
 """
 
 from ._core import ConvergenceError, __version__, has_cvode
+from ._pose import PoseSpline
 from ._solve import ErrorEstimate, NearlyGeodesic, Solution, solve
 from ._spline import Extremum, RotationSpline, TimeOptimisation
 
-__all__ = ["RotationSpline", "Extremum", "TimeOptimisation", "solve", "NearlyGeodesic", "Solution", "ErrorEstimate",
+__all__ = ["RotationSpline", "PoseSpline", "Extremum", "TimeOptimisation", "solve", "NearlyGeodesic", "Solution", "ErrorEstimate",
            "ConvergenceError", "has_cvode", "__version__"]

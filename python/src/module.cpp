@@ -6,6 +6,7 @@
 #include <rcubic/version.hpp>
 
 #include "errors.hpp"
+#include "pose_binding.hpp"
 #include "solve_binding.hpp"
 #include "spline_binding.hpp"
 
@@ -13,6 +14,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "rcubic's C++ core (Riemannian cubics in SO(3)); import rcubic instead";
   rcubic::python::register_errors(m);
   rcubic::python::bind_spline(m);
+  rcubic::python::bind_pose(m);
   rcubic::python::bind_solve(m);
   m.attr("__version__") = RCUBIC_VERSION_STRING;
 }

@@ -1,0 +1,208 @@
+#pragma once
+// rcubic._core.PoseSpline: rcubic::PoseSpline behind numpy arrays, with the pose planning API
+// (rcubic/pose.hpp). As for the attitude spline (spline_binding.hpp), the fit, every batch
+// evaluation and every planning call run with the GIL released.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <rcubic/pose.hpp>
+
+#include "arrays.hpp"
+#include "spline_binding.hpp"
+
+namespace rcubic::python {
+
+using Pose = rcubic::PoseSpline<double>;
+
+/// One end of a pose spline from the Python arguments: `periodic`, or natural parts unless a
+/// velocity clamps them (w: angular, body or world frame; v: linear, world frame).
+inline PoseEndCondition pose_end(bool periodic, const std::optional<Array>& w,
+                                 const std::optional<Array>& v, bool world_frame, const char* w_name,
+                                 const char* v_name) {
+  if (periodic) return PoseEndCondition::periodic();
+  PoseEndCondition e;
+  if (w) {
+    const Vec3<double> V = vec3(*w, w_name);
+    e.attitude = world_frame ? EndCondition::clamped_world(V) : EndCondition::clamped(V);
+  }
+  if (v) e.position = LinearEndCondition::clamped(vec3(*v, v_name));
+  return e;
+}
+
+class PoseBinding {
+ public:
+  /// `times` (n,), `matrices` (n, 3, 3), `positions` (n, 3); w0/w1 clamp the attitude at that
+  /// end, v0/v1 the position (None: natural); `periodic` closes both parts at both ends.
+  PoseBinding(const Array& times_in, const Array& matrices, const Array& positions_in,
+              const std::optional<Array>& w0, const std::optional<Array>& w1,
+              const std::optional<Array>& v0, const std::optional<Array>& v1, bool periodic,
+              bool world_frame, double tolerance, int max_iterations, int threads) {
+    const std::vector<double> t = times(times_in, "times");
+    require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
+    require_shape(positions_in, {static_cast<py::ssize_t>(t.size()), 3}, "positions");
+    std::vector<Keyframe> keys(t.size());
+    std::vector<Vec3<double>> p(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      Mat3<double> m;
+      for (std::size_t j = 0; j < 9; ++j)
+        m.m[j] = matrices.data()[9 * i + j];
+      try {
+        keys[i] = Keyframe{t[i], SO3<double>::from_matrix(m)};
+      } catch (const not_a_rotation& e) {
+        throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
+      }
+      const double* q = positions_in.data() + 3 * i;
+      p[i] = Vec3<double>{q[0], q[1], q[2]};
+    }
+    if (periodic && (w0 || w1 || v0 || v1)) {
+      throw invalid_argument("periodic ends take no end velocities (w0, w1, v0, v1 must be None)");
+    }
+    const PoseEndCondition start = pose_end(periodic, w0, v0, world_frame, "w0", "v0");
+    const PoseEndCondition end = pose_end(periodic, w1, v1, world_frame, "w1", "v1");
+    options_ = SplineOptions{tolerance, max_iterations, threads};
+    py::gil_scoped_release release;
+    spline_.emplace(keys, p, start, end, options_);
+  }
+
+  PoseBinding(Pose&& spline, const SplineOptions& options)
+      : spline_(std::move(spline)), options_(options) {}
+
+  [[nodiscard]] const Pose& spline() const { return *spline_; }
+
+  /// (m,) times -> ((m, 4) quaternions scalar last, (m, 3) positions) for order 0;
+  /// ((m, 3) angular, (m, 3) linear) rates for orders 1 and 2, in the body frame (V, x^T p';
+  /// V', x^T p'') or the world frame (x V, p'; x V', p'').
+  [[nodiscard]] std::pair<Output, Output> evaluate(const Array& t_in, int order,
+                                                   bool world) const {
+    if (order < 0 || order > 2) {
+      throw invalid_argument("order must be 0, 1 or 2, got " + std::to_string(order));
+    }
+    const std::vector<double> t = times(t_in, "times");
+    const auto m = static_cast<py::ssize_t>(t.size());
+    Output a = new_array(order == 0 ? std::vector<py::ssize_t>{m, 4} : std::vector<py::ssize_t>{m, 3});
+    Output b = new_array({m, 3});
+    double* pa = a.mutable_data();
+    double* pb = b.mutable_data();
+    {
+      py::gil_scoped_release release;
+      constexpr std::size_t kChunk = 256;
+      std::vector<PoseSample> chunk(std::min(kChunk, t.size()));
+      for (std::size_t i = 0; i < t.size(); i += kChunk) {
+        const std::size_t n = std::min(kChunk, t.size() - i);
+        spline_->evaluate(std::span<const double>(t).subspan(i, n), std::span(chunk).first(n));
+        for (std::size_t k = 0; k < n; ++k) {
+          const PoseSample& s = chunk[k];
+          const std::size_t j = i + k;
+          if (order == 0) {
+            const auto q = s.x.quaternion();
+            pa[4 * j] = q[1];
+            pa[4 * j + 1] = q[2];
+            pa[4 * j + 2] = q[3];
+            pa[4 * j + 3] = q[0];
+            store(pb + 3 * j, s.p);
+            continue;
+          }
+          const auto w = world_rates(s);
+          const auto body = linear_body_rates(s);
+          if (order == 1) {
+            store(pa + 3 * j, world ? w.omega : s.V);
+            store(pb + 3 * j, world ? s.dp : body.velocity);
+          } else {
+            store(pa + 3 * j, world ? w.domega : s.dV);
+            store(pb + 3 * j, world ? s.ddp : body.acceleration);
+          }
+        }
+      }
+    }
+    return {std::move(a), std::move(b)};
+  }
+
+  /// Exact maxima over [t_0, t_n] (planning/extrema.hpp, pose/linear_extrema.hpp).
+  [[nodiscard]] ExtremumTuple max_rate() const {
+    py::gil_scoped_release release;
+    return as_tuple(rcubic::max_rate(*spline_));
+  }
+  [[nodiscard]] ExtremumTuple max_acceleration() const {
+    py::gil_scoped_release release;
+    return as_tuple(rcubic::max_acceleration(*spline_));
+  }
+  [[nodiscard]] ExtremumTuple max_speed() const {
+    py::gil_scoped_release release;
+    return as_tuple(rcubic::max_speed(*spline_));
+  }
+  [[nodiscard]] ExtremumTuple max_linear_acceleration() const {
+    py::gil_scoped_release release;
+    return as_tuple(rcubic::max_linear_acceleration(*spline_));
+  }
+
+  /// Retimed to the limits with one time law for both parts, uniformly or per interval.
+  [[nodiscard]] PoseBinding retimed(std::optional<double> rate, std::optional<double> accel,
+                                    std::optional<double> speed,
+                                    std::optional<double> linear_accel, bool uniform) const {
+    const Limits limits{rate, accel, speed, linear_accel};
+    py::gil_scoped_release release;
+    if (uniform) {
+      return PoseBinding(retimed_uniform(*spline_, limits, std::nullopt, options_), options_);
+    }
+    RetimeOptions options;
+    options.spline = options_;
+    return PoseBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
+  }
+
+  /// The attitude part as the module's Spline (a copy).
+  [[nodiscard]] SplineBinding attitude() const {
+    return SplineBinding(CubicSpline<double>(spline_->attitude()), options_);
+  }
+
+ private:
+  std::optional<Pose> spline_;
+  SplineOptions options_{};
+};
+
+inline void bind_pose(py::module_& m) {
+  py::class_<PoseBinding>(m, "PoseSpline",
+                          "A pose spline: attitude and position through one set of keyframes "
+                          "(rcubic::PoseSpline); use rcubic.PoseSpline.")
+      .def(py::init<const Array&, const Array&, const Array&, const std::optional<Array>&,
+                    const std::optional<Array>&, const std::optional<Array>&,
+                    const std::optional<Array>&, bool, bool, double, int, int>(),
+           py::arg("times"), py::arg("matrices"), py::arg("positions"), py::arg("w0") = py::none(),
+           py::arg("w1") = py::none(), py::arg("v0") = py::none(), py::arg("v1") = py::none(),
+           py::arg("periodic") = false, py::arg("world_frame") = false,
+           py::arg("tolerance") = SplineOptions{}.tolerance,
+           py::arg("max_iterations") = SplineOptions{}.max_iterations,
+           py::arg("threads") = SplineOptions{}.threads)
+      .def("evaluate", &PoseBinding::evaluate, py::arg("times"), py::arg("order"),
+           py::arg("world") = false)
+      .def("max_rate", &PoseBinding::max_rate)
+      .def("max_acceleration", &PoseBinding::max_acceleration)
+      .def("max_speed", &PoseBinding::max_speed)
+      .def("max_linear_acceleration", &PoseBinding::max_linear_acceleration)
+      .def("retimed", &PoseBinding::retimed, py::arg("max_rate"), py::arg("max_acceleration"),
+           py::arg("max_speed"), py::arg("max_linear_acceleration"), py::arg("uniform"))
+      .def("attitude", &PoseBinding::attitude)
+      .def("energy", [](const PoseBinding& s, double rho) { return s.spline().energy(rho); },
+           py::arg("length_scale"))
+      .def_property_readonly("attitude_energy",
+                             [](const PoseBinding& s) { return s.spline().attitude_energy(); })
+      .def_property_readonly("position_energy",
+                             [](const PoseBinding& s) { return s.spline().position_energy(); })
+      .def_property_readonly("times", [](const PoseBinding& s) {
+        const auto t = s.spline().times();
+        Output out = new_array({static_cast<py::ssize_t>(t.size())});
+        std::copy(t.begin(), t.end(), out.mutable_data());
+        return out;
+      });
+}
+
+}  // namespace rcubic::python

@@ -1,0 +1,143 @@
+"""rcubic.PoseSpline: the position part against scipy.interpolate.CubicSpline (natural,
+clamped, periodic) at the same knots, the attitude part against RotationSpline alone, the
+frames, retiming against the limits by dense sampling, and the errors."""
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline as ScipyCubicSpline
+from scipy.spatial.transform import Rotation
+
+import rcubic
+from conftest import random_walk
+
+
+def pose_keys(n=8, seed=7, closed=False):
+    t, rotations = random_walk(n, 0.6, seed, dt=0.9)
+    rng = np.random.default_rng(seed + 1)
+    t = t + np.concatenate([[0.0], np.cumsum(rng.uniform(-0.3, 0.3, size=n - 1))])  # uneven
+    p = np.cumsum(rng.normal(size=(n, 3)), axis=0)
+    if closed:
+        rotations = Rotation.concatenate([rotations[:-1], rotations[0]])
+        p[-1] = p[0]
+    return t, rotations, p
+
+
+def dense(t, count=801):
+    return np.union1d(np.linspace(t[0], t[-1], count), t)
+
+
+CASES = {
+    "natural": (dict(bc="natural"), dict(bc_type="natural")),
+    "clamped": (dict(bc="clamped", v0=[0.5, -1.0, 2.0], v1=[0.0, 0.3, -0.4]),
+                dict(bc_type=((1, [0.5, -1.0, 2.0]), (1, [0.0, 0.3, -0.4])))),
+    "natural-clamped": (dict(bc="natural-clamped", v1=[1.0, 1.0, 0.0]),
+                        dict(bc_type=((2, [0.0, 0.0, 0.0]), (1, [1.0, 1.0, 0.0])))),
+    "periodic": (dict(bc="periodic"), dict(bc_type="periodic")),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_position_part_is_scipys_cubic_spline(case):
+    ours_kw, scipy_kw = CASES[case]
+    t, rotations, p = pose_keys(closed=case == "periodic")
+    pose = rcubic.PoseSpline(t, rotations, p, **ours_kw)
+    ref = ScipyCubicSpline(t, p, **scipy_kw)
+    tt = dense(t)
+    scale = np.abs(p).max()
+    _, pos = pose(tt)
+    _, vel = pose(tt, 1, frame="world")
+    _, acc = pose(tt, 2, frame="world")
+    # scipy solves for the first derivatives with a banded LU, rcubic for the second ones by
+    # elimination: the two agree to rounding (measured: at most 1.9e-15 of the scale, p'' of
+    # natural-clamped).
+    assert np.abs(pos - ref(tt)).max() <= 1e-14 * scale
+    assert np.abs(vel - ref(tt, 1)).max() <= 1e-14 * scale
+    assert np.abs(acc - ref(tt, 2)).max() <= 1e-14 * scale
+    # J_pos = int |p''|^2 dt from scipy's second derivative (piecewise linear: Simpson is exact)
+    J = 0.0
+    for a, b in zip(t[:-1], t[1:]):
+        f = lambda s: np.sum(ref(s, 2) ** 2)
+        J += (b - a) / 6 * (f(a) + 4 * f((a + b) / 2) + f(b))
+    assert abs(pose.position_energy - J) <= 1e-12 * J
+
+
+def test_attitude_part_is_the_rotation_spline_alone():
+    t, rotations, p = pose_keys()
+    w0 = [0.1, 0.2, -0.3]
+    pose = rcubic.PoseSpline(t, rotations, p, bc="clamped", w0=w0, v1=[1.0, 0.0, 0.0])
+    alone = rcubic.RotationSpline(t, rotations, bc="clamped-natural", w0=w0)
+    tt = dense(t)
+    r, _ = pose(tt)
+    assert np.array_equal(r.as_quat(), alone(tt).as_quat())
+    for order in (1, 2):
+        for frame in ("body", "world"):
+            assert np.array_equal(pose(tt, order, frame=frame)[0], alone(tt, order, frame=frame))
+    assert np.array_equal(pose.attitude(tt, 1), alone(tt, 1))
+    assert pose.attitude_energy == alone.energy
+    assert pose.energy(2.0) == alone.energy + pose.position_energy / 4
+
+
+def test_body_frame_is_the_world_frame_in_body_axes():
+    t, rotations, p = pose_keys()
+    pose = rcubic.PoseSpline(t, rotations, p)
+    tt = dense(t, 101)
+    x = pose(tt)[0].as_matrix()
+    for order in (1, 2):
+        _, world = pose(tt, order, frame="world")
+        _, body = pose(tt, order, frame="body")
+        assert np.abs(np.einsum("nji,nj->ni", x, world) - body).max() <= 1e-13 * np.abs(world).max()
+    r, q = pose(1.3)
+    assert isinstance(r, Rotation) and r.single and q.shape == (3,)
+
+
+def sampled(pose, count=4001):
+    tt = dense(pose.times, count)
+    w, v = pose(tt, 1)
+    dw, a = pose(tt, 2)
+    return [np.linalg.norm(x, axis=1).max() for x in (w, dw, v, a)]
+
+
+@pytest.mark.parametrize("method", ["uniform", "segments"])
+def test_retimed_pose_respects_every_limit(method):
+    t, rotations, p = pose_keys()
+    pose = rcubic.PoseSpline(t, rotations, p, bc="clamped-natural", w0=[0.2, 0.0, 0.1],
+                             v0=[1.0, 0, 0])
+    limits = dict(max_rate=0.8 * pose.max_rate().value,
+                  max_acceleration=0.5 * pose.max_acceleration().value,
+                  max_speed=0.6 * pose.max_speed().value,
+                  max_linear_acceleration=0.4 * pose.max_linear_acceleration().value)
+    r = pose.retimed(**limits, method=method)
+    assert r.times[0] == t[0]
+    names = ["max_rate", "max_acceleration", "max_speed", "max_linear_acceleration"]
+    exact = [getattr(r, n)().value for n in names]
+    for name, s, e in zip(names, sampled(r), exact):
+        assert s <= limits[name] * (1 + 1e-9), name
+        assert e <= limits[name] * (1 + 1e-9), name
+        assert s <= e * (1 + 1e-9), name
+    if method == "uniform":
+        assert max(e / limits[n] if "acc" not in n else np.sqrt(e / limits[n])
+                   for n, e in zip(names, exact)) == pytest.approx(1.0, abs=1e-9)
+    # the keyframes are kept: the retimed spline passes through them at its own knots
+    rr, pp = r(r.times)
+    assert np.abs(pp - p).max() <= 1e-12 * np.abs(p).max()
+    assert np.abs((rr * rotations.inv()).magnitude()).max() <= 1e-9
+
+
+def test_errors():
+    t, rotations, p = pose_keys()
+    with pytest.raises(ValueError, match="positions must have shape"):
+        rcubic.PoseSpline(t, rotations, p[:-1])
+    bad = p.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(ValueError, match="position of keyframe 3"):
+        rcubic.PoseSpline(t, rotations, bad)
+    closed_t, closed_r, closed_p = pose_keys(closed=True)
+    closed_p[-1] += 1e-3
+    with pytest.raises(ValueError, match="first and last positions"):
+        rcubic.PoseSpline(closed_t, closed_r, closed_p, bc="periodic")
+    with pytest.raises(ValueError, match="needs w0"):
+        rcubic.PoseSpline(t, rotations, p, bc="clamped", w1=[0, 0, 0])
+    with pytest.raises(ValueError, match="v1 is only valid"):
+        rcubic.PoseSpline(t, rotations, p, v1=[0, 0, 0])
+    with pytest.raises(ValueError, match="at least one"):
+        rcubic.PoseSpline(t, rotations, p).retimed()
