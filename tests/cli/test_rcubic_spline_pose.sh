@@ -97,7 +97,7 @@ s = CubicSpline(keys[:, 0], keys[:, 5:8], bc_type=bc)
 t = table[:, 0]
 err = max(np.abs(table[:, 14 + 3 * k:17 + 3 * k] - s(t, k)).max() for k in range(3))
 print(f"{sys.argv[3]}: positions within {err:.2g} of scipy")
-sys.exit(0 if err <= 1e-12 else 1)
+sys.exit(0 if err <= 1e-13 else 1)  # measured: at most 5.3e-15 (periodic)
 PY
   done
   # the clamped attitude is the attitude spline clamped alone
