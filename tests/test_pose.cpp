@@ -406,3 +406,74 @@ TEST_CASE("periodic pose splines close both parts and stay periodic under retimi
   CHECK(rcubic::max_speed(r.spline).value <= 1.0 * (1 + 1e-9));
   CHECK(rcubic::max_linear_acceleration(r.spline).value <= 0.5 * (1 + 1e-9));
 }
+
+TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central differences",
+          "[pose][gradient]") {
+  auto k = random_pose_keys(5, 61);
+  const std::vector<double> t = times_of(k.keys);
+  std::vector<V3> loop = k.positions;
+  loop.back() = loop.front();
+  const V3 v0{1, -0.5, 0.2};
+  struct Case {
+    LinearEndCondition start, end;
+    const std::vector<V3>* p;
+  };
+  for (const Case& c :
+       {Case{LinearEndCondition::natural(), LinearEndCondition::natural(), &k.positions},
+        Case{LinearEndCondition::clamped(v0), LinearEndCondition::clamped(-1.0 * v0), &k.positions},
+        Case{LinearEndCondition::periodic(), LinearEndCondition::periodic(), &loop}}) {
+    const EuclideanCubicSpline<double> s(t, *c.p, c.start, c.end);
+    const std::vector<double> g = rcubic::position_energy_gradient(s);
+    REQUIRE(g.size() == s.segments() - 1);
+    CAPTURE(c.start.name());
+    for (std::size_t i = 1; i < s.segments(); ++i) {
+      // J is a rational function of t_i: central differences with step d have error O(d^2)
+      const double d = 1e-5 * (t[i + 1] - t[i - 1]);
+      auto J = [&](double ti) {
+        std::vector<double> tt = t;
+        tt[i] = ti;
+        return EuclideanCubicSpline<double>(tt, *c.p, c.start, c.end).energy();
+      };
+      const double fd = (J(t[i] + d) - J(t[i] - d)) / (2 * d);
+      CAPTURE(i, g[i - 1], fd);
+      CHECK(std::abs(g[i - 1] - fd) <= 1e-7 * (std::abs(fd) + s.energy()));
+    }
+  }
+  // The pose's J = J_att + J_pos / rho^2: the attitude's gradient plus the position's / rho^2,
+  // against central differences of full pose solves.
+  const PoseSpline<double> pose(k.keys, k.positions, PoseEndCondition::natural(),
+                                PoseEndCondition::natural(), rcubic::SplineOptions{1e-13, 50});
+  const double rho = 1.7;
+  const std::vector<double> g = rcubic::energy_gradient(pose, rho);
+  for (std::size_t i = 1; i < pose.segments(); i += 2) {
+    const double d = 1e-4 * (t[i + 1] - t[i - 1]);
+    auto J = [&](double ti) {
+      std::vector<Keyframe> keys = k.keys;
+      keys[i].t = ti;
+      return PoseSpline<double>(keys, k.positions, PoseEndCondition::natural(),
+                                PoseEndCondition::natural(), rcubic::SplineOptions{1e-13, 50})
+          .energy(rho);
+    };
+    const double fd = (J(t[i] + d) - J(t[i] - d)) / (2 * d);
+    CAPTURE(i, g[i - 1], fd);
+    CHECK(std::abs(g[i - 1] - fd) <= 1e-6 * (std::abs(fd) + pose.energy(rho)));
+  }
+  CHECK_THROWS_AS(rcubic::energy_gradient(pose, -1.0), rcubic::invalid_argument);
+}
+
+TEST_CASE("sampling a pose spline at a rate reaches t_n with include_end", "[pose][sampling]") {
+  const auto k = random_pose_keys(3, 71);
+  const PoseSpline<double> s(k.keys, k.positions, PoseEndCondition::natural(),
+                             PoseEndCondition::natural());
+  const double rate = 7.3;
+  const auto grid = rcubic::times_at_rate(s, rate);
+  const auto with_end = rcubic::times_at_rate(s, rate, true);
+  REQUIRE(grid.back() < s.times().back());  // these keys' t_n is off the grid
+  CHECK(with_end.size() == grid.size() + 1);
+  CHECK(with_end.back() == s.times().back());
+  CHECK(std::equal(grid.begin(), grid.end(), with_end.begin()));
+  const auto samples = rcubic::sample_at_rate(s, rate, true);
+  REQUIRE(samples.size() == with_end.size());
+  CHECK(samples.back().p == s.evaluate(s.times().back()).p);
+  CHECK(samples.back().t == s.times().back());
+}

@@ -6,6 +6,7 @@
 /// - pose/pose_spline.hpp: `PoseSpline<S>`, the attitude `CubicSpline<S>` and the position
 ///   spline through one set of keyframes, evaluated at a time or in batches;
 /// - pose/linear_extrema.hpp: exact max |p'| and max |p''|, per segment and overall;
+/// - pose/energy_gradient.hpp: the exact dJ/dt_i of J = J_att + J_pos / rho^2;
 /// - pose/eigen_io.hpp: positions from Eigen, pose samples as Eigen types.
 /// The planning functions of rcubic/planning.hpp take a pose spline as they take a CubicSpline:
 /// the attitude extrema, sampling, and retiming with one time law for both parts under
@@ -14,6 +15,7 @@
 
 #include "planning.hpp"
 #include "pose/eigen_io.hpp"
+#include "pose/energy_gradient.hpp"
 #include "pose/euclidean_spline.hpp"
 #include "pose/linear_extrema.hpp"
 #include "pose/pose_spline.hpp"

@@ -55,9 +55,11 @@ std::vector<double> uniform_times(const Spline& spline, std::size_t count) {
 }
 
 /// Times t_0 + k / rate, k = 0, 1, ..., up to t_n (t_n itself only if it is on the grid, to
-/// 1e-9 of a period). rate in samples per time unit, finite and > 0.
+/// 1e-9 of a period; with `include_end`, t_n is appended when it is not, so that the samples
+/// reach the end and the last interval is shorter). rate in samples per time unit, finite
+/// and > 0.
 template <class Spline>
-std::vector<double> times_at_rate(const Spline& spline, double rate) {
+std::vector<double> times_at_rate(const Spline& spline, double rate, bool include_end = false) {
   if (!(std::isfinite(rate) && rate > 0)) {
     throw invalid_argument("times_at_rate: " +
                            detail::describe("rate (must be finite and > 0)", rate));
@@ -72,6 +74,7 @@ std::vector<double> times_at_rate(const Spline& spline, double rate) {
   std::vector<double> t(last + 1);
   for (std::size_t k = 0; k <= last; ++k)
     t[k] = std::min(b, a + static_cast<double>(k) / rate);
+  if (include_end && t.back() < b) t.push_back(b);
   return t;
 }
 
@@ -84,10 +87,10 @@ auto sample_uniform(const Spline& spline, std::size_t count) {
   return out;
 }
 
-/// The spline at t_0 + k / rate (times_at_rate).
+/// The spline at t_0 + k / rate (times_at_rate, t_n appended with `include_end`).
 template <class Spline>
-auto sample_at_rate(const Spline& spline, double rate) {
-  const std::vector<double> t = times_at_rate(spline, rate);
+auto sample_at_rate(const Spline& spline, double rate, bool include_end = false) {
+  const std::vector<double> t = times_at_rate(spline, rate, include_end);
   std::vector<decltype(spline.evaluate(0.0))> out(t.size());
   sample(spline, std::span<const double>(t), std::span(out));
   return out;
