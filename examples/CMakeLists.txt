@@ -11,6 +11,9 @@ target_link_libraries(demo_example10 PRIVATE rcubic::cvode rcubic_warnings)
 add_executable(spline_tumbling spline_tumbling.cpp)
 target_link_libraries(spline_tumbling PRIVATE rcubic::rcubic rcubic_warnings)
 
+add_executable(pose_trajectory pose_trajectory.cpp)
+target_link_libraries(pose_trajectory PRIVATE rcubic::rcubic rcubic_warnings)
+
 add_executable(paper_figures paper_figures.cpp)
 target_link_libraries(paper_figures PRIVATE rcubic::cvode rcubic_warnings)
 
@@ -25,7 +28,8 @@ if(RCUBIC_GNUPLOT)
     COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure2.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure2.png
     COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_figure3.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/figure3.png
     COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_spline_tumbling.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/spline_tumbling.png
-    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png, figure1-3.png and spline_tumbling.png")
+    COMMAND ${RCUBIC_GNUPLOT} -c ${CMAKE_CURRENT_SOURCE_DIR}/plot_pose_trajectory.gp ${RCUBIC_DEMO_DIR} ${RCUBIC_DEMO_DIR}/pose_trajectory.png
+    COMMAND ${CMAKE_COMMAND} -E echo "wrote ${RCUBIC_DEMO_DIR}/example10_sphere.png, figure1-3.png, spline_tumbling.png and pose_trajectory.png")
 else()
   set(_plot_cmd COMMAND ${CMAKE_COMMAND} -E echo "gnuplot not found: no PNG (run scripts/install-deps)")
 endif()
@@ -34,11 +38,12 @@ add_custom_target(run-demo
   COMMAND demo_example10 ${RCUBIC_DEMO_DIR}
   COMMAND paper_figures ${RCUBIC_DEMO_DIR}
   COMMAND spline_tumbling ${RCUBIC_DEMO_DIR}
+  COMMAND pose_trajectory ${RCUBIC_DEMO_DIR}
   ${_plot_cmd}
-  DEPENDS demo_example10 paper_figures spline_tumbling
+  DEPENDS demo_example10 paper_figures spline_tumbling pose_trajectory
   USES_TERMINAL
   VERBATIM
-  COMMENT "Example 10 demo, the paper's Figures 1-3 and the tumbling-body spline")
+  COMMENT "Example 10 demo, the paper's Figures 1-3, the tumbling-body spline and the pose trajectory")
 
 # Every C++ block of the README (```cpp and ```c++) is a complete program; each is compiled
 # as readme_example_<n> (n counts from 1 in README order) and run by ctest, and

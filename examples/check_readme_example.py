@@ -53,6 +53,15 @@ Line formats (one rule each):
                                               about z ending at t_n = 2.3: 2301 samples, the
                                               last tick (one ulp past 2.3) clamped to 2.3
                                               exactly, and the exact V = (0, 0, 2) to 1e-8.
+  pose: max |V| = <w>, max |V'| = <a>, max |p'| = <s>, max |p''| = <l>, p(1.7) = (a, b, c)
+                                              the pose example: the planning example's turn and
+                                              positions 2 y_i e_x, so both parts are the natural
+                                              cubic spline of the angle (computed here), to 1e-8
+                                              relative (p(1.7) to 1e-12).
+  pose retimed: duration <T>, max |V| = <w>, max |p'| = <s>, max |p''| = <l>
+                                              uniform retiming to |V| <= 0.8, |p'| <= 1,
+                                              |p''| <= 0.5: the factor k from those peaks gives
+                                              T = 2.5 k (1e-8), every limit holds, one attained.
 """
 import csv
 import math
@@ -154,17 +163,27 @@ def spline_acceleration(t, M, s):
     return ((t[i + 1] - s) * M[i] + (s - t[i]) * M[i + 1]) / h
 
 
-def check_planar_extrema(w, tw, a, ta, line):
-    t, y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.6]
+PLANAR_T, PLANAR_Y = [0.0, 1.0, 2.5], [0.0, 0.8, 2.6]
+
+
+def planar_peaks():
+    """(max |y'|, max |y''|, M) of the Euclidean natural cubic spline through the planning
+    example's angles (PLANAR_T, PLANAR_Y)."""
+    t, y = PLANAR_T, PLANAR_Y
     M = natural_cubic_spline(t, y)
-    # |theta''| is piecewise linear: its peak is at a knot. |theta'| peaks at an end or where
-    # theta'' = 0 inside a segment.
+    # |y''| is piecewise linear: its peak is at a knot. |y'| peaks at an end or where y'' = 0
+    # inside a segment.
     a_ref = max(abs(m) for m in M)
     candidates = list(t)
     for i in range(len(t) - 1):
         if M[i] * M[i + 1] < 0:
             candidates.append(t[i] + (t[i + 1] - t[i]) * M[i] / (M[i] - M[i + 1]))
-    w_ref = max(abs(spline_rate(t, y, M, s)) for s in candidates)
+    return max(abs(spline_rate(t, y, M, s)) for s in candidates), a_ref, M
+
+
+def check_planar_extrema(w, tw, a, ta, line):
+    t, y = PLANAR_T, PLANAR_Y
+    w_ref, a_ref, M = planar_peaks()
     assert abs(w - w_ref) <= 1e-8 * w_ref, f"{line}: max |V| {w_ref!r} (Euclidean spline)"
     assert abs(a - a_ref) <= 1e-8 * a_ref, f"{line}: max |V'| {a_ref!r} (Euclidean spline)"
     assert abs(abs(spline_rate(t, y, M, tw)) - w_ref) <= 1e-8 * w_ref, f"{line}: where |V| peaks"
@@ -283,6 +302,35 @@ def check(lines, rows):
             assert int(m.group(1)) == 2301, line
             assert float(m.group(2)) == 2.3, line
             assert float(m.group(3)) <= 1e-8, line
+            checked += 1
+            continue
+        m = re.fullmatch(r"pose: max \|V\| = (\S+), max \|V'\| = (\S+), max \|p'\| = (\S+), "
+                         r"max \|p''\| = (\S+), p\(1.7\) = \((\S+), (\S+), (\S+)\)", line)
+        if m:
+            # The pose example: the planning example's turn about z, and the position 2 y(t) e_x
+            # (positions 2 y_i along x): both parts are the natural cubic spline of y.
+            g = [float(v) for v in m.groups()]
+            w_ref, a_ref, M = planar_peaks()
+            for got, ref in zip(g[:4], [w_ref, a_ref, 2 * w_ref, 2 * a_ref]):
+                assert abs(got - ref) <= 1e-8 * ref, f"{line}: {ref!r} (Euclidean spline)"
+            t, y = PLANAR_T, PLANAR_Y
+            h = t[2] - t[1]  # 1.7 is in [1, 2.5]
+            A, B = (t[2] - 1.7) / h, (1.7 - t[1]) / h
+            y17 = A * y[1] + B * y[2] + ((A ** 3 - A) * M[1] + (B ** 3 - B) * M[2]) * h * h / 6
+            assert dist(g[4:7], [2 * y17, 0, 0]) <= 1e-12, f"{line}: p(1.7) = ({2 * y17!r}, 0, 0)"
+            checked += 1
+            continue
+        m = re.fullmatch(r"pose retimed: duration (\S+), max \|V\| = (\S+), max \|p'\| = (\S+), "
+                         r"max \|p''\| = (\S+)", line)
+        if m:
+            # uniform retiming to |V| <= 0.8, |p'| <= 1, |p''| <= 0.5: k from the peaks above
+            T, w, v, a = (float(x) for x in m.groups())
+            w_ref, a_ref, _ = planar_peaks()
+            k = max(w_ref / 0.8, 2 * w_ref / 1.0, math.sqrt(2 * a_ref / 0.5))
+            assert abs(T - 2.5 * k) <= 1e-8 * T, f"{line}: duration {2.5 * k!r}"
+            for got, limit in ((w, 0.8), (v, 1.0), (a, 0.5)):
+                assert got <= limit * (1 + 1e-9), f"{line}: a limit exceeded"
+            assert max(w / 0.8, v / 1.0, math.sqrt(a / 0.5)) >= 1 - 1e-9, f"{line}: no limit attained"
             checked += 1
             continue
         raise AssertionError(f"unrecognised output line: {line!r}")
