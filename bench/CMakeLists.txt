@@ -10,6 +10,8 @@ target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PR
 target_sources(rcubic-bench PRIVATE bench_spline.cpp)
 # Planning on splines (issue 11): extrema, retiming, optimal knot times, sampling.
 target_sources(rcubic-bench PRIVATE bench_planning.cpp)
+# Pose splines (issue 22): build and evaluation against the attitude spline alone.
+target_sources(rcubic-bench PRIVATE bench_pose.cpp)
 
 # The batch evaluators are meant for -O3 -march=native (vectorised across t): a separate
 # binary, so that these flags cannot leak into rcubic-bench's -O2 code through inline functions.

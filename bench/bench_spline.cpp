@@ -21,6 +21,7 @@
 #include "support/irregular_keyframes.hpp"
 #include "support/rotvec_spline_baseline.hpp"
 
+#include "bench_evaluate.hpp"
 #include "bench_random_walk.hpp"
 
 namespace {
@@ -196,18 +197,7 @@ void BM_spline_evaluate(benchmark::State& state) {
   const auto keys = keys_for(state);
   const auto nat = rcubic::EndCondition::natural();
   const rcubic::CubicSpline s(keys, nat, nat);
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(keys.front().t, keys.back().t);
-  std::vector<double> times(1024);
-  for (double& t : times)
-    t = u(rng);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const auto p = s.evaluate(times[i]);
-    benchmark::DoNotOptimize(p);
-    i = (i + 1) & 1023;
-  }
-  state.SetItemsProcessed(state.iterations());
+  rcubic::bench::time_evaluations(state, s, keys.front().t, keys.back().t);
   state.SetLabel("step " + std::to_string(kSteps[state.range(1)]).substr(0, 3) + " rad");
 }
 

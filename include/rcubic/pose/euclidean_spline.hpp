@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <sstream>
 #include <string>
@@ -178,9 +179,13 @@ class EuclideanCubicSpline {
   /// J = int_{t_0}^{t_n} |p''|^2 dt.
   [[nodiscard]] S energy() const noexcept { return energy_; }
 
+  /// No segment hint: segment_at bisects.
+  static constexpr std::size_t no_hint = std::numeric_limits<std::size_t>::max();
+
   /// The segment of t: the largest i < n with t_i <= t (0 for t < t_0), searched from `hint`
-  /// forward when t is at or after t_hint (O(1) for non-decreasing times), else by bisection.
-  [[nodiscard]] std::size_t segment_at(S t, std::size_t hint = 0) const noexcept {
+  /// forward when t is at or after t_hint (O(1) for non-decreasing times), else (and without a
+  /// hint) by bisection, O(log n).
+  [[nodiscard]] std::size_t segment_at(S t, std::size_t hint = no_hint) const noexcept {
     const std::size_t n = segments();
     if (hint >= n || t < times_[hint]) {
       const auto it = std::upper_bound(times_.begin() + 1, times_.end() - 1, t);

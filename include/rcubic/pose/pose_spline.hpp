@@ -152,7 +152,7 @@ class PoseSpline {
       (void)attitude_.evaluate(tk);  // the checks (and their messages) of the attitude part
     constexpr std::size_t kChunk = 256;
     std::vector<CubicState<S>> chunk(std::min(kChunk, t.size()));
-    std::size_t segment = 0;
+    std::size_t segment = EuclideanCubicSpline<S>::no_hint;
     for (std::size_t i = 0; i < t.size(); i += kChunk) {
       const std::size_t m = std::min(kChunk, t.size() - i);
       attitude_.evaluate(t.subspan(i, m), std::span(chunk).first(m));
