@@ -93,6 +93,11 @@ class PoseSpline:
     def position_energy(self):
         return self._spline.position_energy
 
+    def energy_gradient(self, length_scale=1.0):
+        """dJ/dt_i (i = 1..n-1, shape (n-1,)) of J = J_att + J_pos / length_scale^2: the jumps of
+        2 <V, C> - |V'|^2 and of 2 p'.p''' - |p''|^2 at the interior knots (exact)."""
+        return np.array(self._spline.energy_gradient(float(length_scale)))
+
     def max_rate(self):
         """The exact max |V| as Extremum(value, t, segment)."""
         return Extremum(*self._spline.max_rate())

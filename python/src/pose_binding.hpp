@@ -27,8 +27,8 @@ using Pose = rcubic::PoseSpline<double>;
 /// One end of a pose spline from the Python arguments: `periodic`, or natural parts unless a
 /// velocity clamps them (w: angular, body or world frame; v: linear, world frame).
 inline PoseEndCondition pose_end(bool periodic, const std::optional<Array>& w,
-                                 const std::optional<Array>& v, bool world_frame, const char* w_name,
-                                 const char* v_name) {
+                                 const std::optional<Array>& v, bool world_frame,
+                                 const char* w_name, const char* v_name) {
   if (periodic) return PoseEndCondition::periodic();
   PoseEndCondition e;
   if (w) {
@@ -82,14 +82,14 @@ class PoseBinding {
   /// (m,) times -> ((m, 4) quaternions scalar last, (m, 3) positions) for order 0;
   /// ((m, 3) angular, (m, 3) linear) rates for orders 1 and 2, in the body frame (V, x^T p';
   /// V', x^T p'') or the world frame (x V, p'; x V', p'').
-  [[nodiscard]] std::pair<Output, Output> evaluate(const Array& t_in, int order,
-                                                   bool world) const {
+  [[nodiscard]] std::pair<Output, Output> evaluate(const Array& t_in, int order, bool world) const {
     if (order < 0 || order > 2) {
       throw invalid_argument("order must be 0, 1 or 2, got " + std::to_string(order));
     }
     const std::vector<double> t = times(t_in, "times");
     const auto m = static_cast<py::ssize_t>(t.size());
-    Output a = new_array(order == 0 ? std::vector<py::ssize_t>{m, 4} : std::vector<py::ssize_t>{m, 3});
+    Output a =
+        new_array(order == 0 ? std::vector<py::ssize_t>{m, 4} : std::vector<py::ssize_t>{m, 3});
     Output b = new_array({m, 3});
     double* pa = a.mutable_data();
     double* pb = b.mutable_data();
@@ -147,8 +147,8 @@ class PoseBinding {
 
   /// Retimed to the limits with one time law for both parts, uniformly or per interval.
   [[nodiscard]] PoseBinding retimed(std::optional<double> rate, std::optional<double> accel,
-                                    std::optional<double> speed,
-                                    std::optional<double> linear_accel, bool uniform) const {
+                                    std::optional<double> speed, std::optional<double> linear_accel,
+                                    bool uniform) const {
     const Limits limits{rate, accel, speed, linear_accel};
     py::gil_scoped_release release;
     if (uniform) {
@@ -157,6 +157,12 @@ class PoseBinding {
     RetimeOptions options;
     options.spline = options_;
     return PoseBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
+  }
+
+  /// dJ/dt_i of J = J_att + J_pos / rho^2 at the interior knots (pose/energy_gradient.hpp).
+  [[nodiscard]] std::vector<double> energy_gradient(double length_scale) const {
+    py::gil_scoped_release release;
+    return rcubic::energy_gradient(*spline_, length_scale);
   }
 
   /// The attitude part as the module's Spline (a copy).
@@ -190,9 +196,11 @@ inline void bind_pose(py::module_& m) {
       .def("max_linear_acceleration", &PoseBinding::max_linear_acceleration)
       .def("retimed", &PoseBinding::retimed, py::arg("max_rate"), py::arg("max_acceleration"),
            py::arg("max_speed"), py::arg("max_linear_acceleration"), py::arg("uniform"))
+      .def("energy_gradient", &PoseBinding::energy_gradient, py::arg("length_scale"))
       .def("attitude", &PoseBinding::attitude)
-      .def("energy", [](const PoseBinding& s, double rho) { return s.spline().energy(rho); },
-           py::arg("length_scale"))
+      .def(
+          "energy", [](const PoseBinding& s, double rho) { return s.spline().energy(rho); },
+          py::arg("length_scale"))
       .def_property_readonly("attitude_energy",
                              [](const PoseBinding& s) { return s.spline().attitude_energy(); })
       .def_property_readonly("position_energy",

@@ -123,6 +123,23 @@ def test_retimed_pose_respects_every_limit(method):
     assert np.abs((rr * rotations.inv()).magnitude()).max() <= 1e-9
 
 
+def test_energy_gradient_matches_central_differences():
+    t, rotations, p = pose_keys(n=5)
+    rho = 0.7
+    pose = rcubic.PoseSpline(t, rotations, p, tolerance=1e-13)
+    g = pose.energy_gradient(rho)
+    assert g.shape == (len(t) - 2,)
+    for i in range(1, len(t) - 1):
+        d = 1e-4 * (t[i + 1] - t[i - 1])
+        J = []
+        for s in (d, -d):
+            tt = t.copy()
+            tt[i] += s
+            J.append(rcubic.PoseSpline(tt, rotations, p, tolerance=1e-13).energy(rho))
+        fd = (J[0] - J[1]) / (2 * d)
+        assert abs(g[i - 1] - fd) <= 1e-6 * (abs(fd) + pose.energy(rho)), i
+
+
 def test_errors():
     t, rotations, p = pose_keys()
     with pytest.raises(ValueError, match="positions must have shape"):
