@@ -222,6 +222,14 @@ TEST_CASE("a pose spline's attitude is the CubicSpline alone and its position th
   const auto eig = rcubic::to_eigen(s.evaluate(1.0));
   CHECK(eig.p.x() == s.evaluate(1.0).p[0]);
   CHECK((eig.attitude.R - rcubic::to_eigen(s.evaluate(1.0).x)).norm() == 0.0);
+  // body frame: x^T p' by Eigen's own product
+  CHECK((eig.body_dp - eig.attitude.R.transpose() * eig.dp).norm() <= 1e-14 * eig.dp.norm());
+  // positions from Eigen vectors: the same spline
+  std::vector<Eigen::Vector3d> ep;
+  for (const auto& q : k.positions)
+    ep.emplace_back(q[0], q[1], q[2]);
+  const PoseSpline<double> from_eigen(k.keys, rcubic::positions_from_eigen(ep), start, end);
+  CHECK(from_eigen.evaluate(1.0).p == s.evaluate(1.0).p);
 }
 
 TEST_CASE("pose splines reject bad positions and end conditions with clear errors",
