@@ -62,6 +62,7 @@ if(RCUBIC_WITH_CVODE)
   rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
   rcubic_add_test(test_spline_threads SOURCES test_spline_threads.cpp CVODE)
   rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE)
+  rcubic_add_test(test_pose SOURCES test_pose.cpp)
 
   # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).
   find_program(RCUBIC_VALGRIND valgrind)
@@ -103,6 +104,11 @@ if(RCUBIC_BUILD_TOOLS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_planning.sh
             $<TARGET_FILE:rcubic-spline>)
   set_tests_properties(rcubic_spline_planning_cli PROPERTIES LABELS cli)
+  # Keys with positions: the pose spline (issue 22).
+  add_test(NAME rcubic_spline_pose_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_pose.sh
+            $<TARGET_FILE:rcubic-spline>)
+  set_tests_properties(rcubic_spline_pose_cli PROPERTIES LABELS cli)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with

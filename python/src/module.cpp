@@ -8,6 +8,7 @@
 #include "errors.hpp"
 #include "fit_binding.hpp"
 #include "knot_data_binding.hpp"
+#include "pose_binding.hpp"
 #include "solve_binding.hpp"
 #include "spline_binding.hpp"
 
@@ -15,6 +16,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "rcubic's C++ core (Riemannian cubics in SO(3)); import rcubic instead";
   rcubic::python::register_errors(m);
   rcubic::python::bind_spline(m);
+  rcubic::python::bind_pose(m);
   rcubic::python::bind_solve(m);
   rcubic::python::bind_knot_data(m);
   rcubic::python::bind_fit(m);

@@ -98,7 +98,8 @@ double field(const char*& p, const std::string& name, const char* what) {
 }
 
 /// "energy=<J> iterations=<k> residual=<r> duration=<T> max_rate=<W> max_accel=<A>
-/// opt_iterations=<m> retime_iterations=<s>\n" and nothing else.
+/// opt_iterations=<m> retime_iterations=<s>\n" (with " max_speed=<S> max_linear_accel=<L>"
+/// before the newline for keys with positions) and nothing else.
 void check_summary(const std::string& err) {
   require(!err.empty() && err.back() == '\n' && err.find('\n') == err.size() - 1,
           "success: stderr is not exactly one line");
@@ -127,6 +128,11 @@ void check_summary(const std::string& err) {
     require(stop != p && m >= 0, "success: a planning iteration count is not a count",
             static_cast<double>(m));
     p = stop;
+  }
+  if (*p != '\n') {  // keys with positions: the linear maxima follow
+    const double S = field(p, "max_speed", "success: no finite max_speed=");
+    const double L = field(p, "max_linear_accel", "success: no finite max_linear_accel=");
+    require(S >= 0 && L >= 0, "success: a negative maximum", S < 0 ? S : L);
   }
   require(*p == '\n', "success: trailing characters on the stderr line");
 }

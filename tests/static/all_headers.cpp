@@ -12,6 +12,7 @@
 #include <rcubic/lie_quadratic.hpp>
 #include <rcubic/mat3.hpp>
 #include <rcubic/planning.hpp>
+#include <rcubic/pose.hpp>
 #include <rcubic/rcubic.hpp>
 #include <rcubic/so3.hpp>
 #include <rcubic/validate.hpp>
@@ -56,6 +57,11 @@ template std::vector<rcubic::CubicSpline<double>> rcubic::fit_splines<double>(
     std::span<const rcubic::BasicSplineProblem<double>>, const rcubic::BatchFitOptions&);
 template std::vector<rcubic::BasicFitResult<double>> rcubic::try_fit_splines<double>(
     std::span<const rcubic::BasicSplineProblem<double>>, const rcubic::BatchFitOptions&);
+template class rcubic::EuclideanCubicSpline<float>;
+template class rcubic::EuclideanCubicSpline<double>;
+template class rcubic::EuclideanCubicSpline<long double>;
+template class rcubic::PoseSpline<double>;
+template class rcubic::PoseSpline<long double>;
 
 namespace rcubic_static {
 
