@@ -95,7 +95,6 @@ class PoseBinding {
     double* pb = b.mutable_data();
     {
       py::gil_scoped_release release;
-      constexpr std::size_t kChunk = 256;
       std::vector<PoseSample> chunk(std::min(kChunk, t.size()));
       for (std::size_t i = 0; i < t.size(); i += kChunk) {
         const std::size_t n = std::min(kChunk, t.size() - i);
