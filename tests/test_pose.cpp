@@ -13,6 +13,7 @@
 #include <span>
 #include <vector>
 
+#include "support/planning_keyframes.hpp"
 #include "support/random.hpp"
 
 using rcubic::EndCondition;
@@ -484,4 +485,178 @@ TEST_CASE("sampling a pose spline at a rate reaches t_n with include_end", "[pos
   REQUIRE(samples.size() == with_end.size());
   CHECK(samples.back().p == s.evaluate(s.times().back()).p);
   CHECK(samples.back().t == s.times().back());
+}
+
+namespace {
+
+/// Issue 20's 12-keyframe slew (tests/support/planning_keyframes.hpp) with a translation along
+/// it: p(s) = (4 s, 1.5 sin(pi s), 2 s^2) at the same s = k / 11.
+PoseKeys slew_with_translation() {
+  PoseKeys k;
+  k.keys = rcubic::test::slew_keys();
+  for (std::size_t i = 0; i < k.keys.size(); ++i) {
+    const double s = static_cast<double>(i) / static_cast<double>(k.keys.size() - 1);
+    k.positions.push_back(V3{4 * s, 1.5 * std::sin(M_PI * s), 2 * s * s});
+  }
+  return k;
+}
+
+/// J = J_att + J_pos / rho^2 of the pose spline through `r`'s keyframes at times t, solved
+/// cold (no warm start) with both parts' end conditions of `r`.
+double pose_energy_at(const PoseSpline<double>& r, const std::vector<double>& t, double rho) {
+  std::vector<Keyframe> keys;
+  std::vector<V3> p;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    keys.push_back(Keyframe{t[i], r.keyframe(i)});
+    p.push_back(r.keyframe_position(i));
+  }
+  return PoseSpline<double>(keys, p, r.start_condition(), r.end_condition(),
+                            rcubic::SplineOptions{.tolerance = 1e-12})
+      .energy(rho);
+}
+
+/// Checks, independently of the optimiser, that `r`'s times are a local minimum of J over the
+/// interior knot times: cold solves at t_i -+ a thousandth of the adjacent interval give a
+/// higher J, and central differences of J at a ten-thousandth give a gradient below 1e-6 of
+/// the scale max(max |H_att|, max |H_pos| / rho^2), H_att = 2 <V, V'' - V' x V> - |V'|^2 and
+/// H_pos = 2 p'.p''' - |p''|^2 sampled at the segments' midpoints (constant on each; the
+/// gradient before an optimisation is of this order, test_planning's check_local_minimum).
+void check_pose_minimum(const rcubic::TimeOptimisation<PoseSpline<double>>& r, double rho) {
+  const PoseSpline<double>& s = r.spline;
+  std::vector<double> t(s.times().begin(), s.times().end());
+  const double J = pose_energy_at(s, t, rho);
+  CHECK(std::abs(J - r.energy_after) <= 1e-9 * J);
+  double H = 0;
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+    const auto e = s.evaluate(0.5 * (t[k] + t[k + 1]));
+    const double att =
+        2 * rcubic::dot(e.V, e.ddV - rcubic::cross(e.dV, e.V)) - rcubic::dot(e.dV, e.dV);
+    const double pos = 2 * rcubic::dot(e.dp, e.dddp) - rcubic::dot(e.ddp, e.ddp);
+    H = std::max({H, std::abs(att), std::abs(pos) / (rho * rho)});
+  }
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+    for (const double sign : {-1.0, 1.0}) {
+      std::vector<double> tt = t;
+      tt[i] += sign * 1e-3 * (sign > 0 ? t[i + 1] - t[i] : t[i] - t[i - 1]);
+      const double Jm = pose_energy_at(s, tt, rho);
+      CAPTURE(i, sign, J, Jm);
+      CHECK(Jm > J);
+    }
+    const double h = 1e-4 * std::min(t[i + 1] - t[i], t[i] - t[i - 1]);
+    std::vector<double> tp = t, tm = t;
+    tp[i] += h;
+    tm[i] -= h;
+    const double fd = (pose_energy_at(s, tp, rho) - pose_energy_at(s, tm, rho)) / (2 * h);
+    CAPTURE(i, fd, H);
+    CHECK(std::abs(fd) <= 1e-6 * H);
+  }
+}
+
+double max_time_difference(std::span<const double> a, std::span<const double> b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("optimise_times of a pose spline reaches a minimum of J_att + J_pos / rho^2",
+          "[pose][optimise]") {
+  const auto slew = slew_with_translation();
+  const auto walk = random_pose_keys(10, 81);
+  const PoseEndCondition rest{EndCondition::clamped(V3{}), LinearEndCondition::clamped(V3{})};
+  struct Case {
+    const PoseKeys* k;
+    PoseEndCondition start, end;
+    double rho;
+  };
+  for (const Case& c : {Case{&slew, rest, rest, 1.0}, Case{&walk, PoseEndCondition::natural(),
+                                                           PoseEndCondition::natural(), 2.0}}) {
+    const PoseSpline<double> s(c.k->keys, c.k->positions, c.start, c.end);
+    const auto r = rcubic::optimise_times(s, c.rho);
+    CAPTURE(s.segments(), c.rho, s.attitude_energy(), s.position_energy(), r.energy_before,
+            r.energy_after, r.relative_gradient, r.iterations, r.solves);
+    CHECK(r.converged);
+    CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
+    CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline, c.rho));
+    CHECK(r.energy_before == s.energy(c.rho));
+    CHECK(r.energy_after == r.spline.energy(c.rho));
+    CHECK(r.energy_after < r.energy_before);
+    REQUIRE(r.gradient.size() == s.segments() - 1);
+    CHECK(r.gradient == rcubic::energy_gradient(r.spline, c.rho));
+    // t_0, t_n, the keyframes and both parts' end conditions kept
+    CHECK(r.spline.times().front() == s.times().front());
+    CHECK(r.spline.times().back() == s.times().back());
+    for (std::size_t i = 0; i <= s.segments(); ++i) {
+      CHECK(r.spline.keyframe(i).matrix() == s.keyframe(i).matrix());
+      CHECK(r.spline.keyframe_position(i) == s.keyframe_position(i));
+    }
+    for (const auto& [a, b] : {std::pair{r.spline.start_condition(), c.start},
+                               std::pair{r.spline.end_condition(), c.end}}) {
+      CHECK(a.attitude.kind == b.attitude.kind);
+      CHECK(a.attitude.V == b.attitude.V);
+      CHECK(a.position.kind == b.position.kind);
+      CHECK(a.position.v == b.position.v);
+    }
+    for (const double at : {s.times().front(), s.times().back()}) {
+      const auto e = r.spline.evaluate(at);
+      if (c.start.position.is_clamped()) {
+        CHECK(rcubic::norm(e.V) <= 1e-10);
+        CHECK(rcubic::norm(e.dp) <= 1e-12);
+      } else {
+        CHECK(rcubic::norm(e.dV) <= 1e-10);
+        CHECK(rcubic::norm(e.ddp) <= 1e-12);
+      }
+    }
+    check_pose_minimum(r, c.rho);
+  }
+}
+
+TEST_CASE("rho weighs the parts: large rho gives the attitude's own optimal knot times",
+          "[pose][optimise]") {
+  const auto k = random_pose_keys(10, 81);
+  const PoseSpline<double> s(k.keys, k.positions, PoseEndCondition::natural(),
+                             PoseEndCondition::natural());
+  const auto attitude = rcubic::optimise_times(s.attitude());
+  REQUIRE(attitude.converged);
+  const double T = s.times().back() - s.times().front();
+  // rho matters here: at rho = 2 (J_pos / rho^2 comparable to J_att) the times move far from
+  // the attitude's optimum.
+  const auto mixed = rcubic::optimise_times(s, 2.0);
+  REQUIRE(mixed.converged);
+  CHECK(max_time_difference(mixed.spline.times(), attitude.spline.times()) > 1e-2 * T);
+  // At rho = 1e5 the position's weight 1 / rho^2 = 1e-10 shifts the minimum by about
+  // 1e-10 (J_pos / J_att) of an interval, far below the optimisers' own spread: both stop at a
+  // relative gradient <= 1e-9, i.e. within about 1e-9 times the conditioning of the Hessian of
+  // an interval of the minimum. 1e-6 T allows a conditioning up to 1e3 (measured: 9e-10, T = 14).
+  const auto far = rcubic::optimise_times(s, 1e5);
+  REQUIRE(far.converged);
+  const double d = max_time_difference(far.spline.times(), attitude.spline.times());
+  CAPTURE(d, T, s.attitude_energy(), s.position_energy());
+  CHECK(d <= 1e-6 * T);
+}
+
+TEST_CASE("optimise_times of a pose spline rejects a bad length scale and bad options",
+          "[pose][optimise][errors]") {
+  const auto k = random_pose_keys(4, 91);
+  const PoseSpline<double> s(k.keys, k.positions, PoseEndCondition::natural(),
+                             PoseEndCondition::natural());
+  for (const double rho : {0.0, -1.0, std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    CAPTURE(rho);
+    CHECK_THROWS_AS(rcubic::optimise_times(s, rho), rcubic::invalid_argument);
+    CHECK_THROWS_AS(rcubic::relative_energy_gradient(s, rho), rcubic::invalid_argument);
+  }
+  CHECK_THROWS_AS(rcubic::optimise_times(s, 1.0, {.gradient_tolerance = 0}),
+                  rcubic::invalid_argument);
+  CHECK_THROWS_AS(rcubic::optimise_times(s, 1.0, {.max_iterations = 0}), rcubic::invalid_argument);
+  // one segment: nothing to move, and the result says it is at its minimum
+  const std::vector<Keyframe> two(k.keys.begin(), k.keys.begin() + 2);
+  const std::vector<V3> p(k.positions.begin(), k.positions.begin() + 2);
+  const auto one = rcubic::optimise_times(
+      PoseSpline<double>(two, p, PoseEndCondition::natural(), PoseEndCondition::natural()), 1.0);
+  CHECK(one.converged);
+  CHECK(one.iterations == 0);
+  CHECK(one.gradient.empty());
 }

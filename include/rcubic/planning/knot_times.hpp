@@ -27,9 +27,17 @@
 
 namespace rcubic {
 
+/// A spline whose J is its own `energy()` (an attitude spline): what the functions of this
+/// file take. A pose spline's J needs a length scale (pose/knot_times.hpp).
+template <class Spline>
+concept AttitudeEnergySpline = requires(const Spline& s) {
+  s.energy();
+  s.segment_data(0);
+};
+
 /// dJ/dt_i for the interior knots i = 1..n-1 (entry i-1), from the knot data: the jump
 /// 2 <C_{i-1} - C_i, V(t_i)> (file comment). Empty for one segment.
-template <class Spline>
+template <AttitudeEnergySpline Spline>
 std::vector<double> energy_gradient(const Spline& spline) {
   const std::size_t n = spline.segments();
   std::vector<double> g;
@@ -44,17 +52,25 @@ std::vector<double> energy_gradient(const Spline& spline) {
   return g;
 }
 
-/// max_i |dJ/dt_i| / max_k |H_k|: the gradient relative to the quantities whose jumps it
-/// is (scale-free; 0 for one segment or a spline at rest).
-template <class Spline>
-double relative_energy_gradient(const Spline& spline) {
+namespace detail {
+
+/// max_k |H_k| (file comment), the scale of the gradient.
+template <AttitudeEnergySpline Spline>
+double energy_invariant_scale(const Spline& spline) {
   double H = 0;
   for (std::size_t k = 0; k < spline.segments(); ++k)
     H = std::max(H, std::abs(2 * spline.segment_data(k).energy_invariant()));
-  double g = 0;
-  for (double v : energy_gradient(spline))
-    g = std::max(g, std::abs(v));
-  return H > 0 ? g / H : 0.0;
+  return H;
+}
+
+}  // namespace detail
+
+/// max_i |dJ/dt_i| / max_k |H_k|: the gradient relative to the quantities whose jumps it
+/// is (scale-free; 0 for one segment or a spline at rest).
+template <AttitudeEnergySpline Spline>
+double relative_energy_gradient(const Spline& spline) {
+  return detail::relative_gradient_of(energy_gradient(spline),
+                                      detail::energy_invariant_scale(spline));
 }
 
 struct TimeOptimisationOptions {
@@ -80,15 +96,51 @@ struct TimeOptimisation {
 };
 
 /// J, dJ/dt_i and max_k |H_k| of a spline, as minimise_over_knot_times takes them.
-template <class Spline>
+template <AttitudeEnergySpline Spline>
 KnotTimeValue<Spline> knot_time_value(Spline&& spline) {
-  double H = 0;
-  for (std::size_t k = 0; k < spline.segments(); ++k)
-    H = std::max(H, std::abs(2 * spline.segment_data(k).energy_invariant()));
+  const double H = detail::energy_invariant_scale(spline);
   std::vector<double> g = energy_gradient(spline);
   const double J = spline.energy();
   return KnotTimeValue<Spline>{std::forward<Spline>(spline), J, std::move(g), H};
 }
+
+namespace detail {
+
+/// optimise_times for any spline type (the attitude's below, the pose's in
+/// pose/knot_times.hpp): `value(Spline&&)` is the objective at a spline (its KnotTimeValue),
+/// `energy_before` the J of the given spline. The rest as optimise_times says.
+template <class Spline, class Value>
+TimeOptimisation<Spline> optimise_knot_times(const char* who, const Spline& spline,
+                                             const std::optional<SplineEnds>& given_ends,
+                                             const TimeOptimisationOptions& options,
+                                             double energy_before, const Value& value) {
+  if (!(options.gradient_tolerance > 0) || options.max_iterations < 1) {
+    throw invalid_argument(std::string(who) +
+                           ": TimeOptimisationOptions needs gradient_tolerance > 0 and "
+                           "max_iterations >= 1");
+  }
+  const auto ends = resolve_ends(who, spline, given_ends);
+  std::vector<double> t = knot_times(spline);
+  auto start = value(rebuild(spline, t, ends, options.spline));
+  if (spline.segments() < 2) {
+    const double rel = relative_gradient_of(start.gradient, start.gradient_scale);
+    return TimeOptimisation<Spline>{
+        std::move(start.point),           energy_before, start.energy, {}, rel, 0, 1,
+        rel <= options.gradient_tolerance};
+  }
+  auto objective = [&](std::span<const double> times, const Spline& near) {
+    return value(rebuild(spline, times, ends, options.spline, &near));
+  };
+  auto m =
+      minimise_over_knot_times(objective, std::move(t), std::move(start),
+                               KnotTimeStopping{.gradient_tolerance = options.gradient_tolerance,
+                                                .max_iterations = options.max_iterations});
+  return TimeOptimisation<Spline>{std::move(m.value.point),    energy_before,       m.value.energy,
+                                  std::move(m.value.gradient), m.relative_gradient, m.iterations,
+                                  m.evaluations + 1,           m.converged};
+}
+
+}  // namespace detail
 
 /// Keeps t_0, t_n, the keyframes and the end conditions (the spline's own; `given_ends`, if
 /// given, must be those), and moves t_1..t_{n-1} to minimise J: minimise_over_knot_times
@@ -100,35 +152,12 @@ KnotTimeValue<Spline> knot_time_value(Spline&& spline) {
 /// `gradient_tolerance`; otherwise the result is the last accepted iterate.
 /// @throws rcubic::invalid_argument for bad options or `given_ends` that do not match the spline;
 ///         what the spline's constructor throws for the given spline's own times.
-template <class Spline>
+template <AttitudeEnergySpline Spline>
 TimeOptimisation<Spline> optimise_times(const Spline& spline,
                                         const std::optional<SplineEnds>& given_ends = std::nullopt,
                                         const TimeOptimisationOptions& options = {}) {
-  constexpr const char* who = "optimise_times";
-  if (!(options.gradient_tolerance > 0) || options.max_iterations < 1) {
-    throw invalid_argument(std::string(who) +
-                           ": TimeOptimisationOptions needs gradient_tolerance > 0 and "
-                           "max_iterations >= 1");
-  }
-  const SplineEnds ends = detail::resolve_ends(who, spline, given_ends);
-  std::vector<double> t = detail::knot_times(spline);
-  auto start = knot_time_value(detail::rebuild(spline, t, ends, options.spline));
-  const double J0 = spline.energy();
-  if (spline.segments() < 2) {
-    const double rel = relative_energy_gradient(start.point);
-    return TimeOptimisation<Spline>{
-        std::move(start.point), J0, start.energy, {}, rel, 0, 1, rel <= options.gradient_tolerance};
-  }
-  auto objective = [&](std::span<const double> times, const Spline& near) {
-    return knot_time_value(detail::rebuild(spline, times, ends, options.spline, &near));
-  };
-  auto m =
-      minimise_over_knot_times(objective, std::move(t), std::move(start),
-                               KnotTimeStopping{.gradient_tolerance = options.gradient_tolerance,
-                                                .max_iterations = options.max_iterations});
-  return TimeOptimisation<Spline>{
-      std::move(m.value.point), J0,           m.value.energy,    std::move(m.value.gradient),
-      m.relative_gradient,      m.iterations, m.evaluations + 1, m.converged};
+  return detail::optimise_knot_times("optimise_times", spline, given_ends, options, spline.energy(),
+                                     [](Spline&& s) { return knot_time_value(std::move(s)); });
 }
 
 }  // namespace rcubic

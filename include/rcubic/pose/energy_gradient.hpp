@@ -14,6 +14,8 @@
 /// In moments p'''_k = (M_{k+1} - M_k) / h_k. tests/test_pose.cpp checks it against central
 /// differences of rebuilt splines.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -41,6 +43,32 @@ std::vector<S> position_energy_gradient(const EuclideanCubicSpline<S>& s) {
   return g;
 }
 
+namespace detail {
+
+/// max_k |H_k| of the position part, H_k = 2 p'.p''' - |p''|^2 (file comment), at each
+/// segment's start (it is constant on the segment).
+template <class S>
+S position_energy_invariant_scale(const EuclideanCubicSpline<S>& s) {
+  S H = 0;
+  const auto t = s.times();
+  for (std::size_t k = 0; k < s.segments(); ++k) {
+    const LinearState<S> l = s.evaluate_in(k, t[k]);
+    H = std::max(H, std::abs(2 * dot(l.dp, l.dddp) - dot(l.ddp, l.ddp)));
+  }
+  return H;
+}
+
+/// The scale of a pose's gradient: the larger of the attitude's max_k |H_k| and the
+/// position's divided by rho^2, each weighted as in J (KnotTimeValue, knot_time_search.hpp).
+template <class S>
+double pose_energy_invariant_scale(const PoseSpline<S>& spline, double length_scale) {
+  return std::max(energy_invariant_scale(spline.attitude()),
+                  static_cast<double>(position_energy_invariant_scale(spline.position())) /
+                      (length_scale * length_scale));
+}
+
+}  // namespace detail
+
 /// dJ/dt_i of J = J_att + J_pos / rho^2 (rho the length scale, finite and > 0), i = 1..n-1:
 /// the attitude's energy_gradient plus the position's divided by rho^2.
 /// @throws rcubic::invalid_argument for a bad rho.
@@ -53,6 +81,16 @@ std::vector<double> energy_gradient(const PoseSpline<S>& spline, double length_s
   for (std::size_t i = 0; i < g.size(); ++i)
     g[i] += static_cast<double>(gp[i]) / (length_scale * length_scale);
   return g;
+}
+
+/// max_i |dJ/dt_i| / max(max_k |H_k^att|, max_k |H_k^pos| / rho^2) for J = J_att + J_pos / rho^2:
+/// the pose's gradient relative to the quantities whose jumps it is (scale-free; 0 for one
+/// segment or a pose at rest).
+/// @throws rcubic::invalid_argument for a bad rho.
+template <class S>
+double relative_energy_gradient(const PoseSpline<S>& spline, double length_scale) {
+  const std::vector<double> g = energy_gradient(spline, length_scale);
+  return detail::relative_gradient_of(g, detail::pose_energy_invariant_scale(spline, length_scale));
 }
 
 }  // namespace rcubic
