@@ -107,8 +107,8 @@ inline constexpr const char* kDetails =
     "  --v1 a,b,c    --v0 or both (resp. --w1, --v1), a part without one is natural there\n"
     "  --max-speed S         retime so that |p'| <= S everywhere (S > 0, length per time unit)\n"
     "  --max-linear-accel L  retime so that |p''| <= L everywhere (one time law for both parts)\n"
-    "  --length-scale RHO    rho > 0 in J for --optimise-times (default 1; --optimise-times\n"
-    "                        with positions is not available yet)\n"
+    "  --length-scale RHO    rho > 0 in J (default 1): the J of energy= and the J that\n"
+    "                        --optimise-times minimises, moving both parts' knots together\n"
     "and the summary line ends with max_speed=<max |p'|> max_linear_accel=<max |p''|>\n"
     "(energy= is then J_att + J_pos / rho^2, rho = 1 unless --length-scale).\n"
     "\n"
@@ -285,7 +285,6 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
   if (l.max_rate || l.max_acceleration || l.max_speed || l.max_linear_acceleration) r.limits = l;
   if (opts.count("--length-scale") != 0) {
     r.length_scale = parse_limit(opts.at("--length-scale"), "--length-scale");
-    if (!r.optimise_times) throw usage_error("--length-scale is only valid with --optimise-times");
   }
   if (opts.count("--retime") != 0) {
     const std::string& m = opts.at("--retime");
@@ -339,11 +338,33 @@ void retime(Fitted<Spline>& f, const Request& r, const Ends& ends, const Limits&
   auto result = rcubic::retimed(f.spline, *r.limits, ends, o);
   if (!result.converged) {
     throw usage_error("--retime segments: did not converge in " +
-                      std::to_string(result.iterations) + " iterations (a segment has slack above " +
+                      std::to_string(result.iterations) +
+                      " iterations (a segment has slack above " +
                       rcubic::detail::describe("tolerance", o.tolerance) + ")");
   }
   f.spline = std::move(result.spline);
   f.retime_iterations = result.iterations;
+}
+
+/// Moves `f.spline`'s interior knot times to minimise its J: `optimise(spline, options)` runs
+/// the optimise_times that J needs. Not converging is an error.
+template <class Spline, class Optimise>
+void optimise_knot_times(Fitted<Spline>& f, const Request& r, const Limits& limits,
+                         const Optimise& optimise) {
+  rcubic::TimeOptimisationOptions o;
+  o.max_iterations = limits.max_time_iterations;
+  o.spline.max_iterations = limits.max_newton_iterations;
+  o.spline.globalise = limits.globalise;
+  if (r.options.tolerance < o.spline.tolerance) o.spline.tolerance = r.options.tolerance;
+  auto result = optimise(f.spline, o);
+  if (!result.converged) {
+    throw usage_error(
+        "--optimise-times: did not converge in " + std::to_string(result.iterations) +
+        " iterations (" + rcubic::detail::describe("relative gradient", result.relative_gradient) +
+        " above " + rcubic::detail::describe("tolerance", o.gradient_tolerance) + ")");
+  }
+  f.spline = std::move(result.spline);
+  f.opt_iterations = result.iterations;
 }
 
 /// The spline the request asks for: fitted, then with optimised knot times, then retimed.
@@ -353,28 +374,17 @@ inline Fitted<rcubic::CubicSpline<>> fit(const Request& r,
                                          const Limits& limits) {
   Fitted<rcubic::CubicSpline<>> f{rcubic::CubicSpline<>(keys, r.ends.start, r.ends.end, r.options)};
   if (r.optimise_times) {
-    rcubic::TimeOptimisationOptions o;
-    o.max_iterations = limits.max_time_iterations;
-    o.spline.max_iterations = limits.max_newton_iterations;
-    o.spline.globalise = limits.globalise;
-    if (r.options.tolerance < o.spline.tolerance) o.spline.tolerance = r.options.tolerance;
-    auto result = rcubic::optimise_times(f.spline, r.ends, o);
-    if (!result.converged) {
-      throw usage_error("--optimise-times: did not converge in " +
-                        std::to_string(result.iterations) + " iterations (" +
-                        rcubic::detail::describe("relative gradient", result.relative_gradient) +
-                        " above " + rcubic::detail::describe("tolerance", o.gradient_tolerance) +
-                        ")");
-    }
-    f.spline = std::move(result.spline);
-    f.opt_iterations = result.iterations;
+    optimise_knot_times(f, r, limits, [&](const auto& s, const auto& o) {
+      return rcubic::optimise_times(s, r.ends, o);
+    });
   }
   if (r.limits) retime(f, r, r.ends, limits);
   return f;
 }
 
-/// The pose spline the request asks for (keys with positions): fitted, then retimed with one
-/// time law for attitude and position.
+/// The pose spline the request asks for (keys with positions): fitted, then with optimised knot
+/// times (J = J_att + J_pos / rho^2, rho = --length-scale or 1), then retimed with one time law
+/// for attitude and position.
 inline Fitted<rcubic::PoseSpline<>> fit_pose(const Request& r, const KeysFile& file,
                                              const Limits& limits) {
   const bool periodic = r.ends.start.is_periodic();
@@ -386,9 +396,9 @@ inline Fitted<rcubic::PoseSpline<>> fit_pose(const Request& r, const KeysFile& f
   Fitted<rcubic::PoseSpline<>> f{rcubic::PoseSpline<>(
       file.keys, file.positions, end(r.ends.start, r.v0), end(r.ends.end, r.v1), r.options)};
   if (r.optimise_times) {
-    throw usage_error(
-        "--optimise-times: not available for keys with positions (the pose objective waits for "
-        "the generic knot-time optimiser)");
+    optimise_knot_times(f, r, limits, [&](const auto& s, const auto& o) {
+      return rcubic::optimise_times(s, r.length_scale.value_or(1.0), o);
+    });
   }
   if (r.limits) retime(f, r, std::nullopt, limits);
   return f;

@@ -6,6 +6,10 @@
 #  - --max-speed / --max-linear-accel (with --max-rate) against the maxima of the printed
 #    samples and the exact maxima of the summary line, uniform and per segment;
 #  - --knots-out with positions read back (the same table);
+#  - --optimise-times with --length-scale: J (energy=, with the same rho) lower than at the given
+#    times, t_0, t_n and the keyframes kept, an optimum the tool reproduces from its own
+#    --knots-out, and rho moving the times (the times against PoseSpline.optimise_times:
+#    python/tests/test_pose.py);
 #  - the new options' bad values and keys without positions: exit 2, one stderr line, nothing
 #    on stdout.
 # usage: test_rcubic_spline_pose.sh <rcubic-spline>
@@ -36,7 +40,7 @@ t,qw,qx,qy,qz,px,py,pz
 EOF2
 
 num='[0-9.e+-]+'
-line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num max_speed=$num max_linear_accel=$num\$"
+line="^energy=$num iterations=[0-9]+ residual=$num duration=$num max_rate=$num max_accel=$num opt_iterations=[0-9]+ retime_iterations=[0-9]+ max_speed=$num max_linear_accel=$num\$"
 run_ok() {  # label, output file, arguments...
   local label=$1 out=$2
   shift 2
@@ -141,6 +145,35 @@ set -- $d
 le "$1" 1e-9 || fail "--knots-out read back: tables differ by $1"
 le "$2" 1e-12 || fail "--knots-out read back: positions differ by $2"
 
+# --- --optimise-times with positions ---------------------------------------------------------
+# The knots of the two parts move together to minimise J = J_att + J_pos / rho^2; energy= is that
+# J with the same rho, so a run at the given times is the "before".
+for rho in 1 0.3; do
+  run_ok "J at the given times, rho=$rho" "$tmp/g_$rho" --keys "$tmp/keys.csv" --bc natural \
+    --samples 5 --length-scale $rho || continue
+  run_ok "optimise-times rho=$rho" "$tmp/o_$rho" --keys "$tmp/keys.csv" --bc natural --samples 5 \
+    --length-scale $rho --optimise-times --knots-out "$tmp/ko_$rho.csv" || continue
+  J0=$(field "$tmp/g_$rho" energy) J1=$(field "$tmp/o_$rho" energy)
+  awk -v a="$J1" -v b="$J0" 'BEGIN { exit !(a < b) }' || fail "rho=$rho: J $J1 not below $J0"
+  [ "$(field "$tmp/o_$rho" opt_iterations)" -ge 1 ] || fail "rho=$rho: no optimisation iteration"
+  # t_0 and t_n exact; rotations (to the 17 digits written) and positions kept
+  d=$(paste -d, "$tmp/keys.csv" "$tmp/ko_$rho.csv" | awk -F, 'NR > 1 { for (i = 2; i <= 8; i++) {
+    d = $i - $(i + 8); if (d < 0) d = -d; if (d > m) m = d } } END { printf "%.3g", m + 0 }')
+  le "$d" 1e-15 || fail "rho=$rho: keyframes changed by $d"
+  awk -F, 'NR == 2 && $1 != 2 { exit 1 } NR == 6 && $1 != 6.5 { exit 1 }' "$tmp/ko_$rho.csv" ||
+    fail "rho=$rho: t_0 or t_n changed"
+  # an optimum: optimising again from the written knots moves no time by more than 1e-7
+  run_ok "re-optimise rho=$rho" "$tmp/o2_$rho" --keys "$tmp/ko_$rho.csv" --bc natural --samples 5 \
+    --length-scale $rho --optimise-times --knots-out "$tmp/ko2_$rho.csv" || continue
+  d=$(paste -d, "$tmp/ko_$rho.csv" "$tmp/ko2_$rho.csv" | awk -F, 'NR > 1 { d = $1 - $9; if (d < 0) d = -d;
+    if (d > m) m = d } END { printf "%.3g", m + 0 }')
+  le "$d" 1e-7 || fail "rho=$rho: re-optimising moved a knot by $d"
+  echo "optimise-times rho=$rho: J $J0 -> $J1, $(field "$tmp/o_$rho" opt_iterations) iterations"
+done
+d=$(paste -d, "$tmp/ko_1.csv" "$tmp/ko_0.3.csv" | awk -F, 'NR > 1 { d = $1 - $9; if (d < 0) d = -d;
+  if (d > m) m = d } END { printf "%.3g", m + 0 }')
+le 1e-2 "$d" || fail "rho 1 and 0.3 give knot times within $d (rho does not matter?)"
+
 # --- bad input --------------------------------------------------------------------------------
 run_bad "--v0 without positions" "needs positions" --keys "$tmp/att.csv" --bc clamped --w0 0,0,0 \
   --w1 0,0,0 --v0 1,0,0 --samples 5
@@ -152,8 +185,10 @@ run_bad "bad --max-speed" "--max-speed" --keys "$tmp/keys.csv" --bc natural --ma
 run_bad "bad --max-linear-accel" "--max-linear-accel" --keys "$tmp/keys.csv" --bc natural \
   --max-linear-accel nan --samples 5
 run_bad "bad --v0" "--v0" --keys "$tmp/keys.csv" --bc clamped --v0 1,2 --v1 0,0,0 --samples 5
-run_bad "--length-scale alone" "--length-scale" --keys "$tmp/keys.csv" --bc natural \
-  --length-scale 2 --samples 5
+run_bad "--length-scale without positions" "needs positions" --keys "$tmp/att.csv" --bc natural \
+  --length-scale 2 --optimise-times --samples 5
+run_bad "bad --length-scale" "--length-scale" --keys "$tmp/keys.csv" --bc natural \
+  --length-scale 0 --optimise-times --samples 5
 sed '3s/,0.5,0$/,nan,0/' "$tmp/keys.csv" >"$tmp/nan.csv"
 run_bad "non-finite position" "not a finite number" --keys "$tmp/nan.csv" --bc natural --samples 5
 sed '6s/,0,0,0$/,0,0,1/' "$tmp/loop.csv" >"$tmp/open.csv"
