@@ -5,7 +5,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _core
 from ._arrays import as_float_array, as_matrices, as_times
-from ._spline import Extremum, RotationSpline, _end_kinds, _limit
+from ._spline import Extremum, RotationSpline, _end_kinds, _limit, _optimise_times
 
 
 def _end_velocities(kind, w, v, w_name, v_name, which):
@@ -48,11 +48,13 @@ class PoseSpline:
         self._spline = _core.PoseSpline(times, matrices, positions, w0, w1, v0, v1,
                                         start == "periodic", w_frame == "world", float(tolerance),
                                         int(max_iterations), int(threads))
+        self.optimisation = None
 
     @classmethod
-    def _wrap(cls, core):
+    def _wrap(cls, core, optimisation=None):
         self = cls.__new__(cls)
         self._spline = core
+        self.optimisation = optimisation
         return self
 
     def __call__(self, times, order=0, frame="body"):
@@ -74,7 +76,7 @@ class PoseSpline:
     @property
     def attitude(self):
         """The attitude part as a RotationSpline (the same spline RotationSpline would fit)."""
-        return RotationSpline._wrap(self._spline.attitude())
+        return RotationSpline._wrap(self._spline.attitude(), extrapolate=True)  # its default
 
     @property
     def times(self):
@@ -128,3 +130,16 @@ class PoseSpline:
             raise ValueError("retimed needs at least one of max_rate, max_acceleration, max_speed "
                              "and max_linear_acceleration")
         return PoseSpline._wrap(self._spline.retimed(*limits, method == "uniform"))
+
+    def optimise_times(self, length_scale=1.0, gradient_tolerance=1e-9, max_iterations=100):
+        """A new PoseSpline with t_0, t_n, the keyframes and both parts' end conditions kept and
+        the interior knot times moved to minimise J = J_att + J_pos / length_scale^2 (the
+        optimiser of RotationSpline.optimise_times, with this J's exact gradient). Its
+        `optimisation` attribute is a rcubic.TimeOptimisation of this J. length_scale finite and
+        > 0, gradient_tolerance > 0 and max_iterations >= 1, else ValueError."""
+        rho = _limit(length_scale, "length_scale")
+        if rho is None:
+            raise TypeError("length_scale must be a real number, got None")
+        core, report = _optimise_times(self._spline.optimise_times, gradient_tolerance,
+                                       max_iterations, rho)
+        return PoseSpline._wrap(core, report)

@@ -110,6 +110,17 @@ def _count(value, name):
     return int(value)
 
 
+def _optimise_times(optimise, gradient_tolerance, max_iterations, *leading):
+    """optimise(*leading, gradient_tolerance, max_iterations), a core spline's optimise_times,
+    with those two checked: (the core spline, its TimeOptimisation)."""
+    tol = _limit(gradient_tolerance, "gradient_tolerance")
+    if tol is None:
+        raise TypeError("gradient_tolerance must be a real number, got None")
+    core, r = optimise(*leading, tol, _count(max_iterations, "max_iterations"))
+    return core, TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
+                                  r.relative_gradient, r.iterations, r.solves, r.converged)
+
+
 def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
                    tolerance=1e-10, max_iterations=50, threads=1, globalise=True):
     """RotationSpline's arguments checked and converted into those of rcubic._core.Spline (and
@@ -279,12 +290,8 @@ class RotationSpline:
         intervals, with the exact gradient dJ/dt_i). Its `optimisation` attribute is a
         TimeOptimisation (J before and after, the gradient, iterations, converged, ...).
         gradient_tolerance > 0 and max_iterations >= 1, else ValueError."""
-        tol = _limit(gradient_tolerance, "gradient_tolerance")
-        if tol is None:
-            raise TypeError("gradient_tolerance must be a real number, got None")
-        core, r = self._spline.optimise_times(tol, _count(max_iterations, "max_iterations"))
-        report = TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
-                                  r.relative_gradient, r.iterations, r.solves, r.converged)
+        core, report = _optimise_times(self._spline.optimise_times, gradient_tolerance,
+                                       max_iterations)
         return RotationSpline._wrap(core, self.extrapolate, report)
 
     def energy_gradient(self):

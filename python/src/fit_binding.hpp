@@ -36,8 +36,7 @@ inline SplineProblem problem_of(const py::handle& item) {
   };
   return spline_problem(a[0].cast<Array>(), a[1].cast<Array>(), optional_array(a[2]),
                         optional_array(a[3]), a[4].cast<bool>(), a[5].cast<bool>(),
-                        a[6].cast<double>(), a[7].cast<int>(), a[8].cast<int>(),
-                        a[9].cast<bool>());
+                        a[6].cast<double>(), a[7].cast<int>(), a[8].cast<int>(), a[9].cast<bool>());
 }
 
 /// `problems`: a list of argument tuples (problem_of) or None (left out). Returns a list of

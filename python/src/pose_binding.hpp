@@ -95,7 +95,6 @@ class PoseBinding {
     double* pb = b.mutable_data();
     {
       py::gil_scoped_release release;
-      constexpr std::size_t kChunk = 256;
       std::vector<PoseSample> chunk(std::min(kChunk, t.size()));
       for (std::size_t i = 0; i < t.size(); i += kChunk) {
         const std::size_t n = std::min(kChunk, t.size() - i);
@@ -159,6 +158,19 @@ class PoseBinding {
     return PoseBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
   }
 
+  /// Interior knot times moved to minimise J = J_att + J_pos / rho^2 (pose/knot_times.hpp);
+  /// t_0, t_n, the keyframes and both parts' end conditions kept.
+  [[nodiscard]] std::pair<PoseBinding, TimeOptimisationReport> optimise_times(
+      double length_scale, double gradient_tolerance, int max_iterations) const {
+    TimeOptimisationOptions options;
+    options.gradient_tolerance = gradient_tolerance;
+    options.max_iterations = max_iterations;
+    py::gil_scoped_release release;
+    auto r = rcubic::optimise_times(*spline_, length_scale, options);
+    TimeOptimisationReport report = report_of(r);
+    return {PoseBinding(std::move(r.spline), options.spline), std::move(report)};
+  }
+
   /// dJ/dt_i of J = J_att + J_pos / rho^2 at the interior knots (pose/energy_gradient.hpp).
   [[nodiscard]] std::vector<double> energy_gradient(double length_scale) const {
     py::gil_scoped_release release;
@@ -196,6 +208,8 @@ inline void bind_pose(py::module_& m) {
       .def("max_linear_acceleration", &PoseBinding::max_linear_acceleration)
       .def("retimed", &PoseBinding::retimed, py::arg("max_rate"), py::arg("max_acceleration"),
            py::arg("max_speed"), py::arg("max_linear_acceleration"), py::arg("uniform"))
+      .def("optimise_times", &PoseBinding::optimise_times, py::arg("length_scale"),
+           py::arg("gradient_tolerance"), py::arg("max_iterations"))
       .def("energy_gradient", &PoseBinding::energy_gradient, py::arg("length_scale"))
       .def("attitude", &PoseBinding::attitude)
       .def(

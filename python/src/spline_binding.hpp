@@ -56,6 +56,14 @@ struct TimeOptimisationReport {
   bool converged;
 };
 
+/// The report of an optimise_times result (of any spline type).
+template <class Optimisation>
+TimeOptimisationReport report_of(Optimisation& r) {
+  return TimeOptimisationReport{r.energy_before,     r.energy_after, std::move(r.gradient),
+                                r.relative_gradient, r.iterations,   r.solves,
+                                r.converged};
+}
+
 /// What a retiming reports besides the spline (Retiming without it; a uniform retiming is one
 /// factor for every interval, exact, with no iteration).
 struct RetimingReport {
@@ -196,9 +204,7 @@ class SplineBinding {
     options.max_iterations = max_iterations;
     py::gil_scoped_release release;
     auto r = rcubic::optimise_times(*spline_, std::nullopt, options);
-    TimeOptimisationReport report{r.energy_before,     r.energy_after, std::move(r.gradient),
-                                  r.relative_gradient, r.iterations,   r.solves,
-                                  r.converged};
+    TimeOptimisationReport report = report_of(r);
     return {SplineBinding(std::move(r.spline), options.spline), std::move(report)};
   }
 

@@ -2,6 +2,9 @@
 clamped, periodic) at the same knots, the attitude part against RotationSpline alone, the
 frames, retiming against the limits by dense sampling, and the errors."""
 
+import os
+import subprocess
+
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline as ScipyCubicSpline
@@ -158,3 +161,89 @@ def test_errors():
         rcubic.PoseSpline(t, rotations, p, v1=[0, 0, 0])
     with pytest.raises(ValueError, match="at least one"):
         rcubic.PoseSpline(t, rotations, p).retimed()
+
+
+def test_optimise_times_reaches_a_minimum_of_the_pose_energy():
+    t, rotations, p = pose_keys(n=11, seed=17)
+    rho = 0.8
+    pose = rcubic.PoseSpline(t, rotations, p, bc="clamped", w0=[0, 0, 0], v0=[0, 0, 0],
+                             w1=[0, 0, 0], v1=[0, 0, 0])
+    o = pose.optimise_times(length_scale=rho)
+    report = o.optimisation
+    assert isinstance(o, rcubic.PoseSpline) and pose.optimisation is None
+    assert isinstance(report, rcubic.TimeOptimisation)
+    assert report.converged and report.relative_gradient <= 1e-9
+    assert report.energy_before == pose.energy(rho)
+    assert report.energy_after == o.energy(rho) < pose.energy(rho)
+    assert np.array_equal(report.gradient, o.energy_gradient(rho))
+    assert o.times[0] == t[0] and o.times[-1] == t[-1]
+    # the keyframes and the rest-to-rest ends kept
+    r_k, p_k = o(o.times)
+    assert np.abs(p_k - p).max() <= 1e-12 * np.abs(p).max()
+    assert (r_k * rotations.inv()).magnitude().max() <= 1e-9
+    for at in (o.times[0], o.times[-1]):
+        w, v = o(at, 1)
+        assert np.abs(w).max() <= 1e-10 and np.abs(v).max() <= 1e-12
+    # a minimum, from cold solves: J rises when a knot moves by 1e-3 of an interval either way
+    tk = o.times
+    J = o.energy(rho)
+    for i in range(1, len(tk) - 1):
+        for s in (-1, 1):
+            tt = tk.copy()
+            tt[i] += s * 1e-3 * (tk[i + 1] - tk[i] if s > 0 else tk[i] - tk[i - 1])
+            cold = rcubic.PoseSpline(tt, rotations, p, bc="clamped", w0=[0, 0, 0], v0=[0, 0, 0],
+                                     w1=[0, 0, 0], v1=[0, 0, 0], tolerance=1e-12)
+            assert cold.energy(rho) > J, (i, s)
+
+
+def test_optimise_times_with_large_length_scale_gives_the_attitudes_times():
+    t, rotations, p = pose_keys(n=10, seed=23)
+    pose = rcubic.PoseSpline(t, rotations, p)
+    attitude = pose.attitude.optimise_times()
+    far = pose.optimise_times(length_scale=1e5)  # J_pos weighted by 1e-10
+    near = pose.optimise_times(length_scale=0.5)
+    T = t[-1] - t[0]
+    # both optima to the relative gradient 1e-9 (the C++ test's argument, tests/test_pose.cpp)
+    assert np.abs(far.times - attitude.times).max() <= 1e-6 * T
+    assert np.abs(near.times - attitude.times).max() > 1e-2 * T  # rho matters here
+
+
+def test_optimise_times_errors():
+    t, rotations, p = pose_keys()
+    pose = rcubic.PoseSpline(t, rotations, p)
+    for rho in (0.0, -1.0, np.inf, np.nan):
+        with pytest.raises(ValueError, match="length scale"):
+            pose.optimise_times(length_scale=rho)
+    with pytest.raises(TypeError, match="length_scale"):
+        pose.optimise_times(length_scale=None)
+    with pytest.raises(ValueError):
+        pose.optimise_times(gradient_tolerance=0.0)
+    with pytest.raises(ValueError):
+        pose.optimise_times(max_iterations=0)
+
+
+TOOL = os.environ.get("RCUBIC_SPLINE_TOOL")
+
+
+@pytest.mark.skipif(TOOL is None, reason="RCUBIC_SPLINE_TOOL is not set (ctest sets it)")
+def test_optimise_times_is_the_tools(tmp_path):
+    t, rotations, p = pose_keys(n=10, seed=29)
+    rho = 0.5
+    q = rotations.as_quat()  # scalar last
+    rows = ["t,qw,qx,qy,qz,px,py,pz"] + [
+        ",".join(repr(float(v)) for v in (ti, w, x, y, z, *pi))
+        for ti, (x, y, z, w), pi in zip(t, q, p)]
+    knots = tmp_path / "knots.csv"
+    run = subprocess.run([TOOL, "--keys", "-", "--bc", "natural", "--samples", "5",
+                          "--optimise-times", "--length-scale", repr(rho), "--knots-out",
+                          str(knots)], input="\n".join(rows) + "\n", capture_output=True,
+                         text=True, check=True)
+    tool_times = np.loadtxt(knots, delimiter=",", skiprows=1)[:, 0]
+    energy = float(run.stderr.split("energy=")[1].split()[0])
+    o = rcubic.PoseSpline(t, rotations, p).optimise_times(length_scale=rho)
+    # the same optimiser from the same keyframes, up to the quaternion <-> matrix round trips
+    # of the inputs (a few ulps): the same iterations and times to far below the optimum's
+    # own spread (1e-6 of T, test above)
+    assert int(run.stderr.split("opt_iterations=")[1].split()[0]) == o.optimisation.iterations
+    assert np.abs(tool_times - o.times).max() <= 1e-9 * (t[-1] - t[0])
+    assert abs(energy - o.energy(rho)) <= 1e-12 * energy
