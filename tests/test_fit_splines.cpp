@@ -99,9 +99,11 @@ TEST_CASE("fit_splines: a failing problem in the middle is named by its index",
 TEST_CASE("try_fit_splines: a failing problem's exception is in its place, the others are fitted",
           "[spline][batch_fit][errors]") {
   std::vector<SplineProblem> ps = problems(4);
-  // And one that does not converge: one Newton step allowed on a 1.2 rad walk.
+  // And one that does not converge: a tolerance below what double resolves, without the
+  // globalisers (the iteration budget stops a solve only once it no longer contracts).
   ps[6].keyframes = random_walk(8, 1.2, 3);
-  ps[6].options.max_iterations = 1;
+  ps[6].options.tolerance = 1e-300;
+  ps[6].options.globalise = false;
   for (const int threads : {1, 2}) {
     CAPTURE(threads);
     const std::vector<rcubic::FitResult> r =

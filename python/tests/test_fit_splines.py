@@ -68,13 +68,16 @@ def test_a_problem_overriding_the_ends_must_fit_its_own_arguments():
 
 
 def failing_batch():
-    """problems() with three failures: equal knot times at 2 (ValueError), one Newton step on a
-    1.2 rad walk at 4 (ConvergenceError), and an unknown argument at 7 (TypeError)."""
+    """problems() with three failures: equal knot times at 2 (ValueError), a tolerance below
+    what double resolves without the globalisers at 4 (ConvergenceError: the iteration budget
+    stops a solve only once it no longer contracts), and an unknown argument at 7
+    (TypeError)."""
     ps = problems()
     t, keys = ps[2]["times"].copy(), ps[2]["rotations"]
     t[3] = t[2]
     ps[2] = dict(ps[2], times=t)
-    ps[4] = dict(zip(("times", "rotations"), random_walk(9, 1.2, 3)), max_iterations=1)
+    ps[4] = dict(zip(("times", "rotations"), random_walk(9, 1.2, 3)), tolerance=1e-300,
+                 globalise=False)
     ps[7] = dict(ps[7], smoothing=0.5)
     return ps
 
@@ -90,7 +93,7 @@ def test_errors_raise_names_the_lowest_failed_index(threads):
     assert type(e.value.__cause__) is ValueError
     del ps[2]
     with pytest.raises(rcubic.ConvergenceError, match=r"^fit_splines: problem 3: CubicSpline: "
-                       "Newton's method stopped after 1 iterations") as e:
+                       r"Newton's method stopped after \d+ iterations") as e:
         rcubic.fit_splines(ps, threads=threads)
     assert e.value.index == 3
     del ps[3]

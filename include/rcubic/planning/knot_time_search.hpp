@@ -63,7 +63,7 @@ struct KnotTimeMinimum {
 /// Half-width b of the band of the Hessian in t that minimise_over_knot_times measures: a knot
 /// time's effect on the gradient decays geometrically along the spline (by 2 - sqrt 3 = 0.27 a
 /// knot for Euclidean cubic splines on even knots), so entries b + 1 = 5 knots away are about
-/// 0.1 % of the diagonal's, and 2 b + 1 = 9 evaluations give the whole band. With at most
+/// 0.27^5 = 1.4e-3 of the diagonal's, and 2 b + 1 = 9 evaluations give the whole band. With at most
 /// 3 (2 b + 1) interior knots every column is measured on its own.
 inline constexpr std::size_t kKnotTimeHessianHalfWidth = 4;
 

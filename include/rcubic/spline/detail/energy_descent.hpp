@@ -26,8 +26,8 @@
 ///    the quartic through its first five w_m (at the midpoints (j + 1/2) delta, j = 0..4).
 ///
 /// The minimiser is a second-order approximation of a critical spline (J_M close to J at
-/// M = 32 on the hard families; docs/benchmarks.md), close enough for Newton to converge from on most sets
-/// tested (36 of the 40 hard sets at M = 32; the others spin fast within an interval and
+/// M = 32 on the hard families; docs/benchmarks.md), close enough for Newton to converge from on
+/// most sets tested (36 of the 40 hard sets at M = 32; the others spin fast within an interval and
 /// need M = 64 or 128); where Newton does not converge within kPolishIterations, or lands on a
 /// spline whose J differs from J_M by more than kPolishEnergyGap (another critical point, farther
 /// away), the curve is refined (M doubled by geodesic midpoints) and descended again, up to

@@ -4,10 +4,10 @@
 /// without a Newton solve: the data are checked (sizes, finite numbers, increasing times,
 /// rotation matrices, end conditions), mapped to the solver's time (spline/detail/
 /// time_scale.hpp: exact for the rates, and the times map as the solve maps them), then every
-/// segment is integrated from its knot data by the solver's final pass (shoot at the exact FlowAccuracy, with the solve's number of
-/// threads: the same steps, so the same dense output bit for bit), and the scaled residual of
-/// that pass (the solver's: rotations at the next keyframes, V and V' continuity, the end
-/// conditions) must be within the tolerance.
+/// segment is integrated from its knot data by the solver's final pass (shoot at the exact
+/// FlowAccuracy, with the solve's number of threads: the same steps, so the same dense output bit
+/// for bit), and the scaled residual of that pass (the solver's: rotations at the next keyframes, V
+/// and V' continuity, the end conditions) must be within the tolerance.
 
 #include <cmath>
 #include <cstddef>
@@ -109,13 +109,13 @@ RebuiltSpline<S> rebuild_from_knot_data(const char* who, const BasicSplineKnotDa
   check_knot_data(who, d);
   std::vector<S> tau;
   const TimeScale<S> scale = time_scale_of(who, d.times, tau);
-  RebuiltSpline<S> out{ShootingProblem<S>(std::move(tau), d.rotations,
-                                          in_solver_time(d.start, scale),
-                                          in_solver_time(d.end, scale)),
-                       scale,
-                       {},
-                       {},
-                       S(0)};
+  RebuiltSpline<S> out{
+      ShootingProblem<S>(std::move(tau), d.rotations, in_solver_time(d.start, scale),
+                         in_solver_time(d.end, scale)),
+      scale,
+      {},
+      {},
+      S(0)};
   const ShootingProblem<S>& pb = out.problem;
   const std::size_t n = pb.segments();
   out.knots.resize(n);

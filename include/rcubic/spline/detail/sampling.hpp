@@ -58,9 +58,9 @@ CubicState<S> sample_at(const PiecewiseCubic<S>& c, const TimeScale<S>& scale,
 /// non-decreasing times cost O(1) a point, and times in any other order a binary search each.
 /// @throws rcubic::invalid_argument if the sizes differ or a time is rejected by sample_at.
 template <class S>
-void sample_all(const PiecewiseCubic<S>& c, const TimeScale<S>& scale,
-                const ContinuedEnds<S>& ends, std::span<const S> t, std::span<CubicState<S>> out,
-                Extrapolation extrapolation, const char* who) {
+void sample_all(const PiecewiseCubic<S>& c, const TimeScale<S>& scale, const ContinuedEnds<S>& ends,
+                std::span<const S> t, std::span<CubicState<S>> out, Extrapolation extrapolation,
+                const char* who) {
   if (t.size() != out.size()) {
     throw invalid_argument(std::string(who) + ": " + std::to_string(t.size()) +
                            " times but room for " + std::to_string(out.size()) + " samples");
