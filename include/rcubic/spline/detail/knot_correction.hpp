@@ -90,17 +90,27 @@ inline constexpr std::uint32_t kKnotCorrectionOrder = 6;
 /// Adds the correction k to the polynomials of the step `rec` (coefficients c[0..order], order
 /// >= kKnotCorrectionOrder), in place: with delta(t0 + w) = sum_m D_m w^m (m <= 6) about the
 /// step's start, V gains V~ x delta + delta' and q gains q~ (0, delta / 2) (x~ exp(hat(delta))
-/// to first order; normalised where evaluated), both truncated at the step's order. A product
-/// term v_j x D_m (q_j D_m) is left out where, over the step, all the later j together are
-/// below 1e-3 ulp of V's largest term (of a unit q): the correction is of the size of the
-/// residual, so only the leading terms of the series matter in it.
+/// to first order; normalised where evaluated), both truncated at the step's order.
+///
+/// Of the products v_j x D_m and q_j (0, D_m / 2) only the leading j are formed, as many as
+/// rounding can see. Over the step (0 <= w <= L) the terms left out for one m are bounded in
+/// the max norm by 2 T_j d_m for V (|a x b| <= 2 |a| |b| componentwise) and by 3/2 Q_j d_m for q
+/// (each component of q (0, d) is a sum of three products), where d_m = |D_m| L^m and T_j, Q_j
+/// are the suffix sums of the series' terms, T_j = sum_{i >= j} |v_i| L^i, Q_j likewise with
+/// |q_i|. Stopping each m at the first j with 2 T_j d_m <= eps / 56 V_scale (V_scale the
+/// largest |v_i| L^i) and 3/2 Q_j d_m <= eps / 56 therefore leaves out, summed over the seven
+/// m, at most eps / 8 of V's scale and eps / 8 absolute of the unit quaternion: below half an
+/// ulp of either. The correction is of the size of the solver's residual, so only the first
+/// few j pass, and an m with d_m = 0 (m < 4 on a segment's first step) forms none. Only the
+/// coefficients the correction reaches are written.
 template <class S>
 void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec,
                           Coef<S>* c) noexcept {
+  constexpr std::size_t kTerms = kKnotCorrectionOrder + 1;
   const S u = rec.t0 - k.t0, L = rec.length;
   // D_m = sum_{n >= m} binom(n, m) P_n u^(n - m) for delta = P_4 u^4 + P_5 u^5 + P_6 u^6.
   const S u2 = u * u;
-  std::array<Vec3<S>, kKnotCorrectionOrder + 1> D;
+  std::array<Vec3<S>, kTerms> D;
   D[0] = (u2 * u2) * (k.A + u * (k.B + u * k.C));
   D[1] = (u2 * u) * (S(4) * k.A + u * (S(5) * k.B + S(6) * u * k.C));
   D[2] = u2 * (S(6) * k.A + u * (S(10) * k.B + S(15) * u * k.C));
@@ -109,34 +119,40 @@ void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec,
   D[5] = k.B + S(6) * u * k.C;
   D[6] = k.C;
   const std::size_t p = rec.order;
-  // Suffix maxima over the step of the series' terms: tail_v[j] = max_{i >= j} |v_i| L^i.
-  std::array<S, kTaylorMaxOrder + 2> tail_v{}, tail_q{};
+  // Suffix sums T_j, Q_j (tail_v, tail_q) and V's scale.
+  std::array<S, kTaylorMaxOrder + 2> tail_v, tail_q;
+  S scale_v = 0;
   {
     std::array<S, kTaylorMaxOrder + 1> Lj;
     Lj[0] = 1;
     for (std::size_t j = 1; j <= p; ++j)
       Lj[j] = Lj[j - 1] * L;
+    tail_v[p + 1] = 0;
+    tail_q[p + 1] = 0;
     for (std::size_t j = p + 1; j-- > 0;) {
       const Quat<S>& q = c[j].q;
       const S mq =
           std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
-      tail_v[j] = std::max(tail_v[j + 1], max_abs(c[j].v) * Lj[j]);
-      tail_q[j] = std::max(tail_q[j + 1], mq * Lj[j]);
+      const S tv = max_abs(c[j].v) * Lj[j];
+      scale_v = std::max(scale_v, tv);
+      tail_v[j] = tail_v[j + 1] + tv;
+      tail_q[j] = tail_q[j + 1] + mq * Lj[j];
     }
   }
-  constexpr S kNegligible = S(1e-3) * std::numeric_limits<S>::epsilon();
-  const S floor_v = kNegligible * tail_v[0], floor_q = kNegligible;
+  constexpr S kBudget = std::numeric_limits<S>::epsilon() / S(8 * kTerms);
+  const S floor_v = kBudget * scale_v / S(2), floor_q = kBudget / S(1.5);
   std::array<Vec3<S>, kTaylorMaxOrder + 1> dv{};
   std::array<Quat<S>, kTaylorMaxOrder + 1> dq;
   dq.fill(Quat<S>{0, 0, 0, 0});
-  for (std::size_t n = 0; n + 1 <= std::min<std::size_t>(p, kKnotCorrectionOrder); ++n)
+  for (std::size_t n = 0; n < kKnotCorrectionOrder; ++n)
     dv[n] = static_cast<S>(n + 1) * D[n + 1];  // delta'
+  std::size_t top = kKnotCorrectionOrder;      // the coefficients the correction reaches
   S Lm = 1;
-  for (std::size_t m = 0; m <= kKnotCorrectionOrder; ++m, Lm *= L) {
+  for (std::size_t m = 0; m < kTerms; ++m, Lm *= L) {
     const S dm = max_abs(D[m]) * Lm;
-    if (dm == 0) continue;
     const Vec3<S> half = S(0.5) * D[m];
-    for (std::size_t j = 0; j + m <= p; ++j) {
+    std::size_t j = 0;
+    for (; j + m <= p; ++j) {
       const bool need_v = tail_v[j] * dm > floor_v, need_q = tail_q[j] * dm > floor_q;
       if (!need_v && !need_q) break;
       if (need_v) dv[j + m] += cross(c[j].v, D[m]);
@@ -146,8 +162,9 @@ void fold_knot_correction(const KnotCorrection<S>& k, const StepRecord<S>& rec,
         d = Quat<S>{d.w + r.w, d.x + r.x, d.y + r.y, d.z + r.z};
       }
     }
+    top = std::max(top, j + m);
   }
-  for (std::size_t n = 0; n <= p; ++n) {
+  for (std::size_t n = 0; n < top; ++n) {
     c[n].v += dv[n];
     c[n].q =
         Quat<S>{c[n].q.w + dq[n].w, c[n].q.x + dq[n].x, c[n].q.y + dq[n].y, c[n].q.z + dq[n].z};
