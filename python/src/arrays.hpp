@@ -6,7 +6,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -78,6 +80,13 @@ inline std::vector<double> times(const Array& a, const char* name) {
 
 inline Output new_array(std::vector<py::ssize_t> shape) {
   return Output(shape);
+}
+
+/// A (n,) array holding `values` (knot times).
+inline Output array_of(std::span<const double> values) {
+  Output out = new_array({static_cast<py::ssize_t>(values.size())});
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return out;
 }
 
 inline void store(double* out, const Vec3<double>& v) noexcept {

@@ -219,12 +219,8 @@ inline void bind_pose(py::module_& m) {
                              [](const PoseBinding& s) { return s.spline().attitude_energy(); })
       .def_property_readonly("position_energy",
                              [](const PoseBinding& s) { return s.spline().position_energy(); })
-      .def_property_readonly("times", [](const PoseBinding& s) {
-        const auto t = s.spline().times();
-        Output out = new_array({static_cast<py::ssize_t>(t.size())});
-        std::copy(t.begin(), t.end(), out.mutable_data());
-        return out;
-      });
+      .def_property_readonly("times",
+                             [](const PoseBinding& s) { return array_of(s.spline().times()); });
 }
 
 }  // namespace rcubic::python

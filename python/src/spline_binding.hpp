@@ -294,12 +294,8 @@ inline void bind_spline(py::module_& m) {
                              [](const SplineBinding& s) { return s.spline().iterations(); })
       .def_property_readonly("residual",
                              [](const SplineBinding& s) { return s.spline().residual(); })
-      .def_property_readonly("times", [](const SplineBinding& s) {
-        const auto t = s.spline().times();
-        Output out = new_array({static_cast<py::ssize_t>(t.size())});
-        std::copy(t.begin(), t.end(), out.mutable_data());
-        return out;
-      });
+      .def_property_readonly("times",
+                             [](const SplineBinding& s) { return array_of(s.spline().times()); });
 }
 
 }  // namespace rcubic::python
