@@ -660,3 +660,124 @@ TEST_CASE("optimise_times of a pose spline rejects a bad length scale and bad op
   CHECK(one.iterations == 0);
   CHECK(one.gradient.empty());
 }
+
+namespace {
+
+/// The moments M_0..M_n of a Euclidean spline.
+std::vector<V3> moments_of(const EuclideanCubicSpline<double>& p) {
+  std::vector<V3> m;
+  for (std::size_t i = 0; i <= p.segments(); ++i)
+    m.push_back(p.moment(i));
+  return m;
+}
+
+/// The pose spline rebuilt from its parts' data without a solve.
+PoseSpline<double> rebuilt_from_parts(const PoseSpline<double>& s) {
+  const auto& p = s.position();
+  std::vector<V3> points;
+  for (std::size_t i = 0; i <= p.segments(); ++i)
+    points.push_back(p.point(i));
+  return PoseSpline<double>(rcubic::CubicSpline<double>(s.attitude().knot_data()),
+                            EuclideanCubicSpline<double>(p.times(), points, moments_of(p),
+                                                         p.start_condition(), p.end_condition()));
+}
+
+}  // namespace
+
+TEST_CASE("a pose spline rebuilt from its parts' knot data and moments is the fitted one, bitwise",
+          "[pose][knot_data]") {
+  const V3 w0{0.2, -0.1, 0.3}, v1{1, 0, -1};
+  auto loop = random_pose_keys(5, 51);
+  loop.keys.back().R = loop.keys.front().R;
+  loop.positions.back() = loop.positions.front();
+  struct Case {
+    PoseKeys k;
+    PoseEndCondition start, end;
+  };
+  const std::vector<Case> cases{
+      {random_pose_keys(6, 21), PoseEndCondition::natural(), PoseEndCondition::natural()},
+      {random_pose_keys(6, 22),
+       PoseEndCondition{EndCondition::clamped_world(w0), LinearEndCondition::clamped(v1)},
+       PoseEndCondition{EndCondition::natural(), LinearEndCondition::clamped(-v1)}},
+      {loop, PoseEndCondition::periodic(), PoseEndCondition::periodic()}};
+  for (const auto& c : cases) {
+    const PoseSpline<double> s(c.k.keys, c.k.positions, c.start, c.end);
+    const PoseSpline<double> r = rebuilt_from_parts(s);
+    CHECK(r.start_condition().position.kind == c.start.position.kind);
+    CHECK(r.end_condition().attitude.kind == c.end.attitude.kind);
+    CHECK(r.energy(0.7) == s.energy(0.7));
+    const std::span<const double> t = s.times();
+    for (int j = 0; j <= 200; ++j) {
+      const double tj = j == 200 ? t.back() : t.front() + (t.back() - t.front()) * j / 200;
+      const auto a = s.evaluate(tj), b = r.evaluate(tj);
+      CHECK(a.x.matrix() == b.x.matrix());
+      CHECK((a.V == b.V && a.dV == b.dV && a.ddV == b.ddV));
+      CHECK((a.p == b.p && a.dp == b.dp && a.ddp == b.ddp && a.dddp == b.dddp));
+    }
+  }
+  // Moments from the solve meet the residual bound on many random sets (uneven intervals,
+  // every kind of end), so the check refuses no genuine spline.
+  for (std::uint32_t seed = 100; seed < 160; ++seed) {
+    const auto k = random_pose_keys(3 + static_cast<int>(seed % 40), seed);
+    const std::vector<double> t = times_of(k.keys);
+    const auto v = LinearEndCondition::clamped(V3{0.5, -2, 1});
+    const EuclideanCubicSpline<double> p(t, k.positions,
+                                         seed % 2 ? v : LinearEndCondition::natural(),
+                                         seed % 3 ? v : LinearEndCondition::natural());
+    CHECK_NOTHROW(EuclideanCubicSpline<double>(t, k.positions, moments_of(p), p.start_condition(),
+                                               p.end_condition()));
+    auto closed = k.positions;
+    closed.back() = closed.front();
+    const auto per = LinearEndCondition::periodic();
+    const EuclideanCubicSpline<double> q(t, closed, per, per);
+    CHECK_NOTHROW(EuclideanCubicSpline<double>(t, closed, moments_of(q), per, per));
+  }
+}
+
+TEST_CASE("rebuilding a pose spline from parts or moments that are not a spline throws",
+          "[pose][knot_data][errors]") {
+  using Catch::Matchers::Contains;
+  const auto k = random_pose_keys(5, 31);
+  const std::vector<double> t = times_of(k.keys);
+  const auto nat = LinearEndCondition::natural();
+  const auto clamp = LinearEndCondition::clamped(V3{1, 2, 3});
+  const EuclideanCubicSpline<double> p(t, k.positions, clamp, nat);
+  const std::vector<V3> m = moments_of(p);
+  using E = EuclideanCubicSpline<double>;
+  // One moment changed by 1e-12 relative (far above the 64 eps bound) is not the spline's.
+  for (std::size_t i : {std::size_t{0}, std::size_t{3}}) {
+    auto nudged = m;
+    nudged[i][1] *= 1 + 1e-12;
+    CHECK_THROWS_WITH(E(t, k.positions, nudged, clamp, nat), Contains("not the spline's"));
+  }
+  auto nudged_v = clamp;
+  nudged_v.v[0] += 1e-9;
+  CHECK_THROWS_WITH(E(t, k.positions, m, nudged_v, nat), Contains("clamped start row"));
+  CHECK_THROWS_WITH(E(t, k.positions, m, nat, nat), Contains("a natural start needs M = 0"));
+  CHECK_THROWS_WITH(E(t, k.positions, std::span(m).first(5), clamp, nat),
+                    Contains("5 moments for 6 points"));
+  auto nan = m;
+  nan[2][0] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(E(t, k.positions, nan, clamp, nat), Contains("moment 2"));
+  auto closed = k.positions;
+  closed.back() = closed.front();
+  const auto per = LinearEndCondition::periodic();
+  auto open_m = moments_of(E(t, closed, per, per));
+  open_m.back()[2] += 1e-3;
+  CHECK_THROWS_WITH(E(t, closed, open_m, per, per), Contains("M_n = M_0"));
+
+  // The parts must share their knot times and their periodicity.
+  const rcubic::CubicSpline<double> a(k.keys, EndCondition::natural(), EndCondition::natural());
+  std::vector<double> shifted = t;
+  shifted[2] = std::nextafter(shifted[2], 100.0);
+  CHECK_THROWS_WITH(PoseSpline<double>(a, E(shifted, k.positions, clamp, nat)),
+                    Contains("knot times differ"));
+  CHECK_THROWS_WITH(
+      PoseSpline<double>(a, E(std::span(t).first(5), std::span(k.positions).first(5), nat, nat)),
+      Contains("the attitude has 6 knots and the position 5"));
+  auto loop = k.keys;
+  loop.back().R = loop.front().R;
+  const rcubic::CubicSpline<double> ap(loop, EndCondition::periodic(), EndCondition::periodic());
+  CHECK_THROWS_WITH(PoseSpline<double>(ap, p), Contains("periodic ends close both parts"));
+  CHECK_NOTHROW(PoseSpline<double>(a, p));
+}

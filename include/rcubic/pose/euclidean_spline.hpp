@@ -17,6 +17,10 @@
 /// diagonally dominant (pose/detail/tridiagonal.hpp solves them, O(n)).
 ///
 /// J = sum_i h_i (|M_i|^2 + M_i.M_{i+1} + |M_{i+1}|^2) / 3 (p'' is linear on each interval).
+///
+/// The times, points, moments and end conditions are the whole spline: the constructor from
+/// moments rebuilds it without a solve, bit for bit (Python's pickle of rcubic.PoseSpline),
+/// after checking that the moments satisfy the system above (`moments_residual_bound`).
 /// Immutable after construction; safe to share read-only between threads.
 
 #include <algorithm>
@@ -102,16 +106,16 @@ class EuclideanCubicSpline {
   EuclideanCubicSpline(std::span<const S> times, std::span<const Vec3<S>> points,
                        const BasicLinearEndCondition<S>& start,
                        const BasicLinearEndCondition<S>& end)
-      : times_(times.begin(), times.end()), points_(points.begin(), points.end()) {
+      : times_(times.begin(), times.end()),
+        points_(points.begin(), points.end()),
+        start_(start),
+        end_(end) {
     constexpr const char* who = "EuclideanCubicSpline";
-    validate(who, start, end);
+    validate(who);
     const std::size_t n = times_.size() - 1;
-    std::vector<S> h(n);
-    std::vector<Vec3<S>> d(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      h[i] = times_[i + 1] - times_[i];
-      d[i] = (points_[i + 1] - points_[i]) / h[i];
-    }
+    const Differences diff = differences();
+    const std::vector<S>& h = diff.h;
+    const std::vector<Vec3<S>>& d = diff.d;
     moments_.assign(n + 1, Vec3<S>{});
     if (start.is_periodic()) {
       std::vector<S> lo(n), di(n), up(n);
@@ -152,20 +156,36 @@ class EuclideanCubicSpline {
       detail::solve_tridiagonal(std::span<const S>(lo), std::span<const S>(di),
                                 std::span<const S>(up), std::span<Vec3<S>>(moments_));
     }
-    slopes_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      slopes_[i] = d[i] - h[i] * (S(2) * moments_[i] + moments_[i + 1]) / S(6);
-    for (std::size_t i = 0; i < n; ++i) {
-      energy_ += h[i] *
-                 (squared_norm(moments_[i]) + dot(moments_[i], moments_[i + 1]) +
-                  squared_norm(moments_[i + 1])) /
-                 S(3);
+    finish(who, diff);
+  }
+
+  /// The spline with these moments M_i = p''(t_i), i = 0..n, without a solve: the one the
+  /// solving constructor gives for the same times, points and end conditions, bit for bit,
+  /// when `moments` are its `moment(i)`. The moments are checked against the system of the
+  /// file comment: every row's residual within `moments_residual_bound`, natural ends' M
+  /// exactly 0, periodic ends' M_n exactly M_0.
+  /// @throws rcubic::invalid_argument for what the solving constructor rejects, a number of
+  ///         moments other than the number of points, a non-finite moment, or moments that
+  ///         are not a solution (naming the row and its residual).
+  EuclideanCubicSpline(std::span<const S> times, std::span<const Vec3<S>> points,
+                       std::span<const Vec3<S>> moments, const BasicLinearEndCondition<S>& start,
+                       const BasicLinearEndCondition<S>& end)
+      : times_(times.begin(), times.end()),
+        points_(points.begin(), points.end()),
+        moments_(moments.begin(), moments.end()),
+        start_(start),
+        end_(end) {
+    constexpr const char* who = "EuclideanCubicSpline (from moments)";
+    validate(who);
+    if (moments_.size() != points_.size()) {
+      throw invalid_argument(std::string(who) + ": " + std::to_string(moments_.size()) +
+                             " moments for " + std::to_string(points_.size()) + " points");
     }
-    if (!std::isfinite(energy_)) {
-      throw invalid_argument(std::string(who) +
-                             ": the energy is not representable in the scalar type (the points "
-                             "or the times are too far apart)");
-    }
+    for (std::size_t i = 0; i < moments_.size(); ++i)
+      detail::require_finite(who, ("moment " + std::to_string(i)).c_str(), moments_[i]);
+    const Differences diff = differences();
+    check_moments(who, diff);
+    finish(who, diff);
   }
 
   /// Number of segments n.
@@ -178,6 +198,20 @@ class EuclideanCubicSpline {
   [[nodiscard]] const Vec3<S>& moment(std::size_t i) const { return moments_.at(i); }
   /// J = int_{t_0}^{t_n} |p''|^2 dt.
   [[nodiscard]] S energy() const noexcept { return energy_; }
+  [[nodiscard]] const BasicLinearEndCondition<S>& start_condition() const noexcept {
+    return start_;
+  }
+  [[nodiscard]] const BasicLinearEndCondition<S>& end_condition() const noexcept { return end_; }
+
+  /// The bound on a row's residual |sum_j A_ij M_j - b_i| (per component) that moments from
+  /// the solve meet: 64 eps (sum_j |A_ij| |M_j| + |b_i|). Elimination without pivoting of a
+  /// diagonally dominant tridiagonal system is backward stable with |L| |U| <= 3 |A|, so the
+  /// solution's residual is within about 4 eps |L| |U| |M| <= 12 eps |A| |M|; evaluating the
+  /// residual adds up to 4 eps (|A| |M| + |b|) (three products summed and b subtracted), and the
+  /// periodic system's Sherman–Morrison combination of two such solves at most doubles the
+  /// first term. 64 covers the sum, 32 eps, with a factor 2 to spare; a moment off by more than
+  /// that relative change is not the spline's.
+  static constexpr S moments_residual_factor = S(64);
 
   /// No segment hint: segment_at bisects.
   static constexpr std::size_t no_hint = std::numeric_limits<std::size_t>::max();
@@ -220,8 +254,108 @@ class EuclideanCubicSpline {
   }
 
  private:
-  void validate(const char* who, const BasicLinearEndCondition<S>& start,
-                const BasicLinearEndCondition<S>& end) {
+  /// h_i = t_{i+1} - t_i and d_i = (p_{i+1} - p_i) / h_i.
+  struct Differences {
+    std::vector<S> h;
+    std::vector<Vec3<S>> d;
+  };
+  [[nodiscard]] Differences differences() const {
+    const std::size_t n = times_.size() - 1;
+    Differences r{std::vector<S>(n), std::vector<Vec3<S>>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+      r.h[i] = times_[i + 1] - times_[i];
+      r.d[i] = (points_[i + 1] - points_[i]) / r.h[i];
+    }
+    return r;
+  }
+
+  /// The slopes and the energy from the moments.
+  void finish(const char* who, const Differences& diff) {
+    const std::size_t n = times_.size() - 1;
+    const std::vector<S>& h = diff.h;
+    slopes_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      slopes_[i] = diff.d[i] - h[i] * (S(2) * moments_[i] + moments_[i + 1]) / S(6);
+    for (std::size_t i = 0; i < n; ++i) {
+      energy_ += h[i] *
+                 (squared_norm(moments_[i]) + dot(moments_[i], moments_[i + 1]) +
+                  squared_norm(moments_[i + 1])) /
+                 S(3);
+    }
+    if (!std::isfinite(energy_)) {
+      throw invalid_argument(std::string(who) +
+                             ": the energy is not representable in the scalar type (the points "
+                             "or the times are too far apart)");
+    }
+  }
+
+  /// Row `row` of the system: a M_{ia} + b M_{ib} + c M_{ic} = rhs, checked to
+  /// moments_residual_factor eps (|a| |M_ia| + |b| |M_ib| + |c| |M_ic| + |rhs|) per component.
+  void check_row(const char* who, const std::string& row, S a, std::size_t ia, S b, std::size_t ib,
+                 S c, std::size_t ic, const Vec3<S>& rhs) const {
+    const Vec3<S>& x = moments_[ia];
+    const Vec3<S>& y = moments_[ib];
+    const Vec3<S>& z = moments_[ic];
+    for (int k = 0; k < 3; ++k) {
+      const S residual = std::abs(a * x[k] + b * y[k] + c * z[k] - rhs[k]);
+      const S scale =
+          std::abs(a * x[k]) + std::abs(b * y[k]) + std::abs(c * z[k]) + std::abs(rhs[k]);
+      if (!(residual <= moments_residual_factor * std::numeric_limits<S>::epsilon() * scale)) {
+        throw invalid_argument(std::string(who) + ": the moments are not the spline's: " + row +
+                               " misses by " + detail::describe("residual", residual) + " (" +
+                               detail::describe("scale", scale) +
+                               " times 64 epsilon allowed) in component " + std::to_string(k));
+      }
+    }
+  }
+
+  /// The moments against the system of the file comment, with the end rows of start_, end_.
+  void check_moments(const char* who, const Differences& diff) const {
+    const std::size_t n = times_.size() - 1;
+    const std::vector<S>& h = diff.h;
+    const std::vector<Vec3<S>>& d = diff.d;
+    const auto row = [](std::size_t i) {
+      return "the continuity row at knot " + std::to_string(i);
+    };
+    if (start_.is_periodic()) {
+      if (!(moments_[n] == moments_[0])) {
+        throw invalid_argument(std::string(who) + ": periodic ends need M_n = M_0, got " +
+                               detail::describe("M_0", moments_[0]) + " and " +
+                               detail::describe("M_n", moments_[n]));
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t prev = (i + n - 1) % n;
+        check_row(who, row(i), h[prev], prev, 2 * (h[prev] + h[i]), i, h[i], i + 1,
+                  S(6) * (d[i] - d[prev]));
+      }
+      return;
+    }
+    for (std::size_t i = 1; i < n; ++i)
+      check_row(who, row(i), h[i - 1], i - 1, 2 * (h[i - 1] + h[i]), i, h[i], i + 1,
+                S(6) * (d[i] - d[i - 1]));
+    const auto natural_end = [&](const char* which, std::size_t i) {
+      if (!(moments_[i] == Vec3<S>{})) {
+        throw invalid_argument(std::string(who) + ": a natural " + which + " needs M = 0, got " +
+                               detail::describe("M", moments_[i]));
+      }
+    };
+    if (start_.is_clamped()) {
+      check_row(who, "the clamped start row", 2 * h[0], 0, h[0], 1, S(0), 1,
+                S(6) * (d[0] - start_.v));
+    } else {
+      natural_end("start", 0);
+    }
+    if (end_.is_clamped()) {
+      check_row(who, "the clamped end row", h[n - 1], n - 1, 2 * h[n - 1], n, S(0), n,
+                S(6) * (end_.v - d[n - 1]));
+    } else {
+      natural_end("end", n);
+    }
+  }
+
+  void validate(const char* who) {
+    const BasicLinearEndCondition<S>& start = start_;
+    const BasicLinearEndCondition<S>& end = end_;
     if (times_.size() < 2) {
       throw invalid_argument(std::string(who) + ": need at least 2 points, got " +
                              std::to_string(times_.size()) + " times");
@@ -261,6 +395,7 @@ class EuclideanCubicSpline {
   std::vector<Vec3<S>> points_;
   std::vector<Vec3<S>> moments_;  ///< M_i = p''(t_i)
   std::vector<Vec3<S>> slopes_;   ///< p'(t_i^+) of segment i
+  BasicLinearEndCondition<S> start_, end_;
   S energy_ = 0;
 };
 

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../cubic_state.hpp"
@@ -121,6 +122,38 @@ class PoseSpline {
         position_(attitude_.times(), positions, start.position, end.position),
         start_(start),
         end_(end) {}
+
+  /// The pose spline of its two parts, fitted or rebuilt (CubicSpline from knot data,
+  /// EuclideanCubicSpline from moments: Python's pickle, no solve). The end conditions are the
+  /// parts' own.
+  /// @throws rcubic::invalid_argument unless both parts have the same knot times (bit for bit)
+  ///         and are periodic together or not at all.
+  PoseSpline(CubicSpline<S> attitude, EuclideanCubicSpline<S> position)
+      : attitude_(std::move(attitude)),
+        position_(std::move(position)),
+        start_{attitude_.start_condition(), position_.start_condition()},
+        end_{attitude_.end_condition(), position_.end_condition()} {
+    constexpr const char* who = "PoseSpline (from parts)";
+    const std::span<const S> ta = attitude_.times(), tp = position_.times();
+    if (ta.size() != tp.size()) {
+      throw invalid_argument(std::string(who) + ": the attitude has " + std::to_string(ta.size()) +
+                             " knots and the position " + std::to_string(tp.size()));
+    }
+    for (std::size_t i = 0; i < ta.size(); ++i) {
+      if (!(ta[i] == tp[i])) {
+        const std::string k = "[" + std::to_string(i) + "]";
+        throw invalid_argument(std::string(who) + ": the parts' knot times differ: attitude " +
+                               detail::describe(("t" + k).c_str(), ta[i]) + ", position " +
+                               detail::describe(("t" + k).c_str(), tp[i]));
+      }
+    }
+    if (start_.attitude.is_periodic() != start_.position.is_periodic()) {
+      throw invalid_argument(
+          std::string(who) + ": periodic ends close both parts, got an attitude " +
+          start_.attitude.name() + " / " + end_.attitude.name() + " and a position " +
+          start_.position.name() + " / " + end_.position.name());
+    }
+  }
 
   /// The attitude part: the Riemannian cubic spline through (t_i, R_i).
   [[nodiscard]] const CubicSpline<S>& attitude() const noexcept { return attitude_; }
