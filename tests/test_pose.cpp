@@ -2,7 +2,9 @@
 // Eigen's dense LU, the Euclidean spline against exact cubics (which the clamped spline must
 // reproduce) and its own defining conditions, the attitude part against CubicSpline alone,
 // the linear extrema against refined dense sampling, and retimed pose splines against their
-// limits. The position part against scipy's CubicSpline: python/tests/test_pose.py.
+// limits, and pose splines rebuilt from their parts (the attitude from knot data, the position
+// from checked moments) against the fitted ones, bit for bit. The position part against
+// scipy's CubicSpline: python/tests/test_pose.py.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>

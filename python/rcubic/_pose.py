@@ -3,7 +3,7 @@
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from . import _core
+from . import _core, _pickle
 from ._arrays import as_float_array, as_matrices, as_times
 from ._spline import Extremum, RotationSpline, _end_kinds, _limit, _optimise_times
 
@@ -49,6 +49,16 @@ class PoseSpline:
                                         start == "periodic", w_frame == "world", float(tolerance),
                                         int(max_iterations), int(threads))
         self.optimisation = None
+
+    def __getstate__(self):
+        """The pickled state (protocol 2 and up, copy.deepcopy): the rcubic version, the
+        attitude's knot data and the position's points, moments and end conditions; unpickling
+        rebuilds the spline from them without a solve, bit for bit this one (rcubic._pickle)."""
+        return _pickle.pose_state(self._spline, self.optimisation)
+
+    def __setstate__(self, state):
+        self._spline = _pickle.pose_from_state(state, "PoseSpline")
+        self.optimisation = state.get("optimisation")
 
     @classmethod
     def _wrap(cls, core, optimisation=None):

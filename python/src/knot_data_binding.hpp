@@ -2,8 +2,11 @@
 // rcubic._core.knot_data and rcubic._core.spline_from_knot_data: a spline's knot data
 // (rcubic::CubicSpline::knot_data, spline/knot_data.hpp) as numpy arrays and plain numbers,
 // and the spline rebuilt from them without a solve (the GIL released), for the pickling of
-// rcubic.RotationSpline (python/rcubic/_pickle.py). Every number crosses as a float64, so
-// the rebuilt spline is the pickled one bit for bit.
+// rcubic.RotationSpline (python/rcubic/_pickle.py). rcubic._core.pose_position_data and
+// rcubic._core.pose_from_parts do the same for rcubic.PoseSpline: its position part as points,
+// moments and end conditions (EuclideanCubicSpline's constructor from moments), joined to a
+// rebuilt attitude. Every number crosses as a float64, so the rebuilt spline is the pickled
+// one bit for bit.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -16,6 +19,7 @@
 #include <rcubic/spline.hpp>
 
 #include "arrays.hpp"
+#include "pose_binding.hpp"
 #include "spline_binding.hpp"
 
 namespace rcubic::python {
@@ -93,12 +97,62 @@ inline SplineBinding spline_from_knot_data(const Array& times_in, const Array& r
   return SplineBinding(std::move(s), d.options);
 }
 
+/// The position end condition called `kind` (LinearEndCondition::name()) with velocity `v`.
+inline LinearEndCondition linear_end_condition(const std::string& kind, const Array& v,
+                                               const char* which) {
+  const Vec3<double> velocity = vec3(v, which);
+  using Kind = LinearEndCondition::Kind;
+  for (const Kind k : {Kind::natural, Kind::clamped, Kind::periodic}) {
+    const LinearEndCondition e{k, velocity};
+    if (kind == e.name()) return e;
+  }
+  throw invalid_argument(std::string(which) + ": unknown position end condition '" + kind +
+                         "' (natural, clamped or periodic)");
+}
+
+/// A pose spline's position part: (points (n+1, 3), moments (n+1, 3), start kind, start
+/// velocity (3,), end kind, end velocity (3,)); the attitude's knot data come from
+/// knot_data(pose.attitude()).
+inline py::tuple pose_position_data(const PoseBinding& s) {
+  const EuclideanCubicSpline<double>& p = s.spline().position();
+  std::vector<Vec3<double>> points, moments;
+  for (std::size_t i = 0; i <= p.segments(); ++i) {
+    points.push_back(p.point(i));
+    moments.push_back(p.moment(i));
+  }
+  Output v0 = new_array({3}), v1 = new_array({3});
+  store(v0.mutable_data(), p.start_condition().v);
+  store(v1.mutable_data(), p.end_condition().v);
+  return py::make_tuple(vector_rows(points), vector_rows(moments), p.start_condition().name(), v0,
+                        p.end_condition().name(), v1);
+}
+
+/// The pose spline of a rebuilt attitude and pose_position_data's fields, checked by
+/// EuclideanCubicSpline's constructor from moments and PoseSpline's from parts (no solve).
+inline PoseBinding pose_from_parts(const SplineBinding& attitude, const Array& points,
+                                   const Array& moments, const std::string& start,
+                                   const Array& start_velocity, const std::string& end,
+                                   const Array& end_velocity) {
+  const std::vector<Vec3<double>> p = rows_of(points, "points");
+  const std::vector<Vec3<double>> m = rows_of(moments, "moments");
+  const LinearEndCondition s = linear_end_condition(start, start_velocity, "position start");
+  const LinearEndCondition e = linear_end_condition(end, end_velocity, "position end");
+  py::gil_scoped_release release;
+  const Spline& a = attitude.spline();
+  Pose pose(a, EuclideanCubicSpline<double>(a.times(), p, m, s, e));
+  return PoseBinding(std::move(pose), a.options());
+}
+
 inline void bind_knot_data(py::module_& m) {
   m.def("knot_data", &knot_data, py::arg("spline"));
   m.def("spline_from_knot_data", &spline_from_knot_data, py::arg("times"), py::arg("rotations"),
         py::arg("V"), py::arg("dV"), py::arg("ddV"), py::arg("start"), py::arg("start_velocity"),
         py::arg("end"), py::arg("end_velocity"), py::arg("tolerance"), py::arg("max_iterations"),
         py::arg("threads"));
+  m.def("pose_position_data", &pose_position_data, py::arg("pose"));
+  m.def("pose_from_parts", &pose_from_parts, py::arg("attitude"), py::arg("points"),
+        py::arg("moments"), py::arg("start"), py::arg("start_velocity"), py::arg("end"),
+        py::arg("end_velocity"));
 }
 
 }  // namespace rcubic::python

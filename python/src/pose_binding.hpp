@@ -79,7 +79,8 @@ class PoseBinding {
 
   [[nodiscard]] const Pose& spline() const { return *spline_; }
 
-  /// (m,) times -> ((m, 4) quaternions scalar last, (m, 3) positions) for order 0;
+  /// (m,) times -> ((m, 4) quaternions scalar last, sign-continuous in the order given
+  /// (QuaternionStream), (m, 3) positions) for order 0;
   /// ((m, 3) angular, (m, 3) linear) rates for orders 1 and 2, in the body frame (V, x^T p';
   /// V', x^T p'') or the world frame (x V, p'; x V', p'').
   [[nodiscard]] std::pair<Output, Output> evaluate(const Array& t_in, int order, bool world) const {
@@ -96,18 +97,16 @@ class PoseBinding {
     {
       py::gil_scoped_release release;
       std::vector<PoseSample> chunk(std::min(kChunk, t.size()));
+      QuaternionStream stream;
       for (std::size_t i = 0; i < t.size(); i += kChunk) {
         const std::size_t n = std::min(kChunk, t.size() - i);
-        spline_->evaluate(std::span<const double>(t).subspan(i, n), std::span(chunk).first(n));
+        const auto samples = std::span(chunk).first(n);
+        spline_->evaluate(std::span<const double>(t).subspan(i, n), samples);
+        if (order == 0) stream.write(std::span<const PoseSample>(samples), pa + 4 * i);
         for (std::size_t k = 0; k < n; ++k) {
           const PoseSample& s = chunk[k];
           const std::size_t j = i + k;
           if (order == 0) {
-            const auto q = s.x.quaternion();
-            pa[4 * j] = q[1];
-            pa[4 * j + 1] = q[2];
-            pa[4 * j + 2] = q[3];
-            pa[4 * j + 3] = q[0];
             store(pb + 3 * j, s.p);
             continue;
           }

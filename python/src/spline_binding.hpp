@@ -76,6 +76,38 @@ struct RetimingReport {
 /// Batches are evaluated in chunks of this many times.
 inline constexpr std::size_t kChunk = 256;
 
+/// A batch's attitudes as quaternions, scalar LAST (scipy's order), written chunk by chunk
+/// (at most kChunk samples each) as one sign-continuous stream in the order given
+/// (rcubic::make_sign_continuous: the first has w >= 0, each next one the sign nearer its
+/// predecessor, across chunk boundaries too). Samples of any type with an SO3 member x.
+class QuaternionStream {
+ public:
+  template <class AttitudeSample>
+  void write(std::span<const AttitudeSample> samples, double* out) {
+    if (samples.empty()) return;
+    // The last quaternion of the previous chunk goes first in this one's buffer.
+    const std::size_t lead = started_ ? 1 : 0;
+    if (started_) q_[0] = q_[kChunk];
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      q_[lead + k] = samples[k].x.quaternion();
+    make_sign_continuous(std::span(q_).first(lead + samples.size()));
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const auto& c = q_[lead + k];
+      double* o = out + 4 * k;
+      o[0] = c[1];
+      o[1] = c[2];
+      o[2] = c[3];
+      o[3] = c[0];
+    }
+    q_[kChunk] = q_[lead + samples.size() - 1];
+    started_ = true;
+  }
+
+ private:
+  std::array<std::array<double, 4>, kChunk + 1> q_{};
+  bool started_ = false;
+};
+
 /// A chunk writer (SplineBinding::evaluate's `write`) from a writer of one sample.
 template <class WriteOne>
 auto each(WriteOne write_one) {
@@ -105,30 +137,12 @@ class SplineBinding {
   [[nodiscard]] const Spline& spline() const { return *spline_; }
 
   /// (m,) times -> (m, 4) unit quaternions, scalar LAST (scipy's order): the sign-continuous
-  /// stream in the order given (rcubic::make_sign_continuous: the first has w >= 0, each next
-  /// one the sign nearer its predecessor).
+  /// stream in the order given (QuaternionStream).
   [[nodiscard]] Output quaternions(const Array& t_in, bool extrapolate) const {
-    // The last quaternion of the previous chunk goes first in the next one's buffer, so that
-    // the stream is continuous across chunks.
-    std::array<std::array<double, 4>, kChunk + 1> q;
-    return evaluate(
-        t_in, {4}, extrapolate,
-        [&q](std::span<const Sample> samples, std::size_t first, double* out, std::size_t) {
-          const std::size_t lead = first == 0 ? 0 : 1;
-          if (lead == 1) q[0] = q[kChunk];
-          for (std::size_t k = 0; k < samples.size(); ++k)
-            q[lead + k] = samples[k].x.quaternion();
-          make_sign_continuous(std::span(q).first(lead + samples.size()));
-          for (std::size_t k = 0; k < samples.size(); ++k) {
-            const auto& c = q[lead + k];
-            double* o = out + 4 * k;
-            o[0] = c[1];
-            o[1] = c[2];
-            o[2] = c[3];
-            o[3] = c[0];
-          }
-          q[kChunk] = q[lead + samples.size() - 1];
-        });
+    QuaternionStream stream;
+    return evaluate(t_in, {4}, extrapolate,
+                    [&stream](std::span<const Sample> samples, std::size_t, double* out,
+                              std::size_t) { stream.write(samples, out); });
   }
 
   /// (m,) times -> (m, 3, 3) rotation matrices.

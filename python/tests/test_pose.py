@@ -247,3 +247,41 @@ def test_optimise_times_is_the_tools(tmp_path):
     assert int(run.stderr.split("opt_iterations=")[1].split()[0]) == o.optimisation.iterations
     assert np.abs(tool_times - o.times).max() <= 1e-9 * (t[-1] - t[0])
     assert abs(energy - o.energy(rho)) <= 1e-12 * energy
+
+
+def half_turns():
+    """A pose spline turning 5 rad about a tilted axis (through the angle pi, where the
+    canonical w >= 0 quaternion flips sign), and its rotation at a time by single evaluation."""
+    t = np.arange(6.0)
+    axis = np.array([1.0, 2.0, 2.0]) / 3
+    rotations = Rotation.from_rotvec(np.outer(t, axis))
+    return rcubic.PoseSpline(t, rotations, np.outer(t, [1.0, 0.0, -1.0]))
+
+
+def assert_sign_continuous(pose, t):
+    q = pose(t)[0].as_quat()
+    assert q[0, 3] >= 0
+    assert np.all(np.sum(q[1:] * q[:-1], axis=1) >= 0)  # no flip between neighbours
+    single = np.array([pose(tk)[0].as_quat() for tk in t])
+    assert np.allclose(np.abs(np.sum(q * single, axis=1)), 1, rtol=0, atol=1e-15)  # the same
+    # rotations; RotationSpline's stream of the same attitude, bit for bit
+    assert np.array_equal(q, pose.attitude(t).as_quat())
+    return q, single
+
+
+def test_pose_batch_quaternions_are_sign_continuous_sorted_shuffled_and_across_chunks():
+    pose = half_turns()
+    # Sorted, 600 times: the angle passes pi near t = 3.14 (index ~ 314), so the chunk boundary
+    # at 256 is before the crossing; a second batch puts the crossing before the boundary.
+    t = np.linspace(0.0, 5.0, 600)
+    q, single = assert_sign_continuous(pose, t)
+    assert (single[:, 3] >= 0).all()  # the canonical quaternions ...
+    assert np.any(np.sum(single[1:] * single[:-1], axis=1) < 0)  # ... flip once
+    assert q[-1, 3] < 0
+    late = np.linspace(3.0, 5.0, 600)  # the crossing at index ~ 42, then 256 and 512 boundaries
+    q, single = assert_sign_continuous(pose, late)
+    assert q[255, 3] < 0 and q[256, 3] < 0 and q[512, 3] < 0  # carried across the chunks
+    # Shuffled: the stream in the order given, whatever it is.
+    shuffled = np.random.default_rng(5).permutation(t)
+    q, _ = assert_sign_continuous(pose, shuffled)
+    assert np.any(q[:, 3] < 0)  # flipped where its neighbour needs it
