@@ -13,8 +13,10 @@
 /// knot data read out in physical units map back bitwise to the solver's. Times are not exact:
 /// t - t_0 rounds (once), the division by T does not.
 
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,13 @@ template <class S>
 struct TimeScale {
   S origin = 0;      ///< t_0
   int exponent = 0;  ///< T = 2^exponent
+  /// 2^(-p exponent) for p = 0..3 (exact: powers of two), and whether each of them and its
+  /// inverse is a normal number, so that multiplying by it rounds exactly as ldexp does
+  /// (a product is then exact unless it is itself subnormal or overflows). Evaluation maps
+  /// four numbers per sample; a multiplication is much cheaper than a call of ldexp.
+  std::array<S, 4> to_physical_factor{S(1), S(1), S(1), S(1)};
+  std::array<S, 4> to_solver_factor{S(1), S(1), S(1), S(1)};
+  bool factors_normal = true;
 
   /// The scale of keyframe times starting at `t0`, `segments` intervals spanning `span`
   /// (finite and > 0): T = 2^round(log2(span / segments)).
@@ -37,31 +46,45 @@ struct TimeScale {
     using std::sqrt;
     int e = 0;
     const S m = frexp(span / static_cast<S>(segments), &e);  // mean = m 2^e, 0.5 <= m < 1
-    return TimeScale{t0, m < sqrt(S(0.5)) ? e - 1 : e};
+    return with_exponent(t0, m < sqrt(S(0.5)) ? e - 1 : e);
+  }
+  /// The scale with origin t0 and T = 2^exponent.
+  static TimeScale with_exponent(S t0, int exponent) noexcept {
+    using std::ldexp;
+    TimeScale s{t0, exponent};
+    const int limit = std::numeric_limits<S>::max_exponent - 2;  // 2^(+-limit) normal
+    s.factors_normal = 3 * (exponent < 0 ? -exponent : exponent) <= limit;
+    for (int p = 0; p <= 3; ++p) {
+      s.to_physical_factor[static_cast<std::size_t>(p)] = ldexp(S(1), -p * exponent);
+      s.to_solver_factor[static_cast<std::size_t>(p)] = ldexp(S(1), p * exponent);
+    }
+    return s;
   }
 
   /// tau of a physical time t.
-  [[nodiscard]] S to_solver(S t) const noexcept {
-    using std::ldexp;
-    return ldexp(t - origin, -exponent);
-  }
+  [[nodiscard]] S to_solver(S t) const noexcept { return scaled(t - origin, 1, 1); }
   /// A physical interval length in tau units (exact).
-  [[nodiscard]] S length_to_solver(S h) const noexcept {
-    using std::ldexp;
-    return ldexp(h, -exponent);
-  }
+  [[nodiscard]] S length_to_solver(S h) const noexcept { return scaled(h, 1, 1); }
   /// A rate of order p given in tau units (per tau^p), in physical units: r / T^p (exact).
-  [[nodiscard]] S to_physical(S r, int p) const noexcept {
-    using std::ldexp;
-    return ldexp(r, -p * exponent);
-  }
+  [[nodiscard]] S to_physical(S r, int p) const noexcept { return scaled(r, p, p); }
   [[nodiscard]] Vec3<S> to_physical(const Vec3<S>& r, int p) const noexcept {
     return Vec3<S>{to_physical(r[0], p), to_physical(r[1], p), to_physical(r[2], p)};
   }
   /// A physical rate of order p in tau units: r T^p (exact).
   [[nodiscard]] Vec3<S> to_solver(const Vec3<S>& r, int p) const noexcept {
+    return Vec3<S>{scaled(r[0], -p, p), scaled(r[1], -p, p), scaled(r[2], -p, p)};
+  }
+
+ private:
+  /// r 2^(-power exponent), |power| = p <= 3: by the cached factor where it is normal, else
+  /// by ldexp (the same result: both round only a subnormal or overflowing product).
+  [[nodiscard]] S scaled(S r, int power, int p) const noexcept {
     using std::ldexp;
-    return Vec3<S>{ldexp(r[0], p * exponent), ldexp(r[1], p * exponent), ldexp(r[2], p * exponent)};
+    if (factors_normal) {
+      const auto k = static_cast<std::size_t>(p);
+      return r * (power >= 0 ? to_physical_factor[k] : to_solver_factor[k]);
+    }
+    return ldexp(r, -power * exponent);
   }
 };
 
