@@ -45,37 +45,42 @@ add_custom_target(run-demo
   VERBATIM
   COMMENT "Example 10 demo, the paper's Figures 1-3, the tumbling-body spline and the pose trajectory")
 
-# Every C++ block of the README (```cpp and ```c++) is a complete program; each is compiled
-# as readme_example_<n> (n counts from 1 in README order) and run by ctest, and
-# check_readme_example.py compares what it prints with independent values (the reference
-# CSVs in tests/data, exact cases), so that the README cannot rot.
-file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
-# Semicolons would split the CMake list of blocks: hidden while matching, restored below.
-string(REPLACE ";" "@RCUBIC_SEMICOLON@" _readme "${_readme}")
-string(REGEX MATCHALL "```(cpp|c\\+\\+)\n[^`]*```" _blocks "${_readme}")
-list(LENGTH _blocks _block_count)
-if(_block_count EQUAL 0)
-  message(FATAL_ERROR "README.md has no ```cpp or ```c++ block")
-endif()
-set(_n 0)
-foreach(_block IN LISTS _blocks)
-  math(EXPR _n "${_n} + 1")
-  string(REGEX REPLACE "^```(cpp|c\\+\\+)\n" "" _code "${_block}")
-  string(REGEX REPLACE "```$" "" _code "${_code}")
-  string(REPLACE "@RCUBIC_SEMICOLON@" ";" _code "${_code}")
-  if(NOT _code MATCHES "int main\\(")
-    message(FATAL_ERROR "README.md: C++ block ${_n} is not a complete program (no main)")
+# Every C++ block (```cpp and ```c++) of the README and of docs/user_guide.md is a complete
+# program; each is compiled as <prefix>_<n> (readme_example_<n>, user_guide_example_<n>, n counts
+# from 1 in page order) and run by ctest, and check_readme_example.py compares what it prints
+# with independent values (the reference CSVs in tests/data, exact cases), so that the examples
+# cannot rot.
+function(rcubic_page_examples page prefix)
+  file(READ ${PROJECT_SOURCE_DIR}/${page} _text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${page})
+  # Semicolons would split the CMake list of blocks: hidden while matching, restored below.
+  string(REPLACE ";" "@RCUBIC_SEMICOLON@" _text "${_text}")
+  string(REGEX MATCHALL "```(cpp|c\\+\\+)\n[^`]*```" _blocks "${_text}")
+  list(LENGTH _blocks _block_count)
+  if(_block_count EQUAL 0)
+    message(FATAL_ERROR "${page} has no ```cpp or ```c++ block")
   endif()
-  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example_${_n}.cpp CONTENT "${_code}"
-       @ONLY)
-  add_executable(readme_example_${_n} ${CMAKE_CURRENT_BINARY_DIR}/readme_example_${_n}.cpp)
-  target_link_libraries(readme_example_${_n} PRIVATE rcubic::rcubic rcubic::cvode rcubic_warnings)
-  if(RCUBIC_BUILD_TESTS)
-    find_package(Python3 REQUIRED COMPONENTS Interpreter)
-    add_test(NAME readme_example_${_n}
-      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.py
-              $<TARGET_FILE:readme_example_${_n}> ${PROJECT_SOURCE_DIR}/tests/data)
-    set_tests_properties(readme_example_${_n} PROPERTIES LABELS example)
-  endif()
-endforeach()
+  set(_n 0)
+  foreach(_block IN LISTS _blocks)
+    math(EXPR _n "${_n} + 1")
+    string(REGEX REPLACE "^```(cpp|c\\+\\+)\n" "" _code "${_block}")
+    string(REGEX REPLACE "```$" "" _code "${_code}")
+    string(REPLACE "@RCUBIC_SEMICOLON@" ";" _code "${_code}")
+    if(NOT _code MATCHES "int main\\(")
+      message(FATAL_ERROR "${page}: C++ block ${_n} is not a complete program (no main)")
+    endif()
+    set(_target ${prefix}_${_n})
+    file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${_target}.cpp CONTENT "${_code}" @ONLY)
+    add_executable(${_target} ${CMAKE_CURRENT_BINARY_DIR}/${_target}.cpp)
+    target_link_libraries(${_target} PRIVATE rcubic::rcubic rcubic::cvode rcubic_warnings)
+    if(RCUBIC_BUILD_TESTS)
+      find_package(Python3 REQUIRED COMPONENTS Interpreter)
+      add_test(NAME ${_target}
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.py
+                $<TARGET_FILE:${_target}> ${PROJECT_SOURCE_DIR}/tests/data)
+      set_tests_properties(${_target} PROPERTIES LABELS example)
+    endif()
+  endforeach()
+endfunction()
+rcubic_page_examples(README.md readme_example)
+rcubic_page_examples(docs/user_guide.md user_guide_example)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Runs one README example program and checks every line it prints against values that do not
-come from rcubic: the scipy reference solution of Example 10 (tests/data/example10.csv) and
-exact solutions. Usage: check_readme_example.py <program> <tests/data directory>.
+"""Runs one example program of README.md or docs/user_guide.md and checks every line it prints
+against values that do not come from rcubic: the scipy reference solution of Example 10
+(tests/data/example10.csv) and exact solutions.
+Usage: check_readme_example.py <program> <tests/data directory>.
 
 Fails (exit status 1, reason on stdout) if the program exits non-zero, prints nothing, or prints
 a line that no rule below recognises or whose values are off. Standard library only.

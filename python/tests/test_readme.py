@@ -1,6 +1,7 @@
-"""The README's Python examples run as printed, and what they print is true: rcubic's J (by the
-example's own trapezoid rule) is its exact energy and below scipy's; the retimed spline is
-within the limits and no longer than the uniform one, and optimise_times lowers J."""
+"""The Python examples of the README and the user guide run as printed, and what they print is
+true: rcubic's J (by the README example's own trapezoid rule) is its exact energy and below
+scipy's; in the user guide's planning example the retimed spline is within the limits and no
+longer than the uniform one, and optimise_times lowers J."""
 
 import pathlib
 import re
@@ -14,7 +15,7 @@ def run_example(index, page="README.md"):
     """What the index-th ```python block of `page` prints, and the block printed after it."""
     text = (ROOT / page).read_text()
     blocks = re.findall(r"```python\n(.*?)```\n\nprints\n\n```\n(.*?)```", text, re.S)
-    assert len(blocks) > index, "README.md lacks a ```python block followed by its output"
+    assert len(blocks) > index, f"{page} lacks a ```python block followed by its output"
     code, printed = blocks[index]
     assert not re.search(r"^\s*$", printed.splitlines()[0] if printed else "")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -33,8 +34,8 @@ def test_readme_python_example():
     assert values["rcubic"][0] < values["scipy"][0]
 
 
-def test_readme_planning_example():
-    out = run_example(1)
+def test_user_guide_planning_example():
+    out = run_example(0, "docs/user_guide.md")
     number = r"([0-9.]+)"
     uniform, segments, rate, accel = map(float, re.search(
         rf"retimed: {number} s uniform, {number} s per segment, max \|omega\| = {number}, "
