@@ -66,8 +66,8 @@ if(Python3_Interpreter_FOUND AND RCUBIC_VALGRIND_BENCH)
 endif()
 
 # `cmake --build --preset bench --target rcubic-spline-passes`: the cost of one pass over all
-# segments at each accuracy and the chord iteration's contraction (docs/benchmarks.md, "Build
-# time, part 3"). Usage: rcubic-spline-passes [n].
+# segments at each accuracy and the chord iteration's contraction (docs/benchmarks.md, "Where a
+# build's time goes"). Usage: rcubic-spline-passes [n].
 add_executable(rcubic-spline-passes spline_passes.cpp)
 target_link_libraries(rcubic-spline-passes PRIVATE rcubic::rcubic rcubic_warnings)
 
@@ -79,7 +79,8 @@ target_link_libraries(rcubic-fold-diagnosis PRIVATE rcubic::rcubic rcubic_warnin
 target_include_directories(rcubic-fold-diagnosis PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # `cmake --build --preset bench --target rcubic-knot-times`: optimise_times and retimed with
-# their defaults on issue 20's mild walks and slew (docs/benchmarks.md, "Knot times").
+# their defaults on issue 20's mild walks and slew (docs/benchmarks.md, "Knot times: the defaults
+# on the families").
 add_executable(rcubic-knot-times knot_times_study.cpp)
 target_link_libraries(rcubic-knot-times PRIVATE rcubic::rcubic rcubic_warnings)
 target_include_directories(rcubic-knot-times PRIVATE ${PROJECT_SOURCE_DIR}/tests)

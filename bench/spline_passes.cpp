@@ -1,5 +1,5 @@
-// Where a spline build's time goes (docs/benchmarks.md, "Build time, part 3"): for the 0.5 rad
-// random walk of BM_spline_build/<n>/1 (same keyframes), the CPU time of one pass over all
+// Where a spline build's time goes (docs/benchmarks.md, "Where a build's time goes"): for the 0.5
+// rad random walk of BM_spline_build/<n>/1 (same keyframes), the CPU time of one pass over all
 // segments from the rotation-vector warm start (detail::shoot) at each flow tolerance, with
 // and without the variational equation, of the warm start and of one Newton direction (best
 // of 30 each); then the chord iteration from that start with every residual integrated at
