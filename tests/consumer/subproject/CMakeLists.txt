@@ -39,7 +39,7 @@ if(NOT CMAKE_CXX_FLAGS STREQUAL _flags_before)
   message(FATAL_ERROR "CMAKE_CXX_FLAGS changed from '${_flags_before}' to '${CMAKE_CXX_FLAGS}'")
 endif()
 # Tests, benchmarks, examples and tools are off by default in a subproject.
-foreach(_target IN ITEMS rcubic_test_main test_so3 readme_example demo_example10 rcubic-bench
+foreach(_target IN ITEMS rcubic_test_main test_so3 readme_example_1 user_guide_example_1 demo_example10 rcubic-bench
                          rcubic-eval rcubic-spline)
   if(TARGET ${_target})
     message(FATAL_ERROR "rcubic defined ${_target} as a subproject")
