@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The command-line contract of rcubic-eval (see tools/rcubic_eval.cpp and the README):
+# The command-line contract of rcubic-eval (see tools/rcubic_eval.cpp and docs/cli.md):
 #  - success: CSV on stdout, matching the independent reference data, exit 0;
 #  - bad input: exit 2, exactly one stderr line starting "rcubic-eval:", nothing on stdout.
 # usage: test_rcubic_eval.sh <rcubic-eval> <tests/data dir>

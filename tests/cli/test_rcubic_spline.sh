@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The command-line contract of rcubic-spline (see tools/rcubic_spline.cpp and the README):
+# The command-line contract of rcubic-spline (see tools/rcubic_spline.cpp and docs/cli.md):
 #  - success: CSV on stdout (header with at least t,qw,qx,qy,qz,w1,w2,w3,a1,a2,a3), exit 0 and
 #    exactly one stderr line "energy=<J> iterations=<k> residual=<r> duration=<T>
 #    max_rate=<W> max_accel=<A> opt_iterations=<m> retime_iterations=<s>";
