@@ -327,8 +327,8 @@ namespace {
 
 /// Peaks of |V|, |V'|, |p'|, |p''| from 400 samples per segment (the batch evaluation, with
 /// both ends of every segment by its own cubic).
-rcubic::detail::Peaks sampled_peaks(const PoseSpline<double>& s) {
-  rcubic::detail::Peaks p;
+rcubic::detail::Peaks<double> sampled_peaks(const PoseSpline<double>& s) {
+  rcubic::detail::Peaks<double> p;
   std::vector<double> ts;
   for (std::size_t i = 0; i < s.segments(); ++i) {
     const double a = s.times()[i], b = s.times()[i + 1];
@@ -375,7 +375,7 @@ TEST_CASE("retimed pose splines respect every limit, from samples and from the e
         CHECK(p->keyframe_position(i) == s.keyframe_position(i));
       }
       const auto sampled = sampled_peaks(*p);
-      const rcubic::detail::Peaks exact{
+      const rcubic::detail::Peaks<double> exact{
           rcubic::max_rate(*p).value, rcubic::max_acceleration(*p).value,
           rcubic::max_speed(*p).value, rcubic::max_linear_acceleration(*p).value};
       auto within = [](const std::optional<double>& limit, double sampled_v, double exact_v) {
@@ -392,8 +392,9 @@ TEST_CASE("retimed pose splines respect every limit, from samples and from the e
     // uniform: one limit attained; the clamped velocities divided by the factor
     const double kf = rcubic::uniform_time_scale(s, limits);
     const double attained = rcubic::detail::scale_for(
-        limits, {rcubic::max_rate(u).value, rcubic::max_acceleration(u).value,
-                 rcubic::max_speed(u).value, rcubic::max_linear_acceleration(u).value});
+        limits, rcubic::detail::Peaks<double>{
+                    rcubic::max_rate(u).value, rcubic::max_acceleration(u).value,
+                    rcubic::max_speed(u).value, rcubic::max_linear_acceleration(u).value});
     CHECK(std::abs(attained - 1) <= 1e-9);
     CHECK(dist(u.evaluate(u.times().front()).dp, V3{0.5, 0.5, 0} / kf) <= 1e-13);
     CHECK(dist(u.start_condition().position.v, V3{0.5, 0.5, 0} / kf) <= 1e-15);

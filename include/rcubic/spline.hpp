@@ -42,10 +42,12 @@
 
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <span>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -85,18 +87,21 @@ using Keyframe = BasicKeyframe<double>;
 /// normalised.
 /// @throws rcubic::invalid_argument if the sizes differ.
 /// @throws rcubic::not_a_rotation naming the keyframe if a quaternion is not unit or finite.
-inline std::vector<Keyframe> keyframes_from_quaternions(
-    std::span<const double> times, std::span<const std::array<double, 4>> quaternions) {
+/// The scalar S is double unless given (`keyframes_from_quaternions<long double>(t, q)`).
+template <class S = double>
+std::vector<BasicKeyframe<S>> keyframes_from_quaternions(
+    std::span<const std::type_identity_t<S>> times,
+    std::span<const std::array<std::type_identity_t<S>, 4>> quaternions) {
   if (times.size() != quaternions.size()) {
     throw invalid_argument("keyframes_from_quaternions: " + std::to_string(times.size()) +
                            " times but " + std::to_string(quaternions.size()) + " quaternions");
   }
-  std::vector<Keyframe> keys;
+  std::vector<BasicKeyframe<S>> keys;
   keys.reserve(times.size());
   for (std::size_t i = 0; i < times.size(); ++i) {
     const auto& q = quaternions[i];
     try {
-      keys.push_back(Keyframe{times[i], SO3<double>::from_quaternion(q[0], q[1], q[2], q[3])});
+      keys.push_back(BasicKeyframe<S>{times[i], SO3<S>::from_quaternion(q[0], q[1], q[2], q[3])});
     } catch (const not_a_rotation& e) {
       throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
     }
@@ -503,5 +508,25 @@ template <class S, class... Rest>
 CubicSpline(const std::vector<BasicKeyframe<S>>&, Rest&&...) -> CubicSpline<S>;
 template <class S, class... Rest>
 CubicSpline(std::span<BasicKeyframe<S>>, Rest&&...) -> CubicSpline<S>;
+
+/// The scalar type S of a spline type (the element type of its `times()`).
+template <class Spline>
+using spline_scalar_t = std::remove_cvref_t<decltype(std::declval<const Spline&>().times()[0])>;
+
+/// A spline with an attitude, read through the public API of `CubicSpline<S>`: knot times,
+/// keyframes, each segment's initial data (t_i, V, V', V'') and evaluation at one time. What the
+/// planning functions (rcubic/planning.hpp) take; `CubicSpline<S>` and `PoseSpline<S>`
+/// (rcubic/pose.hpp) are ones, for any S the spline solves in (double, long double).
+template <class Spline>
+concept AttitudeSpline = requires(const Spline& s, std::size_t i, spline_scalar_t<Spline> t) {
+  requires std::floating_point<spline_scalar_t<Spline>>;
+  { s.segments() } -> std::same_as<std::size_t>;
+  { s.times() } -> std::same_as<std::span<const spline_scalar_t<Spline>>>;
+  { s.keyframe(i) } -> std::convertible_to<SO3<spline_scalar_t<Spline>>>;
+  { s.segment_data(i) } -> std::same_as<LieQuadratic<spline_scalar_t<Spline>>>;
+  { s.evaluate(t) } -> std::derived_from<CubicState<spline_scalar_t<Spline>>>;
+};
+
+static_assert(AttitudeSpline<CubicSpline<double>> && AttitudeSpline<CubicSpline<long double>>);
 
 }  // namespace rcubic

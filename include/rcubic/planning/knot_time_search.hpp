@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -32,16 +33,16 @@
 
 namespace rcubic {
 
-/// What an objective returns at one set of knot times.
-template <class Point>
+/// What an objective returns at one set of knot times, in the scalar type S of the times.
+template <class Point, class S = double>
 struct KnotTimeValue {
-  Point point;                   ///< whatever the objective computed there (e.g. the spline)
-  double energy = 0;             ///< J
-  std::vector<double> gradient;  ///< dJ/dt_i for the interior knots i = 1..n-1 (entry i-1)
+  Point point;              ///< whatever the objective computed there (e.g. the spline)
+  S energy = 0;             ///< J
+  std::vector<S> gradient;  ///< dJ/dt_i for the interior knots i = 1..n-1 (entry i-1)
   /// > 0: the relative gradient is max_i |dJ/dt_i| / gradient_scale (for a spline, max_k |H_k|,
   /// the quantities whose jumps the gradient is; a sum of energies takes the largest of theirs,
   /// each weighted as in the sum).
-  double gradient_scale = 1;
+  S gradient_scale = 1;
 };
 
 /// When `minimise_over_knot_times` stops.
@@ -50,14 +51,14 @@ struct KnotTimeStopping {
   int max_iterations = 100;          ///< quasi-Newton iterations allowed (>= 1)
 };
 
-template <class Point>
+template <class Point, class S = double>
 struct KnotTimeMinimum {
-  KnotTimeValue<Point> value;    ///< the objective at the last accepted times
-  std::vector<double> times;     ///< those times t_0..t_n (t_0, t_n as given)
-  double relative_gradient = 0;  ///< max_i |dJ/dt_i| / gradient_scale there
-  int iterations = 0;            ///< quasi-Newton iterations taken
-  int evaluations = 0;           ///< objective calls (line-search trials and Hessian columns)
-  bool converged = false;        ///< relative_gradient <= gradient_tolerance
+  KnotTimeValue<Point, S> value;  ///< the objective at the last accepted times
+  std::vector<S> times;           ///< those times t_0..t_n (t_0, t_n as given)
+  S relative_gradient = 0;        ///< max_i |dJ/dt_i| / gradient_scale there
+  int iterations = 0;             ///< quasi-Newton iterations taken
+  int evaluations = 0;            ///< objective calls (line-search trials and Hessian columns)
+  bool converged = false;         ///< relative_gradient <= gradient_tolerance
 };
 
 /// Half-width b of the band of the Hessian in t that minimise_over_knot_times measures: a knot
@@ -69,23 +70,25 @@ inline constexpr std::size_t kKnotTimeHessianHalfWidth = 4;
 
 namespace detail {
 
-inline double relative_gradient_of(const std::vector<double>& g, double scale) {
-  double r = 0;
-  for (double v : g)
+template <class S>
+S relative_gradient_of(const std::vector<S>& g, S scale) {
+  S r = 0;
+  for (S v : g)
     r = std::max(r, std::abs(v));
-  return scale > 0 ? r / scale : 0.0;
+  return scale > 0 ? r / scale : S(0);
 }
 
 /// Knot times from the softmax variables z (see the file comment), t_0 and t_n exact.
-inline std::vector<double> times_of(const std::vector<double>& z, double t0, double tn) {
-  const double zmax = *std::max_element(z.begin(), z.end());
-  std::vector<double> w(z.size());
-  double sum = 0;
+template <class S>
+std::vector<S> times_of(const std::vector<S>& z, S t0, S tn) {
+  const S zmax = *std::max_element(z.begin(), z.end());
+  std::vector<S> w(z.size());
+  S sum = 0;
   for (std::size_t k = 0; k < z.size(); ++k)
     sum += w[k] = std::exp(z[k] - zmax);
-  std::vector<double> t(z.size() + 1);
+  std::vector<S> t(z.size() + 1);
   t[0] = t0;
-  double acc = 0;
+  S acc = 0;
   for (std::size_t k = 0; k + 1 < z.size(); ++k) {
     acc += w[k];
     t[k + 1] = t0 + (tn - t0) * (acc / sum);
@@ -95,17 +98,17 @@ inline std::vector<double> times_of(const std::vector<double>& z, double t0, dou
 }
 
 /// dJ/dz from dJ/dt_i at times t (the file comment).
-inline std::vector<double> softmax_gradient(const std::vector<double>& gt,
-                                            const std::vector<double>& t) {
+template <class S>
+std::vector<S> softmax_gradient(const std::vector<S>& gt, const std::vector<S>& t) {
   const std::size_t n = t.size() - 1;
-  const double T = t.back() - t.front();
-  std::vector<double> gh(n, 0.0);  // dJ/dh_k = sum_{i > k} dJ/dt_i
+  const S T = t.back() - t.front();
+  std::vector<S> gh(n, S(0));  // dJ/dh_k = sum_{i > k} dJ/dt_i
   for (std::size_t k = n - 1; k-- > 0;)
     gh[k] = gh[k + 1] + gt[k];
-  double mean = 0;
+  S mean = 0;
   for (std::size_t k = 0; k < n; ++k)
     mean += (t[k + 1] - t[k]) / T * gh[k];
-  std::vector<double> gz(n);
+  std::vector<S> gz(n);
   for (std::size_t k = 0; k < n; ++k)
     gz[k] = (t[k + 1] - t[k]) * (gh[k] - mean);
   return gz;
@@ -116,45 +119,45 @@ inline std::vector<double> softmax_gradient(const std::vector<double>& gt,
 /// through h = T p(z), p the softmax, and t_i = t_0 + sum_{k<i} h_k:
 ///   d2J/dz2 = A H_h A + T [diag(q - s p) - q p^T - p q^T + 2 s p p^T],
 /// A = T (diag(p) - p p^T), H_h[k][l] = sum_{i>k, j>l} Ht[i][j], q_k = p_k dJ/dh_k, s = sum q_k.
-inline std::vector<double> softmax_hessian(const std::vector<double>& Ht,
-                                           const std::vector<double>& gt,
-                                           const std::vector<double>& t) {
+template <class S>
+std::vector<S> softmax_hessian(const std::vector<S>& Ht, const std::vector<S>& gt,
+                               const std::vector<S>& t) {
   const std::size_t n = t.size() - 1, m = n - 1;
-  const double T = t.back() - t.front();
-  std::vector<double> p(n);
+  const S T = t.back() - t.front();
+  std::vector<S> p(n);
   for (std::size_t k = 0; k < n; ++k)
     p[k] = (t[k + 1] - t[k]) / T;
   // H_h by suffix sums: interior knot i (entry i-1) lies after intervals 0..i-1.
-  std::vector<double> Hh(n * n, 0.0);
+  std::vector<S> Hh(n * n, S(0));
   for (std::size_t k = n - 1; k-- > 0;) {
     for (std::size_t l = n - 1; l-- > 0;) {
-      const double sym = 0.5 * (Ht[k * m + l] + Ht[l * m + k]);
+      const S sym = S(0.5) * (Ht[k * m + l] + Ht[l * m + k]);
       Hh[k * n + l] = sym + Hh[(k + 1) * n + l] + Hh[k * n + l + 1] - Hh[(k + 1) * n + l + 1];
     }
   }
-  std::vector<double> gh(n, 0.0);  // dJ/dh_k = sum_{i > k} dJ/dt_i
+  std::vector<S> gh(n, S(0));  // dJ/dh_k = sum_{i > k} dJ/dt_i
   for (std::size_t k = n - 1; k-- > 0;)
     gh[k] = gh[k + 1] + gt[k];
   // A H_h A = T^2 (D M D - D M p p^T - p p^T M D + (p^T M p) p p^T), D = diag(p), M = H_h.
-  std::vector<double> Mp(n, 0.0);
-  double pMp = 0;
+  std::vector<S> Mp(n, S(0));
+  S pMp = 0;
   for (std::size_t k = 0; k < n; ++k) {
     for (std::size_t l = 0; l < n; ++l)
       Mp[k] += Hh[k * n + l] * p[l];
     pMp += p[k] * Mp[k];
   }
-  std::vector<double> q(n);
-  double s = 0;
+  std::vector<S> q(n);
+  S s = 0;
   for (std::size_t k = 0; k < n; ++k)
     s += q[k] = p[k] * gh[k];
-  std::vector<double> H(n * n);
+  std::vector<S> H(n * n);
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t c = 0; c < n; ++c) {
-      const double chain = T * T *
-                           (p[a] * Hh[a * n + c] * p[c] - p[a] * Mp[a] * p[c] -
-                            p[a] * Mp[c] * p[c] + pMp * p[a] * p[c]);
-      const double curvature =
-          T * ((a == c ? q[a] - s * p[a] : 0.0) - q[a] * p[c] - p[a] * q[c] + 2 * s * p[a] * p[c]);
+      const S chain = T * T *
+                      (p[a] * Hh[a * n + c] * p[c] - p[a] * Mp[a] * p[c] - p[a] * Mp[c] * p[c] +
+                       pMp * p[a] * p[c]);
+      const S curvature =
+          T * ((a == c ? q[a] - s * p[a] : S(0)) - q[a] * p[c] - p[a] * q[c] + 2 * s * p[a] * p[c]);
       H[a * n + c] = chain + curvature;
     }
   }
@@ -164,23 +167,24 @@ inline std::vector<double> softmax_hessian(const std::vector<double>& Ht,
 /// The inverse of the symmetric part of `H` (n x n, row-major) after adding mu 1 1^T / n (the
 /// flat direction of z, along which steps do nothing) and the smallest shift tau I, tau from
 /// 1e-8 times the mean diagonal up, that makes it positive definite (Cholesky).
-inline std::vector<double> positive_definite_inverse(std::vector<double> H, std::size_t n) {
-  double diag = 0;
+template <class S>
+std::vector<S> positive_definite_inverse(std::vector<S> H, std::size_t n) {
+  S diag = 0;
   for (std::size_t i = 0; i < n; ++i)
     diag += std::abs(H[i * n + i]);
-  diag = std::max(diag / static_cast<double>(n), 1e-300);
+  diag = std::max(diag / static_cast<S>(n), S(1e-300));
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < i; ++j)
-      H[i * n + j] = H[j * n + i] = 0.5 * (H[i * n + j] + H[j * n + i]);
+      H[i * n + j] = H[j * n + i] = S(0.5) * (H[i * n + j] + H[j * n + i]);
   }
   for (std::size_t i = 0; i < n * n; ++i)
-    H[i] += diag / static_cast<double>(n);
-  std::vector<double> L(n * n);
-  for (double tau = 0;; tau = tau == 0 ? 1e-8 * diag : 10 * tau) {
+    H[i] += diag / static_cast<S>(n);
+  std::vector<S> L(n * n);
+  for (S tau = 0;; tau = tau == 0 ? S(1e-8) * diag : 10 * tau) {
     bool ok = true;
     for (std::size_t j = 0; j < n && ok; ++j) {
       for (std::size_t i = j; i < n; ++i) {
-        double s = H[i * n + j] + (i == j ? tau : 0.0);
+        S s = H[i * n + j] + (i == j ? tau : S(0));
         for (std::size_t k = 0; k < j; ++k)
           s -= L[i * n + k] * L[j * n + k];
         if (i == j) {
@@ -196,17 +200,17 @@ inline std::vector<double> positive_definite_inverse(std::vector<double> H, std:
     }
     if (ok) break;
   }
-  std::vector<double> inv(n * n, 0.0);
-  std::vector<double> col(n);
+  std::vector<S> inv(n * n, S(0));
+  std::vector<S> col(n);
   for (std::size_t c = 0; c < n; ++c) {
     for (std::size_t i = 0; i < n; ++i) {  // L y = e_c
-      double s = i == c ? 1.0 : 0.0;
+      S s = i == c ? S(1) : S(0);
       for (std::size_t k = 0; k < i; ++k)
         s -= L[i * n + k] * col[k];
       col[i] = s / L[i * n + i];
     }
     for (std::size_t i = n; i-- > 0;) {  // L^T x = y
-      double s = col[i];
+      S s = col[i];
       for (std::size_t k = i + 1; k < n; ++k)
         s -= L[k * n + i] * col[k];
       col[i] = s / L[i * n + i];
@@ -228,16 +232,19 @@ inline std::vector<double> positive_definite_inverse(std::vector<double> H, std:
 /// Iteration (variables and curvature model in the file comment): the direction -H^-1 g in z,
 /// the step cut to at most 1 in every z_k (no interval changes by more than a factor e^2), and
 /// a backtracking line search (halving, at most 30 trials) for the Armijo condition (c = 1e-4),
-/// or, once J's decrease is below what the evaluations resolve (1e-12 relative), for a smaller
+/// or, once J's decrease is below what the evaluations resolve (1e-12 relative for double, the
+/// same multiple of S's epsilon), for a smaller
 /// gradient max-norm. Stops when the relative gradient is <= `stopping.gradient_tolerance`
 /// (converged), when a line search fails right after a rebuilt Hessian, or after
 /// `stopping.max_iterations`.
 /// @throws rcubic::invalid_argument for bad stopping options or times.
-template <class Point, class Objective>
-KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vector<double> times,
-                                                KnotTimeValue<Point> start,
-                                                const KnotTimeStopping& stopping = {}) {
+template <class Point, class S, class Objective>
+KnotTimeMinimum<Point, S> minimise_over_knot_times(Objective&& objective, std::vector<S> times,
+                                                   KnotTimeValue<Point, S> start,
+                                                   const KnotTimeStopping& stopping = {}) {
   constexpr const char* who = "minimise_over_knot_times";
+  constexpr S kResolved =
+      S(1e-12) * (std::numeric_limits<S>::epsilon() / std::numeric_limits<double>::epsilon());
   if (!(stopping.gradient_tolerance > 0) || stopping.max_iterations < 1) {
     throw invalid_argument(std::string(who) +
                            ": KnotTimeStopping needs gradient_tolerance > 0 and "
@@ -249,15 +256,15 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
                            ": needs at least two knot times and one gradient entry per interior "
                            "knot");
   }
-  KnotTimeMinimum<Point> result{std::move(start), std::move(times), 0, 0, 0, false};
+  KnotTimeMinimum<Point, S> result{std::move(start), std::move(times), 0, 0, 0, false};
   auto& cur = result.value;
   auto& t = result.times;
-  auto relative = [](const KnotTimeValue<Point>& v) {
+  auto relative = [](const KnotTimeValue<Point, S>& v) {
     return detail::relative_gradient_of(v.gradient, v.gradient_scale);
   };
-  auto max_abs = [](const std::vector<double>& v) {
-    double r = 0;
-    for (double x : v)
+  auto max_abs = [](const std::vector<S>& v) {
+    S r = 0;
+    for (S x : v)
       r = std::max(r, std::abs(x));
     return r;
   };
@@ -268,18 +275,18 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
   };
   if (n < 2) return finish();
 
-  const double t0 = t.front(), tn = t.back();
-  std::vector<double> z(n);
+  const S t0 = t.front(), tn = t.back();
+  std::vector<S> z(n);
   for (std::size_t k = 0; k < n; ++k)
     z[k] = std::log(t[k + 1] - t[k]);
-  std::vector<double> g = detail::softmax_gradient(cur.gradient, t);
-  std::vector<double> Hinv;  // inverse Hessian model in z, n x n row-major; empty: rebuild
+  std::vector<S> g = detail::softmax_gradient(cur.gradient, t);
+  std::vector<S> Hinv;  // inverse Hessian model in z, n x n row-major; empty: rebuild
 
   // The objective at times tt, or nothing where it has no value.
-  auto evaluate = [&](const std::vector<double>& tt) -> std::optional<KnotTimeValue<Point>> {
+  auto evaluate = [&](const std::vector<S>& tt) -> std::optional<KnotTimeValue<Point, S>> {
     ++result.evaluations;
     try {
-      return objective(std::span<const double>(tt), cur.point);
+      return objective(std::span<const S>(tt), cur.point);
     } catch (const rcubic::error&) {
       return std::nullopt;
     }
@@ -293,11 +300,11 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
     const std::size_t b =
         m > 3 * (2 * kKnotTimeHessianHalfWidth + 1) ? kKnotTimeHessianHalfWidth : m;
     const std::size_t w = b == m ? m : 2 * b + 1;
-    std::vector<double> Ht(m * m, 0.0);
+    std::vector<S> Ht(m * m, S(0));
     for (std::size_t c = 0; c < std::min(w, m); ++c) {
-      std::vector<double> tt = t, dt(m, 0.0);
+      std::vector<S> tt = t, dt(m, S(0));
       for (std::size_t i = c; i < m; i += w) {
-        dt[i] = 1e-4 * std::min(t[i + 1] - t[i], t[i + 2] - t[i + 1]);
+        dt[i] = S(1e-4) * std::min(t[i + 1] - t[i], t[i + 2] - t[i + 1]);
         tt[i + 1] += dt[i];
       }
       const auto v = evaluate(tt);
@@ -320,8 +327,8 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
       rebuild_model();
       fresh = true;
     }
-    std::vector<double> d(n, 0.0);
-    double slope = 0;
+    std::vector<S> d(n, S(0));
+    S slope = 0;
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < n; ++j)
         d[i] -= Hinv[i * n + j] * g[j];
@@ -332,23 +339,23 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
       Hinv.clear();
       continue;
     }
-    double alpha = std::min(1.0, 1.0 / std::max(max_abs(d), 1e-300));
+    S alpha = std::min(S(1), S(1) / std::max(max_abs(d), S(1e-300)));
     bool accepted = false;
     for (int ls = 0; ls < 30 && !accepted; ++ls, alpha /= 2) {
-      std::vector<double> zn(n);
+      std::vector<S> zn(n);
       for (std::size_t i = 0; i < n; ++i)
         zn[i] = z[i] + alpha * d[i];
-      std::vector<double> tt = detail::times_of(zn, t0, tn);
+      std::vector<S> tt = detail::times_of(zn, t0, tn);
       auto trial = evaluate(tt);
       if (!trial) continue;
-      const bool armijo = trial->energy <= cur.energy + 1e-4 * alpha * slope;
-      const bool noise = trial->energy <= cur.energy + 1e-12 * std::abs(cur.energy) &&
+      const bool armijo = trial->energy <= cur.energy + S(1e-4) * alpha * slope;
+      const bool noise = trial->energy <= cur.energy + kResolved * std::abs(cur.energy) &&
                          max_abs(trial->gradient) < max_abs(cur.gradient);
       if (!(armijo || noise)) continue;
-      const std::vector<double> gn = detail::softmax_gradient(trial->gradient, tt);
+      const std::vector<S> gn = detail::softmax_gradient(trial->gradient, tt);
       // BFGS update of the inverse Hessian with s = zn - z, y = gn - g (skipped unless s'y > 0).
-      std::vector<double> s(n), y(n), Hy(n, 0.0);
-      double sy = 0, yHy = 0;
+      std::vector<S> s(n), y(n), Hy(n, S(0));
+      S sy = 0, yHy = 0;
       for (std::size_t i = 0; i < n; ++i) {
         s[i] = zn[i] - z[i];
         y[i] = gn[i] - g[i];
@@ -360,7 +367,7 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
             Hy[i] += Hinv[i * n + j] * y[j];
           yHy += y[i] * Hy[i];
         }
-        const double rho = 1 / sy;
+        const S rho = 1 / sy;
         for (std::size_t i = 0; i < n; ++i) {
           for (std::size_t j = 0; j < n; ++j) {
             Hinv[i * n + j] +=
@@ -368,7 +375,7 @@ KnotTimeMinimum<Point> minimise_over_knot_times(Objective&& objective, std::vect
           }
         }
       }
-      const double before = relative(cur);
+      const S before = relative(cur);
       z = std::move(zn);
       t = std::move(tt);
       g = gn;

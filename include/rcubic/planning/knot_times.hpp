@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -27,20 +28,20 @@
 
 namespace rcubic {
 
-/// A spline whose J is its own `energy()` (an attitude spline): what the functions of this
-/// file take. A pose spline's J needs a length scale (pose/knot_times.hpp).
+/// An AttitudeSpline (rcubic/spline.hpp) whose J is its own `energy()`: what the functions of
+/// this file take (rcubic::CubicSpline<S>). A pose spline's J needs a length scale
+/// (pose/knot_times.hpp).
 template <class Spline>
-concept AttitudeEnergySpline = requires(const Spline& s) {
-  s.energy();
-  s.segment_data(0);
+concept AttitudeEnergySpline = AttitudeSpline<Spline> && requires(const Spline& s) {
+  { s.energy() } -> std::same_as<spline_scalar_t<Spline>>;
 };
 
 /// dJ/dt_i for the interior knots i = 1..n-1 (entry i-1), from the knot data: the jump
 /// 2 <C_{i-1} - C_i, V(t_i)> (file comment). Empty for one segment.
 template <AttitudeEnergySpline Spline>
-std::vector<double> energy_gradient(const Spline& spline) {
+std::vector<spline_scalar_t<Spline>> energy_gradient(const Spline& spline) {
   const std::size_t n = spline.segments();
-  std::vector<double> g;
+  std::vector<spline_scalar_t<Spline>> g;
   if (n < 2) return g;
   g.reserve(n - 1);
   auto prev = spline.segment_data(0);
@@ -56,8 +57,8 @@ namespace detail {
 
 /// max_k |H_k| (file comment), the scale of the gradient.
 template <AttitudeEnergySpline Spline>
-double energy_invariant_scale(const Spline& spline) {
-  double H = 0;
+spline_scalar_t<Spline> energy_invariant_scale(const Spline& spline) {
+  spline_scalar_t<Spline> H = 0;
   for (std::size_t k = 0; k < spline.segments(); ++k)
     H = std::max(H, std::abs(2 * spline.segment_data(k).energy_invariant()));
   return H;
@@ -68,7 +69,7 @@ double energy_invariant_scale(const Spline& spline) {
 /// max_i |dJ/dt_i| / max_k |H_k|: the gradient relative to the quantities whose jumps it
 /// is (scale-free; 0 for one segment or a spline at rest).
 template <AttitudeEnergySpline Spline>
-double relative_energy_gradient(const Spline& spline) {
+spline_scalar_t<Spline> relative_energy_gradient(const Spline& spline) {
   return detail::relative_gradient_of(energy_gradient(spline),
                                       detail::energy_invariant_scale(spline));
 }
@@ -83,25 +84,28 @@ struct TimeOptimisationOptions {
   SplineOptions spline{.tolerance = 1e-12};
 };
 
+/// The result of `optimise_times`, in the spline's scalar type S.
 template <class Spline>
 struct TimeOptimisation {
-  Spline spline;                 ///< the spline at the optimised times
-  double energy_before = 0;      ///< J of the given spline
-  double energy_after = 0;       ///< J of the result
-  std::vector<double> gradient;  ///< dJ/dt_i of the result, i = 1..n-1
-  double relative_gradient = 0;  ///< relative_energy_gradient of the result
-  int iterations = 0;            ///< quasi-Newton iterations taken
-  int solves = 0;                ///< spline solves (line-search trials and Hessian columns)
-  bool converged = false;        ///< relative_gradient <= gradient_tolerance
+  using S = spline_scalar_t<Spline>;
+  Spline spline;            ///< the spline at the optimised times
+  S energy_before = 0;      ///< J of the given spline
+  S energy_after = 0;       ///< J of the result
+  std::vector<S> gradient;  ///< dJ/dt_i of the result, i = 1..n-1
+  S relative_gradient = 0;  ///< relative_energy_gradient of the result
+  int iterations = 0;       ///< quasi-Newton iterations taken
+  int solves = 0;           ///< spline solves (line-search trials and Hessian columns)
+  bool converged = false;   ///< relative_gradient <= gradient_tolerance
 };
 
 /// J, dJ/dt_i and max_k |H_k| of a spline, as minimise_over_knot_times takes them.
 template <AttitudeEnergySpline Spline>
-KnotTimeValue<Spline> knot_time_value(Spline&& spline) {
-  const double H = detail::energy_invariant_scale(spline);
-  std::vector<double> g = energy_gradient(spline);
-  const double J = spline.energy();
-  return KnotTimeValue<Spline>{std::forward<Spline>(spline), J, std::move(g), H};
+KnotTimeValue<Spline, spline_scalar_t<Spline>> knot_time_value(Spline&& spline) {
+  using S = spline_scalar_t<Spline>;
+  const S H = detail::energy_invariant_scale(spline);
+  std::vector<S> g = energy_gradient(spline);
+  const S J = spline.energy();
+  return KnotTimeValue<Spline, S>{std::forward<Spline>(spline), J, std::move(g), H};
 }
 
 namespace detail {
@@ -111,24 +115,25 @@ namespace detail {
 /// `energy_before` the J of the given spline. The rest as optimise_times says.
 template <class Spline, class Value>
 TimeOptimisation<Spline> optimise_knot_times(const char* who, const Spline& spline,
-                                             const std::optional<SplineEnds>& given_ends,
+                                             const std::optional<SplineEndsOf<Spline>>& given_ends,
                                              const TimeOptimisationOptions& options,
-                                             double energy_before, const Value& value) {
+                                             spline_scalar_t<Spline> energy_before,
+                                             const Value& value) {
   if (!(options.gradient_tolerance > 0) || options.max_iterations < 1) {
     throw invalid_argument(std::string(who) +
                            ": TimeOptimisationOptions needs gradient_tolerance > 0 and "
                            "max_iterations >= 1");
   }
   const auto ends = resolve_ends(who, spline, given_ends);
-  std::vector<double> t = knot_times(spline);
+  std::vector<spline_scalar_t<Spline>> t = knot_times(spline);
   auto start = value(rebuild(spline, t, ends, options.spline));
   if (spline.segments() < 2) {
-    const double rel = relative_gradient_of(start.gradient, start.gradient_scale);
+    const auto rel = relative_gradient_of(start.gradient, start.gradient_scale);
     return TimeOptimisation<Spline>{
         std::move(start.point),           energy_before, start.energy, {}, rel, 0, 1,
         rel <= options.gradient_tolerance};
   }
-  auto objective = [&](std::span<const double> times, const Spline& near) {
+  auto objective = [&](std::span<const spline_scalar_t<Spline>> times, const Spline& near) {
     return value(rebuild(spline, times, ends, options.spline, &near));
   };
   auto m =
@@ -153,9 +158,9 @@ TimeOptimisation<Spline> optimise_knot_times(const char* who, const Spline& spli
 /// @throws rcubic::invalid_argument for bad options or `given_ends` that do not match the spline;
 ///         what the spline's constructor throws for the given spline's own times.
 template <AttitudeEnergySpline Spline>
-TimeOptimisation<Spline> optimise_times(const Spline& spline,
-                                        const std::optional<SplineEnds>& given_ends = std::nullopt,
-                                        const TimeOptimisationOptions& options = {}) {
+TimeOptimisation<Spline> optimise_times(
+    const Spline& spline, const std::optional<SplineEndsOf<Spline>>& given_ends = std::nullopt,
+    const TimeOptimisationOptions& options = {}) {
   return detail::optimise_knot_times("optimise_times", spline, given_ends, options, spline.energy(),
                                      [](Spline&& s) { return knot_time_value(std::move(s)); });
 }

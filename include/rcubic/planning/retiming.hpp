@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -54,14 +55,15 @@ struct RetimeOptions {
   SplineOptions spline{};
 };
 
-/// The result of `retimed`.
+/// The result of `retimed`, in the spline's scalar type S.
 template <class Spline>
 struct Retiming {
-  Spline spline;                ///< the retimed spline
-  std::vector<double> factors;  ///< new interval / old interval, per interval
-  double uniform_duration = 0;  ///< t_n - t_0 of `retimed_uniform` with the same limits
-  int iterations = 0;           ///< solves taken by the iteration (not counting the last)
-  bool converged = false;       ///< every segment within RetimeOptions::tolerance of its limit
+  using S = spline_scalar_t<Spline>;
+  Spline spline;           ///< the retimed spline
+  std::vector<S> factors;  ///< new interval / old interval, per interval
+  S uniform_duration = 0;  ///< t_n - t_0 of `retimed_uniform` with the same limits
+  int iterations = 0;      ///< solves taken by the iteration (not counting the last)
+  bool converged = false;  ///< every segment within RetimeOptions::tolerance of its limit
 };
 
 namespace detail {
@@ -86,20 +88,22 @@ inline void validate_limits(const char* who, const Limits& l) {
 }
 
 /// The peaks of one segment that the limits bound (0 where the limit is absent).
+template <class S>
 struct Peaks {
-  double rate = 0, acceleration = 0, speed = 0, linear_acceleration = 0;
+  S rate = 0, acceleration = 0, speed = 0, linear_acceleration = 0;
 };
 
 /// The time-scale factor that brings the peaks exactly to the limits: the smallest k with
 /// rate / k <= max_rate, accel / k^2 <= max_acceleration, and the same for speed and linear
 /// acceleration.
-inline double scale_for(const Limits& l, const Peaks& p) noexcept {
-  double k = 0;
-  if (l.max_rate) k = std::max(k, p.rate / *l.max_rate);
-  if (l.max_acceleration) k = std::max(k, std::sqrt(p.acceleration / *l.max_acceleration));
-  if (l.max_speed) k = std::max(k, p.speed / *l.max_speed);
+template <class S>
+S scale_for(const Limits& l, const Peaks<S>& p) noexcept {
+  S k = 0;
+  if (l.max_rate) k = std::max(k, p.rate / S(*l.max_rate));
+  if (l.max_acceleration) k = std::max(k, std::sqrt(p.acceleration / S(*l.max_acceleration)));
+  if (l.max_speed) k = std::max(k, p.speed / S(*l.max_speed));
   if (l.max_linear_acceleration) {
-    k = std::max(k, std::sqrt(p.linear_acceleration / *l.max_linear_acceleration));
+    k = std::max(k, std::sqrt(p.linear_acceleration / S(*l.max_linear_acceleration)));
   }
   return k;
 }
@@ -108,23 +112,25 @@ inline double scale_for(const Limits& l, const Peaks& p) noexcept {
 /// The linear extrema are found by argument-dependent lookup (rcubic/pose/linear_extrema.hpp
 /// for rcubic::PoseSpline); a spline type without them rejects linear limits.
 template <class Spline>
-std::vector<double> segment_scales(const char* who, const Spline& s, const Limits& limits) {
+std::vector<spline_scalar_t<Spline>> segment_scales(const char* who, const Spline& s,
+                                                    const Limits& limits) {
+  using S = spline_scalar_t<Spline>;
   const std::size_t n = s.segments();
-  std::vector<Peaks> p(n);
-  auto take = [&](const std::vector<Extremum>& e, double Peaks::*field) {
+  std::vector<Peaks<S>> p(n);
+  auto take = [&](const std::vector<BasicExtremum<S>>& e, S Peaks<S>::*field) {
     for (std::size_t i = 0; i < n; ++i)
       p[i].*field = e[i].value;
   };
-  if (limits.max_rate) take(segment_max_rates(s), &Peaks::rate);
-  if (limits.max_acceleration) take(segment_max_accelerations(s), &Peaks::acceleration);
+  if (limits.max_rate) take(segment_max_rates(s), &Peaks<S>::rate);
+  if (limits.max_acceleration) take(segment_max_accelerations(s), &Peaks<S>::acceleration);
   if (limits.max_speed || limits.max_linear_acceleration) {
     if constexpr (requires {
                     segment_max_speeds(s);
                     segment_max_linear_accelerations(s);
                   }) {
-      if (limits.max_speed) take(segment_max_speeds(s), &Peaks::speed);
+      if (limits.max_speed) take(segment_max_speeds(s), &Peaks<S>::speed);
       if (limits.max_linear_acceleration) {
-        take(segment_max_linear_accelerations(s), &Peaks::linear_acceleration);
+        take(segment_max_linear_accelerations(s), &Peaks<S>::linear_acceleration);
       }
     } else {
       throw invalid_argument(std::string(who) +
@@ -132,7 +138,7 @@ std::vector<double> segment_scales(const char* who, const Spline& s, const Limit
                              "positions (rcubic::PoseSpline)");
     }
   }
-  std::vector<double> r(n);
+  std::vector<S> r(n);
   for (std::size_t i = 0; i < n; ++i)
     r[i] = scale_for(limits, p[i]);
   return r;
@@ -141,17 +147,18 @@ std::vector<double> segment_scales(const char* who, const Spline& s, const Limit
 /// Knot times t_0 + sum_{j<i} factor_j h_j, and the end conditions with clamped velocities
 /// divided by the factor of the adjacent interval.
 template <class Spline>
-std::vector<double> scaled_times(const Spline& s, const std::vector<double>& factor) {
+std::vector<spline_scalar_t<Spline>> scaled_times(
+    const Spline& s, const std::vector<spline_scalar_t<Spline>>& factor) {
   const auto t = s.times();
-  std::vector<double> r(t.size());
+  std::vector<spline_scalar_t<Spline>> r(t.size());
   r[0] = t[0];
   for (std::size_t i = 0; i + 1 < t.size(); ++i)
     r[i + 1] = r[i] + factor[i] * (t[i + 1] - t[i]);
   return r;
 }
 /// (A spline type's own end conditions scale themselves: planning/detail/rebuild.hpp.)
-template <class Ends>
-Ends scaled_ends(const Ends& e, double first, double last) {
+template <class Ends, class S>
+Ends scaled_ends(const Ends& e, S first, S last) {
   if constexpr (requires { e.scaled(first, last); }) {
     return e.scaled(first, last);
   } else {
@@ -162,7 +169,8 @@ Ends scaled_ends(const Ends& e, double first, double last) {
   }
 }
 
-inline void require_motion(const char* who, double k) {
+template <class S>
+void require_motion(const char* who, S k) {
   if (!(k > 0) || !std::isfinite(k)) {
     throw invalid_argument(std::string(who) +
                            ": the spline does not move (zero rate and acceleration), so no time "
@@ -174,12 +182,12 @@ inline void require_motion(const char* who, double k) {
 
 /// The uniform factor k of `retimed_uniform` (new interval = k old interval).
 /// @throws rcubic::invalid_argument for bad limits or a spline at rest.
-template <class Spline>
-double uniform_time_scale(const Spline& spline, const Limits& limits) {
+template <AttitudeSpline Spline>
+spline_scalar_t<Spline> uniform_time_scale(const Spline& spline, const Limits& limits) {
   constexpr const char* who = "uniform_time_scale";
   detail::validate_limits(who, limits);
-  const std::vector<double> r = detail::segment_scales(who, spline, limits);
-  const double k = *std::max_element(r.begin(), r.end());
+  const auto r = detail::segment_scales(who, spline, limits);
+  const spline_scalar_t<Spline> k = *std::max_element(r.begin(), r.end());
   detail::require_motion(who, k);
   return k;
 }
@@ -190,13 +198,13 @@ double uniform_time_scale(const Spline& spline, const Limits& limits) {
 /// spline's own; `given_ends`, if given, must be the ones it was built with.
 /// @throws rcubic::invalid_argument for bad limits, a spline at rest, or ends that do not
 ///         match the spline; what the spline's constructor throws.
-template <class Spline>
+template <AttitudeSpline Spline>
 Spline retimed_uniform(const Spline& spline, const Limits& limits,
-                       const std::optional<SplineEnds>& given_ends = std::nullopt,
+                       const std::optional<SplineEndsOf<Spline>>& given_ends = std::nullopt,
                        const SplineOptions& options = {}) {
   const auto ends = detail::resolve_ends("retimed_uniform", spline, given_ends);
-  const double k = uniform_time_scale(spline, limits);
-  const std::vector<double> f(spline.segments(), k);
+  const auto k = uniform_time_scale(spline, limits);
+  const std::vector<spline_scalar_t<Spline>> f(spline.segments(), k);
   return detail::rebuild(spline, detail::scaled_times(spline, f), detail::scaled_ends(ends, k, k),
                          options);
 }
@@ -218,20 +226,21 @@ Spline retimed_uniform(const Spline& spline, const Limits& limits,
 /// remove: the iteration's fixed point), else after `options.max_iterations` solves
 /// (`converged` false). The best duration is no stopping rule: it has plateaus, over which it
 /// gains nothing for several iterations before it falls again (docs/benchmarks.md, "Knot
-/// times"). The best candidate is then solved once more; if its
-/// exact peaks exceed a limit (by the solve's tolerance) it is stretched uniformly by that
-/// ratio (and 1e-12 more) and solved again, so the returned spline respects the limits to the
-/// rounding of the exact extrema. The first candidate is the uniform retiming, so the result is
-/// never longer than it (if no iteration improves on it, the uniform spline is returned). Clamped
-/// ends: the end velocity is divided by its interval's factor, as under uniform scaling; periodic
-/// ends stay periodic (the wrap joins the first and last intervals, whose factors may differ).
-/// Each solve is warm-started from the latest solved iterate rescaled to the new intervals
-/// (CubicSpline's warm-start constructor).
+/// times"). The best candidate is then solved once more; if its exact peaks exceed a limit (by
+/// the solve's tolerance) it is stretched uniformly by that ratio (and 4500 epsilon of S more,
+/// 1e-12 for double) and solved again, so the returned spline respects the limits to the
+/// rounding of the exact extrema. The first candidate is the uniform
+/// retiming, so the result is never longer than it (if no iteration improves on it, the uniform
+/// spline is returned). Clamped ends: the end velocity is divided by its interval's factor, as
+/// under uniform scaling; periodic ends stay periodic (the wrap joins the first and last intervals,
+/// whose factors may differ). Each solve is warm-started from the latest solved iterate rescaled to
+/// the new intervals (CubicSpline's warm-start constructor).
 /// @throws as retimed_uniform, and rcubic::invalid_argument for bad options.
-template <class Spline>
+template <AttitudeSpline Spline>
 Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
-                         const std::optional<SplineEnds>& given_ends = std::nullopt,
+                         const std::optional<SplineEndsOf<Spline>>& given_ends = std::nullopt,
                          const RetimeOptions& options = {}) {
+  using S = spline_scalar_t<Spline>;
   constexpr const char* who = "retimed";
   detail::validate_limits(who, limits);
   if (!(options.tolerance > 0 && options.tolerance < 1) || options.max_iterations < 1) {
@@ -243,22 +252,22 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
   auto ratios = [&](const Spline& s) { return detail::segment_scales(who, s, limits); };
   const auto h0 = [&] {
     const auto t = spline.times();
-    std::vector<double> h(n);
+    std::vector<S> h(n);
     for (std::size_t i = 0; i < n; ++i)
       h[i] = t[i + 1] - t[i];
     return h;
   }();
-  auto duration = [](const std::vector<double>& f, const std::vector<double>& h) {
-    double T = 0;
+  auto duration = [](const std::vector<S>& f, const std::vector<S>& h) {
+    S T = 0;
     for (std::size_t i = 0; i < f.size(); ++i)
       T += f[i] * h[i];
     return T;
   };
 
   // factors relative to the original intervals
-  std::vector<double> f(n, 1.0);
-  std::vector<double> best;
-  double best_T = 0, uniform_T = 0;
+  std::vector<S> f(n, S(1));
+  std::vector<S> best;
+  S best_T = 0, uniform_T = 0;
   int iterations = 0;
   bool converged = false;
   std::optional<Spline> current;
@@ -270,10 +279,10 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
                                       options.spline, current ? &*current : &spline));
       ++iterations;
     }
-    const std::vector<double> r = ratios(current ? *current : spline);
-    const double rmax = *std::max_element(r.begin(), r.end());
+    const std::vector<S> r = ratios(current ? *current : spline);
+    const S rmax = *std::max_element(r.begin(), r.end());
     detail::require_motion(who, rmax);
-    const double T = rmax * duration(f, h0);
+    const S T = rmax * duration(f, h0);
     if (m == 0) uniform_T = T;
     if (best.empty() || T < best_T) {
       best_T = T;
@@ -284,7 +293,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
     converged = true;
     for (std::size_t i = 0; i < n; ++i) {
       converged = converged && r[i] >= (1 - options.tolerance) * rmax;
-      f[i] *= std::clamp(r[i] / rmax, 0.5, 1.0);
+      f[i] *= std::clamp(r[i] / rmax, S(0.5), S(1));
     }
     if (converged || m >= options.max_iterations) break;
   }
@@ -295,21 +304,24 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
     Spline s = detail::rebuild(spline, detail::scaled_times(spline, best),
                                detail::scaled_ends(ends, best.front(), best.back()), options.spline,
                                current ? &*current : &spline);
-    const std::vector<double> r = ratios(s);
-    const double k = *std::max_element(r.begin(), r.end());
+    const std::vector<S> r = ratios(s);
+    const S k = *std::max_element(r.begin(), r.end());
     if (k <= 1) {
       if (duration(best, h0) > uniform_T) break;  // never longer than uniform
       return Retiming<Spline>{std::move(s), best, uniform_T, iterations, converged};
     }
     // The next solve, warm-started from this one uniformly stretched, reproduces its peaks
     // divided by the stretch to rounding, so a stretch of exactly k would leave the ratio at
-    // 1 +- an ulp; 1e-12 more (the extrema's accuracy) makes the next pass meet the limits.
+    // 1 +- an ulp; 4500 epsilon more (1e-12 for double, the extrema's accuracy) makes the next
+    // pass meet the limits.
+    constexpr S kMargin =
+        S(1e-12) * (std::numeric_limits<S>::epsilon() / std::numeric_limits<double>::epsilon());
     for (auto& v : best)
-      v *= k * (1 + 1e-12);
+      v *= k * (1 + kMargin);
     current.emplace(std::move(s));
   }
-  const double k = uniform_time_scale(spline, limits);
-  std::vector<double> uf(n, k);
+  const S k = uniform_time_scale(spline, limits);
+  std::vector<S> uf(n, k);
   return Retiming<Spline>{retimed_uniform(spline, limits, given_ends, options.spline), uf,
                           uniform_T, iterations, converged};
 }

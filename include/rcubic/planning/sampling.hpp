@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../error.hpp"
+#include "../spline.hpp"
 #include "../spline/extrapolation.hpp"
 
 namespace rcubic {
@@ -28,8 +29,8 @@ namespace rcubic {
 /// @throws rcubic::invalid_argument if the sizes differ, and what evaluate throws (a time
 ///         outside [t_0, t_n] without continue_cubic). Through the batch member, nothing is
 ///         written then; a spline type without one has `out` written up to the failing time.
-template <class Spline, class Sample>
-void sample(const Spline& spline, std::span<const double> t, std::span<Sample> out,
+template <AttitudeSpline Spline, class Sample>
+void sample(const Spline& spline, std::span<const spline_scalar_t<Spline>> t, std::span<Sample> out,
             Extrapolation extrapolation = Extrapolation::none) {
   if (t.size() != out.size()) {
     throw invalid_argument("sample: " + std::to_string(t.size()) + " times but room for " +
@@ -55,16 +56,17 @@ void sample(const Spline& spline, std::span<const double> t, std::span<Sample> o
 
 /// `count` >= 2 times spread evenly over [t_0, t_n], both ends included (the last is t_n
 /// exactly).
-template <class Spline>
-std::vector<double> uniform_times(const Spline& spline, std::size_t count) {
+template <AttitudeSpline Spline>
+std::vector<spline_scalar_t<Spline>> uniform_times(const Spline& spline, std::size_t count) {
+  using S = spline_scalar_t<Spline>;
   if (count < 2) {
     throw invalid_argument("uniform_times: need a count >= 2, got " + std::to_string(count));
   }
   const auto knots = spline.times();
-  const double a = knots.front(), b = knots.back();
-  std::vector<double> t(count);
+  const S a = knots.front(), b = knots.back();
+  std::vector<S> t(count);
   for (std::size_t k = 0; k + 1 < count; ++k)
-    t[k] = std::min(b, a + (b - a) * static_cast<double>(k) / static_cast<double>(count - 1));
+    t[k] = std::min(b, a + (b - a) * static_cast<S>(k) / static_cast<S>(count - 1));
   t.back() = b;
   return t;
 }
@@ -73,49 +75,53 @@ std::vector<double> uniform_times(const Spline& spline, std::size_t count) {
 /// 1e-9 of a period; with `include_end`, t_n is appended when it is not, so that the samples
 /// reach the end and the last interval is shorter). rate in samples per time unit, finite
 /// and > 0.
-template <class Spline>
-std::vector<double> times_at_rate(const Spline& spline, double rate, bool include_end = false) {
+template <AttitudeSpline Spline>
+std::vector<spline_scalar_t<Spline>> times_at_rate(const Spline& spline,
+                                                   spline_scalar_t<Spline> rate,
+                                                   bool include_end = false) {
+  using S = spline_scalar_t<Spline>;
   if (!(std::isfinite(rate) && rate > 0)) {
     throw invalid_argument("times_at_rate: " +
                            detail::describe("rate (must be finite and > 0)", rate));
   }
   const auto knots = spline.times();
-  const double a = knots.front(), b = knots.back();
-  const double periods = (b - a) * rate;
-  if (!(periods < 1e9)) {
+  const S a = knots.front(), b = knots.back();
+  const S periods = (b - a) * rate;
+  if (!(periods < S(1e9))) {
     throw invalid_argument("times_at_rate: more than 1e9 samples at this rate");
   }
-  const auto last = static_cast<std::size_t>(std::floor(periods + 1e-9));
-  std::vector<double> t(last + 1);
+  const auto last = static_cast<std::size_t>(std::floor(periods + S(1e-9)));
+  std::vector<S> t(last + 1);
   for (std::size_t k = 0; k <= last; ++k)
-    t[k] = std::min(b, a + static_cast<double>(k) / rate);
+    t[k] = std::min(b, a + static_cast<S>(k) / rate);
   if (include_end && t.back() < b) t.push_back(b);
   return t;
 }
 
 /// The spline at `count` evenly spread times (uniform_times).
-template <class Spline>
+template <AttitudeSpline Spline>
 auto sample_uniform(const Spline& spline, std::size_t count) {
-  const std::vector<double> t = uniform_times(spline, count);
-  std::vector<decltype(spline.evaluate(0.0))> out(t.size());
-  sample(spline, std::span<const double>(t), std::span(out));
+  const auto t = uniform_times(spline, count);
+  std::vector<decltype(spline.evaluate(t[0]))> out(t.size());
+  sample(spline, std::span(t), std::span(out));
   return out;
 }
 
 /// The spline at t_0 + k / rate (times_at_rate, t_n appended with `include_end`).
-template <class Spline>
-auto sample_at_rate(const Spline& spline, double rate, bool include_end = false) {
-  const std::vector<double> t = times_at_rate(spline, rate, include_end);
-  std::vector<decltype(spline.evaluate(0.0))> out(t.size());
-  sample(spline, std::span<const double>(t), std::span(out));
+template <AttitudeSpline Spline>
+auto sample_at_rate(const Spline& spline, spline_scalar_t<Spline> rate, bool include_end = false) {
+  const auto t = times_at_rate(spline, rate, include_end);
+  std::vector<decltype(spline.evaluate(t[0]))> out(t.size());
+  sample(spline, std::span(t), std::span(out));
   return out;
 }
 
 /// Flips q[k] to -q[k] wherever <q[k], q[k-1]> < 0 (after the earlier flips), so that the
 /// stream has no sign jumps: q and -q are the same rotation, and SO3::quaternion() returns
 /// w >= 0, which jumps when w crosses 0. q[0] is kept. Any quaternion layout (the dot product
-/// does not depend on the component order).
-inline void make_sign_continuous(std::span<std::array<double, 4>> q) noexcept {
+/// does not depend on the component order), any scalar type S.
+template <class S>
+void make_sign_continuous(std::span<std::array<S, 4>> q) noexcept {
   for (std::size_t k = 1; k < q.size(); ++k) {
     const auto& p = q[k - 1];
     auto& c = q[k];
@@ -126,15 +132,16 @@ inline void make_sign_continuous(std::span<std::array<double, 4>> q) noexcept {
   }
 }
 
-/// The scalar-first quaternions (w, x, y, z) of samples with member x (an SO3), made
+/// The scalar-first quaternions (w, x, y, z) of samples with member x (an SO3<S>), made
 /// sign-continuous.
 template <class Sample>
-std::vector<std::array<double, 4>> quaternion_stream(std::span<const Sample> samples) {
-  std::vector<std::array<double, 4>> q;
+auto quaternion_stream(std::span<const Sample> samples)
+    -> std::vector<decltype(samples[0].x.quaternion())> {
+  std::vector<decltype(samples[0].x.quaternion())> q;
   q.reserve(samples.size());
   for (const auto& s : samples)
     q.push_back(s.x.quaternion());
-  make_sign_continuous(q);
+  make_sign_continuous(std::span(q));
   return q;
 }
 

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "../error.hpp"
@@ -61,10 +62,10 @@ S position_energy_invariant_scale(const EuclideanCubicSpline<S>& s) {
 /// The scale of a pose's gradient: the larger of the attitude's max_k |H_k| and the
 /// position's divided by rho^2, each weighted as in J (KnotTimeValue, knot_time_search.hpp).
 template <class S>
-double pose_energy_invariant_scale(const PoseSpline<S>& spline, double length_scale) {
-  return std::max(energy_invariant_scale(spline.attitude()),
-                  static_cast<double>(position_energy_invariant_scale(spline.position())) /
-                      (length_scale * length_scale));
+S pose_energy_invariant_scale(const PoseSpline<S>& spline, std::type_identity_t<S> length_scale) {
+  return std::max(
+      energy_invariant_scale(spline.attitude()),
+      position_energy_invariant_scale(spline.position()) / (length_scale * length_scale));
 }
 
 }  // namespace detail
@@ -73,13 +74,13 @@ double pose_energy_invariant_scale(const PoseSpline<S>& spline, double length_sc
 /// the attitude's energy_gradient plus the position's divided by rho^2.
 /// @throws rcubic::invalid_argument for a bad rho.
 template <class S>
-std::vector<double> energy_gradient(const PoseSpline<S>& spline, double length_scale) {
+std::vector<S> energy_gradient(const PoseSpline<S>& spline, std::type_identity_t<S> length_scale) {
   detail::require_positive("energy_gradient", "length scale rho (must be finite and > 0)",
                            length_scale);
-  std::vector<double> g = energy_gradient(spline.attitude());
+  std::vector<S> g = energy_gradient(spline.attitude());
   const std::vector<S> gp = position_energy_gradient(spline.position());
   for (std::size_t i = 0; i < g.size(); ++i)
-    g[i] += static_cast<double>(gp[i]) / (length_scale * length_scale);
+    g[i] += gp[i] / (length_scale * length_scale);
   return g;
 }
 
@@ -88,8 +89,8 @@ std::vector<double> energy_gradient(const PoseSpline<S>& spline, double length_s
 /// segment or a pose at rest).
 /// @throws rcubic::invalid_argument for a bad rho.
 template <class S>
-double relative_energy_gradient(const PoseSpline<S>& spline, double length_scale) {
-  const std::vector<double> g = energy_gradient(spline, length_scale);
+S relative_energy_gradient(const PoseSpline<S>& spline, std::type_identity_t<S> length_scale) {
+  const std::vector<S> g = energy_gradient(spline, length_scale);
   return detail::relative_gradient_of(g, detail::pose_energy_invariant_scale(spline, length_scale));
 }
 

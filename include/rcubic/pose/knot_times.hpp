@@ -9,6 +9,7 @@
 /// vanishes and the times tend to the attitude's own optimum; as it shrinks, to the position's.
 
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -24,11 +25,12 @@ namespace rcubic {
 /// max_k |H_k|, each weighted as in J), as minimise_over_knot_times takes them.
 /// @throws rcubic::invalid_argument for a bad rho.
 template <class S>
-KnotTimeValue<PoseSpline<S>> knot_time_value(PoseSpline<S>&& spline, double length_scale) {
-  std::vector<double> g = energy_gradient(spline, length_scale);
-  const double scale = detail::pose_energy_invariant_scale(spline, length_scale);
-  const double J = spline.energy(length_scale);
-  return KnotTimeValue<PoseSpline<S>>{std::move(spline), J, std::move(g), scale};
+KnotTimeValue<PoseSpline<S>, S> knot_time_value(PoseSpline<S>&& spline,
+                                                std::type_identity_t<S> length_scale) {
+  std::vector<S> g = energy_gradient(spline, length_scale);
+  const S scale = detail::pose_energy_invariant_scale(spline, length_scale);
+  const S J = spline.energy(length_scale);
+  return KnotTimeValue<PoseSpline<S>, S>{std::move(spline), J, std::move(g), scale};
 }
 
 /// Keeps t_0, t_n, the keyframes (rotations and positions) and both parts' end conditions, and
@@ -38,7 +40,8 @@ KnotTimeValue<PoseSpline<S>> knot_time_value(PoseSpline<S>&& spline, double leng
 /// @throws rcubic::invalid_argument unless rho is finite and > 0, for bad options; what the
 ///         pose spline's constructor throws for the given spline's own times.
 template <class S>
-TimeOptimisation<PoseSpline<S>> optimise_times(const PoseSpline<S>& spline, double length_scale,
+TimeOptimisation<PoseSpline<S>> optimise_times(const PoseSpline<S>& spline,
+                                               std::type_identity_t<S> length_scale,
                                                const TimeOptimisationOptions& options = {}) {
   constexpr const char* who = "optimise_times";
   detail::require_positive(who, "length scale rho (must be finite and > 0)", length_scale);

@@ -9,7 +9,8 @@
 ///    (V, V', V'') = (p', p'', p'''). Its rate scheme needs |V''| constant on the segment and
 ///    |phi''| = |3 V'.V'' + V.V'''| <= 3 |V'| |V''|, with V''' = V'' x V for a Riemannian
 ///    cubic; here V''' = p'''' = 0, so both hold, and phi' = |p''|^2 + p'.p''' is exact. The
-///    maximum is at a root of the cubic phi = p'.p'' or at an end, found to 1e-14 relative.
+///    maximum is at a root of the cubic phi = p'.p'' or at an end, found to the same relative
+///    accuracy (kFlat).
 ///  - |p''|^2 = |M_i + (t - t_i) p'''|^2 is a convex quadratic in t, so its maximum on the
 ///    segment is at an end: max(|M_i|, |M_{i+1}|), exactly.
 
@@ -36,41 +37,39 @@ void require_segment(const PoseSpline<S>& s, std::size_t i) {
 }
 
 template <class S>
-SegmentPoint linear_point(const PoseSpline<S>& s, std::size_t i, S t) {
+SegmentPoint<S> linear_point(const PoseSpline<S>& s, std::size_t i, S t) {
   const LinearState<S> l = s.position().evaluate_in(i, t);
-  auto d = [](const Vec3<S>& v) { return Vec3<double>::cast(v); };
-  return SegmentPoint{static_cast<double>(t), d(l.dp), d(l.ddp), d(l.dddp)};
+  return SegmentPoint<S>{t, l.dp, l.ddp, l.dddp};
 }
 
 }  // namespace detail
 
 /// max |p'| on segment i, [t_i, t_{i+1}]. @throws rcubic::invalid_argument if i >= segments().
 template <class S>
-Extremum max_speed(const PoseSpline<S>& spline, std::size_t i) {
+BasicExtremum<S> max_speed(const PoseSpline<S>& spline, std::size_t i) {
   detail::require_segment(spline, i);
   const auto t = spline.times();
-  auto at = [&](double u) { return detail::linear_point(spline, i, static_cast<S>(u)); };
+  auto at = [&](S u) { return detail::linear_point(spline, i, u); };
   const auto [f, where] = detail::segment_peak<detail::Peak::rate>(
       detail::linear_point(spline, i, t[i]), detail::linear_point(spline, i, t[i + 1]), at);
-  return Extremum{std::sqrt(f), where, i};
+  return BasicExtremum<S>{std::sqrt(f), where, i};
 }
 
 /// max |p''| on segment i (at one of its ends). @throws rcubic::invalid_argument if
 /// i >= segments().
 template <class S>
-Extremum max_linear_acceleration(const PoseSpline<S>& spline, std::size_t i) {
+BasicExtremum<S> max_linear_acceleration(const PoseSpline<S>& spline, std::size_t i) {
   detail::require_segment(spline, i);
   const auto t = spline.times();
-  const double a = static_cast<double>(norm(spline.position().moment(i)));
-  const double b = static_cast<double>(norm(spline.position().moment(i + 1)));
-  return b > a ? Extremum{b, static_cast<double>(t[i + 1]), i}
-               : Extremum{a, static_cast<double>(t[i]), i};
+  const S a = norm(spline.position().moment(i));
+  const S b = norm(spline.position().moment(i + 1));
+  return b > a ? BasicExtremum<S>{b, t[i + 1], i} : BasicExtremum<S>{a, t[i], i};
 }
 
 /// max |p'| on every segment, in order.
 template <class S>
-std::vector<Extremum> segment_max_speeds(const PoseSpline<S>& spline) {
-  std::vector<Extremum> r;
+std::vector<BasicExtremum<S>> segment_max_speeds(const PoseSpline<S>& spline) {
+  std::vector<BasicExtremum<S>> r;
   r.reserve(spline.segments());
   for (std::size_t i = 0; i < spline.segments(); ++i)
     r.push_back(max_speed(spline, i));
@@ -79,8 +78,8 @@ std::vector<Extremum> segment_max_speeds(const PoseSpline<S>& spline) {
 
 /// max |p''| on every segment, in order.
 template <class S>
-std::vector<Extremum> segment_max_linear_accelerations(const PoseSpline<S>& spline) {
-  std::vector<Extremum> r;
+std::vector<BasicExtremum<S>> segment_max_linear_accelerations(const PoseSpline<S>& spline) {
+  std::vector<BasicExtremum<S>> r;
   r.reserve(spline.segments());
   for (std::size_t i = 0; i < spline.segments(); ++i)
     r.push_back(max_linear_acceleration(spline, i));
@@ -89,13 +88,13 @@ std::vector<Extremum> segment_max_linear_accelerations(const PoseSpline<S>& spli
 
 /// max |p'| over [t_0, t_n].
 template <class S>
-Extremum max_speed(const PoseSpline<S>& spline) {
+BasicExtremum<S> max_speed(const PoseSpline<S>& spline) {
   return detail::largest(segment_max_speeds(spline));
 }
 
 /// max |p''| over [t_0, t_n].
 template <class S>
-Extremum max_linear_acceleration(const PoseSpline<S>& spline) {
+BasicExtremum<S> max_linear_acceleration(const PoseSpline<S>& spline) {
   return detail::largest(segment_max_linear_accelerations(spline));
 }
 

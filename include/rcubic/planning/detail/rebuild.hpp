@@ -29,18 +29,25 @@ namespace rcubic {
 /// `end_condition()`), which planning uses by default; planning functions still accept them
 /// explicitly (an optional argument, for callers written before splines remembered them),
 /// and check what they are given against the spline (detail::check_ends).
-struct SplineEnds {
-  EndCondition start = EndCondition::natural();
-  EndCondition end = EndCondition::natural();
+/// `SplineEnds` is the double one.
+template <class S>
+struct BasicSplineEnds {
+  BasicEndCondition<S> start = BasicEndCondition<S>::natural();
+  BasicEndCondition<S> end = BasicEndCondition<S>::natural();
 };
+using SplineEnds = BasicSplineEnds<double>;
+
+/// The end conditions of an attitude spline type's scalar.
+template <AttitudeSpline Spline>
+using SplineEndsOf = BasicSplineEnds<spline_scalar_t<Spline>>;
 
 namespace detail {
 
 /// The spline's knot times.
 template <class Spline>
-std::vector<double> knot_times(const Spline& s) {
+std::vector<spline_scalar_t<Spline>> knot_times(const Spline& s) {
   const auto t = s.times();
-  return std::vector<double>(t.begin(), t.end());
+  return std::vector<spline_scalar_t<Spline>>(t.begin(), t.end());
 }
 
 /// The spline's own end conditions (`planning_ends()` where the spline type has it).
@@ -49,7 +56,7 @@ auto ends_of(const Spline& s) {
   if constexpr (requires { s.planning_ends(); }) {
     return s.planning_ends();
   } else {
-    return SplineEnds{s.start_condition(), s.end_condition()};
+    return SplineEndsOf<Spline>{s.start_condition(), s.end_condition()};
   }
 }
 
@@ -57,15 +64,16 @@ auto ends_of(const Spline& s) {
 /// warm-started from `warm` (a spline through the same rotations; `s` itself by default). The
 /// warm start changes the cost, not the spline (to the solve's tolerance).
 template <class Spline, class Ends>
-Spline rebuild(const Spline& s, std::span<const double> t, const Ends& ends,
+Spline rebuild(const Spline& s, std::span<const spline_scalar_t<Spline>> t, const Ends& ends,
                const SplineOptions& options, const Spline* warm = nullptr) {
   if constexpr (requires { s.rebuilt(t, ends, options, s); }) {
     return s.rebuilt(t, ends, options, warm != nullptr ? *warm : s);
   } else {
-    std::vector<Keyframe> keys;
+    using Key = BasicKeyframe<spline_scalar_t<Spline>>;
+    std::vector<Key> keys;
     keys.reserve(t.size());
     for (std::size_t i = 0; i < t.size(); ++i)
-      keys.push_back(Keyframe{t[i], s.keyframe(i)});
+      keys.push_back(Key{t[i], s.keyframe(i)});
     return Spline(keys, ends.start, ends.end, options, warm != nullptr ? *warm : s);
   }
 }
@@ -76,20 +84,20 @@ Spline rebuild(const Spline& s, std::span<const double> t, const Ends& ends,
 /// acceleration scale of its segment), and periodic ends must be given for a periodic spline
 /// and only for one.
 template <class Spline>
-void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
+void check_ends(const char* who, const Spline& s, const SplineEndsOf<Spline>& ends) {
+  using S = spline_scalar_t<Spline>;
   const auto t = s.times();
-  auto check = [&](const EndCondition& e, double at, std::size_t seg, const char* which) {
+  auto check = [&](const BasicEndCondition<S>& e, S at, std::size_t seg, const char* which) {
     const auto p = s.evaluate(at);
     const auto d = s.segment_data(seg);
-    const double h = t[seg + 1] - t[seg];
-    const double rate_scale = std::max(norm(p.V), norm(d.V0())) + 1e-300;
-    const double accel_scale =
-        std::max({norm(d.dV0()), norm(d.ddV0()) * h, rate_scale / h}) + 1e-300;
+    const S h = t[seg + 1] - t[seg];
+    const S rate_scale = std::max(norm(p.V), norm(d.V0())) + S(1e-300);
+    const S accel_scale = std::max({norm(d.dV0()), norm(d.ddV0()) * h, rate_scale / h}) + S(1e-300);
     bool ok = true;
     if (e.is_periodic() || s.start_condition().is_periodic()) {
       ok = e.is_periodic() && s.start_condition().is_periodic();
     } else if (e.is_clamped()) {
-      const auto V = e.kind == EndCondition::Kind::clamped_world ? p.x * p.V : p.V;
+      const auto V = e.kind == BasicEndCondition<S>::Kind::clamped_world ? p.x * p.V : p.V;
       ok = norm(V - e.V) <= 1e-6 * std::max(rate_scale, norm(e.V));
     } else {
       ok = norm(p.dV) <= 1e-6 * accel_scale;
@@ -110,8 +118,8 @@ void check_ends(const char* who, const Spline& s, const SplineEnds& ends) {
 /// The end conditions to rebuild with: `given` (checked against the spline), or the spline's own.
 /// A spline type with its own `planning_ends()` takes none from the caller.
 template <class Spline>
-auto resolve_ends(const char* who, const Spline& s, const std::optional<SplineEnds>& given)
-    -> decltype(ends_of(s)) {
+auto resolve_ends(const char* who, const Spline& s,
+                  const std::optional<SplineEndsOf<Spline>>& given) -> decltype(ends_of(s)) {
   if (!given) return ends_of(s);
   if constexpr (requires { s.planning_ends(); }) {
     throw invalid_argument(std::string(who) +
