@@ -4,12 +4,18 @@
 // SLERP case, and Eigen's own conversions.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <rcubic/cvode.hpp>
 #include <rcubic/planning.hpp>
 #include <rcubic/spline.hpp>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "support/cvode_reference.hpp"
@@ -718,4 +724,131 @@ TEST_CASE("planning rejects bad limits and end conditions that do not match the 
   const CubicSpline rest(still, EndCondition::natural(), EndCondition::natural());
   CHECK_THROWS_WITH(rcubic::retimed_uniform(rest, rcubic::Limits{1.0, 1.0}),
                     Catch::Matchers::Contains("does not move"));
+}
+
+namespace {
+/// Whether max_rate accepts T at the call (AttitudeSpline, rcubic/spline.hpp).
+template <class T>
+concept max_rate_accepts = requires(const T& s) {
+  rcubic::max_rate(s);
+};
+}  // namespace
+
+TEST_CASE("planning in long double agrees with double: max_rate, retimed, optimise_times",
+          "[planning][long_double]") {
+  using L = long double;
+  // The check needs a long double wider than double (x87's 64-bit significand here).
+  REQUIRE(std::numeric_limits<L>::digits > std::numeric_limits<double>::digits);
+  // A type that is no AttitudeSpline is rejected at the call (the overload does not exist).
+  static_assert(max_rate_accepts<CubicSpline> && max_rate_accepts<rcubic::CubicSpline<L>>);
+  static_assert(!max_rate_accepts<rcubic::HermiteSegment<>> && !max_rate_accepts<double>);
+  static_assert(std::is_same_v<decltype(rcubic::max_rate(std::declval<rcubic::CubicSpline<L>>())),
+                               rcubic::BasicExtremum<L>>);
+
+  // 5 keyframes: a few dozen solves in all, so the case stays cheap.
+  const auto keys = random_keys(4, 0.9, 11, 0.5, 2.0);
+  std::vector<rcubic::BasicKeyframe<L>> keys_l;
+  for (const Keyframe& k : keys)
+    keys_l.push_back({static_cast<L>(k.t), SO3<L>::cast(k.R)});
+  // The double spline solved to a scaled residual of 1e-13, which bounds its error in V and V'
+  // relative to their scale (tests/test_spline.cpp compares it with long double at 1e-12);
+  // the long double spline to 1e-15, far below that.
+  const rcubic::SplineOptions double_options{.tolerance = 1e-13};
+  const rcubic::SplineOptions long_options{.tolerance = 1e-15};
+  const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(), double_options);
+  const auto nat_l = rcubic::BasicEndCondition<L>::natural();
+  const rcubic::CubicSpline<L> sl(keys_l, nat_l, nat_l, long_options);
+
+  // max |V| per segment: the double value carries its spline's error (1e-13) and the search's
+  // (1e-14 in |V|^2). Where the peak is may move much more on a flat peak, so the long double
+  // peak's time is checked by the double spline's |V| there, which must be its peak as well.
+  const auto rates = rcubic::segment_max_rates(s);
+  const auto rates_l = rcubic::segment_max_rates(sl);
+  for (std::size_t i = 0; i < s.segments(); ++i) {
+    const double there = rcubic::norm(s.evaluate(static_cast<double>(rates_l[i].t)).V);
+    CAPTURE(i, rates[i].value, static_cast<double>(rates_l[i].value), rates[i].t,
+            static_cast<double>(rates_l[i].t), there);
+    CHECK(std::abs(static_cast<double>(rates_l[i].value) - rates[i].value) <=
+          1e-13 * rates[i].value);
+    CHECK(std::abs(there - rates[i].value) <= 1e-13 * rates[i].value);
+    CHECK(rates_l[i].segment == i);
+  }
+  const auto peak = rcubic::max_rate(s);
+  CHECK(rcubic::max_rate(sl).segment == peak.segment);
+
+  // retimed: one limit is attained exactly by the exact result, so the double result's own
+  // error is its gap to the nearer limit (in the factors: that gap for a rate, half of it for
+  // an acceleration, which scales as 1 / k^2), plus its spline's 1e-13 in the peaks.
+  const rcubic::Limits limits{.max_rate = 0.8 * peak.value, .max_acceleration = 0.4};
+  const auto r =
+      rcubic::retimed(s, limits, std::nullopt, rcubic::RetimeOptions{.spline = double_options});
+  const auto rl =
+      rcubic::retimed(sl, limits, std::nullopt, rcubic::RetimeOptions{.spline = long_options});
+  auto gap = [&](const auto& spline) {
+    using S = rcubic::spline_scalar_t<std::remove_cvref_t<decltype(spline)>>;
+    return std::min(std::abs(1 - rcubic::max_rate(spline).value / static_cast<S>(*limits.max_rate)),
+                    std::abs(1 - rcubic::max_acceleration(spline).value /
+                                     static_cast<S>(*limits.max_acceleration)));
+  };
+  const double own = gap(r.spline);
+  CAPTURE(r.iterations, rl.iterations, r.converged, rl.converged, own,
+          static_cast<double>(gap(rl.spline)));
+  CHECK(r.converged);
+  CHECK(rl.converged);
+  CHECK(gap(rl.spline) <= 1e-15L);  // the long double result is at its limit to its rounding
+  REQUIRE(r.factors.size() == rl.factors.size());
+  for (std::size_t i = 0; i < r.factors.size(); ++i) {
+    CAPTURE(i, r.factors[i], static_cast<double>(rl.factors[i]));
+    CHECK(std::abs(static_cast<double>(rl.factors[i]) - r.factors[i]) <=
+          (own + 1e-13) * r.factors[i]);
+  }
+  CHECK(std::abs(static_cast<double>(rl.uniform_duration) - r.uniform_duration) <=
+        1e-13 * r.uniform_duration);
+
+  // optimise_times: the double run stops at a relative gradient <= 1e-9 (the default), so its
+  // times are off the minimum by about H^-1 g, g its own dJ/dt_i and H the Hessian of J in
+  // the interior times (central differences of energy_gradient, step 1e-5, in double). The
+  // long double run, taken to a relative gradient of 1e-13, must be the double result moved
+  // by that Newton step, to the double gradient's own accuracy (its spline's 1e-13 relative
+  // to max |H_k|, over a curvature of the same order): 1e-13 of the time span.
+  const auto o = rcubic::optimise_times(s, std::nullopt, {.spline = double_options});
+  const auto ol = rcubic::optimise_times(sl, std::nullopt,
+                                         {.gradient_tolerance = 1e-13, .spline = long_options});
+  CAPTURE(o.iterations, ol.iterations, o.relative_gradient,
+          static_cast<double>(ol.relative_gradient));
+  REQUIRE(o.converged);
+  REQUIRE(ol.converged);
+  const auto t = o.spline.times();
+  const auto tl = ol.spline.times();
+  const auto m = static_cast<Eigen::Index>(t.size() - 2);  // interior knots
+  auto gradient_at = [&](std::vector<double> tt, Eigen::Index j, double dt) {
+    tt[static_cast<std::size_t>(j) + 1] += dt;
+    std::vector<Keyframe> k;
+    for (std::size_t i = 0; i < tt.size(); ++i)
+      k.push_back(Keyframe{tt[i], s.keyframe(i)});
+    return rcubic::energy_gradient(
+        CubicSpline(k, EndCondition::natural(), EndCondition::natural(), double_options));
+  };
+  Eigen::MatrixXd H(m, m);
+  Eigen::VectorXd g(m);
+  const std::vector<double> at(t.begin(), t.end());
+  for (Eigen::Index j = 0; j < m; ++j) {
+    g[j] = o.gradient[static_cast<std::size_t>(j)];
+    const auto up = gradient_at(at, j, 1e-5), down = gradient_at(at, j, -1e-5);
+    for (Eigen::Index i = 0; i < m; ++i)
+      H(i, j) = (up[static_cast<std::size_t>(i)] - down[static_cast<std::size_t>(i)]) / 2e-5;
+  }
+  const Eigen::VectorXd newton = H.lu().solve(g);
+  const double span = t.back() - t.front();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i) + 1;
+    const double moved = t[k] - newton[i];
+    CAPTURE(i, t[k], static_cast<double>(tl[k]), newton[i], static_cast<double>(tl[k] - moved));
+    CHECK(std::abs(static_cast<double>(tl[k] - moved)) <= 1e-13 * span);
+  }
+  CHECK(tl.front() == static_cast<L>(t.front()));
+  CHECK(tl.back() == static_cast<L>(t.back()));
+  // J at the double times is within (1/2) g^T H^-1 g of the minimum (1e-20 here), so the two
+  // energies differ by the double spline's own error in J.
+  CHECK(std::abs(static_cast<double>(ol.energy_after) - o.energy_after) <= 1e-13 * o.energy_after);
 }
