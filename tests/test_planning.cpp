@@ -776,6 +776,37 @@ TEST_CASE("planning in long double agrees with double: max_rate, retimed, optimi
   const auto peak = rcubic::max_rate(s);
   CHECK(rcubic::max_rate(sl).segment == peak.segment);
 
+  // Sampling, world rates and Eigen output in long double: the double spline's samples at the
+  // same times, to its 1e-13 (scaled by the rates).
+  const auto u = rcubic::sample_uniform(s, 9);
+  const auto ul = rcubic::sample_uniform(sl, 9);
+  static_assert(std::is_same_v<decltype(ul)::value_type, rcubic::BasicSplineSample<L>>);
+  REQUIRE(ul.size() == u.size());
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const auto e = rcubic::to_eigen(ul[k]);
+    static_assert(std::is_same_v<decltype(e), const rcubic::BasicEigenSample<L>>);
+    const auto w = rcubic::world_rates(u[k]);
+    CAPTURE(k, u[k].t);
+    CHECK(std::abs(static_cast<double>(e.t) - u[k].t) <=
+          4 * std::numeric_limits<double>::epsilon() * u[k].t);
+    CHECK(dist(SO3<double>::cast(ul[k].x), u[k].x) <= 1e-13);
+    CHECK((e.omega.cast<double>() - rcubic::to_eigen(w.omega)).norm() <= 1e-13 * peak.value);
+  }
+  // Keyframes from Eigen quaternions in long double: the rotations given, to long double rounding.
+  std::vector<L> times_l;
+  std::vector<Eigen::Quaternion<L>> quaternions_l;
+  for (const auto& k : keys_l) {
+    times_l.push_back(k.t);
+    quaternions_l.push_back(rcubic::to_eigen<Eigen::Quaternion<L>>(k.R));
+  }
+  const auto from_eigen = rcubic::keyframes_from_eigen<L>(times_l, quaternions_l);
+  REQUIRE(from_eigen.size() == keys_l.size());
+  for (std::size_t i = 0; i < keys_l.size(); ++i) {
+    CHECK(from_eigen[i].t == keys_l[i].t);
+    CHECK(rcubic::frobenius_norm(from_eigen[i].R.matrix() - keys_l[i].R.matrix()) <=
+          16 * std::numeric_limits<L>::epsilon());
+  }
+
   // retimed: one limit is attained exactly by the exact result, so the double result's own
   // error is its gap to the nearer limit (in the factors: that gap for a rate, half of it for
   // an acceleration, which scales as 1 / k^2), plus its spline's 1e-13 in the peaks.

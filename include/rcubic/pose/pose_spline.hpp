@@ -295,4 +295,7 @@ class PoseSpline {
   BasicPoseEndCondition<S> start_, end_;
 };
 
+// The planning functions take a pose spline as they take its attitude (rcubic/spline.hpp).
+static_assert(AttitudeSpline<PoseSpline<double>> && AttitudeSpline<PoseSpline<long double>>);
+
 }  // namespace rcubic
