@@ -22,6 +22,7 @@ option(RCUBIC_WITH_CVODE "Provide rcubic::cvode (needs SUNDIALS CVODE 6.4)" ON)
 option(RCUBIC_WARNINGS_AS_ERRORS "Compile rcubic's own targets with -Werror" OFF)
 option(RCUBIC_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(RCUBIC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang++ only)" OFF)
+option(RCUBIC_BUILD_PRECOMPILED "Build (and install) rcubic::precompiled, the static library of the double instantiations" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # std::jthread, for SplineOptions::threads (spline/detail/segment_ranges.hpp).
@@ -48,10 +49,40 @@ if(RCUBIC_WITH_CVODE)
   target_compile_definitions(rcubic_cvode INTERFACE RCUBIC_WITH_CVODE=1)
 endif()
 
+# --- rcubic::precompiled: optional; the explicit instantiations for double listed in
+# include/rcubic/precompiled/instantiations.hpp (src/precompiled.cpp). A unit linking it gets
+# RCUBIC_PRECOMPILED, under which the area headers declare those instantiations extern, so it
+# compiles only its own code. Position-independent, so that shared libraries (the Python
+# module) can link it. In a parent project it is built only when something links it.
+if(RCUBIC_BUILD_PRECOMPILED)
+  add_library(rcubic_precompiled STATIC src/precompiled.cpp)
+  add_library(rcubic::precompiled ALIAS rcubic_precompiled)
+  set_target_properties(rcubic_precompiled PROPERTIES EXPORT_NAME precompiled
+                        POSITION_INDEPENDENT_CODE ON)
+  if(NOT PROJECT_IS_TOP_LEVEL)
+    set_target_properties(rcubic_precompiled PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
+  target_link_libraries(rcubic_precompiled PUBLIC rcubic)
+  target_compile_definitions(rcubic_precompiled INTERFACE RCUBIC_PRECOMPILED=1)
+endif()
+
 # Warning flags for rcubic's own executables (tests, tools, examples, bench), never for consumers.
 add_library(rcubic_warnings INTERFACE)
 target_compile_options(rcubic_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${RCUBIC_WARNINGS_AS_ERRORS}>:-Werror>)
+
+if(TARGET rcubic_precompiled)
+  target_link_libraries(rcubic_precompiled PRIVATE $<BUILD_INTERFACE:rcubic_warnings>)
+endif()
+# rcubic_use_precompiled(<target>...): the targets link rcubic::precompiled, as a user's would,
+# when it is built (header-only otherwise).
+function(rcubic_use_precompiled)
+  if(TARGET rcubic_precompiled)
+    foreach(_target IN LISTS ARGN)
+      target_link_libraries(${_target} PRIVATE rcubic::precompiled)
+    endforeach()
+  endif()
+endfunction()
 
 if(RCUBIC_BUILD_TESTS)
   enable_testing()
@@ -99,11 +130,22 @@ if(RCUBIC_INSTALL)
     install(TARGETS rcubic_cvode EXPORT rcubicCvodeTargets)
     install(EXPORT rcubicCvodeTargets NAMESPACE rcubic:: DESTINATION ${RCUBIC_CMAKE_DIR})
   endif()
+  if(TARGET rcubic_precompiled)
+    install(TARGETS rcubic_precompiled EXPORT rcubicPrecompiledTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(EXPORT rcubicPrecompiledTargets NAMESPACE rcubic:: DESTINATION ${RCUBIC_CMAKE_DIR})
+  endif()
   configure_package_config_file(cmake/rcubicConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfig.cmake
     INSTALL_DESTINATION ${RCUBIC_CMAKE_DIR})
+  # Headers alone fit any architecture; the static library only its own.
+  if(TARGET rcubic_precompiled)
+    set(_rcubic_arch)
+  else()
+    set(_rcubic_arch ARCH_INDEPENDENT)
+  endif()
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rcubicConfigVersion.cmake
-    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+    COMPATIBILITY SameMinorVersion ${_rcubic_arch})
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfig.cmake
                 ${CMAKE_CURRENT_BINARY_DIR}/rcubicConfigVersion.cmake
           DESTINATION ${RCUBIC_CMAKE_DIR})

@@ -1,7 +1,9 @@
 # pkg-config files (included by the top-level CMakeLists.txt when RCUBIC_INSTALL is on):
 #   rcubic.pc        -I<includedir> -std=c++20, and eigen3 through Requires
 #   rcubic-cvode.pc  rcubic.pc plus -DRCUBIC_WITH_CVODE=1 and the SUNDIALS libraries
-# Installed to <datadir>/pkgconfig (the files do not depend on the architecture). The version is
+#   rcubic-precompiled.pc  rcubic.pc plus -DRCUBIC_PRECOMPILED=1 and -lrcubic_precompiled
+# Installed to <datadir>/pkgconfig, all three in one directory, so that one PKG_CONFIG_PATH
+# finds them (rcubic-precompiled.pc names the library's <libdir>). The version is
 # PROJECT_VERSION, i.e. include/rcubic/version.hpp.
 set(RCUBIC_PKGCONFIG_DIR ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 
@@ -42,6 +44,17 @@ if(RCUBIC_WITH_CVODE)
   configure_file(${CMAKE_CURRENT_LIST_DIR}/rcubic-cvode.pc.in ${PROJECT_BINARY_DIR}/rcubic-cvode.pc
     @ONLY)
   list(APPEND _rcubic_pc_files ${PROJECT_BINARY_DIR}/rcubic-cvode.pc)
+endif()
+
+if(TARGET rcubic_precompiled)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+    set(RCUBIC_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+  else()
+    set(RCUBIC_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  endif()
+  configure_file(${CMAKE_CURRENT_LIST_DIR}/rcubic-precompiled.pc.in
+    ${PROJECT_BINARY_DIR}/rcubic-precompiled.pc @ONLY)
+  list(APPEND _rcubic_pc_files ${PROJECT_BINARY_DIR}/rcubic-precompiled.pc)
 endif()
 
 install(FILES ${_rcubic_pc_files} DESTINATION ${RCUBIC_PKGCONFIG_DIR})

@@ -25,3 +25,9 @@
 #include "approx/detail/batch_impl.hpp"
 #include "approx/detail/error_indicators_impl.hpp"
 #include "approx/nearly_geodesic.hpp"
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_APPROX
+#include "precompiled/instantiations.hpp"
+#endif

@@ -380,3 +380,9 @@ GeometricSolution<S> solve_geometric_adaptive(
 }
 
 }  // namespace rcubic
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_GEOMETRIC
+#include "precompiled/instantiations.hpp"
+#endif

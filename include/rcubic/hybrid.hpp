@@ -229,3 +229,9 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
 }
 
 }  // namespace rcubic
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_HYBRID
+#include "precompiled/instantiations.hpp"
+#endif

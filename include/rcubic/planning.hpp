@@ -18,3 +18,9 @@
 #include "planning/retiming.hpp"
 #include "planning/sampling.hpp"
 #include "planning/world_rates.hpp"
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_PLANNING
+#include "precompiled/instantiations.hpp"
+#endif

@@ -505,3 +505,9 @@ template <class S, class... Rest>
 CubicSpline(std::span<BasicKeyframe<S>>, Rest&&...) -> CubicSpline<S>;
 
 }  // namespace rcubic
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_SPLINE
+#include "precompiled/instantiations.hpp"
+#endif

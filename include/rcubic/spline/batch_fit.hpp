@@ -163,3 +163,9 @@ std::vector<CubicSpline<S>> fit_splines(std::span<const BasicSplineProblem<S>> p
 }
 
 }  // namespace rcubic
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_BATCH_FIT
+#include "../precompiled/instantiations.hpp"
+#endif
