@@ -5,6 +5,7 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
 endif()
 add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_floor.cpp bench_cvode.cpp bench_geometric.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
+rcubic_use_precompiled(rcubic-bench)
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 # Riemannian cubic splines (issue 5) and the rotation-vector baseline.
 target_sources(rcubic-bench PRIVATE bench_spline.cpp)
@@ -14,7 +15,8 @@ target_sources(rcubic-bench PRIVATE bench_planning.cpp)
 target_sources(rcubic-bench PRIVATE bench_pose.cpp)
 
 # The batch evaluators are meant for -O3 -march=native (vectorised across t): a separate
-# binary, so that these flags cannot leak into rcubic-bench's -O2 code through inline functions.
+# binary, so that these flags cannot leak into rcubic-bench's -O2 code through inline functions
+# (header-only: the kernels are compiled with these flags, not taken from rcubic::precompiled).
 add_executable(rcubic-bench-batch bench_batch.cpp)
 target_link_libraries(rcubic-bench-batch PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
 target_include_directories(rcubic-bench-batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -70,16 +72,25 @@ endif()
 # time, part 3"). Usage: rcubic-spline-passes [n].
 add_executable(rcubic-spline-passes spline_passes.cpp)
 target_link_libraries(rcubic-spline-passes PRIVATE rcubic::rcubic rcubic_warnings)
+rcubic_use_precompiled(rcubic-spline-passes)
 
 # `cmake --build --preset bench --target rcubic-fold-diagnosis`: is there a fold where the
 # spline continuation stops? (dense finite-difference Jacobians; docs/architecture.md,
 # "Globalisation"). Usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps].
 add_executable(rcubic-fold-diagnosis fold_diagnosis.cpp)
 target_link_libraries(rcubic-fold-diagnosis PRIVATE rcubic::rcubic rcubic_warnings)
+rcubic_use_precompiled(rcubic-fold-diagnosis)
 target_include_directories(rcubic-fold-diagnosis PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # `cmake --build --preset bench --target rcubic-knot-times`: optimise_times and retimed with
 # their defaults on issue 20's mild walks and slew (docs/benchmarks.md, "Knot times").
 add_executable(rcubic-knot-times knot_times_study.cpp)
 target_link_libraries(rcubic-knot-times PRIVATE rcubic::rcubic rcubic_warnings)
+rcubic_use_precompiled(rcubic-knot-times)
 target_include_directories(rcubic-knot-times PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+# bench/compile_time.sh's planner unit (`bench/compile_time.sh planner`), built here against
+# rcubic::precompiled so that it keeps compiling; run it to see the plan it makes.
+add_executable(rcubic-planner-unit planner_unit.cpp)
+target_link_libraries(rcubic-planner-unit PRIVATE rcubic::rcubic rcubic_warnings)
+rcubic_use_precompiled(rcubic-planner-unit)

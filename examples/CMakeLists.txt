@@ -16,6 +16,9 @@ target_link_libraries(pose_trajectory PRIVATE rcubic::rcubic rcubic_warnings)
 
 add_executable(paper_figures paper_figures.cpp)
 target_link_libraries(paper_figures PRIVATE rcubic::cvode rcubic_warnings)
+# The programs link rcubic::precompiled as a user's would; the README examples below stay
+# header-only.
+rcubic_use_precompiled(demo_example10 spline_tumbling pose_trajectory paper_figures)
 
 # `cmake --build --target run-demo` (the `demo` workflow preset): run the demo, then plot.
 set(RCUBIC_DEMO_DIR ${PROJECT_BINARY_DIR}/demo)

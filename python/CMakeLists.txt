@@ -14,6 +14,7 @@ set_target_properties(rcubic_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rcubic)
 target_link_libraries(rcubic_python_core PRIVATE rcubic::rcubic rcubic_warnings)
+rcubic_use_precompiled(rcubic_python_core)
 if(RCUBIC_WITH_CVODE)
   target_link_libraries(rcubic_python_core PRIVATE rcubic::cvode)
 endif()

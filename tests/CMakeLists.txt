@@ -6,13 +6,19 @@ add_library(rcubic_test_main OBJECT main.cpp)
 target_link_libraries(rcubic_test_main PUBLIC Catch2::Catch2)
 target_compile_features(rcubic_test_main PUBLIC cxx_std_20)
 
-# rcubic_add_test(<name> SOURCES ... [CVODE])
+# rcubic_add_test(<name> SOURCES ... [CVODE] [HEADER_ONLY]): a test links rcubic::precompiled,
+# as a user's planner would, unless HEADER_ONLY (the tests that keep that mode covered: a
+# planning test, the vectorised batch build, and, below, the header self-containment and the
+# static-analysis unit; the README examples are header-only too, examples/CMakeLists.txt).
 function(rcubic_add_test name)
-  cmake_parse_arguments(ARG "CVODE" "" "SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "CVODE;HEADER_ONLY" "" "SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE rcubic_test_main rcubic::rcubic rcubic_warnings)
   if(ARG_CVODE)
     target_link_libraries(${name} PRIVATE rcubic::cvode)
+  endif()
+  if(NOT ARG_HEADER_ONLY)
+    rcubic_use_precompiled(${name})
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RCUBIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -29,8 +35,9 @@ rcubic_add_test(test_spline_rotvec_start SOURCES test_spline_rotvec_start.cpp)
 rcubic_add_test(test_flat_model SOURCES test_flat_model.cpp)
 rcubic_add_test(test_energy_descent SOURCES test_energy_descent.cpp)
 rcubic_add_test(test_approx_batch SOURCES test_approx_batch.cpp)
-# The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them).
-rcubic_add_test(test_approx_batch_native SOURCES test_approx_batch.cpp)
+# The same checks on the vectorised build of the batch kernels (as rcubic-bench-batch builds them;
+# header-only, so that the kernels are compiled with these flags and not taken from the library).
+rcubic_add_test(test_approx_batch_native SOURCES test_approx_batch.cpp HEADER_ONLY)
 target_compile_options(test_approx_batch_native PRIVATE -O3 -march=native -fno-math-errno)
 # Shared read-only objects evaluated from 8 threads (also run under ThreadSanitizer, preset tsan).
 find_package(Threads REQUIRED)
@@ -61,7 +68,7 @@ if(RCUBIC_WITH_CVODE)
                   test_spline_knot_data.cpp)
   rcubic_add_test(test_spline_warm_start SOURCES test_spline_warm_start.cpp)
   rcubic_add_test(test_spline_threads SOURCES test_spline_threads.cpp CVODE)
-  rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE)
+  rcubic_add_test(test_planning SOURCES test_planning.cpp CVODE HEADER_ONLY)
   rcubic_add_test(test_pose SOURCES test_pose.cpp)
 
   # valgrind memcheck: no leaks, no errors (exit status 3 otherwise).
@@ -74,6 +81,7 @@ if(RCUBIC_WITH_CVODE)
   function(rcubic_add_memcheck name source)
     add_executable(${name} ${source})
     target_link_libraries(${name} PRIVATE rcubic::cvode rcubic_warnings)
+    rcubic_use_precompiled(${name})
     if(RCUBIC_VALGRIND)
       add_test(NAME ${name}_memcheck
         COMMAND ${RCUBIC_VALGRIND} --tool=memcheck --leak-check=full --show-leak-kinds=all
@@ -221,6 +229,24 @@ add_library(rcubic_header_self_containment OBJECT ${_self_contained_sources})
 target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::rcubic rcubic_warnings)
 if(RCUBIC_WITH_CVODE)
   target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::cvode)
+endif()
+# With RCUBIC_PRECOMPILED, each header that reads rcubic/precompiled/instantiations.hpp (its area's
+# extern declarations) compiles on its own too (the sub-headers read none of it).
+if(TARGET rcubic_precompiled)
+  set(_precompiled_sources)
+  foreach(_header IN LISTS _rcubic_headers)
+    file(STRINGS ${PROJECT_SOURCE_DIR}/include/${_header} _reads REGEX "^#include \"(\\.\\./)?precompiled/instantiations\\.hpp\"$")
+    if(NOT _reads)
+      continue()
+    endif()
+    string(MAKE_C_IDENTIFIER "${_header}" _id)
+    set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained_precompiled/${_id}.cpp)
+    file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
+    list(APPEND _precompiled_sources ${_source})
+  endforeach()
+  add_library(rcubic_header_self_containment_precompiled OBJECT ${_precompiled_sources})
+  target_link_libraries(rcubic_header_self_containment_precompiled PRIVATE rcubic::precompiled
+                        rcubic_warnings)
 endif()
 
 # The includes obey the layers table of docs/architecture.md (and Eigen and SUNDIALS appear

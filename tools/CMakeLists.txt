@@ -3,11 +3,13 @@
 # The tools' logic is in <tool>_main.hpp (a run() function), so that tests/fuzz can call it.
 add_executable(rcubic-spline rcubic_spline.cpp)
 target_link_libraries(rcubic-spline PRIVATE rcubic::rcubic rcubic_warnings)
+rcubic_use_precompiled(rcubic-spline)
 set(_rcubic_tools rcubic-spline)
 
 if(RCUBIC_WITH_CVODE)
   add_executable(rcubic-eval rcubic_eval.cpp)
   target_link_libraries(rcubic-eval PRIVATE rcubic::cvode rcubic_warnings)
+  rcubic_use_precompiled(rcubic-eval)
   list(APPEND _rcubic_tools rcubic-eval)
 else()
   message(STATUS "rcubic: rcubic-eval needs RCUBIC_WITH_CVODE=ON; skipped")
