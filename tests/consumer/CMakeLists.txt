@@ -2,7 +2,7 @@
 # against the unpacked .deb, by consumer_deb.
 cmake_minimum_required(VERSION 3.25)
 project(rcubic_consumer LANGUAGES CXX)
-find_package(rcubic 0.1 CONFIG REQUIRED COMPONENTS cvode)
+find_package(rcubic 0.1 CONFIG REQUIRED COMPONENTS cvode precompiled)
 message(STATUS "rcubic ${rcubic_VERSION} from ${rcubic_DIR}")
 # The tests pass the version CMake read from include/rcubic/version.hpp.
 if(DEFINED RCUBIC_EXPECTED_VERSION AND NOT rcubic_VERSION VERSION_EQUAL RCUBIC_EXPECTED_VERSION)
@@ -10,3 +10,6 @@ if(DEFINED RCUBIC_EXPECTED_VERSION AND NOT rcubic_VERSION VERSION_EQUAL RCUBIC_E
 endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE rcubic::rcubic rcubic::cvode)
+# The planner against the precompiled instantiations.
+add_executable(consumer_precompiled planner.cpp)
+target_link_libraries(consumer_precompiled PRIVATE rcubic::precompiled)

@@ -1,5 +1,5 @@
 # cmake -P script: install rcubic from RCUBIC_BUILD_DIR into WORK_DIR/prefix, then configure,
-# build and run the consumer project against it.
+# build and run the consumer project (consumer and consumer_precompiled) against it.
 file(REMOVE_RECURSE ${WORK_DIR})
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -14,3 +14,4 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build
     -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
+run(${WORK_DIR}/build/consumer_precompiled)

@@ -2,12 +2,14 @@
 # The Debian package: cpack -G DEB from the build tree, then, on the package alone,
 #  - its control fields: Package rcubic, Version = the version CMake read from
 #    include/rcubic/version.hpp, Depends naming libeigen3-dev and (cvode) libsundials-dev;
-#  - its contents (dpkg-deb -c): headers, CMake package, rcubic.pc and rcubic-cvode.pc, tools;
+#  - its contents (dpkg-deb -c): headers, CMake package, rcubic.pc, rcubic-cvode.pc,
+#    rcubic-precompiled.pc and the library rcubic_precompiled, tools;
 #  - dpkg-deb -x into <work>/root, and the tests/consumer find_package project configured with
 #    CMAKE_PREFIX_PATH=<work>/root/usr (package registry off; rcubic_DIR must be inside the
-#    unpacked tree), built and run;
+#    unpacked tree), built and run (consumer and consumer_precompiled);
 #  - the unpacked tools print "<tool> <version>" for --version;
-#  - the package without SUNDIALS and tools (see the end) is _all and depends on Eigen alone.
+#  - the package without SUNDIALS, tools and precompiled library (see the end) is _all and
+#    depends on Eigen alone.
 # The unpacked tree is kept for consumer_pkg_config (ctest fixture rcubic_deb).
 # usage: test_deb.sh <rcubic build dir> <rcubic source> <version> <work dir> <c++>
 set -euo pipefail
@@ -38,7 +40,10 @@ for f in ./usr/include/rcubic/rcubic.hpp ./usr/include/rcubic/version.hpp \
          ./usr/share/cmake/rcubic/rcubicConfigVersion.cmake \
          ./usr/share/cmake/rcubic/rcubicTargets.cmake \
          ./usr/share/cmake/rcubic/rcubicCvodeTargets.cmake \
+         ./usr/share/cmake/rcubic/rcubicPrecompiledTargets.cmake \
+         ./usr/include/rcubic/precompiled/instantiations.hpp \
          ./usr/share/pkgconfig/rcubic.pc ./usr/share/pkgconfig/rcubic-cvode.pc \
+         ./usr/share/pkgconfig/rcubic-precompiled.pc ./usr/lib/librcubic_precompiled.a \
          ./usr/bin/rcubic-eval ./usr/bin/rcubic-spline; do
   grep -qxF "$f" <<<"$contents" || fail "the package lacks $f"
 done
@@ -56,13 +61,14 @@ grep -qxF "rcubic_DIR:PATH=$work/root/usr/share/cmake/rcubic" "$work/consumer/CM
   fail "the consumer did not find rcubic in the unpacked package: $(grep rcubic_DIR "$work/consumer/CMakeCache.txt")"
 "${CMAKE:-cmake}" --build "$work/consumer"
 "$work/consumer/consumer"
+"$work/consumer/consumer_precompiled"
 echo "PASS: $(basename "$deb")"
 
-# The package without SUNDIALS: the same source configured with -DRCUBIC_WITH_CVODE=OFF and
-# -DRCUBIC_BUILD_TOOLS=OFF (nothing to compile) is rcubic_<version>_all.deb and depends on
-# libeigen3-dev alone.
+# The package without SUNDIALS: the same source configured with -DRCUBIC_WITH_CVODE=OFF,
+# -DRCUBIC_BUILD_TOOLS=OFF and -DRCUBIC_BUILD_PRECOMPILED=OFF (nothing to compile) is
+# rcubic_<version>_all.deb and depends on libeigen3-dev alone.
 "${CMAKE:-cmake}" -S "$src" -B "$work/core-build" -DCMAKE_CXX_COMPILER="$cxx" \
-  -DRCUBIC_WITH_CVODE=OFF -DRCUBIC_BUILD_TOOLS=OFF -DRCUBIC_BUILD_TESTS=OFF \
+  -DRCUBIC_WITH_CVODE=OFF -DRCUBIC_BUILD_TOOLS=OFF -DRCUBIC_BUILD_PRECOMPILED=OFF -DRCUBIC_BUILD_TESTS=OFF \
   -DRCUBIC_BUILD_EXAMPLES=OFF -DRCUBIC_BUILD_BENCHMARKS=OFF >/dev/null
 (cd "$work/core-build" && "${CPACK:-cpack}" -G DEB -B "$work/core-pkg")
 core_deb=$work/core-pkg/rcubic_${version}_all.deb
@@ -74,6 +80,7 @@ dpkg-deb -f "$core_deb" Architecture Depends
 core_contents=$(dpkg-deb -c "$core_deb" | awk '{print $NF}')
 grep -qxF ./usr/share/pkgconfig/rcubic.pc <<<"$core_contents" || fail "the core package lacks rcubic.pc"
 for f in ./usr/share/pkgconfig/rcubic-cvode.pc ./usr/share/cmake/rcubic/rcubicCvodeTargets.cmake \
+         ./usr/share/pkgconfig/rcubic-precompiled.pc ./usr/lib/librcubic_precompiled.a \
          ./usr/bin/rcubic-eval ./usr/bin/rcubic-spline; do
   ! grep -qxF "$f" <<<"$core_contents" || fail "the core package has $f"
 done

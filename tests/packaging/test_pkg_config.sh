@@ -4,7 +4,7 @@
 # --define-variable). Checks the versions and flags, then compiles the one-file program
 # tests/consumer/main.cpp with
 #   <c++> main.cpp $(pkg-config --cflags --libs rcubic-cvode)
-# and runs it.
+# and runs it, and tests/consumer/planner.cpp with $(pkg-config --cflags --libs rcubic-precompiled).
 # usage: test_pkg_config.sh <deb work dir> <rcubic source> <version> <c++>
 set -euo pipefail
 work=$1 src=$2 version=$3 cxx=$4
@@ -13,7 +13,7 @@ root=$work/root
 [ -f "$root/usr/share/pkgconfig/rcubic.pc" ] || fail "no unpacked package in $root (consumer_deb)"
 export PKG_CONFIG_PATH=$root/usr/share/pkgconfig
 
-for pc in rcubic rcubic-cvode; do
+for pc in rcubic rcubic-cvode rcubic-precompiled; do
   v=$(pkg-config --modversion "$pc")
   [ "$v" = "$version" ] || fail "$pc.pc has version '$v', expected '$version'"
 done
@@ -34,3 +34,12 @@ echo "pkg-config --cflags --libs rcubic-cvode: $flags"
 "$cxx" -O2 "$src/tests/consumer/main.cpp" $flags -o "$work/pkg_config_consumer"
 "$work/pkg_config_consumer"
 echo "PASS: g++ main.cpp \$(pkg-config --cflags --libs rcubic-cvode)"
+
+flags=$(pkg-config --cflags --libs rcubic-precompiled)
+echo "pkg-config --cflags --libs rcubic-precompiled: $flags"
+grep -q -- "-DRCUBIC_PRECOMPILED=1" <<<"$flags" || fail "no -DRCUBIC_PRECOMPILED=1"
+grep -q -- "-L$prefix/lib" <<<"$flags" || fail "no -L of the unpacked library directory"
+# shellcheck disable=SC2086  # the flags are meant to be split
+"$cxx" -O2 "$src/tests/consumer/planner.cpp" $flags -o "$work/pkg_config_planner"
+"$work/pkg_config_planner"
+echo "PASS: g++ planner.cpp \$(pkg-config --cflags --libs rcubic-precompiled)"

@@ -2,10 +2,12 @@
 # Runs the command block of README.md's "Install" section as written, from the source
 # directory, with two substitutions (and nothing else): build/release -> <work>/build and
 # "$HOME/.local" -> "<work>/prefix". Then checks the installed tree:
-#  - the headers and the CMake and pkg-config package files are there;
+#  - the headers, the CMake and pkg-config package files and the library rcubic_precompiled are
+#    there;
 #  - both tools print "<tool> <version>" for --version;
 #  - no tests, examples or benchmarks were configured in the build tree;
-#  - the tests/consumer find_package project finds rcubic in <work>/prefix, builds and runs.
+#  - the tests/consumer find_package project finds rcubic in <work>/prefix, builds and runs
+#    (consumer and consumer_precompiled).
 # usage: test_readme_install.sh <rcubic source> <version> <work dir> <c++>
 set -euo pipefail
 src=$1 version=$2 work=$3 cxx=$4
@@ -31,7 +33,8 @@ cat "$work/install.sh"
 prefix=$work/prefix
 for f in include/rcubic/rcubic.hpp include/rcubic/version.hpp share/cmake/rcubic/rcubicConfig.cmake \
          share/cmake/rcubic/rcubicCvodeTargets.cmake share/pkgconfig/rcubic.pc \
-         share/pkgconfig/rcubic-cvode.pc; do
+         share/pkgconfig/rcubic-cvode.pc share/pkgconfig/rcubic-precompiled.pc \
+         share/cmake/rcubic/rcubicPrecompiledTargets.cmake lib/librcubic_precompiled.a; do
   [ -f "$prefix/$f" ] || fail "not installed: $f"
 done
 for tool in rcubic-eval rcubic-spline; do
@@ -49,4 +52,5 @@ grep -qxF "rcubic_DIR:PATH=$prefix/share/cmake/rcubic" "$work/consumer/CMakeCach
   fail "the consumer did not find rcubic in $prefix"
 "${CMAKE:-cmake}" --build "$work/consumer"
 "$work/consumer/consumer"
+"$work/consumer/consumer_precompiled"
 echo "PASS: README Install section"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # rcubic as a subproject of tests/consumer/subproject (add_subdirectory or FetchContent from
 # the local source tree): configure (which checks the targets and flags, see its
-# CMakeLists.txt), build, run the consumer, then check that
-#  - consumer's compile line carries none of rcubic's warning flags;
+# CMakeLists.txt), build, run the consumer and the rcubic::precompiled one, then check that
+#  - their compile lines carry none of rcubic's warning flags;
 #  - cmake --install of the parent installs only the parent's own program (rcubic's install
 #    rules are off in a subproject).
 # usage: test_subproject.sh <add_subdirectory|FetchContent> <rcubic source> <work dir> <c++>
@@ -13,8 +13,9 @@ rm -rf "$work"
   -DRCUBIC_SOURCE_DIR="$src" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Release
 "${CMAKE:-cmake}" --build "$work/build"
 "$work/build/consumer"
+"$work/build/consumer_precompiled"
 
-compile_line=$(grep '"command"' "$work/build/compile_commands.json" | grep 'main\.cpp')
+compile_line=$(grep '"command"' "$work/build/compile_commands.json" | grep -E '(main|planner)\.cpp')
 for flag in -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror; do
   if grep -q -- "$flag" <<<"$compile_line"; then
     echo "FAIL: rcubic's $flag leaked into the parent's compile line: $compile_line"
