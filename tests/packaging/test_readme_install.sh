@@ -5,7 +5,8 @@
 #  - the headers, the CMake and pkg-config package files and the library rcubic_precompiled are
 #    there;
 #  - both tools print "<tool> <version>" for --version;
-#  - no tests, examples or benchmarks were configured in the build tree;
+#  - no tests, examples or benchmarks were configured in the build tree, and no Python module
+#    was installed (the block switches it off);
 #  - the tests/consumer find_package project finds rcubic in <work>/prefix, builds and runs
 #    (consumer and consumer_precompiled).
 # usage: test_readme_install.sh <rcubic source> <version> <work dir> <c++>
@@ -44,6 +45,9 @@ done
 for dir in tests bench examples; do
   [ ! -e "$work/build/$dir" ] || fail "the Install recipe configured $dir/"
 done
+if compgen -G "$prefix/lib/python3*" >/dev/null; then
+  fail "the Install recipe installed the Python module: $(ls -d "$prefix"/lib/python3*)"
+fi
 
 "${CMAKE:-cmake}" -S "$src/tests/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DRCUBIC_EXPECTED_VERSION="$version" \
