@@ -120,8 +120,9 @@ if(RCUBIC_BUILD_TOOLS)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with
-# find_package(rcubic CONFIG REQUIRED COMPONENTS cvode).
-if(RCUBIC_INSTALL AND RCUBIC_WITH_CVODE)
+# find_package(rcubic CONFIG REQUIRED COMPONENTS cvode precompiled) (so this test and the .deb's
+# below need the library in this build: -DRCUBIC_BUILD_PRECOMPILED=OFF skips them).
+if(RCUBIC_INSTALL AND RCUBIC_WITH_CVODE AND TARGET rcubic_precompiled)
   add_test(NAME consumer_find_package
     COMMAND ${CMAKE_COMMAND}
       -DRCUBIC_BUILD_DIR=${PROJECT_BINARY_DIR}
@@ -175,7 +176,8 @@ if(RCUBIC_WITH_CVODE)
                                                  ENVIRONMENT "${_rcubic_pkg_env}")
 endif()
 # The .deb (cpack from this build tree, then only the unpacked package), and pkg-config on it.
-if(RCUBIC_INSTALL AND PROJECT_IS_TOP_LEVEL AND RCUBIC_WITH_CVODE AND RCUBIC_BUILD_TOOLS)
+if(RCUBIC_INSTALL AND PROJECT_IS_TOP_LEVEL AND RCUBIC_WITH_CVODE AND RCUBIC_BUILD_TOOLS AND
+   TARGET rcubic_precompiled)
   find_program(RCUBIC_DPKG_DEB dpkg-deb)
   find_program(RCUBIC_PKG_CONFIG NAMES pkg-config pkgconf)
   if(RCUBIC_DPKG_DEB)
