@@ -233,6 +233,9 @@ def main():
     ap.add_argument("--json", nargs="*", default=[])
     ap.add_argument("--compile-time", action="store_true")
     ap.add_argument("--compile-rounds", type=int, default=3)
+    ap.add_argument("--planner-compile", metavar="LIBRARY",
+                    help="also run bench/compile_time.sh planner with RCUBIC_PRECOMPILED_LIB=LIBRARY "
+                         "(librcubic_precompiled.a of a Release build)")
     ap.add_argument("--python", metavar="PYTHONPATH")
     ap.add_argument("--fit-trajectories", type=int, default=2000,
                     help="--trajectories of bench/python_fit_bench.py (its default is 10000)")
@@ -262,6 +265,8 @@ def main():
     regenerate = [f"--repetitions {reps}"]
     if args.compile_time:
         regenerate.append("--compile-time")
+    if args.planner_compile:
+        regenerate.append(f"--planner-compile {args.planner_compile}")
     if args.studies:
         regenerate.append("--studies")
     if args.python:
@@ -340,6 +345,21 @@ def main():
                out.rstrip(), "```", ""]
     else:
         missing.append("Compile time of the headers (`bench/compile_time.sh`)")
+
+    if args.planner_compile:
+        out = run(["bash", str(ROOT / "bench" / "compile_time.sh"), "planner",
+                   str(args.compile_rounds)],
+                  env={**os.environ, "RCUBIC_PRECOMPILED_LIB": args.planner_compile})
+        md += ["## Compile time of a planner unit, header-only and precompiled", "",
+               "`bench/planner_unit.cpp` (a spline, its exact extrema, retiming, knot-time "
+               "optimisation and sampling) at -O2, header-only and with `-DRCUBIC_PRECOMPILED=1` "
+               "(what linking `rcubic::precompiled` adds); medians of the rounds, wall and CPU "
+               "seconds and peak memory. Both objects are linked and must print the same plan.",
+               "", "```sh", f"RCUBIC_PRECOMPILED_LIB={args.planner_compile} "
+               f"bench/compile_time.sh planner {args.compile_rounds}", "```", "", "```",
+               out.rstrip(), "```", ""]
+    else:
+        missing.append("Compile time of a planner unit (`bench/compile_time.sh planner`)")
 
     if args.studies:
         build = (ROOT / args.build).resolve()

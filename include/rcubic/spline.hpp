@@ -530,3 +530,9 @@ concept AttitudeSpline = requires(const Spline& s, std::size_t i, spline_scalar_
 static_assert(AttitudeSpline<CubicSpline<double>> && AttitudeSpline<CubicSpline<long double>>);
 
 }  // namespace rcubic
+
+// rcubic::precompiled: this area's instantiations for double, declared extern.
+#if defined(RCUBIC_PRECOMPILED)
+#define RCUBIC_PRECOMPILE_SPLINE
+#include "precompiled/instantiations.hpp"
+#endif
