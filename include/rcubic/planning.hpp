@@ -8,6 +8,7 @@
 /// - planning/knot_times.hpp: the exact gradient dJ/dt_i and `optimise_times`;
 /// - planning/knot_time_search.hpp: `minimise_over_knot_times`, generic over the objective;
 /// - planning/sampling.hpp: batch and uniform sampling, sign-continuous quaternion streams;
+/// - planning/spline_ends.hpp: `SplineEnds`, the end conditions a rebuild is given;
 /// - planning/eigen_io.hpp: keyframes from Eigen quaternions or matrices, samples as Eigen.
 /// docs/architecture.md ("Planning") explains the methods.
 
@@ -17,6 +18,7 @@
 #include "planning/knot_times.hpp"
 #include "planning/retiming.hpp"
 #include "planning/sampling.hpp"
+#include "planning/spline_ends.hpp"
 #include "planning/world_rates.hpp"
 
 // rcubic::precompiled: this area's instantiations for double, declared extern.

@@ -25,6 +25,7 @@
 #include "../spline.hpp"
 #include "detail/rebuild.hpp"
 #include "knot_time_search.hpp"
+#include "spline_ends.hpp"
 
 namespace rcubic {
 

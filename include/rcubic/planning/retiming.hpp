@@ -28,6 +28,7 @@
 #include "../spline.hpp"
 #include "detail/rebuild.hpp"
 #include "extrema.hpp"
+#include "spline_ends.hpp"
 
 namespace rcubic {
 
