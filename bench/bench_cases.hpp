@@ -9,7 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 
 namespace rcubic::bench {
 

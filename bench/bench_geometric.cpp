@@ -8,8 +8,8 @@
 #include <vector>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/geometric.hpp>
-#include <rcubic/hybrid.hpp>
+#include <rcubic/integrators/geometric.hpp>
+#include <rcubic/integrators/hybrid.hpp>
 
 #include "bench_cases.hpp"
 

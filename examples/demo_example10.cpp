@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 
 int main(int argc, char** argv) {
   try {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 
 namespace {
 

@@ -1,8 +1,8 @@
 // rcubic::precompiled: the explicit instantiation definitions of the list in
 // rcubic/precompiled/instantiations.hpp, read once with every section enabled.
 #include <rcubic/approx.hpp>
-#include <rcubic/geometric.hpp>
-#include <rcubic/hybrid.hpp>
+#include <rcubic/integrators/geometric.hpp>
+#include <rcubic/integrators/hybrid.hpp>
 #include <rcubic/planning.hpp>
 #include <rcubic/spline.hpp>
 #include <rcubic/spline/batch_fit.hpp>

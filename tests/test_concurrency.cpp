@@ -17,10 +17,10 @@
 #include <vector>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/geometric.hpp>
-#include <rcubic/hybrid.hpp>
+#include <rcubic/integrators/geometric.hpp>
+#include <rcubic/integrators/hybrid.hpp>
 #ifdef RCUBIC_WITH_CVODE
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #endif
 #include <rcubic/spline.hpp>
 #include <rcubic/spline/batch_fit.hpp>

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <rcubic/approx.hpp>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <rcubic/spline.hpp>
 #include <span>
 #include <string>

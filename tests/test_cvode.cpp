@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <string>
 #include <vector>
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 #include <limits>
-#include <rcubic/geometric.hpp>
+#include <rcubic/integrators/geometric.hpp>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -13,7 +13,7 @@
 #include "support/reference_data.hpp"
 
 #if defined(RCUBIC_WITH_CVODE)
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #endif
 
 using rcubic::GeometricAdaptiveOptions;

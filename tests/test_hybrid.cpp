@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <rcubic/cvode.hpp>
-#include <rcubic/hybrid.hpp>
+#include <rcubic/integrators/cvode.hpp>
+#include <rcubic/integrators/hybrid.hpp>
 #include <vector>
 
 #include "support/cubic_checks.hpp"

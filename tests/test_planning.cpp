@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <rcubic/planning.hpp>
 #include <rcubic/spline.hpp>
 #include <type_traits>

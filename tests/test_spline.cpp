@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <rcubic/spline.hpp>
 #include <thread>
 #include <type_traits>

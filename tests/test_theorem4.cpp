@@ -3,7 +3,7 @@
 
 #include <cmath>
 #include <rcubic/approx.hpp>
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <vector>
 
 using rcubic::LieQuadratic;

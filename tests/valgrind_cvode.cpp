@@ -1,6 +1,6 @@
 // Run under valgrind by ctest: one CVODE integration (Adams and BDF) and one failure path.
 // Exit status 0 means the answers were sane; valgrind adds its own status for leaks/errors.
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <vector>
 
 int main() {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/cvode.hpp>
-#include <rcubic/geometric.hpp>
+#include <rcubic/integrators/cvode.hpp>
+#include <rcubic/integrators/geometric.hpp>
 
 #include "cli_args.hpp"
 

@@ -85,7 +85,8 @@ class solver_error : public error {
   double t_reached_;
 };
 
-/// Why the geometric integrator (rcubic/geometric.hpp) stopped short of an output time.
+/// Why the geometric integrator (rcubic/integrators/geometric.hpp) stopped short of an output
+/// time.
 enum class IntegrationFailure {
   non_finite_state,     ///< V, V', V'' or x became inf or NaN (data too large for the scalar)
   too_many_steps,       ///< the options' step limit between two consecutive output times was hit

@@ -116,7 +116,7 @@ class SO3 {
   /// exp(hat(omega)) - I, without forming the identity: its entries are O(|omega|) with
   /// relative accuracy of a few ulps, so that x + x * exp_minus_identity(omega) updates a
   /// rotation x by a small increment without the rounding of I + (small) in every step (the
-  /// geometric integrator composes 1e4+ such increments, rcubic/geometric.hpp).
+  /// geometric integrator composes 1e4+ such increments, rcubic/integrators/geometric.hpp).
   static constexpr Mat3<S> exp_minus_identity(const Vec3<S>& omega) noexcept {
     if (squares_overflow(omega)) return huge_exp_minus_identity(omega);
     S a = 0, b = 0;

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/geometric.hpp>
+#include <rcubic/integrators/geometric.hpp>
 #include <rcubic/lie_quadratic.hpp>
 #ifdef RCUBIC_WITH_CVODE
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #endif
 
 #include "arrays.hpp"

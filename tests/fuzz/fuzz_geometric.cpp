@@ -1,5 +1,5 @@
-// libFuzzer target: the geometric integrator (rcubic/geometric.hpp), fixed-step and adaptive,
-// on arbitrary data, times and options (finite and non-finite).
+// libFuzzer target: the geometric integrator (rcubic/integrators/geometric.hpp), fixed-step and
+// adaptive, on arbitrary data, times and options (finite and non-finite).
 //
 // Properties: every rejection is rcubic::invalid_argument (bad times or options) or
 // rcubic::integration_error (too many steps, step-size underflow, non-finite state); on
@@ -16,7 +16,7 @@
 #include <optional>
 #include <vector>
 
-#include <rcubic/geometric.hpp>
+#include <rcubic/integrators/geometric.hpp>
 
 #include "fuzz_input.hpp"
 

@@ -1,8 +1,8 @@
-// Regressions of the geometric integrator (rcubic/geometric.hpp) found by
+// Regressions of the geometric integrator (rcubic/integrators/geometric.hpp) found by
 // tests/fuzz/fuzz_geometric.
 #include <catch2/catch.hpp>
 
-#include <rcubic/geometric.hpp>
+#include <rcubic/integrators/geometric.hpp>
 #include <vector>
 
 using V3 = rcubic::Vec3<double>;

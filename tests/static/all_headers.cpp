@@ -7,8 +7,8 @@
 #include <rcubic/eigen.hpp>
 #include <rcubic/error.hpp>
 #include <rcubic/frame.hpp>
-#include <rcubic/geometric.hpp>
-#include <rcubic/hybrid.hpp>
+#include <rcubic/integrators/geometric.hpp>
+#include <rcubic/integrators/hybrid.hpp>
 #include <rcubic/lie_quadratic.hpp>
 #include <rcubic/mat3.hpp>
 #include <rcubic/planning.hpp>
@@ -18,7 +18,7 @@
 #include <rcubic/validate.hpp>
 #include <rcubic/vec3.hpp>
 #ifdef RCUBIC_WITH_CVODE
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #endif
 #if __has_include(<rcubic/spline.hpp>)
 #include <rcubic/spline.hpp>

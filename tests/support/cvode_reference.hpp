@@ -9,7 +9,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #include <rcubic/spline.hpp>
 
 namespace rcubic::test {

@@ -78,7 +78,7 @@ RCUBIC_EXTERN template std::vector<std::array<double, 4>> quaternion_stream(
 }  // namespace rcubic
 #endif
 
-#if defined(RCUBIC_PRECOMPILE_GEOMETRIC)  // rcubic/geometric.hpp
+#if defined(RCUBIC_PRECOMPILE_GEOMETRIC)  // rcubic/integrators/geometric.hpp
 #undef RCUBIC_PRECOMPILE_GEOMETRIC
 namespace rcubic {
 RCUBIC_EXTERN template GeometricSolution<double> solve_geometric_fixed<double>(
@@ -90,7 +90,7 @@ RCUBIC_EXTERN template GeometricSolution<double> solve_geometric_adaptive<double
 }  // namespace rcubic
 #endif
 
-#if defined(RCUBIC_PRECOMPILE_HYBRID)  // rcubic/hybrid.hpp
+#if defined(RCUBIC_PRECOMPILE_HYBRID)  // rcubic/integrators/hybrid.hpp
 #undef RCUBIC_PRECOMPILE_HYBRID
 namespace rcubic {
 RCUBIC_EXTERN template HybridSolution<double> solve_hybrid<double>(const LieQuadratic<double>&,

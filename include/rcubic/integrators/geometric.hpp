@@ -1,5 +1,5 @@
 #pragma once
-/// @file geometric.hpp
+/// @file integrators/geometric.hpp
 /// Numerical Riemannian cubics without SUNDIALS: a geometric (Lie-group) integrator for the
 /// Lie quadratic V''' = V'' x V (eq. 3) together with x' = x hat(V) (left trivialisation).
 ///
@@ -33,12 +33,12 @@
 #include <utility>
 #include <vector>
 
-#include "cubic_state.hpp"
-#include "error.hpp"
-#include "integrators/detail/rkmk4.hpp"
-#include "lie_quadratic.hpp"
-#include "so3.hpp"
-#include "validate.hpp"
+#include "../cubic_state.hpp"
+#include "../error.hpp"
+#include "../lie_quadratic.hpp"
+#include "../so3.hpp"
+#include "../validate.hpp"
+#include "detail/rkmk4.hpp"
 
 namespace rcubic {
 
@@ -384,5 +384,5 @@ GeometricSolution<S> solve_geometric_adaptive(
 // rcubic::precompiled: this area's instantiations for double, declared extern.
 #if defined(RCUBIC_PRECOMPILED)
 #define RCUBIC_PRECOMPILE_GEOMETRIC
-#include "precompiled/instantiations.hpp"
+#include "../precompiled/instantiations.hpp"
 #endif

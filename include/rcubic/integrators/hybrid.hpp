@@ -1,5 +1,5 @@
 #pragma once
-/// @file hybrid.hpp
+/// @file integrators/hybrid.hpp
 /// "As cheap as possible at a stated accuracy": the closed forms of Theorems 3 and 4 where
 /// their error indicator trusts them and they cost less than integrating, the geometric
 /// integrator elsewhere.
@@ -30,10 +30,10 @@
 #include <utility>
 #include <vector>
 
-#include "approx.hpp"
-#include "cubic_state.hpp"
+#include "../approx.hpp"
+#include "../cubic_state.hpp"
+#include "../validate.hpp"
 #include "geometric.hpp"
-#include "validate.hpp"
 
 namespace rcubic {
 
@@ -233,5 +233,5 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
 // rcubic::precompiled: this area's instantiations for double, declared extern.
 #if defined(RCUBIC_PRECOMPILED)
 #define RCUBIC_PRECOMPILE_HYBRID
-#include "precompiled/instantiations.hpp"
+#include "../precompiled/instantiations.hpp"
 #endif

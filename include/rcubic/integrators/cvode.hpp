@@ -1,5 +1,5 @@
 #pragma once
-/// @file cvode.hpp
+/// @file integrators/cvode.hpp
 /// Numerical Riemannian cubics: the Lie quadratic (eq. 3) V''' = V'' x V together with the
 /// reconstruction x' = x hat(V), integrated by SUNDIALS CVODE (6.4) in one pass over any
 /// sorted set of output times.
@@ -17,12 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "cubic_state.hpp"
-#include "error.hpp"
-#include "integrators/detail/sundials_handles.hpp"
-#include "lie_quadratic.hpp"
-#include "so3.hpp"
-#include "validate.hpp"
+#include "../cubic_state.hpp"
+#include "../error.hpp"
+#include "../lie_quadratic.hpp"
+#include "../so3.hpp"
+#include "../validate.hpp"
+#include "detail/sundials_handles.hpp"
 
 namespace rcubic {
 
