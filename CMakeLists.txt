@@ -25,7 +25,7 @@ option(RCUBIC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang++ 
 option(RCUBIC_BUILD_PRECOMPILED "Build (and install) rcubic::precompiled, the static library of the double instantiations" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# std::jthread, for SplineOptions::threads (spline/detail/segment_ranges.hpp).
+# std::jthread, for SplineOptions::threads (parallel/detail/segment_ranges.hpp).
 find_package(Threads REQUIRED)
 
 # --- rcubic::rcubic: header-only core; Eigen is used by rcubic/eigen.hpp (interop) and by the

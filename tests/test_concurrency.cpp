@@ -174,7 +174,7 @@ TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency
 }
 
 // SplineOptions::threads: each of the 8 threads builds a 200-segment spline with 2 and 3
-// threads of its own (the segment ranges of spline/detail/segment_ranges.hpp and the shared
+// threads of its own (the segment ranges of parallel/detail/segment_ranges.hpp and the shared
 // dense output); a build with a given number of threads is deterministic, so every result
 // must equal the first bit for bit.
 TEST_CASE("concurrency: CubicSplines built with SplineOptions::threads from 8 threads",

@@ -1,5 +1,5 @@
-// The energy descent's parts (spline/detail/energy_descent.hpp, banded_cholesky.hpp), each
-// against an independent computation: the banded Cholesky against Eigen's dense solve, the
+// The energy descent's parts (spline/detail/energy_descent.hpp, linalg/detail/banded_cholesky.hpp),
+// each against an independent computation: the banded Cholesky against Eigen's dense solve, the
 // Gauss-Newton gradient against central differences of the discrete J, and the discrete J and
 // the knot-data fit against a solved spline sampled at M points (both second order in 1/M).
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// SplineOptions::threads: the segment ranges (spline/detail/segment_ranges.hpp), the shared
+// SplineOptions::threads: the segment ranges (parallel/detail/segment_ranges.hpp), the shared
 // dense output (SharedStepStore, spline/detail/segment_flow.hpp), and threaded builds checked
 // independently (CVODE from the knot data) and against the serial build. The same builds run
 // under ThreadSanitizer in test_concurrency.cpp.
@@ -64,7 +64,8 @@ TEST_CASE("segment ranges: contiguous, balanced, at least kMinSegmentsPerRange e
   for (const std::size_t n : {1u, 63u, 64u, 127u, 128u, 191u, 192u, 1000u, 1001u}) {
     for (const unsigned threads : {1u, 2u, 3u, 7u, 64u}) {
       CAPTURE(n, threads);
-      const std::size_t ranges = detail::segment_range_count(n, threads);
+      const std::size_t ranges =
+          detail::segment_range_count(n, threads, detail::kMinSegmentsPerRange);
       CHECK(ranges >= 1);
       CHECK(ranges <= threads);
       if (ranges > 1) CHECK(n / ranges >= detail::kMinSegmentsPerRange);
@@ -179,11 +180,13 @@ struct Case {
 void check_threaded_builds(const Case& c, std::initializer_list<int> thread_counts) {
   INFO(c.name);
   const std::size_t n = c.keys.size() - 1;
-  REQUIRE(detail::segment_range_count(n, 2) == 2);  // threads are used
+  REQUIRE(detail::segment_range_count(n, 2, detail::kMinSegmentsPerRange) ==
+          2);  // threads are used
   const CubicSpline<> serial(c.keys, c.start, c.end);
   for (const int threads : thread_counts) {
     INFO("threads = " << threads << ": "
-                      << detail::segment_range_count(n, static_cast<unsigned>(threads))
+                      << detail::segment_range_count(n, static_cast<unsigned>(threads),
+                                                     detail::kMinSegmentsPerRange)
                       << " ranges");
     const CubicSpline<> s(c.keys, c.start, c.end, with_threads(threads));
     check_passes(s, rcubic::test::check_spline(s, c.keys, c.start, c.end));

@@ -14,7 +14,7 @@
 /// a free end); clamped p'(t_0) = v_0: 2 h_0 M_0 + h_0 M_1 = 6 (d_0 - v_0), and
 /// p'(t_n) = v_n: h_{n-1} M_{n-1} + 2 h_{n-1} M_n = 6 (v_n - d_{n-1}); periodic (p_n = p_0):
 /// M_n = M_0 and the continuity row at knot 0 wraps round (cyclic). Every system is strictly
-/// diagonally dominant (pose/detail/tridiagonal.hpp solves them, O(n)).
+/// diagonally dominant (linalg/detail/tridiagonal.hpp solves them, O(n)).
 ///
 /// J = sum_i h_i (|M_i|^2 + M_i.M_{i+1} + |M_{i+1}|^2) / 3 (p'' is linear on each interval).
 ///
@@ -33,9 +33,9 @@
 #include <vector>
 
 #include "../error.hpp"
+#include "../linalg/detail/tridiagonal.hpp"
 #include "../validate.hpp"
 #include "../vec3.hpp"
-#include "detail/tridiagonal.hpp"
 
 namespace rcubic {
 

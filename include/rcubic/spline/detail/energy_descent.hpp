@@ -21,7 +21,8 @@
 ///  - J_M is minimised over the free P_m by Levenberg-Marquardt in right perturbations
 ///    P_m exp(eps_m): d w_m = J_r^{-1}(theta_m) (eps_{m+1} - Q_m^T eps_m) / delta_m with
 ///    Q_m = P_m^T P_{m+1} = exp(theta_m) (so3_jacobians.hpp), so each residual couples three
-///    neighbouring points and the normal equations are banded (banded_cholesky.hpp, O(N));
+///    neighbouring points and the normal equations are banded (linalg/detail/banded_cholesky.hpp,
+///    O(N));
 ///  - the knot data of segment k (V, V', V'' at t_k+) are the value and derivatives at t_k of
 ///    the quartic through its first five w_m (at the midpoints (j + 1/2) delta, j = 0..4).
 ///
@@ -47,11 +48,11 @@
 #include <vector>
 
 #include "../../error.hpp"
+#include "../../linalg/detail/banded_cholesky.hpp"
 #include "../../mat3.hpp"
 #include "../../so3.hpp"
 #include "../../so3_jacobians.hpp"
 #include "../../vec3.hpp"
-#include "banded_cholesky.hpp"
 #include "damped_newton.hpp"
 #include "initial_guess.hpp"
 #include "newton_system.hpp"

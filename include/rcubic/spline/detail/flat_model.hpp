@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "cyclic_blocks.hpp"
+#include "../../linalg/detail/cyclic_blocks.hpp"
 #include "eigen_glue.hpp"
 #include "problem.hpp"
 

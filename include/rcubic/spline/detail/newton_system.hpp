@@ -10,8 +10,8 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "../../linalg/detail/cyclic_blocks.hpp"
 #include "../../so3_jacobians.hpp"
-#include "cyclic_blocks.hpp"
 #include "eigen_glue.hpp"
 #include "problem.hpp"
 #include "scaled_segment_block.hpp"

@@ -12,9 +12,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "../../parallel/detail/segment_ranges.hpp"
 #include "problem.hpp"
 #include "segment_flow.hpp"
-#include "segment_ranges.hpp"
+#include "tuning.hpp"
 
 namespace rcubic::detail {
 
@@ -39,8 +40,8 @@ struct Shot {
 /// integrated (a diverging trial point). `accuracy` sets the truncation tolerances
 /// (FlowAccuracy; the default is the exact one).
 ///
-/// `threads` > 1 splits the segments into contiguous ranges (segment_ranges.hpp), each
-/// integrated on a thread of its own with its own step-length hint, so the steps, and the
+/// `threads` > 1 splits the segments into contiguous ranges (parallel/detail/segment_ranges.hpp),
+/// each integrated on a thread of its own with its own step-length hint, so the steps, and the
 /// result's rounding, depend on the number of ranges; the residual is summed afterwards in
 /// segment order. With one range this is the serial pass.
 template <class S, class System>
@@ -59,7 +60,7 @@ void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_iden
   if (system != nullptr) system->begin_linearisation(pb);
   // Range r integrates segments [begin, end): failed[r] is the first it could not integrate
   // (end if none), linearised[r] whether the system took each of its Jacobians.
-  const std::size_t ranges = segment_range_count(n, threads);
+  const std::size_t ranges = segment_range_count(n, threads, kMinSegmentsPerRange);
   std::vector<std::size_t> failed(ranges);
   std::vector<char> linearised(ranges, 0);
   // With several ranges, the dense output is shared out between them (SharedStepStore).

@@ -1,5 +1,5 @@
 #pragma once
-/// @file spline/detail/cyclic_blocks.hpp
+/// @file linalg/detail/cyclic_blocks.hpp
 /// A cyclic block tridiagonal system with 3 x 3 blocks, the linear algebra of periodic ends:
 ///   L_j x_{j-1} + D_j x_j + U_j x_{j+1} = b_j,   j = 0..m-1, indices mod m,
 /// solved in O(m) by bordered block elimination: x_0 is the border. The rows j = 1..m-1 in

@@ -1,5 +1,5 @@
 #pragma once
-/// @file pose/detail/tridiagonal.hpp
+/// @file linalg/detail/tridiagonal.hpp
 /// The linear solves of the Euclidean cubic spline (pose/euclidean_spline.hpp): a tridiagonal
 /// system by elimination without pivoting (the Thomas algorithm), and a cyclic tridiagonal one
 /// (periodic ends) reduced to two tridiagonal solves by the Sherman–Morrison formula.

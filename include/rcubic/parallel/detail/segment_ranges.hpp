@@ -1,9 +1,10 @@
 #pragma once
-/// @file spline/detail/segment_ranges.hpp
-/// The segments of one shooting pass split into contiguous ranges, run on up to
-/// SplineOptions::threads threads (shoot, shot.hpp). Each segment's integration depends
-/// only on its own knot data, so the ranges are independent; what they share (the residual's
-/// sums, the dense output's order) is combined by the caller afterwards, in segment order.
+/// @file parallel/detail/segment_ranges.hpp
+/// n independent segments of work split into contiguous ranges, run on threads of their own:
+/// the segments of one shooting pass on up to SplineOptions::threads threads (shoot,
+/// spline/detail/shot.hpp). Each segment's integration depends only on its own knot data, so
+/// the ranges are independent; what they share (the residual's sums, the dense output's order)
+/// is combined by the caller afterwards, in segment order. Knows no rcubic type.
 
 #include <algorithm>
 #include <cstddef>
@@ -11,14 +12,14 @@
 #include <thread>
 #include <vector>
 
-#include "tuning.hpp"
-
 namespace rcubic::detail {
 
 /// How many ranges n segments are split into with `threads` threads: at most `threads`, and
-/// at most one per kMinSegmentsPerRange segments (at least 1).
-inline std::size_t segment_range_count(std::size_t n, unsigned threads) noexcept {
-  const std::size_t by_size = std::max<std::size_t>(1, n / kMinSegmentsPerRange);
+/// at most one per `min_per_range` segments (at least 1; the spline solver passes
+/// kMinSegmentsPerRange, spline/detail/tuning.hpp).
+inline std::size_t segment_range_count(std::size_t n, unsigned threads,
+                                       std::size_t min_per_range) noexcept {
+  const std::size_t by_size = std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_per_range));
   return std::clamp<std::size_t>(threads, 1, by_size);
 }
 

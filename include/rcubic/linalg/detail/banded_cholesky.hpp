@@ -1,8 +1,9 @@
 #pragma once
-/// @file spline/detail/banded_cholesky.hpp
+/// @file linalg/detail/banded_cholesky.hpp
 /// A symmetric positive definite banded matrix and its Cholesky solve (L L^T, O(N b^2) for
 /// N unknowns and half-bandwidth b): the Gauss-Newton systems of the energy descent
-/// (energy_descent.hpp), whose unknowns couple only to their neighbours along the curve.
+/// (spline/detail/energy_descent.hpp), whose unknowns couple only to their neighbours along the
+/// curve.
 
 #include <algorithm>
 #include <cmath>
