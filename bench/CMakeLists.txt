@@ -74,14 +74,6 @@ add_executable(rcubic-spline-passes spline_passes.cpp)
 target_link_libraries(rcubic-spline-passes PRIVATE rcubic::rcubic rcubic_warnings)
 rcubic_use_precompiled(rcubic-spline-passes)
 
-# `cmake --build --preset bench --target rcubic-fold-diagnosis`: is there a fold where the
-# spline continuation stops? (dense finite-difference Jacobians; docs/architecture.md,
-# "Globalisation"). Usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps].
-add_executable(rcubic-fold-diagnosis fold_diagnosis.cpp)
-target_link_libraries(rcubic-fold-diagnosis PRIVATE rcubic::rcubic rcubic_warnings)
-rcubic_use_precompiled(rcubic-fold-diagnosis)
-target_include_directories(rcubic-fold-diagnosis PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-
 # `cmake --build --preset bench --target rcubic-knot-times`: optimise_times and retimed with
 # their defaults on issue 20's mild walks and slew (docs/benchmarks.md, "Knot times: the defaults
 # on the families").

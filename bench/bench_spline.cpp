@@ -1,7 +1,7 @@
 // Riemannian cubic splines (issue 5): build time for n = 10, 100, 1000 keyframes on random
 // walks with 0.1, 0.5 and 1 rad steps (natural ends, unit time steps), cost per evaluation,
 // and, as counters, the Newton iterations, final residual, J, and the ratios of J and of the
-// peak |V'| of the C^2 rotation-vector baseline (tests/support/rotvec_spline_baseline.hpp, scipy's
+// peak |V'| of the C^2 rotation-vector baseline (support/rotvec_spline_baseline.hpp, scipy's
 // RotationSpline construction with natural ends) to those of the true spline. Closed loops
 // (issue 11): the build with periodic ends against natural ends on the same keyframes.
 #include <benchmark/benchmark.h>
@@ -17,9 +17,9 @@
 
 #include <rcubic/spline.hpp>
 
+#include "../support/rotvec_spline_baseline.hpp"
 #include "support/exact_residual.hpp"
 #include "support/irregular_keyframes.hpp"
-#include "support/rotvec_spline_baseline.hpp"
 
 #include "bench_evaluate.hpp"
 #include "bench_random_walk.hpp"

@@ -17,7 +17,7 @@
 
 #include <rcubic/spline.hpp>
 
-#include "../tests/support/rotvec_spline_baseline.hpp"
+#include "../support/rotvec_spline_baseline.hpp"
 
 namespace {
 

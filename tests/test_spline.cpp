@@ -15,13 +15,13 @@
 #include <type_traits>
 #include <vector>
 
+#include "../support/rotvec_spline_baseline.hpp"
 #include "support/cvode_reference.hpp"
 #include "support/exact_residual.hpp"
 #include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
 #include "support/random_keyframes.hpp"
 #include "support/reference_data.hpp"
-#include "support/rotvec_spline_baseline.hpp"
 
 using rcubic::CubicSpline;
 using rcubic::EndCondition;

@@ -1,6 +1,6 @@
 // The spline solver's warm start (rcubic/spline/detail/initial_guess.hpp): the knot data of the
 // C^2 rotation-vector spline, checked against the independent implementation of that spline
-// in tests/support/rotvec_spline_baseline.hpp, exact on a geodesic, and landing on the same
+// in support/rotvec_spline_baseline.hpp, exact on a geodesic, and landing on the same
 // spline (the same branch) as Newton's method from the flat start.
 #include <catch2/catch.hpp>
 
@@ -11,10 +11,10 @@
 #include <rcubic/spline.hpp>
 #include <rcubic/spline/detail/initial_guess.hpp>
 
+#include "../support/rotvec_spline_baseline.hpp"
 #include "support/irregular_keyframes.hpp"
 #include "support/random.hpp"
 #include "support/random_keyframes.hpp"
-#include "support/rotvec_spline_baseline.hpp"
 #include "support/shooting_jacobian.hpp"
 
 using rcubic::EndCondition;

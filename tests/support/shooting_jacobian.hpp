@@ -1,7 +1,7 @@
 #pragma once
 // The spline solver's shooting residual and its Jacobian by central differences, independent
 // of the solver's analytic Jacobian and Newton system: used to check where the continuation
-// stops (tests/test_convergence.cpp) and by bench/fold_diagnosis.cpp. Also the tests' shared
+// stops (tests/test_convergence.cpp) and by tools/fold_diagnosis.cpp. Also the tests' shared
 // shooting-problem helpers (the problem of a keyframe set, a spline's knot data, Newton from
 // given knot data, their difference).
 

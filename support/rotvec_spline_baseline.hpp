@@ -1,5 +1,6 @@
 #pragma once
-// The comparison baseline of bench/bench_spline.cpp (not part of the library): the C^2
+// The comparison baseline of bench/bench_spline.cpp, tests/ and examples/spline_tumbling.cpp
+// (not part of the library): the C^2
 // rotation-vector cubic spline that scipy's RotationSpline constructs, re-implemented here
 // from its construction (scipy/spatial/transform/_rotation_spline.py), with a choice of ends.
 //
