@@ -17,10 +17,10 @@
 #include <vector>
 
 #include <rcubic/approx.hpp>
-#include <rcubic/geometric.hpp>
-#include <rcubic/hybrid.hpp>
+#include <rcubic/integrators/geometric.hpp>
+#include <rcubic/integrators/hybrid.hpp>
 #ifdef RCUBIC_WITH_CVODE
-#include <rcubic/cvode.hpp>
+#include <rcubic/integrators/cvode.hpp>
 #endif
 #include <rcubic/spline.hpp>
 #include <rcubic/spline/batch_fit.hpp>
@@ -174,7 +174,7 @@ TEST_CASE("concurrency: one CubicSpline evaluated from 8 threads", "[concurrency
 }
 
 // SplineOptions::threads: each of the 8 threads builds a 200-segment spline with 2 and 3
-// threads of its own (the segment ranges of spline/detail/segment_ranges.hpp and the shared
+// threads of its own (the segment ranges of parallel/detail/segment_ranges.hpp and the shared
 // dense output); a build with a given number of threads is deterministic, so every result
 // must equal the first bit for bit.
 TEST_CASE("concurrency: CubicSplines built with SplineOptions::threads from 8 threads",
