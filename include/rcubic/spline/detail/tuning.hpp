@@ -91,9 +91,9 @@ inline constexpr S kMinReciprocalCondition = S(1e-14);
 /// segment's: a residual spread over the spline (a tolerance below what the scalar resolves,
 /// a budget too small) is no one segment's fault.
 inline constexpr double kBlameDominance = 10;
-/// Where the continuation's step collapses, the branch is taken to fold if its solutions change
-/// this many times faster with s than at the first stage (at a fold dz/ds grows without
-/// bound; on a branch without one it changes by O(1) over s in [0, 1]).
+/// Where the continuation's step collapses, the branch is taken to fold if |dz/ds| there is at
+/// least this multiple of |dz/ds| at the first stage (at a fold dz/ds grows without bound; on
+/// a branch without one z changes by O(1) over s in [0, 1]).
 inline constexpr double kFoldSpeedup = 3;
 /// The continuation's first step in s, its largest, and the step in s of the tangent's
 /// difference quotient (branch_tangent: its error is O(eps), far below the guard's margin).
