@@ -207,48 +207,54 @@ endif()
 
 # Every header under include/ compiles on its own: one generated translation unit per header
 # (found by GLOB, so a new header is covered without editing this list), all in one OBJECT
-# library that is part of the default build. The CVODE headers need rcubic::cvode.
-file(GLOB_RECURSE _rcubic_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
-     ${PROJECT_SOURCE_DIR}/include/rcubic/*.hpp)
-# Exclusions, each naming a header that does not compile alone yet (none today; remove an
-# entry together with its fix):
-set(_rcubic_not_self_contained)
-set(_self_contained_sources)
-foreach(_header IN LISTS _rcubic_headers)
-  if(_header IN_LIST _rcubic_not_self_contained)
-    message(STATUS "rcubic: ${_header} is excluded from the self-containment test (temporary)")
-    continue()
-  endif()
-  if(NOT RCUBIC_WITH_CVODE AND _header MATCHES "cvode\\.hpp$|sundials_handles\\.hpp$")
-    continue()
-  endif()
-  string(MAKE_C_IDENTIFIER "${_header}" _id)
-  set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained/${_id}.cpp)
-  file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
-  list(APPEND _self_contained_sources ${_source})
-endforeach()
-add_library(rcubic_header_self_containment OBJECT ${_self_contained_sources})
-target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::rcubic rcubic_warnings)
-if(RCUBIC_WITH_CVODE)
-  target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::cvode)
-endif()
-# With RCUBIC_PRECOMPILED, each header that reads rcubic/precompiled/instantiations.hpp (its area's
-# extern declarations) compiles on its own too (the sub-headers read none of it).
-if(TARGET rcubic_precompiled)
-  set(_precompiled_sources)
+# library that is part of the default build. The CVODE headers need rcubic::cvode. The asan
+# preset turns RCUBIC_CHECK_HEADERS off: a sanitizer changes nothing a header's parse can catch,
+# the g++ and clang stages compile these units, and rcubic_all_headers still parses every header
+# in that stage's Debug configuration.
+option(RCUBIC_CHECK_HEADERS "Compile every header of include/ alone (the self-containment check)" ON)
+if(RCUBIC_CHECK_HEADERS)
+  file(GLOB_RECURSE _rcubic_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+       ${PROJECT_SOURCE_DIR}/include/rcubic/*.hpp)
+  # Exclusions, each naming a header that does not compile alone yet (none today; remove an
+  # entry together with its fix):
+  set(_rcubic_not_self_contained)
+  set(_self_contained_sources)
   foreach(_header IN LISTS _rcubic_headers)
-    file(STRINGS ${PROJECT_SOURCE_DIR}/include/${_header} _reads REGEX "^#include \"(\\.\\./)?precompiled/instantiations\\.hpp\"$")
-    if(NOT _reads)
+    if(_header IN_LIST _rcubic_not_self_contained)
+      message(STATUS "rcubic: ${_header} is excluded from the self-containment test (temporary)")
+      continue()
+    endif()
+    if(NOT RCUBIC_WITH_CVODE AND _header MATCHES "cvode\\.hpp$|sundials_handles\\.hpp$")
       continue()
     endif()
     string(MAKE_C_IDENTIFIER "${_header}" _id)
-    set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained_precompiled/${_id}.cpp)
+    set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained/${_id}.cpp)
     file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
-    list(APPEND _precompiled_sources ${_source})
+    list(APPEND _self_contained_sources ${_source})
   endforeach()
-  add_library(rcubic_header_self_containment_precompiled OBJECT ${_precompiled_sources})
-  target_link_libraries(rcubic_header_self_containment_precompiled PRIVATE rcubic::precompiled
-                        rcubic_warnings)
+  add_library(rcubic_header_self_containment OBJECT ${_self_contained_sources})
+  target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::rcubic rcubic_warnings)
+  if(RCUBIC_WITH_CVODE)
+    target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::cvode)
+  endif()
+  # With RCUBIC_PRECOMPILED, each header that reads rcubic/precompiled/instantiations.hpp (its area's
+  # extern declarations) compiles on its own too (the sub-headers read none of it).
+  if(TARGET rcubic_precompiled)
+    set(_precompiled_sources)
+    foreach(_header IN LISTS _rcubic_headers)
+      file(STRINGS ${PROJECT_SOURCE_DIR}/include/${_header} _reads REGEX "^#include \"(\\.\\./)?precompiled/instantiations\\.hpp\"$")
+      if(NOT _reads)
+        continue()
+      endif()
+      string(MAKE_C_IDENTIFIER "${_header}" _id)
+      set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained_precompiled/${_id}.cpp)
+      file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
+      list(APPEND _precompiled_sources ${_source})
+    endforeach()
+    add_library(rcubic_header_self_containment_precompiled OBJECT ${_precompiled_sources})
+    target_link_libraries(rcubic_header_self_containment_precompiled PRIVATE rcubic::precompiled
+                          rcubic_warnings)
+  endif()
 endif()
 
 # The includes obey the layers table of docs/architecture.md (and Eigen and SUNDIALS appear
