@@ -2,10 +2,13 @@
 
 import os
 import pathlib
+import pickle
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
+
+import rcubic
 
 DATA_DIR = pathlib.Path(os.environ.get(
     "RCUBIC_TEST_DATA_DIR", pathlib.Path(__file__).resolve().parents[2] / "tests" / "data"))
@@ -46,3 +49,22 @@ def body_rate_by_differences(matrices_at, t, h=1e-5):
 @pytest.fixture
 def walk():
     return random_walk(9, 0.5, 4242)
+
+
+def pickle_of_another_version(obj):
+    """A pickle of obj as "rcubic 99…9" would write it (the version string replaced by one of
+    the same length, so the opcodes stay valid), and that version."""
+    data = pickle.dumps(obj)
+    ours = rcubic.__version__.encode()
+    other = b"9" * len(ours)
+    assert data.count(ours) == 1
+    return data.replace(ours, other), other.decode()
+
+
+def repickled(s, edit, monkeypatch):
+    """A pickle of `s` whose state was changed by edit(state) before it was written."""
+    state = s.__getstate__()
+    edit(state)
+    with monkeypatch.context() as m:
+        m.setattr(type(s), "__getstate__", lambda self: state)
+        return pickle.dumps(s)

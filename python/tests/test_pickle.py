@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import rcubic
-from conftest import random_walk
+from conftest import pickle_of_another_version, random_walk, repickled
 
 W0, W1 = np.array([0.3, -0.2, 0.5]), np.array([-0.1, 0.4, 0.2])
 
@@ -104,25 +104,12 @@ def test_unpickling_does_not_solve(monkeypatch):
 
 
 def test_a_pickle_of_another_version_is_refused_naming_both():
-    s = SPLINES["natural"]()
-    data = pickle.dumps(s)
-    ours = rcubic.__version__.encode()
-    other = b"9" * len(ours)  # a pickle written by "rcubic 99999" (same length: valid opcodes)
-    assert data.count(ours) == 1
+    data, other = pickle_of_another_version(SPLINES["natural"]())
     with pytest.raises(ValueError) as e:
-        pickle.loads(data.replace(ours, other))
+        pickle.loads(data)
     message = str(e.value)
-    assert f"pickled by rcubic {other.decode()}" in message
+    assert f"pickled by rcubic {other}" in message
     assert f"unpickled by rcubic {rcubic.__version__}" in message
-
-
-def repickled(s, edit, monkeypatch):
-    """A pickle of `s` whose state was changed by edit(state) before it was written."""
-    state = s.__getstate__()
-    edit(state)
-    with monkeypatch.context() as m:
-        m.setattr(rcubic.RotationSpline, "__getstate__", lambda self: state)
-        return pickle.dumps(s)
 
 
 def test_a_pickle_whose_knot_data_are_not_a_spline_is_refused(monkeypatch):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import rcubic
+from conftest import pickle_of_another_version, repickled
 from test_pose import pose_keys
 
 W0, V1 = np.array([0.3, -0.2, 0.5]), np.array([0.0, 0.3, -0.4])
@@ -114,24 +115,12 @@ def test_unpickling_a_pose_spline_does_not_solve(monkeypatch):
 
 
 def test_a_pose_pickle_of_another_version_is_refused_naming_both():
-    data = pickle.dumps(POSES["natural"]())
-    ours = rcubic.__version__.encode()
-    other = b"9" * len(ours)  # a pickle written by "rcubic 99999" (same length: valid opcodes)
-    assert data.count(ours) == 1
+    data, other = pickle_of_another_version(POSES["natural"]())
     with pytest.raises(ValueError) as e:
-        pickle.loads(data.replace(ours, other))
+        pickle.loads(data)
     message = str(e.value)
-    assert f"PoseSpline was pickled by rcubic {other.decode()}" in message
+    assert f"PoseSpline was pickled by rcubic {other}" in message
     assert f"unpickled by rcubic {rcubic.__version__}" in message
-
-
-def repickled(s, edit, monkeypatch):
-    """A pickle of `s` whose state was changed by edit(state) before it was written."""
-    state = s.__getstate__()
-    edit(state)
-    with monkeypatch.context() as m:
-        m.setattr(rcubic.PoseSpline, "__getstate__", lambda self: state)
-        return pickle.dumps(s)
 
 
 def edited(part, field, change):
