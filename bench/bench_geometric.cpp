@@ -61,7 +61,7 @@ void BM_hybrid(benchmark::State& state) {
   const Case& c = rcubic::bench::cases()[static_cast<std::size_t>(state.range(0))];
   state.SetLabel(c.name);
   rcubic::HybridOptions<double> opt;
-  opt.tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
+  opt.accuracy = std::pow(10.0, -static_cast<double>(state.range(1)));
   const int outputs = static_cast<int>(state.range(2));
   std::vector<double> check;
   std::vector<rcubic::CubicState<double>> got;

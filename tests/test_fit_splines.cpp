@@ -35,7 +35,7 @@ std::vector<SplineProblem> problems(std::size_t bad = 9) {
         .keyframes = random_walk(5 + static_cast<int>(i), 0.3 + 0.05 * i, 100 + i, 0.5 + 0.1 * i)};
     if (i % 3 == 1) p.start = EndCondition::clamped(V3{0.2, -0.1, 0.3});
     if (i % 3 == 2) p.end = EndCondition::clamped_world(V3{0.0, 0.4, -0.2});
-    if (i == 4) p.options.tolerance = 1e-12;
+    if (i == 4) p.options.residual_tolerance = 1e-12;
     if (i == bad) p.keyframes[3].t = p.keyframes[2].t;
     out.push_back(std::move(p));
   }
@@ -102,7 +102,7 @@ TEST_CASE("try_fit_splines: a failing problem's exception is in its place, the o
   // And one that does not converge: a tolerance below what double resolves, without the
   // globalisers (the iteration budget stops a solve only once it no longer contracts).
   ps[6].keyframes = random_walk(8, 1.2, 3);
-  ps[6].options.tolerance = 1e-300;
+  ps[6].options.residual_tolerance = 1e-300;
   ps[6].options.globalise = false;
   for (const int threads : {1, 2}) {
     CAPTURE(threads);

@@ -1,7 +1,7 @@
-// The hybrid evaluator honours its stated tolerance (against CVODE at rtol 1e-12 or 1e-13), on
+// The hybrid evaluator honours its stated accuracy (against CVODE at rtol 1e-12 or 1e-13), on
 // Example 9 over [0, 25], on the Example 10 delta ladder and on nearly geodesic data, and its
 // cost rule uses the closed forms where they save integrator steps (nearly geodesic data at
-// strict tolerances) and not where they would cost more (dense outputs at delta = 0.05).
+// strict accuracies) and not where they would cost more (dense outputs at delta = 0.05).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -49,13 +49,13 @@ LieQuadratic<double> nearly_geodesic(double delta) {
 
 }  // namespace
 
-TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated tolerance", "[hybrid]") {
+TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated accuracy", "[hybrid]") {
   const LieQuadratic<double> ex9(0.0, V3{1.005, 0.006, -0.01}, V3{-0.005, -0.00449, 0},
                                  V3{0.001, -0.005, 0.005});
   const auto times = grid(0, 25, 250);
   for (double tol : {1e-4, 1e-6, 1e-8}) {
     rcubic::HybridOptions<double> opt;
-    opt.tolerance = tol;
+    opt.accuracy = tol;
     const auto sol = rcubic::solve_hybrid(ex9, SO3<double>(), times, opt);
     const Worst w = compare(ex9, SO3<double>(), times, sol);
     INFO("tol " << tol << ": max attitude error " << w.x << ", max velocity error " << w.V
@@ -69,15 +69,15 @@ TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated tolerance", "[hybrid
 
 TEST_CASE("hybrid: the cost rule answers from the closed forms where they save steps",
           "[hybrid][cost]") {
-  // Nearly geodesic data at strict tolerances: the horizon covers [0, 2] (delta 1e-6) or part
-  // of it (delta 1e-5), where the integrator at tolerance / 100 needs hundreds of steps. The
+  // Nearly geodesic data at strict accuracies: the horizon covers [0, 2] (delta 1e-6) or part
+  // of it (delta 1e-5), where the integrator at accuracy / 100 needs hundreds of steps. The
   // reference is CVODE at rtol 1e-13 (its own error is about 3e-13 here).
   const SO3<double> x0 = SO3<double>::exp(V3{0.3, -0.2, 0.5});
   const auto times = grid(0.1, 2, 19);
   for (const double delta : {1e-5, 1e-6}) {
     for (const double tol : {1e-10, 1e-11}) {
       rcubic::HybridOptions<double> opt;
-      opt.tolerance = tol;
+      opt.accuracy = tol;
       const auto sol = rcubic::solve_hybrid(nearly_geodesic(delta), x0, times, opt);
       const Worst w = compare(nearly_geodesic(delta), x0, times, sol, 1e-13);
       INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity "
@@ -100,7 +100,7 @@ TEST_CASE("hybrid: the cost rule answers from the closed forms where they save s
   const auto dense = grid(0, 10, 1000);
   for (const double tol : {1e-4, 1e-6, 1e-8}) {
     rcubic::HybridOptions<double> opt;
-    opt.tolerance = tol;
+    opt.accuracy = tol;
     const auto sol = rcubic::solve_hybrid(readme, SO3<double>(), dense, opt);
     const double horizon = first.trusted_horizon(tol / 2, 10.0);
     const auto within =
@@ -113,7 +113,7 @@ TEST_CASE("hybrid: the cost rule answers from the closed forms where they save s
   }
 }
 
-TEST_CASE("hybrid: the Example 10 delta ladder within the stated tolerance", "[hybrid]") {
+TEST_CASE("hybrid: the Example 10 delta ladder within the stated accuracy", "[hybrid]") {
   const auto times = grid(0, 10, 200);
   for (double delta : {0.1, 0.05, 0.025, 0.0125, 0.00625}) {
     const LieQuadratic<double> lq(0.0, V3{1, delta, 0}, V3{0, 0, delta / 2},
@@ -121,7 +121,7 @@ TEST_CASE("hybrid: the Example 10 delta ladder within the stated tolerance", "[h
     const SO3<double> x0 = SO3<double>::exp(V3{0.3, -0.2, 0.5});
     for (double tol : {1e-5, 1e-7}) {
       rcubic::HybridOptions<double> opt;
-      opt.tolerance = tol;
+      opt.accuracy = tol;
       const auto sol = rcubic::solve_hybrid(lq, x0, times, opt);
       const Worst w = compare(lq, x0, times, sol);
       INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity "
@@ -136,9 +136,9 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
   const LieQuadratic<double> lq(0.0, V3{1, 0.05, 0}, V3{0, 0, 0.025}, V3{0.0125, 0.0125, 0.0125});
   const std::vector<double> t{0.5, 1.0};
   rcubic::HybridOptions<double> bad;
-  bad.tolerance = 0;
+  bad.accuracy = 0;
   CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
-  bad.tolerance = 1e-20;  // below 1000 eps
+  bad.accuracy = 1e-20;  // below 1000 eps
   CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
   bad = {};
   bad.max_window = -1;
@@ -156,7 +156,7 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
 TEST_CASE("hybrid: closed_form says which samples came from the closed forms", "[hybrid]") {
   // delta 1e-5 at tol 1e-11: the first horizon (about 0.6) covers part of [0, 2].
   rcubic::HybridOptions<double> opt;
-  opt.tolerance = 1e-11;
+  opt.accuracy = 1e-11;
   const auto sol =
       rcubic::solve_hybrid(nearly_geodesic(1e-5), SO3<double>(), grid(0.1, 2, 19), opt);
   REQUIRE(sol.closed_form.size() == sol.samples.size());
@@ -187,13 +187,13 @@ TEST_CASE("every solver's samples keep the invariants of eqs. 2 and 3 on Example
   const auto adaptive =
       rcubic::solve_geometric_adaptive(ex9, SO3<double>(), times, adaptive_options);
   rcubic::HybridOptions<double> hybrid_options;
-  hybrid_options.tolerance = 1e-6;
+  hybrid_options.accuracy = 1e-6;
   const auto hybrid = rcubic::solve_hybrid(ex9, SO3<double>(), times, hybrid_options);
   // The closed-form answers' invariants: on nearly geodesic data, where the cost rule uses them.
   const auto near = nearly_geodesic(1e-5);
   const auto near_times = grid(0.1, 2, 19);
   rcubic::HybridOptions<double> near_options;
-  near_options.tolerance = 1e-10;
+  near_options.accuracy = 1e-10;
   const auto near_hybrid = rcubic::solve_hybrid(near, SO3<double>(), near_times, near_options);
   rcubic::CvodeOptions tighter = tight;
   tighter.rtol = 1e-13;
@@ -221,18 +221,18 @@ TEST_CASE("every solver's samples keep the invariants of eqs. 2 and 3 on Example
     CHECK(d.dddV <= distance_tol);
   };
   // CVODE and RKMK4 integrate eq. (3) itself and keep the invariants to 1e-9 (as in test_cvode).
-  // The hybrid's closed-form answers are V^2 and its derivatives: within the tolerance in V
-  // (and, as checked here, in V' and V''), so C = V'' - V' x V is within about the tolerance,
-  // relative to |C|: tolerance / |C| = 1e-6 / 7.1e-3.
+  // The hybrid's closed-form answers are V^2 and its derivatives: within the accuracy in V
+  // (and, as checked here, in V' and V''), so C = V'' - V' x V is within about the accuracy,
+  // relative to |C|: accuracy / |C| = 1e-6 / 7.1e-3.
   check("CVODE", ex9, cvode.samples, cvode.samples, 0, 1e-9, 1e-14);
   check("geometric fixed", ex9, fixed.samples, cvode.samples, 0, 1e-9, 1e-9);
   check("geometric adaptive", ex9, adaptive.samples, cvode.samples, 0, 1e-9, 1e-9);
   check("hybrid", ex9, hybrid.samples, cvode.samples, hybrid.stats.closed_form_answers,
-        hybrid_options.tolerance / rcubic::norm(ex9.C()), hybrid_options.tolerance);
+        hybrid_options.accuracy / rcubic::norm(ex9.C()), hybrid_options.accuracy);
   REQUIRE(near_hybrid.stats.closed_form_answers > 0);
   check("hybrid (nearly geodesic)", near, near_hybrid.samples, near_cvode.samples,
-        near_hybrid.stats.closed_form_answers, near_options.tolerance / rcubic::norm(near.C()),
-        near_options.tolerance);
+        near_hybrid.stats.closed_form_answers, near_options.accuracy / rcubic::norm(near.C()),
+        near_options.accuracy);
 }
 
 TEST_CASE("trusted_horizon is continuous and trusts the README data at tol 1e-6",
@@ -272,7 +272,7 @@ TEST_CASE("trusted_horizon is continuous and trusts the README data at tol 1e-6"
   // solve_hybrid at tol 1e-6 stays within it (the cost rule leaves these outputs to the
   // integrator: a horizon of 0.05 holds 4 of them, which its scan costs more than).
   rcubic::HybridOptions<double> opt;
-  opt.tolerance = 1e-6;
+  opt.accuracy = 1e-6;
   const auto times = grid(0, 2, 200);
   const auto sol = rcubic::solve_hybrid(lq, SO3<double>(), times, opt);
   INFO("closed-form answers " << sol.stats.closed_form_answers << " of " << times.size());

@@ -363,7 +363,7 @@ TEST_CASE("per-interval retiming iterates until every segment is at a limit",
   // Converged: every segment at a limit, to the tolerance (twice it: the returned spline is the
   // best candidate, solved again), in its peaks from CVODE on its knot data (brute_max, 400
   // points and a refinement), which also respect the limits.
-  const double tol = rcubic::RetimeOptions{}.tolerance;
+  const double tol = rcubic::RetimeOptions{}.slack_tolerance;
   for (std::size_t i = 0; i < r.spline.segments(); ++i) {
     const double seg_rate = brute_max(r.spline, i, 400, true).first;
     const double seg_accel = brute_max(r.spline, i, 400, false).first;
@@ -387,9 +387,9 @@ TEST_CASE("per-interval retiming with clamped ends divides the end velocities by
   CHECK(rcubic::norm(r.spline.evaluate(r.spline.times()[0]).V - v0 / r.factors.front()) <=
         1e-9 * rcubic::norm(v0));
   // The clamp holds to the solve: its velocity mismatch times the interval is part of the
-  // scaled residual (SplineOptions::tolerance).
+  // scaled residual (SplineOptions::residual_tolerance).
   const double h_last = r.spline.times().back() - r.spline.times()[r.spline.segments() - 1];
-  CHECK(r.spline.residual() <= rcubic::SplineOptions{}.tolerance);
+  CHECK(r.spline.residual() <= rcubic::SplineOptions{}.residual_tolerance);
   CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <= r.spline.residual() / h_last);
   CHECK(rcubic::max_rate(r.spline).value <= *limits.max_rate * (1 + 1e-12));
   CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
@@ -753,8 +753,8 @@ TEST_CASE("planning in long double agrees with double: max_rate, retimed, optimi
   // The double spline solved to a scaled residual of 1e-13, which bounds its error in V and V'
   // relative to their scale (tests/test_spline.cpp compares it with long double at 1e-12);
   // the long double spline to 1e-15, far below that.
-  const rcubic::SplineOptions double_options{.tolerance = 1e-13};
-  const rcubic::SplineOptions long_options{.tolerance = 1e-15};
+  const rcubic::SplineOptions double_options{.residual_tolerance = 1e-13};
+  const rcubic::SplineOptions long_options{.residual_tolerance = 1e-15};
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(), double_options);
   const auto nat_l = rcubic::BasicEndCondition<L>::natural();
   const rcubic::CubicSpline<L> sl(keys_l, nat_l, nat_l, long_options);

@@ -514,7 +514,7 @@ double pose_energy_at(const PoseSpline<double>& r, const std::vector<double>& t,
     p.push_back(r.keyframe_position(i));
   }
   return PoseSpline<double>(keys, p, r.start_condition(), r.end_condition(),
-                            rcubic::SplineOptions{.tolerance = 1e-12})
+                            rcubic::SplineOptions{.residual_tolerance = 1e-12})
       .energy(rho);
 }
 

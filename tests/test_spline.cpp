@@ -378,7 +378,7 @@ TEST_CASE("a 2-keyframe clamped spline is the Hermite segment and CVODE confirms
     // Both solvers are accurate to their tolerance (the iteration may stop just below it), so
     // they are compared at a tolerance of 1e-12 with checks at 1e-10 and 1e-9.
     rcubic::SplineOptions o;
-    o.tolerance = 1e-12;
+    o.residual_tolerance = 1e-12;
     const HermiteSegment hseg(t0, x0, V0, t1, x1, V1, o);
     const std::vector<Keyframe> keys{{t0, x0}, {t1, x1}};
     const CubicSpline s(keys, EndCondition::clamped(V0), EndCondition::clamped(V1), o);
@@ -634,9 +634,9 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
   CHECK_THAT(message([&] { CubicSpline(keys, EndCondition::clamped(bad), nat); }),
              Catch::Contains("clamped start velocity"));
   rcubic::SplineOptions o;
-  o.tolerance = 0;
+  o.residual_tolerance = 0;
   CHECK_THAT(message([&] { CubicSpline(keys, nat, nat, o); }), Catch::Contains("tolerance"));
-  o.tolerance = std::nan("");
+  o.residual_tolerance = std::nan("");
   CHECK_THROWS_AS(CubicSpline(keys, nat, nat, o), rcubic::invalid_argument);
   o = {};
   o.max_iterations = 0;
@@ -679,7 +679,7 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
     }
   }
   rcubic::SplineOptions tiny;
-  tiny.tolerance = 1e-300;
+  tiny.residual_tolerance = 1e-300;
   try {
     CubicSpline(hard, nat, nat, tiny);
     FAIL("no exception");
@@ -785,11 +785,11 @@ TEST_CASE("CubicSpline of long double reproduces the double spline and converges
     keys_l.push_back({static_cast<L>(k.t), SO3<L>::cast(k.R)});
   const auto nat_l = rcubic::BasicEndCondition<L>::natural();
   rcubic::SplineOptions tight_options;
-  tight_options.tolerance = 1e-15;
+  tight_options.residual_tolerance = 1e-15;
   // The double spline is accurate to its tolerance: 1e-13 here, so that it can be compared
   // at 1e-12 (at the default 1e-10 the two differ by up to about 1e-10).
   rcubic::SplineOptions double_options;
-  double_options.tolerance = 1e-13;
+  double_options.residual_tolerance = 1e-13;
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(), double_options);
   const CubicSpline sl(keys_l, nat_l, nat_l, tight_options);  // deduces CubicSpline<long double>
   static_assert(std::is_same_v<decltype(sl), const CubicSpline<L>>);

@@ -309,8 +309,9 @@ TEST_CASE("a long double periodic spline reproduces the double one", "[spline][e
     keys_l.push_back({static_cast<L>(k.t), SO3<L>::cast(k.R)});
   const auto periodic_l = rcubic::BasicEndCondition<L>::periodic();
   rcubic::SplineOptions double_options, long_options;
-  double_options.tolerance = 1e-13;  // the double spline is accurate to about its tolerance
-  long_options.tolerance = 1e-15;
+  // the double spline is accurate to about its tolerance
+  double_options.residual_tolerance = 1e-13;
+  long_options.residual_tolerance = 1e-15;
   const CubicSpline s(keys, EndCondition::periodic(), EndCondition::periodic(), double_options);
   const CubicSpline sl(keys_l, periodic_l, periodic_l, long_options);
   double diff = 0;

@@ -64,7 +64,7 @@ void require_mismatch(const SplineKnotData& d, std::vector<std::size_t> segments
     CHECK(std::string(e.what()).find("segment " + std::to_string(e.segment())) !=
           std::string::npos);
     CHECK(std::find(segments.begin(), segments.end(), e.segment()) != segments.end());
-    CHECK(e.residual() > d.options.tolerance);
+    CHECK(e.residual() > d.options.residual_tolerance);
   }
 }
 
@@ -92,7 +92,7 @@ TEST_CASE("a spline rebuilt from its knot data is the solved one bit for bit", "
   SECTION("a tolerance of its own and a threaded build (2 ranges of 70 segments)") {
     const std::vector<Keyframe> many = random_walk(140, 0.4, 11);
     const CubicSpline s(many, EndCondition::natural(), EndCondition::clamped(w1),
-                        SplineOptions{.tolerance = 1e-12, .threads = 2});
+                        SplineOptions{.residual_tolerance = 1e-12, .threads = 2});
     check_round_trip(s);
     // The serial pass rounds otherwise (SplineOptions::threads): the rebuild keeps the number.
     SplineKnotData serial = s.knot_data();
@@ -116,7 +116,7 @@ TEST_CASE("a long double spline rebuilt from its knot data is the solved one bit
     keys.push_back({static_cast<long double>(k.t), SO3<long double>::cast(k.R)});
   const CubicSpline s(keys, rcubic::BasicEndCondition<long double>::natural(),
                       rcubic::BasicEndCondition<long double>::clamped({0.1L, 0.2L, -0.3L}),
-                      SplineOptions{.tolerance = 1e-13});
+                      SplineOptions{.residual_tolerance = 1e-13});
   const CubicSpline<long double> r(s.knot_data());
   CHECK(spline_difference(s, r).empty());
 }
@@ -158,14 +158,14 @@ TEST_CASE("knot data that are not a spline are rejected, naming the segment", "[
   SECTION("a tolerance below the solve's residual") {
     const CubicSpline<double> s(good);
     SplineKnotData d = good;
-    d.options.tolerance = 0.5 * s.residual();
+    d.options.residual_tolerance = 0.5 * s.residual();
     require_mismatch(d, {0, 1, 2, 3, 4, 5, 6, 7});
   }
   SECTION("a change well within the tolerance is a spline, though another one") {
     SplineKnotData d = good;
     d.dV[4][1] += 1e-14;
     const CubicSpline<double> s(d);
-    CHECK(s.residual() <= good.options.tolerance);
+    CHECK(s.residual() <= good.options.residual_tolerance);
     CHECK_FALSE(spline_difference(CubicSpline<double>(good), s).empty());
   }
 }
@@ -226,6 +226,6 @@ TEST_CASE("malformed knot data are invalid_argument", "[spline][knots]") {
   d.options.threads = 0;
   rejects(d, "SplineOptions::threads");
   d = good;
-  d.options.tolerance = -1;
-  rejects(d, "SplineOptions::tolerance");
+  d.options.residual_tolerance = -1;
+  rejects(d, "SplineOptions::residual_tolerance");
 }

@@ -67,7 +67,7 @@ Difference difference(const CubicSpline<>& a, const CubicSpline<>& b) {
 
 TEST_CASE("a warm-started solve finds the cold solve's spline", "[spline][warm_start]") {
   rcubic::SplineOptions tight;
-  tight.tolerance = 1e-12;
+  tight.residual_tolerance = 1e-12;
   const auto keys = random_walk(40, 0.8, 71);
   rcubic::test::Random rng(72);
   for (const bool clamped : {false, true}) {
@@ -183,7 +183,7 @@ TEST_CASE("a failed warm-started solve counts the abandoned warm steps in its er
                          EndCondition::clamped(V3{0.0, -10.0, 0.0}));
   rcubic::SplineOptions three;
   three.max_iterations = 3;
-  three.tolerance = 1e-300;
+  three.residual_tolerance = 1e-300;
   three.globalise = false;
   int alone = -1;
   try {

@@ -266,8 +266,8 @@ inline Request parse_request(const std::map<std::string, std::string>& opts, con
   r.options.max_iterations = limits.max_newton_iterations;
   r.options.globalise = limits.globalise;
   if (opts.count("--tol") != 0) {
-    r.options.tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
-    if (!(r.options.tolerance > 0)) throw usage_error("--tol must be > 0");
+    r.options.residual_tolerance = rcubic::cli::parse_number(opts.at("--tol"), "--tol");
+    if (!(r.options.residual_tolerance > 0)) throw usage_error("--tol must be > 0");
   }
   r.normalize = opts.count("--normalise") != 0;
   r.optimise_times = opts.count("--optimise-times") != 0;
@@ -340,7 +340,7 @@ void retime(Fitted<Spline>& f, const Request& r, const Ends& ends, const Limits&
     throw usage_error("--retime segments: did not converge in " +
                       std::to_string(result.iterations) +
                       " iterations (a segment has slack above " +
-                      rcubic::detail::describe("tolerance", o.tolerance) + ")");
+                      rcubic::detail::describe("slack_tolerance", o.slack_tolerance) + ")");
   }
   f.spline = std::move(result.spline);
   f.retime_iterations = result.iterations;
@@ -355,7 +355,8 @@ void optimise_knot_times(Fitted<Spline>& f, const Request& r, const Limits& limi
   o.max_iterations = limits.max_time_iterations;
   o.spline.max_iterations = limits.max_newton_iterations;
   o.spline.globalise = limits.globalise;
-  if (r.options.tolerance < o.spline.tolerance) o.spline.tolerance = r.options.tolerance;
+  if (r.options.residual_tolerance < o.spline.residual_tolerance)
+    o.spline.residual_tolerance = r.options.residual_tolerance;
   auto result = optimise(f.spline, o);
   if (!result.converged) {
     throw usage_error(

@@ -184,7 +184,7 @@ class HermiteSegment {
   [[nodiscard]] S energy() const noexcept { return energy_; }
   /// Newton iterations taken (0 if the initial guess already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
-  /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
+  /// The final max-norm of the scaled residual (see SplineOptions::residual_tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
@@ -253,8 +253,8 @@ class CubicSpline {
   /// the solve split it, so a spline rebuilt from another's knot data has its dense output
   /// and evaluates, integrates J and reports residual() bit for bit like it; iterations() is 0.
   /// The data are checked: the segments must meet the next keyframes, V and V' must be
-  /// continuous and the end conditions hold, all within data.options.tolerance in the
-  /// solver's scaled residual (SplineOptions::tolerance).
+  /// continuous and the end conditions hold, all within data.options.residual_tolerance in the
+  /// solver's scaled residual (SplineOptions::residual_tolerance).
   /// @throws rcubic::invalid_argument for malformed data (sizes that do not match, fewer
   ///         than 2 knot times, non-finite numbers, times not strictly increasing, periodic
   ///         ends at one end only or with a last rotation other than the first) or bad options;
@@ -465,7 +465,7 @@ class CubicSpline {
   /// Newton iterations taken (0 if the initial guess already met the tolerance, or rebuilt
   /// from knot data).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
-  /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
+  /// The final max-norm of the scaled residual (see SplineOptions::residual_tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:

@@ -40,10 +40,9 @@ def fit_splines(problems, threads=1, errors="raise", **defaults):
     with the GIL released: each the same, bit for bit, as RotationSpline(**problem) alone.
 
     A problem is a (times, rotations) tuple or a dict of RotationSpline's arguments (times,
-    rotations, bc, w0, w1, w_frame, tolerance, max_iterations, threads, globalise, extrapolate:
-    a problem's `threads`
-    splits its own segments, SplineOptions::threads); `defaults` are RotationSpline keyword
-    arguments for every problem (bc, w_frame, tolerance, max_iterations), which a dict
+    rotations, bc, w0, w1, w_frame, residual_tolerance, max_iterations, threads, globalise,
+    extrapolate: a problem's `threads` splits its own segments, SplineOptions::threads); `defaults` are RotationSpline keyword
+    arguments for every problem (bc, w_frame, residual_tolerance, max_iterations), which a dict
     overrides. errors="raise" (default): a problem that fails raises its exception (the same
     type: ValueError, TypeError, rcubic.ConvergenceError, ...) with the message prefixed by
     "fit_splines: problem <i>: ", `index` i and the original as its __cause__; i is the

@@ -12,7 +12,7 @@ from moments checks that they solve the spline's tridiagonal system), rebuilt wi
 from . import _core
 
 _FIELDS = ("times", "rotations", "V", "dV", "ddV", "start", "start_velocity", "end",
-           "end_velocity", "tolerance", "max_iterations", "threads")
+           "end_velocity", "residual_tolerance", "max_iterations", "threads")
 
 
 def spline_state(core, optimisation):

@@ -36,7 +36,8 @@ class PoseSpline:
     closes both parts: the first and last rotations and positions must be the same."""
 
     def __init__(self, times, rotations, positions, bc="natural", w0=None, w1=None, v0=None,
-                 v1=None, *, w_frame="body", tolerance=1e-10, max_iterations=50, threads=1):
+                 v1=None, *, w_frame="body", residual_tolerance=1e-10, max_iterations=50,
+                 threads=1):
         if w_frame not in ("body", "world"):
             raise ValueError(f"w_frame must be 'body' or 'world', got {w_frame!r}")
         times = as_float_array(times, "times", (None,))
@@ -46,8 +47,9 @@ class PoseSpline:
         w0, v0 = _end_velocities(start, w0, v0, "w0", "v0", "start")
         w1, v1 = _end_velocities(end, w1, v1, "w1", "v1", "end")
         self._spline = _core.PoseSpline(times, matrices, positions, w0, w1, v0, v1,
-                                        start == "periodic", w_frame == "world", float(tolerance),
-                                        int(max_iterations), int(threads))
+                                        start == "periodic", w_frame == "world",
+                                        float(residual_tolerance), int(max_iterations),
+                                        int(threads))
         self.optimisation = None
 
     def __getstate__(self):

@@ -122,7 +122,7 @@ def _optimise_times(optimise, gradient_tolerance, max_iterations, *leading):
 
 
 def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                   tolerance=1e-10, max_iterations=50, threads=1, globalise=True):
+                   residual_tolerance=1e-10, max_iterations=50, threads=1, globalise=True):
     """RotationSpline's arguments checked and converted into those of rcubic._core.Spline (and
     of each problem of rcubic.fit_splines)."""
     if w_frame not in ("body", "world"):
@@ -139,8 +139,8 @@ def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame=
             raise ValueError("chord ends are body angular velocities (w_frame must be 'body')")
         v0 = _chord_rate(matrices, times, 0) if start == "chord" else v0
         v1 = _chord_rate(matrices, times, 1) if end == "chord" else v1
-    return (times, matrices, v0, v1, start == "periodic", w_frame == "world", float(tolerance),
-            int(max_iterations), int(threads), bool(globalise))
+    return (times, matrices, v0, v1, start == "periodic", w_frame == "world",
+            float(residual_tolerance), int(max_iterations), int(threads), bool(globalise))
 
 
 class RotationSpline:
@@ -168,10 +168,10 @@ class RotationSpline:
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                 tolerance=1e-10, max_iterations=50, threads=1, globalise=True,
+                 residual_tolerance=1e-10, max_iterations=50, threads=1, globalise=True,
                  extrapolate=True):
         self._spline = _core.Spline(*core_arguments(times, rotations, bc, w0, w1, w_frame=w_frame,
-                                                    tolerance=tolerance,
+                                                    residual_tolerance=residual_tolerance,
                                                     max_iterations=max_iterations,
                                                     threads=threads, globalise=globalise))
         self.extrapolate = _flag(extrapolate, "extrapolate")

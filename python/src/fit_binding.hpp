@@ -24,7 +24,7 @@
 namespace rcubic::python {
 
 /// spline_problem of one argument tuple (times, matrices, w0, w1, periodic, world_frame,
-/// tolerance, max_iterations, threads, globalise), w0 and w1 None or arrays.
+/// residual_tolerance, max_iterations, threads, globalise), w0 and w1 None or arrays.
 inline SplineProblem problem_of(const py::handle& item) {
   const auto a = item.cast<py::tuple>();
   if (a.size() != 10) {

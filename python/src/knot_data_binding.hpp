@@ -54,7 +54,7 @@ inline EndCondition end_condition(const std::string& kind, const Array& V, const
 }
 
 /// (times (n+1,), rotations (n+1, 3, 3), V, dV, ddV (n, 3), start kind, start velocity (3,),
-/// end kind, end velocity (3,), tolerance, max_iterations, threads).
+/// end kind, end velocity (3,), residual_tolerance, max_iterations, threads).
 inline py::tuple knot_data(const SplineBinding& s) {
   const SplineKnotData d = s.spline().knot_data();
   Output times = new_array({static_cast<py::ssize_t>(d.times.size())});
@@ -66,7 +66,7 @@ inline py::tuple knot_data(const SplineBinding& s) {
   store(w0.mutable_data(), d.start.V);
   store(w1.mutable_data(), d.end.V);
   return py::make_tuple(times, rotations, vector_rows(d.V), vector_rows(d.dV), vector_rows(d.ddV),
-                        d.start.name(), w0, d.end.name(), w1, d.options.tolerance,
+                        d.start.name(), w0, d.end.name(), w1, d.options.residual_tolerance,
                         d.options.max_iterations, d.options.threads);
 }
 
@@ -76,7 +76,8 @@ inline SplineBinding spline_from_knot_data(const Array& times_in, const Array& r
                                            const Array& V, const Array& dV, const Array& ddV,
                                            const std::string& start, const Array& start_velocity,
                                            const std::string& end, const Array& end_velocity,
-                                           double tolerance, int max_iterations, int threads) {
+                                           double residual_tolerance, int max_iterations,
+                                           int threads) {
   SplineKnotData d;
   d.times = times(times_in, "times");
   require_shape(rotations, {static_cast<py::ssize_t>(d.times.size()), 3, 3}, "rotations");
@@ -91,7 +92,7 @@ inline SplineBinding spline_from_knot_data(const Array& times_in, const Array& r
   d.ddV = rows_of(ddV, "ddV");
   d.start = end_condition(start, start_velocity, "start");
   d.end = end_condition(end, end_velocity, "end");
-  d.options = SplineOptions{tolerance, max_iterations, threads};
+  d.options = SplineOptions{residual_tolerance, max_iterations, threads};
   py::gil_scoped_release release;
   Spline s(d);
   return SplineBinding(std::move(s), d.options);
@@ -147,8 +148,8 @@ inline void bind_knot_data(py::module_& m) {
   m.def("knot_data", &knot_data, py::arg("spline"));
   m.def("spline_from_knot_data", &spline_from_knot_data, py::arg("times"), py::arg("rotations"),
         py::arg("V"), py::arg("dV"), py::arg("ddV"), py::arg("start"), py::arg("start_velocity"),
-        py::arg("end"), py::arg("end_velocity"), py::arg("tolerance"), py::arg("max_iterations"),
-        py::arg("threads"));
+        py::arg("end"), py::arg("end_velocity"), py::arg("residual_tolerance"),
+        py::arg("max_iterations"), py::arg("threads"));
   m.def("pose_position_data", &pose_position_data, py::arg("pose"));
   m.def("pose_from_parts", &pose_from_parts, py::arg("attitude"), py::arg("points"),
         py::arg("moments"), py::arg("start"), py::arg("start_velocity"), py::arg("end"),

@@ -46,7 +46,7 @@ class PoseBinding {
   PoseBinding(const Array& times_in, const Array& matrices, const Array& positions_in,
               const std::optional<Array>& w0, const std::optional<Array>& w1,
               const std::optional<Array>& v0, const std::optional<Array>& v1, bool periodic,
-              bool world_frame, double tolerance, int max_iterations, int threads) {
+              bool world_frame, double residual_tolerance, int max_iterations, int threads) {
     const std::vector<double> t = times(times_in, "times");
     require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
     require_shape(positions_in, {static_cast<py::ssize_t>(t.size()), 3}, "positions");
@@ -69,7 +69,7 @@ class PoseBinding {
     }
     const PoseEndCondition start = pose_end(periodic, w0, v0, world_frame, "w0", "v0");
     const PoseEndCondition end = pose_end(periodic, w1, v1, world_frame, "w1", "v1");
-    options_ = SplineOptions{tolerance, max_iterations, threads};
+    options_ = SplineOptions{residual_tolerance, max_iterations, threads};
     py::gil_scoped_release release;
     spline_.emplace(keys, p, start, end, options_);
   }
@@ -196,7 +196,7 @@ inline void bind_pose(py::module_& m) {
            py::arg("times"), py::arg("matrices"), py::arg("positions"), py::arg("w0") = py::none(),
            py::arg("w1") = py::none(), py::arg("v0") = py::none(), py::arg("v1") = py::none(),
            py::arg("periodic") = false, py::arg("world_frame") = false,
-           py::arg("tolerance") = SplineOptions{}.tolerance,
+           py::arg("residual_tolerance") = SplineOptions{}.residual_tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
            py::arg("threads") = SplineOptions{}.threads)
       .def("evaluate", &PoseBinding::evaluate, py::arg("times"), py::arg("order"),

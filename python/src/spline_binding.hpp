@@ -121,10 +121,10 @@ class SplineBinding {
  public:
   /// The fit of spline_problem(...) (spline_problem.hpp: the same arguments).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
-                const std::optional<Array>& w1, bool periodic, bool world_frame, double tolerance,
-                int max_iterations, int threads, bool globalise) {
+                const std::optional<Array>& w1, bool periodic, bool world_frame,
+                double residual_tolerance, int max_iterations, int threads, bool globalise) {
     const SplineProblem p = spline_problem(times_in, matrices, w0, w1, periodic, world_frame,
-                                           tolerance, max_iterations, threads, globalise);
+                                           residual_tolerance, max_iterations, threads, globalise);
     options_ = p.options;
     py::gil_scoped_release release;
     spline_.emplace(p.keyframes, p.start, p.end, p.options);
@@ -286,7 +286,7 @@ inline void bind_spline(py::module_& m) {
                     const std::optional<Array>&, bool, bool, double, int, int, bool>(),
            py::arg("times"), py::arg("matrices"), py::arg("w0") = py::none(),
            py::arg("w1") = py::none(), py::arg("periodic") = false, py::arg("world_frame") = false,
-           py::arg("tolerance") = SplineOptions{}.tolerance,
+           py::arg("residual_tolerance") = SplineOptions{}.residual_tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
            py::arg("threads") = SplineOptions{}.threads,
            py::arg("globalise") = SplineOptions{}.globalise)

@@ -25,7 +25,7 @@ namespace rcubic::python {
 ///         keyframe.
 inline SplineProblem spline_problem(const Array& times_in, const Array& matrices,
                                     const std::optional<Array>& w0, const std::optional<Array>& w1,
-                                    bool periodic, bool world_frame, double tolerance,
+                                    bool periodic, bool world_frame, double residual_tolerance,
                                     int max_iterations, int threads, bool globalise) {
   const std::vector<double> t = times(times_in, "times");
   require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
@@ -54,7 +54,7 @@ inline SplineProblem spline_problem(const Array& times_in, const Array& matrices
   p.end = periodic ? EndCondition::periodic()
           : w1     ? clamp(vec3(*w1, "w1"))
                    : EndCondition::natural();
-  p.options = SplineOptions{.tolerance = tolerance,
+  p.options = SplineOptions{.residual_tolerance = residual_tolerance,
                             .max_iterations = max_iterations,
                             .threads = threads,
                             .globalise = globalise};

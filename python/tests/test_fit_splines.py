@@ -21,7 +21,7 @@ def problems():
             out.append((t, keys))
         elif i % 3 == 1:
             out.append(dict(times=t, rotations=keys, bc="clamped", w0=W0, w1=W1,
-                            tolerance=1e-12))
+                            residual_tolerance=1e-12))
         else:
             out.append(dict(times=t, rotations=keys.as_matrix(), bc="natural-clamped", w1=W1,
                             w_frame="world"))
@@ -51,10 +51,10 @@ def test_each_spline_is_the_one_fitted_alone_bit_for_bit(threads):
 
 def test_defaults_apply_to_every_problem_and_a_dict_overrides_them():
     t, keys = random_walk(7, 0.4, 1)
-    a, b = rcubic.fit_splines([(t, keys), dict(times=t, rotations=keys, tolerance=1e-9)],
-                              bc="clamped", w0=W0, w1=W1, tolerance=1e-12)
-    assert_same_bits(a, rcubic.RotationSpline(t, keys, "clamped", W0, W1, tolerance=1e-12))
-    assert_same_bits(b, rcubic.RotationSpline(t, keys, "clamped", W0, W1, tolerance=1e-9))
+    a, b = rcubic.fit_splines([(t, keys), dict(times=t, rotations=keys, residual_tolerance=1e-9)],
+                              bc="clamped", w0=W0, w1=W1, residual_tolerance=1e-12)
+    assert_same_bits(a, rcubic.RotationSpline(t, keys, "clamped", W0, W1, residual_tolerance=1e-12))
+    assert_same_bits(b, rcubic.RotationSpline(t, keys, "clamped", W0, W1, residual_tolerance=1e-9))
 
 
 def test_a_problem_overriding_the_ends_must_fit_its_own_arguments():
@@ -76,7 +76,7 @@ def failing_batch():
     t, keys = ps[2]["times"].copy(), ps[2]["rotations"]
     t[3] = t[2]
     ps[2] = dict(ps[2], times=t)
-    ps[4] = dict(zip(("times", "rotations"), random_walk(9, 1.2, 3)), tolerance=1e-300,
+    ps[4] = dict(zip(("times", "rotations"), random_walk(9, 1.2, 3)), residual_tolerance=1e-300,
                  globalise=False)
     ps[7] = dict(ps[7], smoothing=0.5)
     return ps

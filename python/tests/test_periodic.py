@@ -19,7 +19,7 @@ def test_about_one_axis_it_is_the_periodic_spline_of_the_angle():
     a = np.array([2.0, -1.0, 2.0]) / 3.0
     base = Rotation.from_rotvec([0.3, -0.7, 0.2])
     keys = base * Rotation.from_rotvec(theta[:, None] * a)
-    s = rcubic.RotationSpline(t, keys, bc="periodic", tolerance=1e-12)
+    s = rcubic.RotationSpline(t, keys, bc="periodic", residual_tolerance=1e-12)
     w = 2 * np.pi / (t[-1] - t[0])
     g = CubicSpline(t, theta - w * t, bc_type="periodic")
     tt = np.linspace(t[0], t[-1], 401)
@@ -53,7 +53,7 @@ def closed_loop(n, seed):
 
 def test_a_loop_is_continuous_across_the_wrap_and_stays_so_when_retimed():
     t, keys = closed_loop(7, 3)
-    s = rcubic.RotationSpline(t, keys, bc="periodic", tolerance=1e-12)
+    s = rcubic.RotationSpline(t, keys, bc="periodic", residual_tolerance=1e-12)
     for spline in (s, s.retimed(max_rate=0.5 * s.max_rate().value),
                    s.retimed(max_acceleration=0.5 * s.max_acceleration().value, method="uniform"),
                    s.optimise_times()):

@@ -27,7 +27,7 @@ SPLINES = {
                                                    w_frame="world"),
     "mixed": lambda: rcubic.RotationSpline(*random_walk(11, 0.6, 3), "natural-clamped", w1=W1),
     "periodic": lambda: rcubic.RotationSpline(*loop(10, 5), "periodic"),
-    "threads": lambda: rcubic.RotationSpline(*random_walk(141, 0.4, 11), tolerance=1e-12,
+    "threads": lambda: rcubic.RotationSpline(*random_walk(141, 0.4, 11), residual_tolerance=1e-12,
                                              threads=2),
 }
 

@@ -51,9 +51,9 @@ def spline(request):
     # taken from the right segment, by about 1e-14 relative)
     t, keys = random_walk(7, 0.7, 77, dt=0.8)
     if request.param == "natural":
-        return rcubic.RotationSpline(t, keys, tolerance=1e-13)
+        return rcubic.RotationSpline(t, keys, residual_tolerance=1e-13)
     return rcubic.RotationSpline(t, keys, bc="clamped", w0=[0.3, -0.2, 0.5], w1=[0.0, 0.4, 0.1],
-                                 tolerance=1e-13)
+                                 residual_tolerance=1e-13)
 
 
 @pytest.mark.parametrize("order", [1, 2])
@@ -195,7 +195,7 @@ def test_optimise_times_lowers_j_to_a_minimum_over_the_interior_knots():
             moved = tt.copy()
             h = (tt[i + 1] - tt[i]) if sign > 0 else (tt[i] - tt[i - 1])
             moved[i] += sign * 1e-3 * h
-            J = rcubic.RotationSpline(moved, keys, tolerance=1e-12).energy
+            J = rcubic.RotationSpline(moved, keys, residual_tolerance=1e-12).energy
             assert J > o.energy, (i, sign, J - o.energy)
 
 
@@ -231,7 +231,8 @@ def test_optimise_times_converges_on_mild_data_and_says_when_it_does_not():
             moved = tt.copy()
             h = (tt[i + 1] - tt[i]) if sign > 0 else (tt[i] - tt[i - 1])
             moved[i] += sign * 1e-3 * h
-            assert rcubic.RotationSpline(moved, keys, tolerance=1e-12).energy > o.energy, (i, sign)
+            moved_J = rcubic.RotationSpline(moved, keys, residual_tolerance=1e-12).energy
+            assert moved_J > o.energy, (i, sign)
     # one iteration is not enough, and the report says so
     short = s.optimise_times(max_iterations=1).optimisation
     assert not short.converged and short.iterations == 1
@@ -241,12 +242,13 @@ def test_optimise_times_converges_on_mild_data_and_says_when_it_does_not():
 
 def test_energy_gradient_matches_central_differences_of_j():
     t, keys = random_walk(5, 0.7, 9)
-    s = rcubic.RotationSpline(t, keys, tolerance=1e-12)
+    s = rcubic.RotationSpline(t, keys, residual_tolerance=1e-12)
     g = s.energy_gradient()
     assert g.shape == (len(t) - 2,)
     h = 1e-5
     for i in range(1, len(t) - 1):
-        Jp, Jm = (rcubic.RotationSpline(t + d * h * np.eye(len(t))[i], keys, tolerance=1e-12).energy
+        Jp, Jm = (rcubic.RotationSpline(t + d * h * np.eye(len(t))[i], keys,
+                                        residual_tolerance=1e-12).energy
                   for d in (1, -1))
         # central difference error O(h^2) plus solve noise 1e-12 J / h
         assert g[i - 1] == pytest.approx((Jp - Jm) / (2 * h), rel=1e-5, abs=1e-6)

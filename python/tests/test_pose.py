@@ -129,7 +129,7 @@ def test_retimed_pose_respects_every_limit(method):
 def test_energy_gradient_matches_central_differences():
     t, rotations, p = pose_keys(n=5)
     rho = 0.7
-    pose = rcubic.PoseSpline(t, rotations, p, tolerance=1e-13)
+    pose = rcubic.PoseSpline(t, rotations, p, residual_tolerance=1e-13)
     g = pose.energy_gradient(rho)
     assert g.shape == (len(t) - 2,)
     for i in range(1, len(t) - 1):
@@ -138,7 +138,7 @@ def test_energy_gradient_matches_central_differences():
         for s in (d, -d):
             tt = t.copy()
             tt[i] += s
-            J.append(rcubic.PoseSpline(tt, rotations, p, tolerance=1e-13).energy(rho))
+            J.append(rcubic.PoseSpline(tt, rotations, p, residual_tolerance=1e-13).energy(rho))
         fd = (J[0] - J[1]) / (2 * d)
         assert abs(g[i - 1] - fd) <= 1e-6 * (abs(fd) + pose.energy(rho)), i
 
@@ -192,7 +192,7 @@ def test_optimise_times_reaches_a_minimum_of_the_pose_energy():
             tt = tk.copy()
             tt[i] += s * 1e-3 * (tk[i + 1] - tk[i] if s > 0 else tk[i] - tk[i - 1])
             cold = rcubic.PoseSpline(tt, rotations, p, bc="clamped", w0=[0, 0, 0], v0=[0, 0, 0],
-                                     w1=[0, 0, 0], v1=[0, 0, 0], tolerance=1e-12)
+                                     w1=[0, 0, 0], v1=[0, 0, 0], residual_tolerance=1e-12)
             assert cold.energy(rho) > J, (i, s)
 
 

@@ -23,7 +23,8 @@ POSES = {
                                        w_frame="world"),
     "mixed": lambda: rcubic.PoseSpline(*pose_keys(seed=5), "natural-clamped", v1=V1),
     "periodic": lambda: rcubic.PoseSpline(*pose_keys(closed=True), "periodic"),
-    "threads": lambda: rcubic.PoseSpline(*pose_keys(n=60, seed=9), tolerance=1e-12, threads=2),
+    "threads": lambda: rcubic.PoseSpline(*pose_keys(n=60, seed=9), residual_tolerance=1e-12,
+                                         threads=2),
 }
 
 

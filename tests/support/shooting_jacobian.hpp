@@ -51,7 +51,7 @@ inline std::vector<KnotDataD> solve_from(const ShootingProblemD& pb, std::vector
   rcubic::detail::NewtonSystem<double> system;
   double residual = 0;
   rcubic::SplineOptions opt;
-  opt.tolerance = 1e-12;
+  opt.residual_tolerance = 1e-12;
   rcubic::detail::damped_newton("test", pb, z, opt, dense, system, residual);
   return z;
 }

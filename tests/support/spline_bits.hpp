@@ -62,7 +62,7 @@ std::string spline_difference(const CubicSpline<S>& a, const CubicSpline<S>& b) 
       return "knot data of segment " + std::to_string(i);
   }
   if (!same_bits(da.start, db.start) || !same_bits(da.end, db.end)) return "end conditions";
-  if (da.options.tolerance != db.options.tolerance ||
+  if (da.options.residual_tolerance != db.options.residual_tolerance ||
       da.options.max_iterations != db.options.max_iterations ||
       da.options.threads != db.options.threads)
     return "options";

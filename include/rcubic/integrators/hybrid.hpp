@@ -6,9 +6,9 @@
 ///
 /// The evaluator keeps an anchor: an accurate state (t_a, V, V', V'', x) of the cubic, first
 /// the initial data. About it, a NearlyGeodesic (D = V(t_a)) is trusted on [t_a, t_a + h_a],
-/// h_a = trusted_horizon(tolerance / 2) (both indicators below tolerance/2); output times
+/// h_a = trusted_horizon(accuracy / 2) (both indicators below accuracy / 2); output times
 /// inside that window can be answered by V^2 and x^. The first output time beyond it is reached
-/// by the adaptive RKMK4 integrator restarted from the anchor, at rtol = tolerance / 100, and
+/// by the adaptive RKMK4 integrator restarted from the anchor, at rtol = accuracy / 100, and
 /// becomes the next anchor. The integrator thus crosses every window but the last: a closed
 /// form saves the steps the integrator would spend landing on the output times inside its
 /// window, and all of the integration only when its window holds the last output times.
@@ -19,9 +19,9 @@
 /// against the steps that the adaptive integrator's current step takes over each output gap.
 /// Where no run of outputs pays, the integrator takes the next max_window of them in one call.
 /// When a scanned horizon ends short of its plan, later plans reach no further than it did,
-/// doubling again after each anchor that plans nothing. Every answer is within tolerance of
+/// doubling again after each anchor that plans nothing. Every answer is within `accuracy` of
 /// the cubic as far as the indicators and the integrator's error estimate are right (estimates,
-/// not bounds: tests/test_hybrid.cpp checks the stated tolerance against CVODE).
+/// not bounds: tests/test_hybrid.cpp checks the stated accuracy against CVODE).
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +40,8 @@ namespace rcubic {
 template <class S>
 struct HybridOptions {
   /// Target accuracy of every answer: ||x - x_true||_F and |V - V_true|. Finite, > 0, and at
-  /// least 1000 eps (the integrator runs at tolerance / 100).
-  S tolerance = S(1e-6);
+  /// least 1000 eps (the integrator runs at accuracy / 100).
+  S accuracy = S(1e-6);
   /// Longest window a closed form is planned over, and longest run of outputs (measured from
   /// its first) handed to the integrator before the cost rule is weighed again; finite, > 0.
   S max_window = S(10);
@@ -152,16 +152,16 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
                                const HybridOptions<std::type_identity_t<S>>& options = {}) {
   constexpr S eps = std::numeric_limits<S>::epsilon();
   const char* who = "solve_hybrid";
-  detail::require_at_least(who, "HybridOptions::tolerance (must be finite and >= 1000 eps)",
-                           options.tolerance, S(1000) * eps);
+  detail::require_at_least(who, "HybridOptions::accuracy (must be finite and >= 1000 eps)",
+                           options.accuracy, S(1000) * eps);
   detail::require_positive(who, "HybridOptions::max_window (must be finite and > 0)",
                            options.max_window);
   detail::validate_output_times(who, lq.t0(), times);
-  const S tolerance = options.tolerance;
+  const S accuracy = options.accuracy;
   const HybridCosts cost;
   GeometricAdaptiveOptions<S> integrator;
-  integrator.rtol = tolerance / S(100);
-  integrator.atol = tolerance / S(1e4);
+  integrator.rtol = accuracy / S(100);
+  integrator.atol = accuracy / S(1e4);
 
   HybridSolution<S> out;  // samples: reserved by the first answer, or the integrator's taken
   out.closed_form.reserve(times.size());
@@ -188,7 +188,7 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
       S window = S(0);
       try {
         closed.emplace(anchor, x_anchor, anchor.V0());
-        window = closed->trusted_horizon(tolerance / S(2), plan.span);
+        window = closed->trusted_horizon(accuracy / S(2), plan.span);
       } catch (const rcubic::error&) {  // degenerate here: the integrator takes this stretch
         window = S(0);
       }

@@ -82,7 +82,7 @@ struct TimeOptimisationOptions {
   /// iteration needs (docs/benchmarks.md, "Knot times").
   int max_iterations = 100;
   /// Options of every spline solve (tight: the gradient is only as accurate as the solve).
-  SplineOptions spline{.tolerance = 1e-12};
+  SplineOptions spline{.residual_tolerance = 1e-12};
 };
 
 /// The result of `optimise_times`, in the spline's scalar type S.

@@ -47,8 +47,9 @@ struct Limits {
 };
 
 struct RetimeOptions {
-  /// `retimed` has converged when every segment is within this (relative) of its limit.
-  double tolerance = 1e-4;
+  /// `retimed` has converged when no segment has more than this slack (relative) left to its
+  /// limit: every segment's time-scale ratio r_i >= (1 - slack_tolerance) max_j r_j; in (0, 1).
+  double slack_tolerance = 1e-4;
   /// Iterations (each a spline solve) allowed to `retimed`, >= 1: a guard against
   /// stagnation, above what the iteration needs (docs/benchmarks.md, "Knot times").
   int max_iterations = 500;
@@ -64,7 +65,7 @@ struct Retiming {
   std::vector<S> factors;  ///< new interval / old interval, per interval
   S uniform_duration = 0;  ///< t_n - t_0 of `retimed_uniform` with the same limits
   int iterations = 0;      ///< solves taken by the iteration (not counting the last)
-  bool converged = false;  ///< every segment within RetimeOptions::tolerance of its limit
+  bool converged = false;  ///< every segment within RetimeOptions::slack_tolerance of its limit
 };
 
 namespace detail {
@@ -223,7 +224,7 @@ Spline retimed_uniform(const Spline& spline, const Limits& limits,
 ///     with its length (the file comment), so alone it would reach its limit in one step; the
 ///     coupling through the neighbours' peaks (|V| and |V'| are continuous at a knot, where
 ///     two segments can share their peak) is what makes this iterate.
-/// Stopping rule: converged when every r_i >= (1 - tolerance) r (no segment has slack left to
+/// Stopping rule: converged when every r_i >= (1 - slack_tolerance) r (no segment has slack left to
 /// remove: the iteration's fixed point), else after `options.max_iterations` solves
 /// (`converged` false). The best duration is no stopping rule: it has plateaus, over which it
 /// gains nothing for several iterations before it falls again (docs/benchmarks.md, "Knot
@@ -244,9 +245,9 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
   using S = spline_scalar_t<Spline>;
   constexpr const char* who = "retimed";
   detail::validate_limits(who, limits);
-  if (!(options.tolerance > 0 && options.tolerance < 1) || options.max_iterations < 1) {
+  if (!(options.slack_tolerance > 0 && options.slack_tolerance < 1) || options.max_iterations < 1) {
     throw invalid_argument(std::string(who) +
-                           ": RetimeOptions needs 0 < tolerance < 1 and max_iterations >= 1");
+                           ": RetimeOptions needs 0 < slack_tolerance < 1 and max_iterations >= 1");
   }
   const auto ends = detail::resolve_ends(who, spline, given_ends);
   const std::size_t n = spline.segments();
@@ -293,7 +294,7 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
     }
     converged = true;
     for (std::size_t i = 0; i < n; ++i) {
-      converged = converged && r[i] >= (1 - options.tolerance) * rmax;
+      converged = converged && r[i] >= (1 - options.slack_tolerance) * rmax;
       f[i] *= std::clamp(r[i] / rmax, S(0.5), S(1));
     }
     if (converged || m >= options.max_iterations) break;

@@ -28,8 +28,8 @@ struct BasicSplineKnotData {
   std::vector<Vec3<S>> V, dV, ddV;
   /// The end conditions as the spline was built with them (a world-frame clamp stays one).
   BasicEndCondition<S> start, end;
-  /// The options of the solve: `tolerance` is what the rebuild checks the data against, and
-  /// `threads` splits the rebuild's integration as it split the solve's final pass (the dense
+  /// The options of the solve: `residual_tolerance` is what the rebuild checks the data against,
+  /// and `threads` splits the rebuild's integration as it split the solve's final pass (the dense
   /// output's rounding depends on it; SplineOptions::threads).
   SplineOptions options;
 };

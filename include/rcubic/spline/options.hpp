@@ -69,7 +69,7 @@ struct SplineOptions {
   /// ends) times the knot's time scale h, and the acceleration mismatches (continuity,
   /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
   /// interior knot.
-  double tolerance = 1e-10;
+  double residual_tolerance = 1e-10;
   /// Newton steps (>= 1) after which the direct solve (from the rotation-vector spline, or the
   /// flat spline beyond 1.25 rad per interval and for periodic ends) stops unless it is still
   /// converging: past this count it goes on while its residual fell by a factor of 10 over the

@@ -141,7 +141,7 @@ int continue_in_angles(const char* who, const ShootingProblem<S>& pb, std::vecto
     NewtonSystem<S> system;
     SplineOptions stage_opt = opt;
     if (!final_stage) {
-      stage_opt.tolerance = std::max(opt.tolerance, kStageTolerance);
+      stage_opt.residual_tolerance = std::max(opt.residual_tolerance, kStageTolerance);
       stage_opt.max_iterations = kStageIterations;
     }
     S stage_residual = 0;

@@ -63,7 +63,7 @@ template <class S, class System>
 int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
                   const SplineOptions& opt, StepStore<S>& dense, System& system, S& residual,
                   std::size_t* worst_segment = nullptr, NewtonBudget budget = NewtonBudget::guard) {
-  const S tol = static_cast<S>(opt.tolerance);
+  const S tol = static_cast<S>(opt.residual_tolerance);
   const auto threads = static_cast<unsigned>(opt.threads);
   System* none = nullptr;
   Shot<S> cur, trial;
@@ -92,7 +92,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
     std::ostringstream os;
     os.precision(3);
     os << who << ": Newton's method stopped after " << it << " iterations with residual "
-       << cur.max_residual << " > tolerance " << opt.tolerance << ": " << why;
+       << cur.max_residual << " > tolerance " << opt.residual_tolerance << ": " << why;
     if (pb.segments() > 1) {
       os << "; the largest residual is at segment " << cur.worst_segment
          << " [t = " << pb.t[cur.worst_segment] << ", " << pb.t[cur.worst_segment + 1] << "]";

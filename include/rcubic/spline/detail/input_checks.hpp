@@ -16,7 +16,8 @@
 namespace rcubic::detail {
 
 inline void validate_options(const char* who, const SplineOptions& o) {
-  require_positive(who, "SplineOptions::tolerance (must be finite and > 0)", o.tolerance);
+  require_positive(who, "SplineOptions::residual_tolerance (must be finite and > 0)",
+                   o.residual_tolerance);
   require_positive_count(who, "SplineOptions::max_iterations (must be >= 1)", o.max_iterations);
   require_positive_count(who, "SplineOptions::threads (must be >= 1)", o.threads);
 }

@@ -103,7 +103,7 @@ void check_knot_data(const char* who, const BasicSplineKnotData<S>& d) {
 
 /// The spline of knot data `d` (checked by check_knot_data, options by the caller).
 /// @throws rcubic::knot_data_mismatch naming the segment if a segment cannot be integrated or
-///         the residual exceeds d.options.tolerance.
+///         the residual exceeds d.options.residual_tolerance.
 template <class S>
 RebuiltSpline<S> rebuild_from_knot_data(const char* who, const BasicSplineKnotData<S>& d) {
   check_knot_data(who, d);
@@ -136,11 +136,11 @@ RebuiltSpline<S> rebuild_from_knot_data(const char* who, const BasicSplineKnotDa
     os << "cannot be integrated from its knot data";
     throw knot_data_mismatch(os.str(), k, std::numeric_limits<double>::infinity());
   }
-  const S tol = static_cast<S>(d.options.tolerance);
+  const S tol = static_cast<S>(d.options.residual_tolerance);
   if (!(shot.max_residual <= tol)) {
     os << "misses its conditions (the next keyframe, V and V' continuity or an end condition) "
           "by a scaled residual of "
-       << static_cast<double>(shot.max_residual) << " > tolerance " << d.options.tolerance;
+       << static_cast<double>(shot.max_residual) << " > tolerance " << d.options.residual_tolerance;
     throw knot_data_mismatch(os.str(), k, static_cast<double>(shot.max_residual));
   }
   out.residual = shot.max_residual;
