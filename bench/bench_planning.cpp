@@ -107,7 +107,7 @@ void run_optimise_times(benchmark::State& state, const rcubic::CubicSpline<>& s)
   const auto r = rcubic::optimise_times(s);
   state.counters["J_before"] = r.energy_before;
   state.counters["J_after"] = r.energy_after;
-  state.counters["relative_gradient"] = r.relative_gradient;
+  state.counters["relative_gradient"] = r.relative_energy_gradient;
   state.counters["iterations"] = r.iterations;
   state.counters["solves"] = r.solves;
   state.counters["converged"] = r.converged;

@@ -36,8 +36,8 @@ void report(const char* name, const Spline& s) {
   std::printf(
       "%-16s optimise_times iterations=%d converged=%d J_before=%.10g J_after=%.10g "
       "relative_gradient=%.3g solves=%d\n",
-      name, o.iterations, converged_of(o), o.energy_before, o.energy_after, o.relative_gradient,
-      solves_of(o));
+      name, o.iterations, converged_of(o), o.energy_before, o.energy_after,
+      o.relative_energy_gradient, solves_of(o));
   const rcubic::Limits limits{0.6 * rcubic::max_rate(s).value,
                               0.6 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);

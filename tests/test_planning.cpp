@@ -464,9 +464,9 @@ TEST_CASE("optimise_times reaches a minimum of J over the interior knot times",
   const auto keys = random_keys(6, 0.9, 7, 0.3, 2.5);
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
   const auto r = rcubic::optimise_times(s);
-  CAPTURE(r.energy_before, r.energy_after, r.relative_gradient, r.iterations);
+  CAPTURE(r.energy_before, r.energy_after, r.relative_energy_gradient, r.iterations);
   CHECK(r.converged);
-  CHECK(r.relative_gradient <= 1e-8);
+  CHECK(r.relative_energy_gradient <= 1e-8);
   CHECK(r.energy_after < r.energy_before);
   CHECK(r.energy_before == s.energy());
   CHECK(r.energy_after == r.spline.energy());
@@ -488,12 +488,12 @@ TEST_CASE("optimise_times converges with its defaults in at most 40 iterations o
                                    std::pair{rcubic::test::slew_keys(), rcubic::SplineEnds{}}}) {
     const CubicSpline s(keys, ends.start, ends.end);
     const auto r = rcubic::optimise_times(s);
-    CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_gradient, r.iterations,
+    CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_energy_gradient, r.iterations,
             r.solves);
     CHECK(r.converged);
     CHECK(r.iterations <= 40);
-    CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
-    CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline));
+    CHECK(r.relative_energy_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
+    CHECK(r.relative_energy_gradient == rcubic::relative_energy_gradient(r.spline));
     CHECK(r.energy_after < 0.5 * r.energy_before);
     check_local_minimum(r, ends);
   }
@@ -666,7 +666,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   const auto r = rcubic::retimed(s, limits);
   const CubicSpline u = rcubic::retimed_uniform(s, limits);
   const auto o = rcubic::optimise_times(s);
-  CAPTURE(wrap_jump(r.spline), wrap_jump(u), wrap_jump(o.spline), o.relative_gradient);
+  CAPTURE(wrap_jump(r.spline), wrap_jump(u), wrap_jump(o.spline), o.relative_energy_gradient);
   for (const CubicSpline* p : {&r.spline, &u, &o.spline}) {
     CHECK(p->start_condition().is_periodic());
     CHECK(p->end_condition().is_periodic());
@@ -676,7 +676,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   CHECK(rcubic::max_acceleration(r.spline).value <= *limits.max_acceleration * (1 + 1e-12));
   CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
   CHECK(o.converged);
-  CHECK(o.relative_gradient <= 1e-8);
+  CHECK(o.relative_energy_gradient <= 1e-8);
   CHECK(o.energy_after < o.energy_before);
   // A world-frame clamp stays one, divided by the factor: omega = x V at the retimed ends.
   const auto open = random_keys(4, 0.8, 23);
@@ -845,8 +845,8 @@ TEST_CASE("planning in long double agrees with double: max_rate, retimed, optimi
   const auto o = rcubic::optimise_times(s, std::nullopt, {.spline = double_options});
   const auto ol = rcubic::optimise_times(sl, std::nullopt,
                                          {.gradient_tolerance = 1e-13, .spline = long_options});
-  CAPTURE(o.iterations, ol.iterations, o.relative_gradient,
-          static_cast<double>(ol.relative_gradient));
+  CAPTURE(o.iterations, ol.iterations, o.relative_energy_gradient,
+          static_cast<double>(ol.relative_energy_gradient));
   REQUIRE(o.converged);
   REQUIRE(ol.converged);
   const auto t = o.spline.times();

@@ -579,10 +579,10 @@ TEST_CASE("optimise_times of a pose spline reaches a minimum of J_att + J_pos / 
     const PoseSpline<double> s(c.k->keys, c.k->positions, c.start, c.end);
     const auto r = rcubic::optimise_times(s, c.rho);
     CAPTURE(s.segments(), c.rho, s.attitude_energy(), s.position_energy(), r.energy_before,
-            r.energy_after, r.relative_gradient, r.iterations, r.solves);
+            r.energy_after, r.relative_energy_gradient, r.iterations, r.solves);
     CHECK(r.converged);
-    CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
-    CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline, c.rho));
+    CHECK(r.relative_energy_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
+    CHECK(r.relative_energy_gradient == rcubic::relative_energy_gradient(r.spline, c.rho));
     CHECK(r.energy_before == s.energy(c.rho));
     CHECK(r.energy_after == r.spline.energy(c.rho));
     CHECK(r.energy_after < r.energy_before);

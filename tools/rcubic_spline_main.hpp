@@ -361,8 +361,9 @@ void optimise_knot_times(Fitted<Spline>& f, const Request& r, const Limits& limi
   if (!result.converged) {
     throw usage_error(
         "--optimise-times: did not converge in " + std::to_string(result.iterations) +
-        " iterations (" + rcubic::detail::describe("relative gradient", result.relative_gradient) +
-        " above " + rcubic::detail::describe("tolerance", o.gradient_tolerance) + ")");
+        " iterations (" +
+        rcubic::detail::describe("relative gradient", result.relative_energy_gradient) + " above " +
+        rcubic::detail::describe("tolerance", o.gradient_tolerance) + ")");
   }
   f.spline = std::move(result.spline);
   f.opt_iterations = result.iterations;

@@ -70,7 +70,7 @@ class TimeOptimisation(NamedTuple):
     energy_before: float
     energy_after: float
     gradient: np.ndarray
-    relative_gradient: float
+    relative_energy_gradient: float
     iterations: int
     solves: int
     converged: bool
@@ -118,7 +118,7 @@ def _optimise_times(optimise, gradient_tolerance, max_iterations, *leading):
         raise TypeError("gradient_tolerance must be a real number, got None")
     core, r = optimise(*leading, tol, _count(max_iterations, "max_iterations"))
     return core, TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
-                                  r.relative_gradient, r.iterations, r.solves, r.converged)
+                                  r.relative_energy_gradient, r.iterations, r.solves, r.converged)
 
 
 def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",

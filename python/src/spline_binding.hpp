@@ -50,7 +50,7 @@ inline ExtremumTuple as_tuple(const Extremum& e) {
 struct TimeOptimisationReport {
   double energy_before, energy_after;
   std::vector<double> gradient;
-  double relative_gradient;
+  double relative_energy_gradient;
   int iterations;
   int solves;
   bool converged;
@@ -59,8 +59,12 @@ struct TimeOptimisationReport {
 /// The report of an optimise_times result (of any spline type).
 template <class Optimisation>
 TimeOptimisationReport report_of(Optimisation& r) {
-  return TimeOptimisationReport{r.energy_before,     r.energy_after, std::move(r.gradient),
-                                r.relative_gradient, r.iterations,   r.solves,
+  return TimeOptimisationReport{r.energy_before,
+                                r.energy_after,
+                                std::move(r.gradient),
+                                r.relative_energy_gradient,
+                                r.iterations,
+                                r.solves,
                                 r.converged};
 }
 
@@ -270,7 +274,7 @@ inline void bind_spline(py::module_& m) {
       .def_readonly("energy_before", &TimeOptimisationReport::energy_before)
       .def_readonly("energy_after", &TimeOptimisationReport::energy_after)
       .def_readonly("gradient", &TimeOptimisationReport::gradient)
-      .def_readonly("relative_gradient", &TimeOptimisationReport::relative_gradient)
+      .def_readonly("relative_energy_gradient", &TimeOptimisationReport::relative_energy_gradient)
       .def_readonly("iterations", &TimeOptimisationReport::iterations)
       .def_readonly("solves", &TimeOptimisationReport::solves)
       .def_readonly("converged", &TimeOptimisationReport::converged);

@@ -223,7 +223,7 @@ def test_optimise_times_converges_on_mild_data_and_says_when_it_does_not():
     assert report.converged
     assert 1 <= report.iterations <= 40
     assert report.solves > report.iterations
-    assert report.relative_gradient <= 1e-9
+    assert report.relative_energy_gradient <= 1e-9
     # a local minimum, checked on splines rebuilt here at perturbed times
     tt = o.times
     for i in range(1, len(tt) - 1):
@@ -236,7 +236,7 @@ def test_optimise_times_converges_on_mild_data_and_says_when_it_does_not():
     # one iteration is not enough, and the report says so
     short = s.optimise_times(max_iterations=1).optimisation
     assert not short.converged and short.iterations == 1
-    assert short.relative_gradient > 1e-9
+    assert short.relative_energy_gradient > 1e-9
     assert short.energy_after < short.energy_before
 
 

@@ -172,7 +172,7 @@ def test_optimise_times_reaches_a_minimum_of_the_pose_energy():
     report = o.optimisation
     assert isinstance(o, rcubic.PoseSpline) and pose.optimisation is None
     assert isinstance(report, rcubic.TimeOptimisation)
-    assert report.converged and report.relative_gradient <= 1e-9
+    assert report.converged and report.relative_energy_gradient <= 1e-9
     assert report.energy_before == pose.energy(rho)
     assert report.energy_after == o.energy(rho) < pose.energy(rho)
     assert np.array_equal(report.gradient, o.energy_gradient(rho))

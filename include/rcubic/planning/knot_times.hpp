@@ -89,14 +89,14 @@ struct TimeOptimisationOptions {
 template <class Spline>
 struct TimeOptimisation {
   using S = spline_scalar_t<Spline>;
-  Spline spline;            ///< the spline at the optimised times
-  S energy_before = 0;      ///< J of the given spline
-  S energy_after = 0;       ///< J of the result
-  std::vector<S> gradient;  ///< dJ/dt_i of the result, i = 1..n-1
-  S relative_gradient = 0;  ///< relative_energy_gradient of the result
-  int iterations = 0;       ///< quasi-Newton iterations taken
-  int solves = 0;           ///< spline solves (line-search trials and Hessian columns)
-  bool converged = false;   ///< relative_gradient <= gradient_tolerance
+  Spline spline;                   ///< the spline at the optimised times
+  S energy_before = 0;             ///< J of the given spline
+  S energy_after = 0;              ///< J of the result
+  std::vector<S> gradient;         ///< dJ/dt_i of the result, i = 1..n-1
+  S relative_energy_gradient = 0;  ///< relative_energy_gradient(spline) of the result
+  int iterations = 0;              ///< quasi-Newton iterations taken
+  int solves = 0;                  ///< spline solves (line-search trials and Hessian columns)
+  bool converged = false;          ///< relative_energy_gradient <= gradient_tolerance
 };
 
 /// J, dJ/dt_i and max_k |H_k| of a spline, as minimise_over_knot_times takes them.

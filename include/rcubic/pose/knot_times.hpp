@@ -35,8 +35,8 @@ KnotTimeValue<PoseSpline<S>, S> knot_time_value(PoseSpline<S>&& spline,
 
 /// Keeps t_0, t_n, the keyframes (rotations and positions) and both parts' end conditions, and
 /// moves t_1..t_{n-1} to minimise J = J_att + J_pos / rho^2, rho = `length_scale` (file comment);
-/// the result as the attitude's optimise_times gives it, `gradient` and `relative_gradient` of
-/// this J (relative_energy_gradient(spline, rho)).
+/// the result as the attitude's optimise_times gives it, `gradient` and `relative_energy_gradient`
+/// of this J (relative_energy_gradient(spline, rho)).
 /// @throws rcubic::invalid_argument unless rho is finite and > 0, for bad options; what the
 ///         pose spline's constructor throws for the given spline's own times.
 template <class S>
