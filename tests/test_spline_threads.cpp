@@ -62,15 +62,16 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
 TEST_CASE("segment ranges: contiguous, balanced, at least kMinSegmentsPerRange each",
           "[spline][threads]") {
   for (const std::size_t n : {1u, 63u, 64u, 127u, 128u, 191u, 192u, 1000u, 1001u}) {
-    for (const unsigned threads : {1u, 2u, 3u, 7u, 64u}) {
+    for (const int threads : {1, 2, 3, 7, 64}) {
       CAPTURE(n, threads);
       const std::size_t ranges =
           detail::segment_range_count(n, threads, detail::kMinSegmentsPerRange);
+      const auto most = static_cast<std::size_t>(threads);
       CHECK(ranges >= 1);
-      CHECK(ranges <= threads);
+      CHECK(ranges <= most);
       if (ranges > 1) CHECK(n / ranges >= detail::kMinSegmentsPerRange);
       // As many ranges as the threads allow and the sizes admit.
-      CHECK((ranges == threads || (ranges + 1) * detail::kMinSegmentsPerRange > n));
+      CHECK((ranges == most || (ranges + 1) * detail::kMinSegmentsPerRange > n));
       CHECK(detail::segment_range_begin(n, ranges, 0) == 0);
       CHECK(detail::segment_range_begin(n, ranges, ranges) == n);
       std::size_t shortest = n, longest = 0;
@@ -185,8 +186,7 @@ void check_threaded_builds(const Case& c, std::initializer_list<int> thread_coun
   const CubicSpline<> serial(c.keys, c.start, c.end);
   for (const int threads : thread_counts) {
     INFO("threads = " << threads << ": "
-                      << detail::segment_range_count(n, static_cast<unsigned>(threads),
-                                                     detail::kMinSegmentsPerRange)
+                      << detail::segment_range_count(n, threads, detail::kMinSegmentsPerRange)
                       << " ranges");
     const CubicSpline<> s(c.keys, c.start, c.end, with_threads(threads));
     check_passes(s, rcubic::test::check_spline(s, c.keys, c.start, c.end));

@@ -81,8 +81,10 @@ struct SplineOptions {
   /// Threads (>= 1) over which each integration pass of the shooting solve splits the
   /// segments, in contiguous ranges of at least 64 segments (so a spline of fewer than 128
   /// segments is built on the calling thread; the speed-up measured per size is in
-  /// docs/benchmarks.md). 1, the default, uses
-  /// only the calling thread: the library starts no thread of its own unless asked here. The
+  /// docs/benchmarks.md). An int down to the threading code, so that a negative count is
+  /// rejected with invalid_argument instead of wrapping to a huge unsigned one. 1, the
+  /// default, uses only the calling thread: the library starts no thread of its own unless
+  /// asked here. The
   /// solution is the same to the tolerance, but not bitwise: each range chooses its own first
   /// step length, so the rounding depends on the number of ranges (it is deterministic for a
   /// given number). The energy descent's own iteration (spline/detail/energy_descent.hpp),

@@ -14,13 +14,14 @@
 
 namespace rcubic::detail {
 
-/// How many ranges n segments are split into with `threads` threads: at most `threads`, and
+/// How many ranges n segments are split into with `threads` threads (an int, as
+/// SplineOptions::threads, which its callers have checked to be >= 1): at most `threads`, and
 /// at most one per `min_per_range` segments (at least 1; the spline solver passes
 /// kMinSegmentsPerRange, spline/detail/tuning.hpp).
-inline std::size_t segment_range_count(std::size_t n, unsigned threads,
+inline std::size_t segment_range_count(std::size_t n, int threads,
                                        std::size_t min_per_range) noexcept {
   const std::size_t by_size = std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_per_range));
-  return std::clamp<std::size_t>(threads, 1, by_size);
+  return std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1, by_size);
 }
 
 /// The first segment of range r of `ranges` over n segments (r = ranges gives n): the ranges

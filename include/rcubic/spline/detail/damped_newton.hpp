@@ -64,7 +64,7 @@ int damped_newton(const char* who, const ShootingProblem<S>& pb, std::vector<Kno
                   const SplineOptions& opt, StepStore<S>& dense, System& system, S& residual,
                   std::size_t* worst_segment = nullptr, NewtonBudget budget = NewtonBudget::guard) {
   const S tol = static_cast<S>(opt.residual_tolerance);
-  const auto threads = static_cast<unsigned>(opt.threads);
+  const int threads = opt.threads;
   System* none = nullptr;
   Shot<S> cur, trial;
   auto accuracy_for = [&](S predicted) {

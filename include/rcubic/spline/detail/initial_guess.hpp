@@ -157,7 +157,7 @@ std::vector<KnotData<S>> rotvec_initial_guess(const ShootingProblem<S>& pb, int 
 /// left alone if the pass fails. `threads` as for shoot (SplineOptions::threads).
 template <class S>
 void refine_initial_guess(const ShootingProblem<S>& pb, std::vector<KnotData<S>>& z,
-                          unsigned threads = 1) {
+                          int threads = 1) {
   Shot<S> shot;
   FlowAccuracy<S> accuracy;
   accuracy.taylor = kRefineFlowTolerance<S>;
@@ -185,7 +185,7 @@ void refine_initial_guess(const ShootingProblem<S>& pb, std::vector<KnotData<S>>
 /// take the flat start too: rotvec_initial_guess solves the open (natural or clamped) system, and
 /// only flat_initial_guess has the cyclic one.
 template <class S>
-std::vector<KnotData<S>> initial_guess(const ShootingProblem<S>& pb, unsigned threads = 1) {
+std::vector<KnotData<S>> initial_guess(const ShootingProblem<S>& pb, int threads = 1) {
   using std::sqrt;
   if (pb.periodic()) return flat_initial_guess(pb);
   for (std::size_t k = 0; k < pb.segments(); ++k) {

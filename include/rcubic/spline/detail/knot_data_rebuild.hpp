@@ -125,8 +125,7 @@ RebuiltSpline<S> rebuild_from_knot_data(const char* who, const BasicSplineKnotDa
   }
   Shot<S> shot;
   NewtonSystem<S>* no_system = nullptr;
-  shoot(pb, out.knots, shot, no_system, &out.dense, FlowAccuracy<S>{},
-        static_cast<unsigned>(d.options.threads));
+  shoot(pb, out.knots, shot, no_system, &out.dense, FlowAccuracy<S>{}, d.options.threads);
   const std::size_t k = shot.worst_segment;
   std::ostringstream os;
   os.precision(17);

@@ -47,7 +47,7 @@ struct Shot {
 template <class S, class System>
 void shoot(const ShootingProblem<S>& pb, std::span<const KnotData<std::type_identity_t<S>>> z,
            Shot<S>& out, System* system, StepStore<std::type_identity_t<S>>* dense = nullptr,
-           const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}, unsigned threads = 1) {
+           const FlowAccuracy<std::type_identity_t<S>>& accuracy = {}, int threads = 1) {
   const std::size_t n = pb.segments();
   out.ends.resize(n);
   out.rho.resize(n);

@@ -39,7 +39,7 @@ int solve_spline(const char* who, const ShootingProblem<S>& pb, std::vector<Knot
   double direct_residual = 0;  // the smallest residual reached on the data (s = 1)
   {
     NewtonSystem<S> system;
-    z = initial_guess(pb, static_cast<unsigned>(opt.threads));
+    z = initial_guess(pb, opt.threads);
     try {
       return damped_newton(who, pb, z, opt, dense, system, residual, &blocking);
     } catch (const convergence_error& e) {
