@@ -44,7 +44,8 @@ const rcubic::CubicSpline<>& planning_spline() {
 
 /// Limits at 60 % of the spline's own peaks, so that both bind somewhere.
 rcubic::Limits limits_for(const rcubic::CubicSpline<>& s) {
-  return rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value};
+  return rcubic::Limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                        .max_acceleration = 0.6 * rcubic::max_acceleration(s).value};
 }
 rcubic::Limits planning_limits() {
   return limits_for(planning_spline());
@@ -142,9 +143,9 @@ void BM_planning_optimise_times_family(benchmark::State& state) {
 /// retimed with its defaults on the family, limits at 60 % of the spline's peaks.
 void BM_planning_retimed_family(benchmark::State& state) {
   const auto s = knot_time_case(state.range(0));
-  run_retimed(
-      state, s,
-      rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value});
+  run_retimed(state, s,
+              rcubic::Limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                             .max_acceleration = 0.6 * rcubic::max_acceleration(s).value});
 }
 
 /// sample_uniform of 10^4 sorted points; items = points, so the time per item is per point.

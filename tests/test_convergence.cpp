@@ -381,8 +381,9 @@ TEST_CASE("long double: a spline found by the energy descent reproduces the doub
     keys_l.push_back({static_cast<L>(k.t), rcubic::SO3<L>::cast(k.R)});
   const auto nat_l = rcubic::BasicEndCondition<L>::natural();
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(),
-                      rcubic::SplineOptions{1e-14, 50});
-  const CubicSpline sl(keys_l, nat_l, nat_l, rcubic::SplineOptions{1e-15, 50});
+                      rcubic::SplineOptions{.residual_tolerance = 1e-14, .max_iterations = 50});
+  const CubicSpline sl(keys_l, nat_l, nat_l,
+                       rcubic::SplineOptions{.residual_tolerance = 1e-15, .max_iterations = 50});
   double diff = 0;
   for (std::size_t k = 0; k < s.segments(); ++k) {
     const double h = keys[k + 1].t - keys[k].t;

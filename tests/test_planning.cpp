@@ -154,7 +154,7 @@ TEST_CASE("exact extrema match brute-force sampling of CVODE from the knot data"
   // A tight solve: CVODE on segment i's knot data matches the spline on that segment to the
   // solve's tolerance (at the right end, evaluate uses segment i + 1, continuous to that
   // tolerance), and this test is about the extrema, not the solve.
-  const rcubic::SplineOptions tight{1e-13, 50};
+  const rcubic::SplineOptions tight{.residual_tolerance = 1e-13, .max_iterations = 50};
   const CubicSpline natural_spline(keys, natural, natural, tight);
   const CubicSpline clamped_spline(keys, EndCondition::clamped(V3{0.3, -0.2, 0.5}),
                                    EndCondition::clamped(V3{0, 0, 0}), tight);
@@ -258,8 +258,9 @@ TEST_CASE("uniform retiming is the time-scaled spline and attains one limit",
     const CubicSpline s(keys, ends.start, ends.end);
     const double rate = rcubic::max_rate(s).value, accel = rcubic::max_acceleration(s).value;
     for (const auto& limits :
-         {rcubic::Limits{0.5 * rate, std::nullopt}, rcubic::Limits{std::nullopt, 3.0 * accel},
-          rcubic::Limits{0.7 * rate, 0.7 * accel}, rcubic::Limits{2.0 * rate, 0.1 * accel}}) {
+         {rcubic::Limits{.max_rate = 0.5 * rate}, rcubic::Limits{.max_acceleration = 3.0 * accel},
+          rcubic::Limits{.max_rate = 0.7 * rate, .max_acceleration = 0.7 * accel},
+          rcubic::Limits{.max_rate = 2.0 * rate, .max_acceleration = 0.1 * accel}}) {
       const double k = rcubic::uniform_time_scale(s, limits);
       const CubicSpline u = rcubic::retimed_uniform(s, limits, ends);
       CAPTURE(natural, k);
@@ -308,8 +309,8 @@ TEST_CASE(
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
   const double rate = rcubic::max_rate(s).value, accel = rcubic::max_acceleration(s).value;
   for (const auto& limits :
-       {rcubic::Limits{0.5 * rate, std::nullopt}, rcubic::Limits{std::nullopt, 0.5 * accel},
-        rcubic::Limits{0.6 * rate, 0.4 * accel}}) {
+       {rcubic::Limits{.max_rate = 0.5 * rate}, rcubic::Limits{.max_acceleration = 0.5 * accel},
+        rcubic::Limits{.max_rate = 0.6 * rate, .max_acceleration = 0.4 * accel}}) {
     const auto r = rcubic::retimed(s, limits);
     const CubicSpline u = rcubic::retimed_uniform(s, limits);
     const double T = r.spline.times().back() - r.spline.times()[0];
@@ -701,29 +702,30 @@ TEST_CASE("planning rejects bad limits and end conditions that do not match the 
   const auto keys = random_keys(3, 0.7, 4);
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
   CHECK_THROWS_AS(rcubic::retimed_uniform(s, rcubic::Limits{}), rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::retimed_uniform(s, rcubic::Limits{-1.0, std::nullopt}),
+  CHECK_THROWS_AS(rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = -1.0}),
                   rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::retimed(s, rcubic::Limits{std::nullopt, std::nan("")}),
+  CHECK_THROWS_AS(rcubic::retimed(s, rcubic::Limits{.max_acceleration = std::nan("")}),
                   rcubic::invalid_argument);
   const rcubic::SplineEnds wrong{EndCondition::clamped(V3{1, 0, 0}), EndCondition::natural()};
-  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{1.0, std::nullopt}, wrong),
+  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = 1.0}, wrong),
                     Catch::Matchers::Contains("start end condition"));
   const CubicSpline c(keys, EndCondition::clamped(V3{0.1, 0.2, 0.3}), EndCondition::natural());
   CHECK_THROWS_AS(rcubic::optimise_times(c, rcubic::SplineEnds{}), rcubic::invalid_argument);
   const auto periodic = EndCondition::periodic();
-  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{1.0, std::nullopt},
+  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = 1.0},
                                             rcubic::SplineEnds{periodic, periodic}),
                     Catch::Matchers::Contains("(periodic) is not the one"));
   const auto loop = loop_keys(4, 8);
   const CubicSpline closed(loop, periodic, periodic);
   CHECK_THROWS_WITH(
-      rcubic::retimed_uniform(closed, rcubic::Limits{1.0, std::nullopt}, rcubic::SplineEnds{}),
+      rcubic::retimed_uniform(closed, rcubic::Limits{.max_rate = 1.0}, rcubic::SplineEnds{}),
       Catch::Matchers::Contains("(natural) is not the one"));
   // A spline at rest has no time scale that attains a limit.
   const std::vector<Keyframe> still{{0.0, SO3<double>::identity()}, {1.0, SO3<double>::identity()}};
   const CubicSpline rest(still, EndCondition::natural(), EndCondition::natural());
-  CHECK_THROWS_WITH(rcubic::retimed_uniform(rest, rcubic::Limits{1.0, 1.0}),
-                    Catch::Matchers::Contains("does not move"));
+  CHECK_THROWS_WITH(
+      rcubic::retimed_uniform(rest, rcubic::Limits{.max_rate = 1.0, .max_acceleration = 1.0}),
+      Catch::Matchers::Contains("does not move"));
 }
 
 namespace {

@@ -453,8 +453,9 @@ TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central di
   }
   // The pose's J = J_att + J_pos / rho^2: the attitude's gradient plus the position's / rho^2,
   // against central differences of full pose solves.
-  const PoseSpline<double> pose(k.keys, k.positions, PoseEndCondition::natural(),
-                                PoseEndCondition::natural(), rcubic::SplineOptions{1e-13, 50});
+  const PoseSpline<double> pose(
+      k.keys, k.positions, PoseEndCondition::natural(), PoseEndCondition::natural(),
+      rcubic::SplineOptions{.residual_tolerance = 1e-13, .max_iterations = 50});
   const double rho = 1.7;
   const std::vector<double> g = rcubic::energy_gradient(pose, rho);
   for (std::size_t i = 1; i < pose.segments(); i += 2) {
@@ -462,8 +463,9 @@ TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central di
     auto J = [&](double ti) {
       std::vector<Keyframe> keys = k.keys;
       keys[i].t = ti;
-      return PoseSpline<double>(keys, k.positions, PoseEndCondition::natural(),
-                                PoseEndCondition::natural(), rcubic::SplineOptions{1e-13, 50})
+      return PoseSpline<double>(
+                 keys, k.positions, PoseEndCondition::natural(), PoseEndCondition::natural(),
+                 rcubic::SplineOptions{.residual_tolerance = 1e-13, .max_iterations = 50})
           .energy(rho);
     };
     const double fd = (J(t[i] + d) - J(t[i] - d)) / (2 * d);

@@ -29,7 +29,7 @@ namespace {
 
 using rcubic::test::cvode_segment;
 
-const rcubic::SplineOptions kTight{1e-12, 50};
+const rcubic::SplineOptions kTight{.residual_tolerance = 1e-12, .max_iterations = 50};
 
 double dist(const SO3<double>& a, const SO3<double>& b) {
   return rcubic::frobenius_norm(a.matrix() - b.matrix());

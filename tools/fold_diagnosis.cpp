@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   };
   const ShootingProblemD data = problem(1);
   const Eigen::Index N = static_cast<Eigen::Index>(9 * data.segments());
-  const rcubic::SplineOptions opt{1e-8, 50};
+  const rcubic::SplineOptions opt{.residual_tolerance = 1e-8, .max_iterations = 50};
 
   // Natural-parameter continuation with small steps.
   Knots z0, z1;

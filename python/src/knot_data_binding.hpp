@@ -92,7 +92,9 @@ inline SplineBinding spline_from_knot_data(const Array& times_in, const Array& r
   d.ddV = rows_of(ddV, "ddV");
   d.start = end_condition(start, start_velocity, "start");
   d.end = end_condition(end, end_velocity, "end");
-  d.options = SplineOptions{residual_tolerance, max_iterations, threads};
+  d.options = SplineOptions{.residual_tolerance = residual_tolerance,
+                            .max_iterations = max_iterations,
+                            .threads = threads};
   py::gil_scoped_release release;
   Spline s(d);
   return SplineBinding(std::move(s), d.options);

@@ -69,7 +69,9 @@ class PoseBinding {
     }
     const PoseEndCondition start = pose_end(periodic, w0, v0, world_frame, "w0", "v0");
     const PoseEndCondition end = pose_end(periodic, w1, v1, world_frame, "w1", "v1");
-    options_ = SplineOptions{residual_tolerance, max_iterations, threads};
+    options_ = SplineOptions{.residual_tolerance = residual_tolerance,
+                             .max_iterations = max_iterations,
+                             .threads = threads};
     py::gil_scoped_release release;
     spline_.emplace(keys, p, start, end, options_);
   }
