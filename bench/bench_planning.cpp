@@ -79,9 +79,10 @@ void BM_planning_retimed_uniform_100(benchmark::State& state) {
   const auto limits = planning_limits();
   for (auto _ : state) {
     const auto u = rcubic::retimed_uniform(s, limits);
-    benchmark::DoNotOptimize(u.energy());
+    benchmark::DoNotOptimize(u.spline.energy());
   }
-  state.counters["duration_ratio"] = duration(rcubic::retimed_uniform(s, limits)) / duration(s);
+  state.counters["duration_ratio"] =
+      duration(rcubic::retimed_uniform(s, limits).spline) / duration(s);
 }
 
 /// retimed on `s` with its defaults; counters: the solves, whether it converged, and the

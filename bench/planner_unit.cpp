@@ -29,7 +29,7 @@ int main() {
   std::printf("max |V| %.6f at %.4f, max |V'| %.6f at %.4f\n", rate.value, rate.t,
               acceleration.value, acceleration.t);
   std::printf("duration: uniform %.6f, retimed %.6f, optimised %.6f (J %.6g -> %.6g)\n",
-              uniform.times().back(), retimed.spline.times().back(),
+              uniform.spline.times().back(), retimed.spline.times().back(),
               optimised.spline.times().back(), optimised.energy_before, optimised.energy_after);
   std::printf("%zu samples, last quaternion %.6f %.6f %.6f %.6f\n", samples.size(),
               quaternions.back()[0], quaternions.back()[1], quaternions.back()[2],

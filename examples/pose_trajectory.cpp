@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     const rcubic::Limits limits{.max_rate = kMaxRate,
                                 .max_speed = kMaxSpeed,
                                 .max_linear_acceleration = kMaxLinearAcceleration};
-    const rcubic::PoseSpline<> u = rcubic::retimed_uniform(s, limits);
+    const rcubic::PoseSpline<> u = rcubic::retimed_uniform(s, limits).spline;
     report("uniform retiming", u);
     const auto r = rcubic::retimed(s, limits);
     report("per-interval retiming", r.spline);

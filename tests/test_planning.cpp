@@ -262,8 +262,15 @@ TEST_CASE("uniform retiming is the time-scaled spline and attains one limit",
           rcubic::Limits{.max_rate = 0.7 * rate, .max_acceleration = 0.7 * accel},
           rcubic::Limits{.max_rate = 2.0 * rate, .max_acceleration = 0.1 * accel}}) {
       const double k = rcubic::uniform_time_scale(s, limits);
-      const CubicSpline u = rcubic::retimed_uniform(s, limits, ends);
+      const rcubic::Retiming<CubicSpline> retiming = rcubic::retimed_uniform(s, limits, ends);
+      const CubicSpline& u = retiming.spline;
       CAPTURE(natural, k);
+      // The report of a uniform retiming: every factor k, no iteration, its own duration.
+      CHECK(retiming.factors == std::vector<double>(s.segments(), k));
+      CHECK(retiming.iterations == 0);
+      CHECK(retiming.converged);
+      CHECK(std::abs(retiming.uniform_duration - (u.times().back() - u.times()[0])) <=
+            1e-13 * retiming.uniform_duration);
       // t_0, the keyframes and their order are kept; intervals scale by k.
       REQUIRE(u.segments() == s.segments());
       CHECK(u.times()[0] == s.times()[0]);
@@ -312,7 +319,7 @@ TEST_CASE(
        {rcubic::Limits{.max_rate = 0.5 * rate}, rcubic::Limits{.max_acceleration = 0.5 * accel},
         rcubic::Limits{.max_rate = 0.6 * rate, .max_acceleration = 0.4 * accel}}) {
     const auto r = rcubic::retimed(s, limits);
-    const CubicSpline u = rcubic::retimed_uniform(s, limits);
+    const CubicSpline u = rcubic::retimed_uniform(s, limits).spline;
     const double T = r.spline.times().back() - r.spline.times()[0];
     const double Tu = u.times().back() - u.times()[0];
     CAPTURE(T, Tu, r.uniform_duration, r.iterations);
@@ -665,7 +672,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value,
                               0.5 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);
-  const CubicSpline u = rcubic::retimed_uniform(s, limits);
+  const CubicSpline u = rcubic::retimed_uniform(s, limits).spline;
   const auto o = rcubic::optimise_times(s);
   CAPTURE(wrap_jump(r.spline), wrap_jump(u), wrap_jump(o.spline), o.relative_energy_gradient);
   for (const CubicSpline* p : {&r.spline, &u, &o.spline}) {
@@ -685,7 +692,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   const CubicSpline c(open, EndCondition::clamped_world(w0), EndCondition::clamped_world(w1));
   const rcubic::Limits rate_only{0.5 * rcubic::max_rate(c).value, std::nullopt};
   const double k = rcubic::uniform_time_scale(c, rate_only);
-  const CubicSpline cu = rcubic::retimed_uniform(c, rate_only);
+  const CubicSpline cu = rcubic::retimed_uniform(c, rate_only).spline;
   CHECK(cu.start_condition().kind == EndCondition::Kind::clamped_world);
   const auto a = cu.evaluate(cu.times().front());
   CHECK(rcubic::norm(a.x * a.V - w0 / k) <= 1e-9 * rcubic::norm(w0));
@@ -694,7 +701,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   CHECK(rcubic::norm(b.x * b.V - w1 / cr.factors.back()) <= 1e-9 * rcubic::norm(w1));
   // The same ends given explicitly are accepted (checked against the spline).
   const rcubic::SplineEnds world{EndCondition::clamped_world(w0), EndCondition::clamped_world(w1)};
-  CHECK(rcubic::retimed_uniform(c, rate_only, world).energy() == cu.energy());
+  CHECK(rcubic::retimed_uniform(c, rate_only, world).spline.energy() == cu.energy());
 }
 
 TEST_CASE("planning rejects bad limits and end conditions that do not match the spline",

@@ -362,7 +362,7 @@ TEST_CASE("retimed pose splines respect every limit, from samples and from the e
   for (const L& limits : {L{.max_speed = 0.5 * speed}, L{.max_linear_acceleration = 0.4 * lin},
                           L{.max_rate = 0.7 * rate, .max_speed = 0.6 * speed},
                           L{0.8 * rate, 0.5 * accel, 0.7 * speed, 0.3 * lin}}) {
-    const PoseSpline<double> u = rcubic::retimed_uniform(s, limits);
+    const PoseSpline<double> u = rcubic::retimed_uniform(s, limits).spline;
     const auto r = rcubic::retimed(s, limits);
     const double Tu = u.times().back() - u.times().front();
     const double T = r.spline.times().back() - r.spline.times().front();

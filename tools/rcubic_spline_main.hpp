@@ -329,7 +329,7 @@ void retime(Fitted<Spline>& f, const Request& r, const Ends& ends, const Limits&
   // The retimed spline's end velocities are the clamped ones divided by the end intervals'
   // factors (planning/retiming.hpp); `ends` stays the one the fitted spline was built with.
   if (r.retime_uniform) {
-    f.spline = rcubic::retimed_uniform(f.spline, *r.limits, ends, r.options);
+    f.spline = rcubic::retimed_uniform(f.spline, *r.limits, ends, r.options).spline;
     return;
   }
   rcubic::RetimeOptions o;

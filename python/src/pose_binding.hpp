@@ -151,12 +151,10 @@ class PoseBinding {
                                     bool uniform) const {
     const Limits limits{rate, accel, speed, linear_accel};
     py::gil_scoped_release release;
-    if (uniform) {
-      return PoseBinding(retimed_uniform(*spline_, limits, std::nullopt, options_), options_);
-    }
-    RetimeOptions options;
-    options.spline = options_;
-    return PoseBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
+    auto r = uniform ? retimed_uniform(*spline_, limits, std::nullopt, options_)
+                     : rcubic::retimed(*spline_, limits, std::nullopt,
+                                       RetimeOptions{.spline = options_});
+    return PoseBinding(std::move(r.spline), options_);
   }
 
   /// Interior knot times moved to minimise J = J_att + J_pos / rho^2 (pose/knot_times.hpp);

@@ -68,8 +68,7 @@ TimeOptimisationReport report_of(Optimisation& r) {
                                 r.converged};
 }
 
-/// What a retiming reports besides the spline (Retiming without it; a uniform retiming is one
-/// factor for every interval, exact, with no iteration).
+/// What a retiming reports besides the spline (Retiming without it).
 struct RetimingReport {
   std::vector<double> factors;
   double uniform_duration;
@@ -198,17 +197,9 @@ class SplineBinding {
                                                                  bool uniform) const {
     const Limits limits{rate, accel};
     py::gil_scoped_release release;
-    if (uniform) {
-      Spline s = retimed_uniform(*spline_, limits, std::nullopt, options_);
-      const double k = uniform_time_scale(*spline_, limits);
-      const auto t = spline_->times();
-      RetimingReport report{std::vector<double>(spline_->segments(), k), k * (t.back() - t.front()),
-                            0, true};
-      return {SplineBinding(std::move(s), options_), std::move(report)};
-    }
-    RetimeOptions options;
-    options.spline = options_;
-    auto r = rcubic::retimed(*spline_, limits, std::nullopt, options);
+    auto r = uniform ? retimed_uniform(*spline_, limits, std::nullopt, options_)
+                     : rcubic::retimed(*spline_, limits, std::nullopt,
+                                       RetimeOptions{.spline = options_});
     RetimingReport report{std::move(r.factors), r.uniform_duration, r.iterations, r.converged};
     return {SplineBinding(std::move(r.spline), options_), std::move(report)};
   }

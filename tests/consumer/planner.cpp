@@ -19,7 +19,7 @@ int main() {
   const rcubic::CubicSpline spline(keys, rcubic::EndCondition::natural(),
                                    rcubic::EndCondition::natural());
   const double rate = rcubic::max_rate(spline).value;
-  const auto slower = rcubic::retimed_uniform(spline, rcubic::Limits{.max_rate = 0.3});
+  const auto slower = rcubic::retimed_uniform(spline, rcubic::Limits{.max_rate = 0.3}).spline;
   const double duration = slower.times().back();
   std::printf("max rate %.12f (exact 0.6), retimed duration %.12f (exact 4)\n", rate, duration);
   return std::abs(rate - 0.6) < 1e-9 && std::abs(duration - 4.0) < 1e-9 ? 0 : 1;

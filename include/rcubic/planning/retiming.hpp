@@ -57,15 +57,17 @@ struct RetimeOptions {
   SplineOptions spline{};
 };
 
-/// The result of `retimed`, in the spline's scalar type S.
+/// The result of `retimed` and `retimed_uniform`, in the spline's scalar type S.
 template <class Spline>
 struct Retiming {
   using S = spline_scalar_t<Spline>;
   Spline spline;           ///< the retimed spline
-  std::vector<S> factors;  ///< new interval / old interval, per interval
+  std::vector<S> factors;  ///< new interval / old interval, per interval (all k if uniform)
   S uniform_duration = 0;  ///< t_n - t_0 of `retimed_uniform` with the same limits
-  int iterations = 0;      ///< solves taken by the iteration (not counting the last)
-  bool converged = false;  ///< every segment within RetimeOptions::slack_tolerance of its limit
+  int iterations = 0;      ///< solves taken by the iteration (not counting the last; 0 if uniform)
+  /// Every segment within RetimeOptions::slack_tolerance of its limit (true if uniform: the
+  /// uniform retiming is exact, with no iteration).
+  bool converged = false;
 };
 
 namespace detail {
@@ -197,18 +199,24 @@ spline_scalar_t<Spline> uniform_time_scale(const Spline& spline, const Limits& l
 /// The spline retimed by one factor k on all intervals (see the file comment): the same
 /// rotations at t_0 + k (t_i - t_0), natural ends natural, periodic ends periodic, clamped
 /// velocities (body or world) V / k. One limit is attained. The end conditions are the
-/// spline's own; `given_ends`, if given, must be the ones it was built with.
+/// spline's own; `given_ends`, if given, must be the ones it was built with. The result is a
+/// Retiming as `retimed`'s: every factor k, uniform_duration its t_n - t_0, no iterations,
+/// converged.
 /// @throws rcubic::invalid_argument for bad limits, a spline at rest, or ends that do not
 ///         match the spline; what the spline's constructor throws.
 template <AttitudeSpline Spline>
-Spline retimed_uniform(const Spline& spline, const Limits& limits,
-                       const std::optional<SplineEndsOf<Spline>>& given_ends = std::nullopt,
-                       const SplineOptions& options = {}) {
+Retiming<Spline> retimed_uniform(
+    const Spline& spline, const Limits& limits,
+    const std::optional<SplineEndsOf<Spline>>& given_ends = std::nullopt,
+    const SplineOptions& options = {}) {
   const auto ends = detail::resolve_ends("retimed_uniform", spline, given_ends);
   const auto k = uniform_time_scale(spline, limits);
-  const std::vector<spline_scalar_t<Spline>> f(spline.segments(), k);
-  return detail::rebuild(spline, detail::scaled_times(spline, f), detail::scaled_ends(ends, k, k),
-                         options);
+  std::vector<spline_scalar_t<Spline>> f(spline.segments(), k);
+  const auto t = spline.times();
+  const spline_scalar_t<Spline> T = k * (t.back() - t.front());
+  Spline s = detail::rebuild(spline, detail::scaled_times(spline, f),
+                             detail::scaled_ends(ends, k, k), options);
+  return Retiming<Spline>{std::move(s), std::move(f), T, 0, true};
 }
 
 /// The spline retimed with one factor per interval, never longer than `retimed_uniform`,
@@ -322,10 +330,11 @@ Retiming<Spline> retimed(const Spline& spline, const Limits& limits,
       v *= k * (1 + kMargin);
     current.emplace(std::move(s));
   }
-  const S k = uniform_time_scale(spline, limits);
-  std::vector<S> uf(n, k);
-  return Retiming<Spline>{retimed_uniform(spline, limits, given_ends, options.spline), uf,
-                          uniform_T, iterations, converged};
+  Retiming<Spline> uniform = retimed_uniform(spline, limits, given_ends, options.spline);
+  uniform.uniform_duration = uniform_T;
+  uniform.iterations = iterations;
+  uniform.converged = converged;
+  return uniform;
 }
 
 }  // namespace rcubic

@@ -57,10 +57,9 @@ RCUBIC_EXTERN template Extremum max_acceleration(const CubicSpline<double>&);
 RCUBIC_EXTERN template Extremum max_acceleration(const CubicSpline<double>&, std::size_t);
 RCUBIC_EXTERN template std::vector<Extremum> segment_max_rates(const CubicSpline<double>&);
 RCUBIC_EXTERN template std::vector<Extremum> segment_max_accelerations(const CubicSpline<double>&);
-RCUBIC_EXTERN template CubicSpline<double> retimed_uniform(const CubicSpline<double>&,
-                                                           const Limits&,
-                                                           const std::optional<SplineEnds>&,
-                                                           const SplineOptions&);
+RCUBIC_EXTERN template Retiming<CubicSpline<double>> retimed_uniform(
+    const CubicSpline<double>&, const Limits&, const std::optional<SplineEnds>&,
+    const SplineOptions&);
 RCUBIC_EXTERN template Retiming<CubicSpline<double>> retimed(const CubicSpline<double>&,
                                                              const Limits&,
                                                              const std::optional<SplineEnds>&,
