@@ -38,8 +38,8 @@ void report(const char* name, const Spline& s) {
       "relative_gradient=%.3g solves=%d\n",
       name, o.iterations, converged_of(o), o.energy_before, o.energy_after,
       o.relative_energy_gradient, solves_of(o));
-  const rcubic::Limits limits{0.6 * rcubic::max_rate(s).value,
-                              0.6 * rcubic::max_acceleration(s).value};
+  const rcubic::Limits limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                              .max_acceleration = 0.6 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);
   std::printf("%-16s retimed iterations=%d converged=%d duration=%.10g uniform=%.10g\n", name,
               r.iterations, converged_of(r), r.spline.times().back() - r.spline.times().front(),

@@ -354,8 +354,8 @@ TEST_CASE("per-interval retiming iterates until every segment is at a limit",
   // a budget of 30) with slack left, 0.1 % longer than converged.
   const auto keys = rcubic::test::slew_keys();
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
-  const rcubic::Limits limits{0.6 * rcubic::max_rate(s).value,
-                              0.6 * rcubic::max_acceleration(s).value};
+  const rcubic::Limits limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                              .max_acceleration = 0.6 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);
   const double T = r.spline.times().back() - r.spline.times()[0];
   CAPTURE(T, r.uniform_duration, r.iterations);
@@ -389,7 +389,7 @@ TEST_CASE("per-interval retiming with clamped ends divides the end velocities by
   const V3 v0{0.4, -0.3, 0.2}, v1{0.0, 0.0, 0.0};
   const rcubic::SplineEnds ends{EndCondition::clamped(v0), EndCondition::clamped(v1)};
   const CubicSpline s(keys, ends.start, ends.end);
-  const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value, std::nullopt};
+  const rcubic::Limits limits{.max_rate = 0.5 * rcubic::max_rate(s).value};
   const auto r = rcubic::retimed(s, limits, ends);
   REQUIRE(r.factors.size() == s.segments());
   CHECK(rcubic::norm(r.spline.evaluate(r.spline.times()[0]).V - v0 / r.factors.front()) <=
@@ -669,8 +669,8 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
     CHECK(std::abs(fd - g[i - 1]) <= 1e-6 * gmax);
   }
   // Retiming and time optimisation without ends given: the results are periodic splines.
-  const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value,
-                              0.5 * rcubic::max_acceleration(s).value};
+  const rcubic::Limits limits{.max_rate = 0.5 * rcubic::max_rate(s).value,
+                              .max_acceleration = 0.5 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);
   const CubicSpline u = rcubic::retimed_uniform(s, limits).spline;
   const auto o = rcubic::optimise_times(s);
@@ -690,7 +690,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   const auto open = random_keys(4, 0.8, 23);
   const V3 w0{0.3, -0.4, 0.2}, w1{-0.2, 0.1, 0.5};
   const CubicSpline c(open, EndCondition::clamped_world(w0), EndCondition::clamped_world(w1));
-  const rcubic::Limits rate_only{0.5 * rcubic::max_rate(c).value, std::nullopt};
+  const rcubic::Limits rate_only{.max_rate = 0.5 * rcubic::max_rate(c).value};
   const double k = rcubic::uniform_time_scale(c, rate_only);
   const CubicSpline cu = rcubic::retimed_uniform(c, rate_only).spline;
   CHECK(cu.start_condition().kind == EndCondition::Kind::clamped_world);

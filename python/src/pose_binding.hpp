@@ -149,7 +149,10 @@ class PoseBinding {
   [[nodiscard]] PoseBinding retimed(std::optional<double> rate, std::optional<double> accel,
                                     std::optional<double> speed, std::optional<double> linear_accel,
                                     bool uniform) const {
-    const Limits limits{rate, accel, speed, linear_accel};
+    const Limits limits{.max_rate = rate,
+                        .max_acceleration = accel,
+                        .max_speed = speed,
+                        .max_linear_acceleration = linear_accel};
     py::gil_scoped_release release;
     auto r = uniform ? retimed_uniform(*spline_, limits, std::nullopt, options_)
                      : rcubic::retimed(*spline_, limits, std::nullopt,

@@ -195,7 +195,7 @@ class SplineBinding {
   [[nodiscard]] std::pair<SplineBinding, RetimingReport> retimed(std::optional<double> rate,
                                                                  std::optional<double> accel,
                                                                  bool uniform) const {
-    const Limits limits{rate, accel};
+    const Limits limits{.max_rate = rate, .max_acceleration = accel};
     py::gil_scoped_release release;
     auto r = uniform ? retimed_uniform(*spline_, limits, std::nullopt, options_)
                      : rcubic::retimed(*spline_, limits, std::nullopt,
