@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     report("per-interval retiming", r.spline);
 
     const rcubic::PoseSpline<>& p = r.spline;
-    const auto samples = rcubic::sample_at_rate(p, 50.0, true);  // 50 Hz, t_n included
+    const auto samples = rcubic::sample_at_rate(p, 50.0);  // 50 Hz, and t_n
     std::string table = "t,px,py,pz,rate,accel,speed,linear_accel\n";
     for (const auto& e : samples) {
       table += row({e.t, e.p[0], e.p[1], e.p[2], rcubic::norm(e.V), rcubic::norm(e.dV),

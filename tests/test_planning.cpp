@@ -626,7 +626,14 @@ TEST_CASE("batch and uniform sampling and sign-continuous quaternion streams",
   REQUIRE(hz.size() == 401);
   CHECK(hz.back() == 4.0);
   CHECK(std::abs(hz[123] - 1.23) <= 1e-15);
-  CHECK(rcubic::times_at_rate(s, 0.3).size() == 2);  // 0 and 1/0.3; 2/0.3 > 4
+  // Off the grid, t_n is appended: 0, 1/0.3 and 4 (2/0.3 > 4).
+  CHECK(rcubic::times_at_rate(s, 0.3) == std::vector<double>{0.0, 1 / 0.3, 4.0});
+  // On the grid to within 1e-9 of a period, t_n replaces the last grid time: at 3 + 1e-10 Hz,
+  // 12 / rate = 4 - 1.3e-10 would be a second sample just before t_n.
+  const auto near_grid = rcubic::times_at_rate(s, 3.0 + 1e-10);
+  REQUIRE(near_grid.size() == 13);
+  CHECK(near_grid.back() == 4.0);
+  CHECK(near_grid[11] < 4.0 - 0.3);
   CHECK_THROWS_AS(rcubic::times_at_rate(s, 0.0), rcubic::invalid_argument);
   CHECK_THROWS_AS(rcubic::times_at_rate(s, std::nan("")), rcubic::invalid_argument);
 

@@ -475,21 +475,27 @@ TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central di
   CHECK_THROWS_AS(rcubic::energy_gradient(pose, -1.0), rcubic::invalid_argument);
 }
 
-TEST_CASE("sampling a pose spline at a rate reaches t_n with include_end", "[pose][sampling]") {
+TEST_CASE("sampling a pose spline at a rate reaches t_n", "[pose][sampling]") {
   const auto k = random_pose_keys(3, 71);
   const PoseSpline<double> s(k.keys, k.positions, PoseEndCondition::natural(),
                              PoseEndCondition::natural());
   const double rate = 7.3;
-  const auto grid = rcubic::times_at_rate(s, rate);
-  const auto with_end = rcubic::times_at_rate(s, rate, true);
-  REQUIRE(grid.back() < s.times().back());  // these keys' t_n is off the grid
-  CHECK(with_end.size() == grid.size() + 1);
-  CHECK(with_end.back() == s.times().back());
-  CHECK(std::equal(grid.begin(), grid.end(), with_end.begin()));
-  const auto samples = rcubic::sample_at_rate(s, rate, true);
-  REQUIRE(samples.size() == with_end.size());
-  CHECK(samples.back().p == s.evaluate(s.times().back()).p);
-  CHECK(samples.back().t == s.times().back());
+  const double t0 = s.times().front(), tn = s.times().back();
+  const double periods = (tn - t0) * rate;
+  REQUIRE(periods - std::floor(periods) > 1e-3);  // these keys' t_n is off the grid
+  const auto t = rcubic::times_at_rate(s, rate);
+  // The grid t_0 + k / rate below t_n, then t_n.
+  REQUIRE(t.size() == static_cast<std::size_t>(std::floor(periods)) + 2);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i)
+    CHECK(t[i] == t0 + static_cast<double>(i) / rate);
+  CHECK(t.back() == tn);
+  CHECK(t[t.size() - 2] < tn);
+  const auto samples = rcubic::sample_at_rate(s, rate);
+  REQUIRE(samples.size() == t.size());
+  CHECK(samples.back().t == tn);
+  CHECK(samples.back().p == s.evaluate(tn).p);
+  CHECK(rcubic::frobenius_norm(samples.back().x.matrix() - s.keyframe(s.segments()).matrix()) <=
+        1e-12);  // the final attitude
 }
 
 namespace {

@@ -1,9 +1,10 @@
 // Periodic and world-frame clamped end conditions of CubicSpline (spline/options.hpp) against
 // independent values: CVODE integrations of the returned knot data across the wrap, the
 // constant-rate rotation as the exact periodic spline of keyframes on a circle, the body-frame
-// clamp with V = R^T omega, and the errors.
+// clamp with V = R^T omega, clamps given as Eigen vectors, and the errors.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -387,5 +388,37 @@ TEST_CASE("Extrapolation::continue_cubic is the end cubic continued (CVODE from 
     INFO("V'' step " << rcubic::norm(just.ddV - e.ddV) << " of " << rcubic::norm(e.ddV));
     CHECK(rcubic::norm(just.ddV - e.ddV) <=
           8 * eps * rcubic::norm(e.ddV) + 2 * rcubic::norm(e.dddV) * dt);
+  }
+}
+
+TEST_CASE("clamped ends take an Eigen 3-vector or a std::array of 3 as they take a Vec3",
+          "[spline][ends]") {
+  static_assert(rcubic::Vec3Like<Eigen::Vector3d, double>);
+  static_assert(rcubic::Vec3Like<Eigen::RowVector3d, double>);
+  static_assert(rcubic::Vec3Like<std::array<double, 3>, double>);
+  static_assert(!rcubic::Vec3Like<Eigen::VectorXd, double>);  // no size known at compile time
+  static_assert(!rcubic::Vec3Like<Eigen::Vector4d, double>);
+  static_assert(!rcubic::Vec3Like<std::vector<double>, double>);
+  static_assert(!rcubic::Vec3Like<V3, double>);  // Vec3 takes the plain overload
+
+  const V3 w0{0.3, -0.2, 0.5}, w1{-0.1, 0.4, 0.2};
+  const EndCondition e = EndCondition::clamped(Eigen::Vector3d(w0[0], w0[1], w0[2]));
+  CHECK(e.kind == EndCondition::Kind::clamped);
+  CHECK(e.V == w0);
+  const EndCondition w = EndCondition::clamped_world(std::array<double, 3>{w1[0], w1[1], w1[2]});
+  CHECK(w.kind == EndCondition::Kind::clamped_world);
+  CHECK(w.V == w1);
+  const Eigen::RowVector3d row(w1[0], w1[1], w1[2]);
+  CHECK(EndCondition::clamped(row).V == w1);
+
+  // The spline of the Eigen-given ends is the one of the Vec3 ones, bit for bit.
+  const std::vector<Keyframe> keys{{0.0, SO3<double>()},
+                                   {0.7, SO3<double>::exp(V3{0.4, 0.1, -0.2})},
+                                   {1.5, SO3<double>::exp(V3{0.9, -0.3, 0.1})}};
+  const CubicSpline<> a(keys, e, w);
+  const CubicSpline<> b(keys, EndCondition::clamped(w0), EndCondition::clamped_world(w1));
+  for (const double t : {0.0, 0.35, 1.1, 1.5}) {
+    CHECK(a.evaluate(t).x.matrix() == b.evaluate(t).x.matrix());
+    CHECK(a.evaluate(t).V == b.evaluate(t).V);
   }
 }

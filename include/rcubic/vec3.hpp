@@ -6,7 +6,9 @@
 /// `rcubic/eigen.hpp`.
 
 #include <array>
+#include <concepts>
 #include <cstddef>
+#include <type_traits>
 
 #include "math/cmath.hpp"
 
@@ -117,6 +119,24 @@ constexpr S max_abs(const Vec3<S>& a) noexcept {
   if (detail::abs(a[1]) > m) m = detail::abs(a[1]);
   if (detail::abs(a[2]) > m) m = detail::abs(a[2]);
   return m;
+}
+
+/// A fixed-size 3-vector of another library, read as v[0], v[1], v[2]: Eigen's 3 x 1 and 1 x 3
+/// matrices (recognised by their compile-time sizes, so that this header needs no Eigen) and
+/// std::array of 3. What the public functions that take a velocity accept besides Vec3<S>
+/// (EndCondition::clamped).
+template <class V, class S>
+concept Vec3Like = !std::same_as<std::remove_cvref_t<V>, Vec3<S>> && requires(const V& v) {
+  { v[0] } -> std::convertible_to<S>;
+}
+&&(
+    requires { requires int(V::RowsAtCompileTime) * int(V::ColsAtCompileTime) == 3; } ||
+    requires { requires std::tuple_size<V>::value == 3; });
+
+/// The Vec3<S> of a Vec3Like.
+template <class S, Vec3Like<S> V>
+constexpr Vec3<S> to_vec3(const V& v) noexcept {
+  return Vec3<S>{S(v[0]), S(v[1]), S(v[2])};
 }
 
 }  // namespace rcubic

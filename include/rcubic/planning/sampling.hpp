@@ -71,14 +71,13 @@ std::vector<spline_scalar_t<Spline>> uniform_times(const Spline& spline, std::si
   return t;
 }
 
-/// Times t_0 + k / rate, k = 0, 1, ..., up to t_n (t_n itself only if it is on the grid, to
-/// 1e-9 of a period; with `include_end`, t_n is appended when it is not, so that the samples
-/// reach the end and the last interval is shorter). rate in samples per time unit, finite
-/// and > 0.
+/// Times t_0 + k / rate, k = 0, 1, ..., and t_n last, so that the samples reach the end: t_n
+/// is the last grid time where it is on the grid (to 1e-9 of a period), and is appended after
+/// the last grid time below it otherwise (the last interval is then shorter). rate in samples
+/// per time unit, finite and > 0.
 template <AttitudeSpline Spline>
 std::vector<spline_scalar_t<Spline>> times_at_rate(const Spline& spline,
-                                                   spline_scalar_t<Spline> rate,
-                                                   bool include_end = false) {
+                                                   spline_scalar_t<Spline> rate) {
   using S = spline_scalar_t<Spline>;
   if (!(std::isfinite(rate) && rate > 0)) {
     throw invalid_argument("times_at_rate: " +
@@ -94,7 +93,11 @@ std::vector<spline_scalar_t<Spline>> times_at_rate(const Spline& spline,
   std::vector<S> t(last + 1);
   for (std::size_t k = 0; k <= last; ++k)
     t[k] = std::min(b, a + static_cast<S>(k) / rate);
-  if (include_end && t.back() < b) t.push_back(b);
+  if (std::abs(periods - static_cast<S>(last)) <= S(1e-9)) {
+    t.back() = b;  // on the grid: exactly t_n, not a rounding away from it
+  } else {
+    t.push_back(b);
+  }
   return t;
 }
 
@@ -107,10 +110,10 @@ auto sample_uniform(const Spline& spline, std::size_t count) {
   return out;
 }
 
-/// The spline at t_0 + k / rate (times_at_rate, t_n appended with `include_end`).
+/// The spline at t_0 + k / rate and at t_n (times_at_rate).
 template <AttitudeSpline Spline>
-auto sample_at_rate(const Spline& spline, spline_scalar_t<Spline> rate, bool include_end = false) {
-  const auto t = times_at_rate(spline, rate, include_end);
+auto sample_at_rate(const Spline& spline, spline_scalar_t<Spline> rate) {
+  const auto t = times_at_rate(spline, rate);
   std::vector<decltype(spline.evaluate(t[0]))> out(t.size());
   sample(spline, std::span(t), std::span(out));
   return out;

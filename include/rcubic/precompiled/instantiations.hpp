@@ -71,7 +71,7 @@ RCUBIC_EXTERN template TimeOptimisation<CubicSpline<double>> optimise_times(
 RCUBIC_EXTERN template void sample(const CubicSpline<double>&, std::span<const double>,
                                    std::span<SplineSample>, Extrapolation);
 RCUBIC_EXTERN template std::vector<double> uniform_times(const CubicSpline<double>&, std::size_t);
-RCUBIC_EXTERN template std::vector<double> times_at_rate(const CubicSpline<double>&, double, bool);
+RCUBIC_EXTERN template std::vector<double> times_at_rate(const CubicSpline<double>&, double);
 RCUBIC_EXTERN template std::vector<std::array<double, 4>> quaternion_stream(
     std::span<const SplineSample>);
 }  // namespace rcubic

@@ -27,10 +27,20 @@ struct BasicEndCondition {
   static BasicEndCondition clamped(const Vec3<S>& velocity) noexcept {
     return BasicEndCondition{Kind::clamped, velocity};
   }
+  /// The same, from an Eigen 3-vector or a std::array of 3 (Vec3Like, rcubic/vec3.hpp).
+  template <Vec3Like<S> V>
+  static BasicEndCondition clamped(const V& velocity) noexcept {
+    return clamped(to_vec3<S>(velocity));
+  }
   /// omega = x V = `omega` there (world angular velocity, rad per time unit): V = R^T omega
   /// with R the keyframe at that end.
   static BasicEndCondition clamped_world(const Vec3<S>& omega) noexcept {
     return BasicEndCondition{Kind::clamped_world, omega};
+  }
+  /// The same, from an Eigen 3-vector or a std::array of 3 (Vec3Like, rcubic/vec3.hpp).
+  template <Vec3Like<S> V>
+  static BasicEndCondition clamped_world(const V& omega) noexcept {
+    return clamped_world(to_vec3<S>(omega));
   }
   /// A closed loop: both ends must be periodic and the first and last keyframes the same
   /// rotation (to 1e-6 rad, q or -q); x, V and V' are then continuous across the wrap
