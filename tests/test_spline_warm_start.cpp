@@ -141,6 +141,18 @@ TEST_CASE("a warm start must go through the same rotations", "[spline][warm_star
   } catch (const rcubic::invalid_argument& e) {
     CHECK_THAT(e.what(), Catch::Contains("keyframe 3"));
   }
+  // "The same rotation" is an angle of at most 1e-6 rad, as for periodic ends: 0.9e-6 rad is
+  // accepted, 1.1e-6 rad is not (a Frobenius norm of the difference, sqrt(2) times the angle,
+  // would reject both).
+  auto near = keys;
+  near[3].R = near[3].R * SO3<double>::exp(V3{0.0, 0.9e-6, 0.0});
+  CHECK_NOTHROW(CubicSpline(near, EndCondition::natural(), EndCondition::natural(),
+                            rcubic::SplineOptions{}, s));
+  auto far = keys;
+  far[3].R = far[3].R * SO3<double>::exp(V3{0.0, 1.1e-6, 0.0});
+  CHECK_THROWS_WITH(CubicSpline(far, EndCondition::natural(), EndCondition::natural(),
+                                rcubic::SplineOptions{}, s),
+                    Catch::Contains("keyframe 3"));
   // The usual checks still come first.
   auto unsorted = keys;
   unsorted[2].t = unsorted[1].t;

@@ -239,8 +239,8 @@ class CubicSpline {
   /// times) that converges within 10 steps to another critical spline is not detected, so
   /// `previous` should be a spline with the same end conditions at nearby times.
   /// @throws as the other constructor, and rcubic::invalid_argument if `previous` has
-  ///         another number of keyframes or a keyframe farther than 1e-6 (Frobenius norm of the
-  ///         difference) from that of `keys`.
+  ///         another number of keyframes or a keyframe that is not the same rotation as that
+  ///         of `keys` (to 1e-6 rad, q or -q, as for periodic ends).
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
@@ -369,7 +369,7 @@ class CubicSpline {
                              std::to_string(pb.t.size()));
     }
     for (std::size_t i = 0; i < pb.R.size(); ++i) {
-      if (!(frobenius_norm(w.keys_[i].matrix() - pb.R[i].matrix()) <= S(1e-6))) {
+      if (!same_rotation(w.keys_[i], pb.R[i])) {
         throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) +
                                " is not the previous spline's (a spline is re-solved "
                                "through the same rotations)");
@@ -469,7 +469,15 @@ class CubicSpline {
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
-  /// Periodic ends: both, and R_n = R_0 to 1e-6 rad (then made exact).
+  /// The angle of a^T b (rad; q and -q alike), and the one "same rotation" test of this class:
+  /// within 1e-6 rad (periodic ends' first and last keyframes, a re-solve's keyframes against
+  /// the previous spline's).
+  static S rotation_gap(const SO3<S>& a, const SO3<S>& b) { return norm((a.inverse() * b).log()); }
+  static bool same_rotation(const SO3<S>& a, const SO3<S>& b) {
+    return rotation_gap(a, b) <= S(1e-6);
+  }
+
+  /// Periodic ends: both, and R_n = R_0 (same_rotation; then made exact).
   static void close_loop(const char* who, const BasicEndCondition<S>& start,
                          const BasicEndCondition<S>& end, std::vector<SO3<S>>& R) {
     if (!(start.is_periodic() && end.is_periodic())) {
@@ -477,8 +485,8 @@ class CubicSpline {
                              ": periodic ends must be periodic at both ends, got " + start.name() +
                              " at the start and " + end.name() + " at the end");
     }
-    const S gap = norm((R.front().inverse() * R.back()).log());
-    if (!(gap <= S(1e-6))) {
+    if (!same_rotation(R.front(), R.back())) {
+      const S gap = rotation_gap(R.front(), R.back());
       std::ostringstream os;
       os.precision(17);
       os << who << ": periodic ends need the first and last keyframes to be the same rotation "
