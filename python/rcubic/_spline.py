@@ -1,6 +1,7 @@
 """rcubic.RotationSpline: the Riemannian cubic spline behind scipy's RotationSpline call."""
 
 import numbers
+from collections import namedtuple
 from typing import NamedTuple
 
 import numpy as np
@@ -62,18 +63,14 @@ class Extremum(NamedTuple):
     segment: int
 
 
-class TimeOptimisation(NamedTuple):
-    """What RotationSpline.optimise_times did: J before and after, dJ/dt_i (i = 1..n-1) at the
-    result, max |dJ/dt_i| / max |H_k| (scale-free), quasi-Newton iterations, spline solves, and
-    whether that relative gradient reached gradient_tolerance (if not, the spline is the last
-    accepted iterate)."""
-    energy_before: float
-    energy_after: float
-    gradient: np.ndarray
-    relative_energy_gradient: float
-    iterations: int
-    solves: int
-    converged: bool
+# The fields are rcubic::TimeOptimisation's (besides the spline), named by the binding.
+TimeOptimisation = namedtuple("TimeOptimisation", _core.time_optimisation_fields,
+                              module=__name__)
+TimeOptimisation.__doc__ = """What RotationSpline.optimise_times did: J before and after
+(energy_before, energy_after), dJ/dt_i (i = 1..n-1) at the result (gradient, a numpy array),
+max |dJ/dt_i| / max |H_k| (relative_energy_gradient, scale-free), quasi-Newton iterations,
+spline solves, and whether that relative gradient reached gradient_tolerance (converged; if
+not, the spline is the last accepted iterate)."""
 
 
 class Retiming(NamedTuple):
@@ -116,9 +113,8 @@ def _optimise_times(optimise, gradient_tolerance, max_iterations, *leading):
     tol = _limit(gradient_tolerance, "gradient_tolerance")
     if tol is None:
         raise TypeError("gradient_tolerance must be a real number, got None")
-    core, r = optimise(*leading, tol, _count(max_iterations, "max_iterations"))
-    return core, TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
-                                  r.relative_energy_gradient, r.iterations, r.solves, r.converged)
+    core, values = optimise(*leading, tol, _count(max_iterations, "max_iterations"))
+    return core, TimeOptimisation(*values)
 
 
 def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",

@@ -162,15 +162,19 @@ class PoseBinding {
 
   /// Interior knot times moved to minimise J = J_att + J_pos / rho^2 (pose/knot_times.hpp);
   /// t_0, t_n, the keyframes and both parts' end conditions kept.
-  [[nodiscard]] std::pair<PoseBinding, TimeOptimisationReport> optimise_times(
-      double length_scale, double gradient_tolerance, int max_iterations) const {
-    TimeOptimisationOptions options;
-    options.gradient_tolerance = gradient_tolerance;
-    options.max_iterations = max_iterations;
-    py::gil_scoped_release release;
-    auto r = rcubic::optimise_times(*spline_, length_scale, options);
-    TimeOptimisationReport report = report_of(r);
-    return {PoseBinding(std::move(r.spline), options.spline), std::move(report)};
+  /// The report: time_optimisation_values (spline_binding.hpp).
+  [[nodiscard]] std::pair<PoseBinding, py::tuple> optimise_times(double length_scale,
+                                                                 double gradient_tolerance,
+                                                                 int max_iterations) const {
+    const TimeOptimisationOptions options{.gradient_tolerance = gradient_tolerance,
+                                          .max_iterations = max_iterations};
+    std::optional<TimeOptimisation<Pose>> r;
+    {
+      py::gil_scoped_release release;
+      r.emplace(rcubic::optimise_times(*spline_, length_scale, options));
+    }
+    py::tuple report = time_optimisation_values(*r);
+    return {PoseBinding(std::move(r->spline), options.spline), std::move(report)};
   }
 
   /// dJ/dt_i of J = J_att + J_pos / rho^2 at the interior knots (pose/energy_gradient.hpp).

@@ -14,6 +14,7 @@
 #include <span>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -46,26 +47,45 @@ inline ExtremumTuple as_tuple(const Extremum& e) {
   return {e.value, e.t, e.segment};
 }
 
-/// What optimise_times reports besides the spline (TimeOptimisation without it).
-struct TimeOptimisationReport {
-  double energy_before, energy_after;
-  std::vector<double> gradient;
-  double relative_energy_gradient;
-  int iterations;
-  int solves;
-  bool converged;
-};
+/// TimeOptimisation's fields besides the spline, as (Python name, member) pairs, in the
+/// struct's order: the one list through which the binding reads a result
+/// (time_optimisation_values) and from which the Python report type rcubic.TimeOptimisation
+/// takes its field names (_core.time_optimisation_fields). Each name is checked by the
+/// compiler against the C++ struct, the one declaration of the fields.
+template <class Spline>
+constexpr auto time_optimisation_members() {
+  using T = TimeOptimisation<Spline>;
+  return std::tuple{std::pair{"energy_before", &T::energy_before},
+                    std::pair{"energy_after", &T::energy_after},
+                    std::pair{"gradient", &T::gradient},
+                    std::pair{"relative_energy_gradient", &T::relative_energy_gradient},
+                    std::pair{"iterations", &T::iterations},
+                    std::pair{"solves", &T::solves},
+                    std::pair{"converged", &T::converged}};
+}
 
-/// The report of an optimise_times result (of any spline type).
-template <class Optimisation>
-TimeOptimisationReport report_of(Optimisation& r) {
-  return TimeOptimisationReport{r.energy_before,
-                                r.energy_after,
-                                std::move(r.gradient),
-                                r.relative_energy_gradient,
-                                r.iterations,
-                                r.solves,
-                                r.converged};
+/// The field names of time_optimisation_members (the same for every spline type).
+inline py::tuple time_optimisation_fields() {
+  return std::apply([](const auto&... f) { return py::make_tuple(f.first...); },
+                    time_optimisation_members<Spline>());
+}
+
+/// A field's Python value: a vector as a numpy array, anything else as pybind11 casts it.
+template <class T>
+py::object python_value(const T& v) {
+  if constexpr (std::is_same_v<T, std::vector<double>>) {
+    return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+  } else {
+    return py::cast(v);
+  }
+}
+
+/// The values of a result's fields in time_optimisation_members order (needs the GIL).
+template <class Optimised>
+py::tuple time_optimisation_values(const TimeOptimisation<Optimised>& r) {
+  return std::apply(
+      [&](const auto&... f) { return py::make_tuple(python_value(r.*(f.second))...); },
+      time_optimisation_members<Optimised>());
 }
 
 /// What a retiming reports besides the spline (Retiming without it).
@@ -206,15 +226,18 @@ class SplineBinding {
 
   /// Interior knot times moved to minimise J (planning/knot_times.hpp); t_0, t_n, the
   /// keyframes and the end conditions kept.
-  [[nodiscard]] std::pair<SplineBinding, TimeOptimisationReport> optimise_times(
-      double gradient_tolerance, int max_iterations) const {
-    TimeOptimisationOptions options;
-    options.gradient_tolerance = gradient_tolerance;
-    options.max_iterations = max_iterations;
-    py::gil_scoped_release release;
-    auto r = rcubic::optimise_times(*spline_, std::nullopt, options);
-    TimeOptimisationReport report = report_of(r);
-    return {SplineBinding(std::move(r.spline), options.spline), std::move(report)};
+  /// The report: time_optimisation_values.
+  [[nodiscard]] std::pair<SplineBinding, py::tuple> optimise_times(double gradient_tolerance,
+                                                                   int max_iterations) const {
+    const TimeOptimisationOptions options{.gradient_tolerance = gradient_tolerance,
+                                          .max_iterations = max_iterations};
+    std::optional<TimeOptimisation<Spline>> r;
+    {
+      py::gil_scoped_release release;
+      r.emplace(rcubic::optimise_times(*spline_, std::nullopt, options));
+    }
+    py::tuple report = time_optimisation_values(*r);
+    return {SplineBinding(std::move(r->spline), options.spline), std::move(report)};
   }
 
   /// dJ/dt_i at the interior knots i = 1..n-1 (planning/knot_times.hpp).
@@ -261,14 +284,7 @@ class SplineBinding {
 };
 
 inline void bind_spline(py::module_& m) {
-  py::class_<TimeOptimisationReport>(m, "TimeOptimisationReport")
-      .def_readonly("energy_before", &TimeOptimisationReport::energy_before)
-      .def_readonly("energy_after", &TimeOptimisationReport::energy_after)
-      .def_readonly("gradient", &TimeOptimisationReport::gradient)
-      .def_readonly("relative_energy_gradient", &TimeOptimisationReport::relative_energy_gradient)
-      .def_readonly("iterations", &TimeOptimisationReport::iterations)
-      .def_readonly("solves", &TimeOptimisationReport::solves)
-      .def_readonly("converged", &TimeOptimisationReport::converged);
+  m.attr("time_optimisation_fields") = time_optimisation_fields();
   py::class_<RetimingReport>(m, "RetimingReport")
       .def_readonly("factors", &RetimingReport::factors)
       .def_readonly("uniform_duration", &RetimingReport::uniform_duration)
