@@ -10,13 +10,13 @@ from ._spline import Extremum, RotationSpline, _end_kinds, _limit, _optimise_tim
 
 def _end_velocities(kind, w, v, w_name, v_name, which):
     """(w, v) as arrays or None: a clamped end takes either or both (the other part is natural
-    there), a natural or periodic end neither."""
-    if kind != "clamped":
+    there), a natural end neither (the C++ core rejects them at a periodic end)."""
+    if kind not in ("clamped", "periodic"):
         for value, name in ((w, w_name), (v, v_name)):
             if value is not None:
                 raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a {kind} one)")
         return None, None
-    if w is None and v is None:
+    if kind == "clamped" and w is None and v is None:
         raise ValueError(f"a clamped {which} needs {w_name} (angular velocity), {v_name} (linear "
                          "velocity) or both")
     return (None if w is None else as_float_array(w, w_name, (3,)),
@@ -47,7 +47,8 @@ class PoseSpline:
         w0, v0 = _end_velocities(start, w0, v0, "w0", "v0", "start")
         w1, v1 = _end_velocities(end, w1, v1, "w1", "v1", "end")
         self._spline = _core.PoseSpline(times, matrices, positions, w0, w1, v0, v1,
-                                        start == "periodic", w_frame == "world",
+                                        start == "periodic", end == "periodic",
+                                        w_frame == "world",
                                         float(residual_tolerance), int(max_iterations),
                                         int(threads))
         self.optimisation = None

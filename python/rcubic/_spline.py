@@ -28,8 +28,6 @@ def _end_kinds(bc):
         raise ValueError(
             "bc must be 'natural', 'clamped', 'chord', 'periodic', 'natural-clamped', "
             f"'clamped-natural' or a pair of 'natural' / 'clamped' / 'chord', got {bc!r}")
-    if "periodic" in kinds and kinds != ("periodic", "periodic"):
-        raise ValueError(f"periodic ends must be periodic at both ends, got bc={bc!r}")
     return kinds
 
 
@@ -42,6 +40,8 @@ def _chord_rate(matrices, times, end):
 
 
 def _end_velocity(kind, w, name, which):
+    if kind == "periodic":  # the C++ core rejects a velocity at a periodic end
+        return None if w is None else as_float_array(w, name, (3,))
     if kind == "chord":
         if w is not None:
             raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a chord one)")
@@ -135,7 +135,7 @@ def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame=
             raise ValueError("chord ends are body angular velocities (w_frame must be 'body')")
         v0 = _chord_rate(matrices, times, 0) if start == "chord" else v0
         v1 = _chord_rate(matrices, times, 1) if end == "chord" else v1
-    return (times, matrices, v0, v1, start == "periodic", w_frame == "world",
+    return (times, matrices, v0, v1, start == "periodic", end == "periodic", w_frame == "world",
             float(residual_tolerance), int(max_iterations), int(threads), bool(globalise))
 
 

@@ -23,12 +23,13 @@
 
 namespace rcubic::python {
 
-/// spline_problem of one argument tuple (times, matrices, w0, w1, periodic, world_frame,
-/// residual_tolerance, max_iterations, threads, globalise), w0 and w1 None or arrays.
+/// spline_problem of one argument tuple (times, matrices, w0, w1, periodic_start,
+/// periodic_end, world_frame, residual_tolerance, max_iterations, threads, globalise), w0 and
+/// w1 None or arrays.
 inline SplineProblem problem_of(const py::handle& item) {
   const auto a = item.cast<py::tuple>();
-  if (a.size() != 10) {
-    throw invalid_argument("fit_splines: a problem is 10 arguments, got " +
+  if (a.size() != 11) {
+    throw invalid_argument("fit_splines: a problem is 11 arguments, got " +
                            std::to_string(a.size()));
   }
   auto optional_array = [](const py::handle& h) {
@@ -36,7 +37,8 @@ inline SplineProblem problem_of(const py::handle& item) {
   };
   return spline_problem(a[0].cast<Array>(), a[1].cast<Array>(), optional_array(a[2]),
                         optional_array(a[3]), a[4].cast<bool>(), a[5].cast<bool>(),
-                        a[6].cast<double>(), a[7].cast<int>(), a[8].cast<int>(), a[9].cast<bool>());
+                        a[6].cast<bool>(), a[7].cast<double>(), a[8].cast<int>(), a[9].cast<int>(),
+                        a[10].cast<bool>());
 }
 
 /// `problems`: a list of argument tuples (problem_of) or None (left out). Returns a list of

@@ -24,12 +24,19 @@ namespace rcubic::python {
 
 using Pose = rcubic::PoseSpline<double>;
 
-/// One end of a pose spline from the Python arguments: `periodic`, or natural parts unless a
-/// velocity clamps them (w: angular, body or world frame; v: linear, world frame).
+/// One end of a pose spline from the Python arguments: `periodic` (then no velocity), or
+/// natural parts unless a velocity clamps them (w: angular, body or world frame; v: linear,
+/// world frame). Whether periodic ends are periodic at both ends is PoseSpline's check.
 inline PoseEndCondition pose_end(bool periodic, const std::optional<Array>& w,
                                  const std::optional<Array>& v, bool world_frame,
-                                 const char* w_name, const char* v_name) {
-  if (periodic) return PoseEndCondition::periodic();
+                                 const char* w_name, const char* v_name, const char* which) {
+  if (periodic) {
+    if (w || v) {
+      throw invalid_argument(std::string("a periodic ") + which + " takes no velocity (" + w_name +
+                             " and " + v_name + " must be None)");
+    }
+    return PoseEndCondition::periodic();
+  }
   PoseEndCondition e;
   if (w) {
     const Vec3<double> V = vec3(*w, w_name);
@@ -42,11 +49,13 @@ inline PoseEndCondition pose_end(bool periodic, const std::optional<Array>& w,
 class PoseBinding {
  public:
   /// `times` (n,), `matrices` (n, 3, 3), `positions` (n, 3); w0/w1 clamp the attitude at that
-  /// end, v0/v1 the position (None: natural); `periodic` closes both parts at both ends.
+  /// end, v0/v1 the position (None: natural); `periodic_start` / `periodic_end` close both
+  /// parts at that end.
   PoseBinding(const Array& times_in, const Array& matrices, const Array& positions_in,
               const std::optional<Array>& w0, const std::optional<Array>& w1,
-              const std::optional<Array>& v0, const std::optional<Array>& v1, bool periodic,
-              bool world_frame, double residual_tolerance, int max_iterations, int threads) {
+              const std::optional<Array>& v0, const std::optional<Array>& v1, bool periodic_start,
+              bool periodic_end, bool world_frame, double residual_tolerance, int max_iterations,
+              int threads) {
     const std::vector<double> t = times(times_in, "times");
     require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
     require_shape(positions_in, {static_cast<py::ssize_t>(t.size()), 3}, "positions");
@@ -64,11 +73,9 @@ class PoseBinding {
       const double* q = positions_in.data() + 3 * i;
       p[i] = Vec3<double>{q[0], q[1], q[2]};
     }
-    if (periodic && (w0 || w1 || v0 || v1)) {
-      throw invalid_argument("periodic ends take no end velocities (w0, w1, v0, v1 must be None)");
-    }
-    const PoseEndCondition start = pose_end(periodic, w0, v0, world_frame, "w0", "v0");
-    const PoseEndCondition end = pose_end(periodic, w1, v1, world_frame, "w1", "v1");
+    const PoseEndCondition start =
+        pose_end(periodic_start, w0, v0, world_frame, "w0", "v0", "start");
+    const PoseEndCondition end = pose_end(periodic_end, w1, v1, world_frame, "w1", "v1", "end");
     options_ = SplineOptions{.residual_tolerance = residual_tolerance,
                              .max_iterations = max_iterations,
                              .threads = threads};
@@ -199,10 +206,11 @@ inline void bind_pose(py::module_& m) {
                           "(rcubic::PoseSpline); use rcubic.PoseSpline.")
       .def(py::init<const Array&, const Array&, const Array&, const std::optional<Array>&,
                     const std::optional<Array>&, const std::optional<Array>&,
-                    const std::optional<Array>&, bool, bool, double, int, int>(),
+                    const std::optional<Array>&, bool, bool, bool, double, int, int>(),
            py::arg("times"), py::arg("matrices"), py::arg("positions"), py::arg("w0") = py::none(),
            py::arg("w1") = py::none(), py::arg("v0") = py::none(), py::arg("v1") = py::none(),
-           py::arg("periodic") = false, py::arg("world_frame") = false,
+           py::arg("periodic_start") = false, py::arg("periodic_end") = false,
+           py::arg("world_frame") = false,
            py::arg("residual_tolerance") = SplineOptions{}.residual_tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
            py::arg("threads") = SplineOptions{}.threads)

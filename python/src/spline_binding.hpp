@@ -144,10 +144,12 @@ class SplineBinding {
  public:
   /// The fit of spline_problem(...) (spline_problem.hpp: the same arguments).
   SplineBinding(const Array& times_in, const Array& matrices, const std::optional<Array>& w0,
-                const std::optional<Array>& w1, bool periodic, bool world_frame,
-                double residual_tolerance, int max_iterations, int threads, bool globalise) {
-    const SplineProblem p = spline_problem(times_in, matrices, w0, w1, periodic, world_frame,
-                                           residual_tolerance, max_iterations, threads, globalise);
+                const std::optional<Array>& w1, bool periodic_start, bool periodic_end,
+                bool world_frame, double residual_tolerance, int max_iterations, int threads,
+                bool globalise) {
+    const SplineProblem p =
+        spline_problem(times_in, matrices, w0, w1, periodic_start, periodic_end, world_frame,
+                       residual_tolerance, max_iterations, threads, globalise);
     options_ = p.options;
     py::gil_scoped_release release;
     spline_.emplace(p.keyframes, p.start, p.end, p.options);
@@ -294,9 +296,10 @@ inline void bind_spline(py::module_& m) {
                             "The Riemannian cubic spline through keyframes (rcubic::CubicSpline); "
                             "use rcubic.RotationSpline.")
       .def(py::init<const Array&, const Array&, const std::optional<Array>&,
-                    const std::optional<Array>&, bool, bool, double, int, int, bool>(),
+                    const std::optional<Array>&, bool, bool, bool, double, int, int, bool>(),
            py::arg("times"), py::arg("matrices"), py::arg("w0") = py::none(),
-           py::arg("w1") = py::none(), py::arg("periodic") = false, py::arg("world_frame") = false,
+           py::arg("w1") = py::none(), py::arg("periodic_start") = false,
+           py::arg("periodic_end") = false, py::arg("world_frame") = false,
            py::arg("residual_tolerance") = SplineOptions{}.residual_tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
            py::arg("threads") = SplineOptions{}.threads,

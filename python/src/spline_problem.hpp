@@ -19,14 +19,16 @@
 namespace rcubic::python {
 
 /// `times` (n,), `matrices` (n, 3, 3); a given `w0` / `w1` (3,) clamps that end, None leaves
-/// it natural (body angular velocities, or world ones with `world_frame`); `periodic` makes
-/// both ends periodic (then w0 and w1 must be None).
-/// @throws rcubic::invalid_argument for a wrong shape, rcubic::not_a_rotation naming the
-///         keyframe.
+/// it natural (body angular velocities, or world ones with `world_frame`); `periodic_start` /
+/// `periodic_end` make that end periodic (then its velocity must be None). Whether periodic
+/// ends are periodic at both ends is CubicSpline's check, not this one's.
+/// @throws rcubic::invalid_argument for a wrong shape or a velocity at a periodic end,
+///         rcubic::not_a_rotation naming the keyframe.
 inline SplineProblem spline_problem(const Array& times_in, const Array& matrices,
                                     const std::optional<Array>& w0, const std::optional<Array>& w1,
-                                    bool periodic, bool world_frame, double residual_tolerance,
-                                    int max_iterations, int threads, bool globalise) {
+                                    bool periodic_start, bool periodic_end, bool world_frame,
+                                    double residual_tolerance, int max_iterations, int threads,
+                                    bool globalise) {
   const std::vector<double> t = times(times_in, "times");
   require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
   SplineProblem p;
@@ -41,19 +43,22 @@ inline SplineProblem spline_problem(const Array& times_in, const Array& matrices
       throw not_a_rotation("keyframe " + std::to_string(i) + ": " + e.what());
     }
   }
-  if (periodic && (w0 || w1)) {
-    throw invalid_argument("periodic ends take no end velocities (w0, w1 must be None)");
-  }
   // world_frame: w0, w1 are world angular velocities (EndCondition::clamped_world).
-  auto clamp = [world_frame](const Vec3<double>& w) {
-    return world_frame ? EndCondition::clamped_world(w) : EndCondition::clamped(w);
+  auto end_condition = [world_frame](bool periodic, const std::optional<Array>& w, const char* name,
+                                     const char* which) {
+    if (periodic) {
+      if (w) {
+        throw invalid_argument(std::string("a periodic ") + which + " takes no velocity (" + name +
+                               " must be None)");
+      }
+      return EndCondition::periodic();
+    }
+    if (!w) return EndCondition::natural();
+    const Vec3<double> v = vec3(*w, name);
+    return world_frame ? EndCondition::clamped_world(v) : EndCondition::clamped(v);
   };
-  p.start = periodic ? EndCondition::periodic()
-            : w0     ? clamp(vec3(*w0, "w0"))
-                     : EndCondition::natural();
-  p.end = periodic ? EndCondition::periodic()
-          : w1     ? clamp(vec3(*w1, "w1"))
-                   : EndCondition::natural();
+  p.start = end_condition(periodic_start, w0, "w0", "start");
+  p.end = end_condition(periodic_end, w1, "w1", "end");
   p.options = SplineOptions{.residual_tolerance = residual_tolerance,
                             .max_iterations = max_iterations,
                             .threads = threads,

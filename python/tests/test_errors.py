@@ -49,7 +49,7 @@ def test_end_conditions_are_checked():
         rcubic.RotationSpline(t, keys, bc="periodic")
     with pytest.raises(ValueError, match="periodic at both ends"):
         rcubic.RotationSpline(t, keys, bc=("periodic", "natural"))
-    with pytest.raises(ValueError, match="w0 is only valid with a clamped start"):
+    with pytest.raises(ValueError, match=r"a periodic start takes no velocity \(w0 must be None\)"):
         rcubic.RotationSpline(t, keys, bc="periodic", w0=[0, 0, 0])
     with pytest.raises(ValueError, match="a clamped start needs w0"):
         rcubic.RotationSpline(t, keys, bc="clamped", w1=[0, 0, 0])

@@ -90,5 +90,5 @@ def test_periodic_needs_the_same_first_and_last_rotation():
         rcubic.RotationSpline(t, open_, bc="periodic")
     with pytest.raises(ValueError, match="periodic at both ends"):
         rcubic.RotationSpline(t, keys, bc="periodic-natural")
-    with pytest.raises(ValueError, match="w1 is only valid with a clamped end"):
+    with pytest.raises(ValueError, match=r"a periodic end takes no velocity \(w1 must be None\)"):
         rcubic.RotationSpline(t, keys, bc="periodic", w1=[0.0, 0.0, 0.0])

@@ -155,6 +155,11 @@ def test_errors():
     closed_p[-1] += 1e-3
     with pytest.raises(ValueError, match="first and last positions"):
         rcubic.PoseSpline(closed_t, closed_r, closed_p, bc="periodic")
+    # The C++ checks of periodic ends, raised as ValueError with their message.
+    with pytest.raises(ValueError, match="periodic ends close both parts at both ends"):
+        rcubic.PoseSpline(closed_t, closed_r, pose_keys(closed=True)[2], bc="periodic-natural")
+    with pytest.raises(ValueError, match=r"a periodic start takes no velocity \(w0 and v0 must"):
+        rcubic.PoseSpline(*pose_keys(closed=True), bc="periodic", v0=[0, 0, 0])
     with pytest.raises(ValueError, match="needs w0"):
         rcubic.PoseSpline(t, rotations, p, bc="clamped", w1=[0, 0, 0])
     with pytest.raises(ValueError, match="v1 is only valid"):
