@@ -13,6 +13,7 @@
 /// knot data read out in physical units map back bitwise to the solver's. Times are not exact:
 /// t - t_0 rounds (once), the division by T does not.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -81,7 +82,9 @@ struct TimeScale {
   [[nodiscard]] S scaled(S r, int power, int p) const noexcept {
     using std::ldexp;
     if (factors_normal) {
-      const auto k = static_cast<std::size_t>(p);
+      // p <= 3 by the callers; the bound is spelled out so that an out-of-line copy of a
+      // caller, where p is unknown, still indexes the 4 factors provably in range.
+      const std::size_t k = std::min(static_cast<std::size_t>(p), std::size_t{3});
       return r * (power >= 0 ? to_physical_factor[k] : to_solver_factor[k]);
     }
     return ldexp(r, -power * exponent);
