@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <map>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include <rcubic/error.hpp>
+#include <rcubic/validate.hpp>
 
 namespace rcubic::cli {
 
@@ -94,10 +96,9 @@ inline std::vector<double> parse_times(std::string_view text) {
   } else {
     times = parse_list(text, "--times");
   }
-  for (std::size_t i = 1; i < times.size(); ++i) {
-    if (!(times[i] > times[i - 1])) {
-      throw usage_error("--times: not strictly increasing at position " + std::to_string(i + 1));
-    }
+  const std::size_t i = rcubic::detail::first_not_increasing(std::span<const double>(times));
+  if (i != times.size()) {
+    throw usage_error("--times: not strictly increasing at position " + std::to_string(i + 1));
   }
   return times;
 }

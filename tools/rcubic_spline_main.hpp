@@ -495,11 +495,9 @@ int finish(const Fitted<Spline>& fitted, const Request& r, std::ostream& out, st
   try {
     table = format_table(spline, times, r.world_frame);
   } catch (const rcubic::invalid_argument&) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "--times: outside the " << (r.limits ? "retimed " : "") << "keyframe range [" << ta
-       << ", " << tb << "] (beyond the few ulps clamped to an end)";
-    throw usage_error(os.str());
+    throw usage_error(std::string("--times: outside the ") + (r.limits ? "retimed " : "") +
+                      "keyframe range [" + rcubic::detail::describe(ta) + ", " +
+                      rcubic::detail::describe(tb) + "] (beyond the few ulps clamped to an end)");
   }
   const double rate = rcubic::max_rate(spline).value;
   const double accel = rcubic::max_acceleration(spline).value;

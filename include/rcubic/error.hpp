@@ -21,6 +21,30 @@
 
 namespace rcubic {
 
+namespace detail {
+
+/// `value` with 17 significant digits, for error messages: the one number formatter. Integers
+/// print as integers.
+template <class S>
+std::string describe(S value) {
+  std::ostringstream os;
+  os.precision(17);
+  if constexpr (std::is_integral_v<S>) {
+    os << value;
+  } else {
+    os << static_cast<long double>(value);
+  }
+  return os.str();
+}
+
+/// "name = value" (describe(value)).
+template <class S>
+std::string describe(const char* name, S value) {
+  return std::string(name) + " = " + describe(value);
+}
+
+}  // namespace detail
+
 /// Base class of every exception rcubic throws on purpose.
 class error : public std::runtime_error {
  public:
@@ -72,12 +96,9 @@ class solver_error : public error {
   [[nodiscard]] double t_reached() const noexcept { return t_reached_; }
 
  private:
-  static std::string make_message(const std::string& name, double t, const std::string& detail) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "CVODE failed with " << name << " at t = " << t;
-    if (!detail.empty()) os << ": " << detail;
-    return os.str();
+  static std::string make_message(const std::string& name, double t, const std::string& why) {
+    return "CVODE failed with " + name + " at " + detail::describe("t", t) +
+           (why.empty() ? "" : ": " + why);
   }
 
   int flag_;
@@ -116,12 +137,9 @@ class integration_error : public error {
   }
 
  private:
-  static std::string make_message(IntegrationFailure f, double t, const std::string& detail) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "geometric integrator failed (" << failure_name(f) << ") at t = " << t;
-    if (!detail.empty()) os << ": " << detail;
-    return os.str();
+  static std::string make_message(IntegrationFailure f, double t, const std::string& why) {
+    return std::string("geometric integrator failed (") + failure_name(f) + ") at " +
+           detail::describe("t", t) + (why.empty() ? "" : ": " + why);
   }
 
   IntegrationFailure failure_;
@@ -183,21 +201,4 @@ class batch_error : public error {
   std::exception_ptr cause_;
 };
 
-namespace detail {
-
-/// Formats "name = value" with 17 significant digits, for error messages. Integers print as
-/// integers.
-template <class S>
-std::string describe(const char* name, S value) {
-  std::ostringstream os;
-  os.precision(17);
-  if constexpr (std::is_integral_v<S>) {
-    os << name << " = " << value;
-  } else {
-    os << name << " = " << static_cast<long double>(value);
-  }
-  return os.str();
-}
-
-}  // namespace detail
 }  // namespace rcubic

@@ -45,7 +45,6 @@
 #include <concepts>
 #include <cstddef>
 #include <span>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -134,10 +133,8 @@ class HermiteSegment {
     constexpr const char* who = "HermiteSegment";
     detail::validate_options(who, options);
     if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) {
-      std::ostringstream os;
-      os.precision(17);
-      os << who << ": need finite t0 < t1, got t0 = " << t0 << ", t1 = " << t1;
-      throw invalid_argument(os.str());
+      throw invalid_argument(std::string(who) + ": need finite t0 < t1, got " +
+                             detail::describe("t0", t0) + ", " + detail::describe("t1", t1));
     }
     detail::require_finite(who, "V0", V0);
     detail::require_finite(who, "V1", V1);
@@ -302,16 +299,10 @@ class CubicSpline {
         throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) + ": " +
                                detail::describe("t", ti) + " is not finite");
       }
-      if (i > 0 && !(ti > t.back())) {
-        std::ostringstream os;
-        os.precision(17);
-        os << who << ": keyframe times must be strictly increasing: t[" << i << "] = " << ti
-           << " <= t[" << i - 1 << "] = " << t.back();
-        throw invalid_argument(os.str());
-      }
       t.push_back(ti);
       R.push_back(keys[i].R);
     }
+    detail::require_strictly_increasing(who, "keyframe times", "t", std::span<const S>(t));
     if (start.is_clamped()) detail::require_finite(who, "clamped start velocity", start.V);
     if (end.is_clamped()) detail::require_finite(who, "clamped end velocity", end.V);
     if (start.is_periodic() || end.is_periodic()) close_loop(who, start, end, R);
@@ -486,12 +477,10 @@ class CubicSpline {
                              " at the start and " + end.name() + " at the end");
     }
     if (!same_rotation(R.front(), R.back())) {
-      const S gap = rotation_gap(R.front(), R.back());
-      std::ostringstream os;
-      os.precision(17);
-      os << who << ": periodic ends need the first and last keyframes to be the same rotation "
-         << "(to 1e-6 rad, q or -q), but they differ by " << static_cast<double>(gap) << " rad";
-      throw invalid_argument(os.str());
+      throw invalid_argument(std::string(who) +
+                             ": periodic ends need the first and last keyframes to be the same "
+                             "rotation (to 1e-6 rad, q or -q), but they differ by " +
+                             detail::describe(rotation_gap(R.front(), R.back())) + " rad");
     }
     R.back() = R.front();
   }

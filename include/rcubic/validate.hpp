@@ -1,7 +1,8 @@
 #pragma once
 /// @file validate.hpp
-/// The one set of argument checks of rcubic: finite scalars and vectors, option ranges and
-/// output-time grids. Every check throws `rcubic::invalid_argument` with a message of the form
+/// The one set of argument checks of rcubic: finite scalars and vectors, option ranges,
+/// strictly increasing times and output-time grids. Every check throws `rcubic::invalid_argument`
+/// with a message of the form
 ///   "<who>: <what is wrong> <name> = <value>"
 /// where <who> is the public function or constructor that was called and every number is
 /// printed by `describe` (17 significant digits). Every check runs in every build type.
@@ -13,7 +14,6 @@
 
 #include <cstddef>
 #include <span>
-#include <sstream>
 #include <string>
 
 #include "error.hpp"
@@ -22,14 +22,11 @@
 
 namespace rcubic::detail {
 
-/// "name = (v0, v1, v2)" with 17 significant digits.
+/// "name = (v0, v1, v2)", each component as describe(value) (error.hpp) formats it.
 template <class S>
 std::string describe(const char* name, const Vec3<S>& v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << name << " = (" << static_cast<long double>(v[0]) << ", " << static_cast<long double>(v[1])
-     << ", " << static_cast<long double>(v[2]) << ")";
-  return os.str();
+  return std::string(name) + " = (" + describe(v[0]) + ", " + describe(v[1]) + ", " +
+         describe(v[2]) + ")";
 }
 
 /// "who: " + message, or the message alone when who is empty.
@@ -79,6 +76,31 @@ constexpr void require_at_least(const char* who, const char* name, S value, S lo
 template <class Integer>
 constexpr void require_positive_count(const char* who, const char* name, Integer n) {
   if (!(n > Integer(0))) throw_invalid(who, "", name, n);
+}
+
+/// The first i >= 1 with t[i] not above t[i - 1] (a NaN is not above anything), or t.size()
+/// when t is strictly increasing: the one strictly-increasing test (require_strictly_increasing
+/// throws on it; the tools report its index their own way).
+template <class S>
+std::size_t first_not_increasing(std::span<const S> t) noexcept {
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (!(t[i] > t[i - 1])) return i;
+  }
+  return t.size();
+}
+
+/// @throws rcubic::invalid_argument "who: <what> must be strictly increasing: <name>[i] = a <=
+///         <name>[i-1] = b" at first_not_increasing(t).
+template <class S>
+void require_strictly_increasing(const char* who, const char* what, const char* name,
+                                 std::span<const S> t) {
+  const std::size_t i = first_not_increasing(t);
+  if (i == t.size()) return;
+  auto element = [&](std::size_t k) {
+    return describe((std::string(name) + "[" + std::to_string(k) + "]").c_str(), t[k]);
+  };
+  throw invalid_argument(prefixed(who, std::string(what) + " must be strictly increasing: " +
+                                           element(i) + " <= " + element(i - 1)));
 }
 
 /// Output times of an integrator started at t0: at least one, finite, >= t0 and strictly

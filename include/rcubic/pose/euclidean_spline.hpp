@@ -28,7 +28,6 @@
 #include <cstddef>
 #include <limits>
 #include <span>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,12 +82,11 @@ void require_same_ends(const char* who, std::span<const Vec3<S>> points) {
     extent = std::max(extent, norm(p - points.front()));
   const S gap = norm(points.back() - points.front());
   if (!(gap <= S(1e-12) * extent)) {
-    std::ostringstream os;
-    os.precision(17);
-    os << who << ": periodic ends need the first and last positions to be the same, but they "
-       << "differ by " << static_cast<long double>(gap) << " (the largest distance from the "
-       << "first is " << static_cast<long double>(extent) << ")";
-    throw invalid_argument(os.str());
+    throw invalid_argument(std::string(who) +
+                           ": periodic ends need the first and last positions to be the same, "
+                           "but they differ by " +
+                           describe(gap) + " (the largest distance from the first is " +
+                           describe(extent) + ")");
   }
 }
 
@@ -370,14 +368,9 @@ class EuclideanCubicSpline {
         throw invalid_argument(std::string(who) + ": " + key + ": " +
                                detail::describe("t", times_[i]) + " is not finite");
       }
-      if (i > 0 && !(times_[i] > times_[i - 1])) {
-        throw invalid_argument(
-            std::string(who) + ": times must be strictly increasing: " +
-            detail::describe(("t[" + std::to_string(i) + "]").c_str(), times_[i]) +
-            " <= " + detail::describe(("t[" + std::to_string(i - 1) + "]").c_str(), times_[i - 1]));
-      }
       detail::require_finite(who, (key + ": position").c_str(), points_[i]);
     }
+    detail::require_strictly_increasing(who, "times", "t", std::span<const S>(times_));
     if (start.is_clamped()) detail::require_finite(who, "clamped start velocity", start.v);
     if (end.is_clamped()) detail::require_finite(who, "clamped end velocity", end.v);
     if (start.is_periodic() != end.is_periodic()) {

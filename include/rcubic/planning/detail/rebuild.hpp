@@ -16,12 +16,12 @@
 #include <cstddef>
 #include <optional>
 #include <span>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "../../error.hpp"
 #include "../../spline.hpp"
+#include "../../validate.hpp"
 #include "../spline_ends.hpp"
 
 namespace rcubic {
@@ -87,12 +87,9 @@ void check_ends(const char* who, const Spline& s, const SplineEndsOf<Spline>& en
       ok = norm(p.dV) <= 1e-6 * accel_scale;
     }
     if (!ok) {
-      std::ostringstream os;
-      os.precision(17);
-      os << who << ": the " << which << " end condition given (" << e.name()
-         << ") is not the one the spline was built with (V = (" << p.V[0] << ", " << p.V[1] << ", "
-         << p.V[2] << "), V' = (" << p.dV[0] << ", " << p.dV[1] << ", " << p.dV[2] << ") there)";
-      throw invalid_argument(os.str());
+      throw invalid_argument(std::string(who) + ": the " + which + " end condition given (" +
+                             e.name() + ") is not the one the spline was built with (" +
+                             describe("V", p.V) + ", " + describe("V'", p.dV) + " there)");
     }
   };
   check(ends.start, t.front(), 0, "start");

@@ -11,7 +11,7 @@
 /// depends on t alone (a batch is bitwise the single evaluation) and costs steps in proportion
 /// to the distance from the end.
 
-#include <sstream>
+#include <string>
 
 #include "../../error.hpp"
 #include "../../vec3.hpp"
@@ -43,14 +43,12 @@ FlowPoint<S> continue_cubic(const CubicEnd<S>& e, S t, const char* who) {
     SegmentEnd<S> out;
     if (!integrate_segment<S>(S(0), distance, sign * e.V, e.dV, sign * e.ddV, e.q, out, nullptr,
                               nullptr, FlowAccuracy<S>{}, nullptr, e.scale)) {
-      std::ostringstream os;
-      os.precision(17);
       // In the end segment's lengths: e's times may be the solver's, not the caller's.
-      os << who << ": a time " << distance / e.scale << " end-segment lengths "
-         << (backward ? "before the first keyframe" : "after the last keyframe")
-         << " is too far to continue the end cubic there (more than " << kMaxStepsPerSegment
-         << " Taylor steps, or the rates overflow)";
-      throw invalid_argument(os.str());
+      throw invalid_argument(
+          std::string(who) + ": a time " + describe(distance / e.scale) + " end-segment lengths " +
+          (backward ? "before the first keyframe" : "after the last keyframe") +
+          " is too far to continue the end cubic there (more than " +
+          describe(kMaxStepsPerSegment) + " Taylor steps, or the rates overflow)");
     }
     p = FlowPoint<S>{sign * out.V, out.dV, sign * out.ddV, out.q};
   }

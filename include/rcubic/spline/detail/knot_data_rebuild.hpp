@@ -12,7 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <sstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,17 +65,13 @@ void check_knot_data(const char* who, const BasicSplineKnotData<S>& d) {
   for (std::size_t i = 0; i < keys; ++i) {
     const std::string name = "times[" + std::to_string(i) + "]";
     require_finite(who, name.c_str(), d.times[i]);
-    if (i > 0 && !(d.times[i] > d.times[i - 1])) {
-      throw invalid_argument(prefixed(
-          who, "knot times must be strictly increasing: " + describe(name.c_str(), d.times[i]) +
-                   " <= " + describe("the one before", d.times[i - 1])));
-    }
     try {
       (void)SO3<S>::from_matrix(d.rotations[i].matrix(), S(64) * std::numeric_limits<S>::epsilon());
     } catch (const not_a_rotation& e) {
       throw not_a_rotation(prefixed(who, "rotations[" + std::to_string(i) + "]: " + e.what()));
     }
   }
+  require_strictly_increasing(who, "knot times", "times", std::span<const S>(d.times));
   for (std::size_t i = 0; i < n; ++i) {
     auto require_finite_at = [&](std::string name, const Vec3<S>& v) {
       name += '[';
@@ -127,20 +123,22 @@ RebuiltSpline<S> rebuild_from_knot_data(const char* who, const BasicSplineKnotDa
   NewtonSystem<S>* no_system = nullptr;
   shoot(pb, out.knots, shot, no_system, &out.dense, FlowAccuracy<S>{}, d.options.threads);
   const std::size_t k = shot.worst_segment;
-  std::ostringstream os;
-  os.precision(17);
-  os << who << ": the knot data are not a spline: segment " << k << " [t = " << d.times[k] << ", "
-     << d.times[k + 1] << "] ";
+  const std::string segment = std::string(who) + ": the knot data are not a spline: segment " +
+                              std::to_string(k) + " [" + describe("t", d.times[k]) + ", " +
+                              describe(d.times[k + 1]) + "] ";
   if (!shot.ok) {
-    os << "cannot be integrated from its knot data";
-    throw knot_data_mismatch(os.str(), k, std::numeric_limits<double>::infinity());
+    throw knot_data_mismatch(segment + "cannot be integrated from its knot data", k,
+                             std::numeric_limits<double>::infinity());
   }
   const S tol = static_cast<S>(d.options.residual_tolerance);
   if (!(shot.max_residual <= tol)) {
-    os << "misses its conditions (the next keyframe, V and V' continuity or an end condition) "
-          "by a scaled residual of "
-       << static_cast<double>(shot.max_residual) << " > tolerance " << d.options.residual_tolerance;
-    throw knot_data_mismatch(os.str(), k, static_cast<double>(shot.max_residual));
+    throw knot_data_mismatch(
+        segment +
+            "misses its conditions (the next keyframe, V and V' continuity or an end condition) "
+            "by a scaled residual of " +
+            describe(static_cast<double>(shot.max_residual)) + " > tolerance " +
+            describe(d.options.residual_tolerance),
+        k, static_cast<double>(shot.max_residual));
   }
   out.residual = shot.max_residual;
   return out;

@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -108,11 +107,8 @@ class PiecewiseCubic {
 
  private:
   [[noreturn]] void throw_outside(S t, const char* who) const {
-    std::ostringstream os;
-    os.precision(17);
-    os << who << ": t = " << t << " is outside [" << t_begin_ << ", " << t_end_
-       << "] (no extrapolation)";
-    throw invalid_argument(os.str());
+    throw invalid_argument(std::string(who) + ": " + describe("t", t) + " is outside [" +
+                           describe(t_begin_) + ", " + describe(t_end_) + "] (no extrapolation)");
   }
 
   StepStore<S> store_;
