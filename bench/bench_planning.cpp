@@ -44,7 +44,8 @@ const rcubic::CubicSpline<>& planning_spline() {
 
 /// Limits at 60 % of the spline's own peaks, so that both bind somewhere.
 rcubic::Limits limits_for(const rcubic::CubicSpline<>& s) {
-  return rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value};
+  return rcubic::Limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                        .max_acceleration = 0.6 * rcubic::max_acceleration(s).value};
 }
 rcubic::Limits planning_limits() {
   return limits_for(planning_spline());
@@ -78,9 +79,10 @@ void BM_planning_retimed_uniform_100(benchmark::State& state) {
   const auto limits = planning_limits();
   for (auto _ : state) {
     const auto u = rcubic::retimed_uniform(s, limits);
-    benchmark::DoNotOptimize(u.energy());
+    benchmark::DoNotOptimize(u.spline.energy());
   }
-  state.counters["duration_ratio"] = duration(rcubic::retimed_uniform(s, limits)) / duration(s);
+  state.counters["duration_ratio"] =
+      duration(rcubic::retimed_uniform(s, limits).spline) / duration(s);
 }
 
 /// retimed on `s` with its defaults; counters: the solves, whether it converged, and the
@@ -107,7 +109,7 @@ void run_optimise_times(benchmark::State& state, const rcubic::CubicSpline<>& s)
   const auto r = rcubic::optimise_times(s);
   state.counters["J_before"] = r.energy_before;
   state.counters["J_after"] = r.energy_after;
-  state.counters["relative_gradient"] = r.relative_gradient;
+  state.counters["relative_gradient"] = r.relative_energy_gradient;
   state.counters["iterations"] = r.iterations;
   state.counters["solves"] = r.solves;
   state.counters["converged"] = r.converged;
@@ -142,9 +144,9 @@ void BM_planning_optimise_times_family(benchmark::State& state) {
 /// retimed with its defaults on the family, limits at 60 % of the spline's peaks.
 void BM_planning_retimed_family(benchmark::State& state) {
   const auto s = knot_time_case(state.range(0));
-  run_retimed(
-      state, s,
-      rcubic::Limits{0.6 * rcubic::max_rate(s).value, 0.6 * rcubic::max_acceleration(s).value});
+  run_retimed(state, s,
+              rcubic::Limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                             .max_acceleration = 0.6 * rcubic::max_acceleration(s).value});
 }
 
 /// sample_uniform of 10^4 sorted points; items = points, so the time per item is per point.

@@ -154,7 +154,7 @@ TEST_CASE("exact extrema match brute-force sampling of CVODE from the knot data"
   // A tight solve: CVODE on segment i's knot data matches the spline on that segment to the
   // solve's tolerance (at the right end, evaluate uses segment i + 1, continuous to that
   // tolerance), and this test is about the extrema, not the solve.
-  const rcubic::SplineOptions tight{1e-13, 50};
+  const rcubic::SplineOptions tight{.residual_tolerance = 1e-13, .max_iterations = 50};
   const CubicSpline natural_spline(keys, natural, natural, tight);
   const CubicSpline clamped_spline(keys, EndCondition::clamped(V3{0.3, -0.2, 0.5}),
                                    EndCondition::clamped(V3{0, 0, 0}), tight);
@@ -258,11 +258,19 @@ TEST_CASE("uniform retiming is the time-scaled spline and attains one limit",
     const CubicSpline s(keys, ends.start, ends.end);
     const double rate = rcubic::max_rate(s).value, accel = rcubic::max_acceleration(s).value;
     for (const auto& limits :
-         {rcubic::Limits{0.5 * rate, std::nullopt}, rcubic::Limits{std::nullopt, 3.0 * accel},
-          rcubic::Limits{0.7 * rate, 0.7 * accel}, rcubic::Limits{2.0 * rate, 0.1 * accel}}) {
+         {rcubic::Limits{.max_rate = 0.5 * rate}, rcubic::Limits{.max_acceleration = 3.0 * accel},
+          rcubic::Limits{.max_rate = 0.7 * rate, .max_acceleration = 0.7 * accel},
+          rcubic::Limits{.max_rate = 2.0 * rate, .max_acceleration = 0.1 * accel}}) {
       const double k = rcubic::uniform_time_scale(s, limits);
-      const CubicSpline u = rcubic::retimed_uniform(s, limits, ends);
+      const rcubic::Retiming<CubicSpline> retiming = rcubic::retimed_uniform(s, limits, ends);
+      const CubicSpline& u = retiming.spline;
       CAPTURE(natural, k);
+      // The report of a uniform retiming: every factor k, no iteration, its own duration.
+      CHECK(retiming.factors == std::vector<double>(s.segments(), k));
+      CHECK(retiming.iterations == 0);
+      CHECK(retiming.converged);
+      CHECK(std::abs(retiming.uniform_duration - (u.times().back() - u.times()[0])) <=
+            1e-13 * retiming.uniform_duration);
       // t_0, the keyframes and their order are kept; intervals scale by k.
       REQUIRE(u.segments() == s.segments());
       CHECK(u.times()[0] == s.times()[0]);
@@ -308,10 +316,10 @@ TEST_CASE(
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
   const double rate = rcubic::max_rate(s).value, accel = rcubic::max_acceleration(s).value;
   for (const auto& limits :
-       {rcubic::Limits{0.5 * rate, std::nullopt}, rcubic::Limits{std::nullopt, 0.5 * accel},
-        rcubic::Limits{0.6 * rate, 0.4 * accel}}) {
+       {rcubic::Limits{.max_rate = 0.5 * rate}, rcubic::Limits{.max_acceleration = 0.5 * accel},
+        rcubic::Limits{.max_rate = 0.6 * rate, .max_acceleration = 0.4 * accel}}) {
     const auto r = rcubic::retimed(s, limits);
-    const CubicSpline u = rcubic::retimed_uniform(s, limits);
+    const CubicSpline u = rcubic::retimed_uniform(s, limits).spline;
     const double T = r.spline.times().back() - r.spline.times()[0];
     const double Tu = u.times().back() - u.times()[0];
     CAPTURE(T, Tu, r.uniform_duration, r.iterations);
@@ -346,8 +354,8 @@ TEST_CASE("per-interval retiming iterates until every segment is at a limit",
   // a budget of 30) with slack left, 0.1 % longer than converged.
   const auto keys = rcubic::test::slew_keys();
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
-  const rcubic::Limits limits{0.6 * rcubic::max_rate(s).value,
-                              0.6 * rcubic::max_acceleration(s).value};
+  const rcubic::Limits limits{.max_rate = 0.6 * rcubic::max_rate(s).value,
+                              .max_acceleration = 0.6 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);
   const double T = r.spline.times().back() - r.spline.times()[0];
   CAPTURE(T, r.uniform_duration, r.iterations);
@@ -363,7 +371,7 @@ TEST_CASE("per-interval retiming iterates until every segment is at a limit",
   // Converged: every segment at a limit, to the tolerance (twice it: the returned spline is the
   // best candidate, solved again), in its peaks from CVODE on its knot data (brute_max, 400
   // points and a refinement), which also respect the limits.
-  const double tol = rcubic::RetimeOptions{}.tolerance;
+  const double tol = rcubic::RetimeOptions{}.slack_tolerance;
   for (std::size_t i = 0; i < r.spline.segments(); ++i) {
     const double seg_rate = brute_max(r.spline, i, 400, true).first;
     const double seg_accel = brute_max(r.spline, i, 400, false).first;
@@ -381,15 +389,15 @@ TEST_CASE("per-interval retiming with clamped ends divides the end velocities by
   const V3 v0{0.4, -0.3, 0.2}, v1{0.0, 0.0, 0.0};
   const rcubic::SplineEnds ends{EndCondition::clamped(v0), EndCondition::clamped(v1)};
   const CubicSpline s(keys, ends.start, ends.end);
-  const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value, std::nullopt};
+  const rcubic::Limits limits{.max_rate = 0.5 * rcubic::max_rate(s).value};
   const auto r = rcubic::retimed(s, limits, ends);
   REQUIRE(r.factors.size() == s.segments());
   CHECK(rcubic::norm(r.spline.evaluate(r.spline.times()[0]).V - v0 / r.factors.front()) <=
         1e-9 * rcubic::norm(v0));
   // The clamp holds to the solve: its velocity mismatch times the interval is part of the
-  // scaled residual (SplineOptions::tolerance).
+  // scaled residual (SplineOptions::residual_tolerance).
   const double h_last = r.spline.times().back() - r.spline.times()[r.spline.segments() - 1];
-  CHECK(r.spline.residual() <= rcubic::SplineOptions{}.tolerance);
+  CHECK(r.spline.residual() <= rcubic::SplineOptions{}.residual_tolerance);
   CHECK(rcubic::norm(r.spline.evaluate(r.spline.times().back()).V) <= r.spline.residual() / h_last);
   CHECK(rcubic::max_rate(r.spline).value <= *limits.max_rate * (1 + 1e-12));
   CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
@@ -464,9 +472,9 @@ TEST_CASE("optimise_times reaches a minimum of J over the interior knot times",
   const auto keys = random_keys(6, 0.9, 7, 0.3, 2.5);
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
   const auto r = rcubic::optimise_times(s);
-  CAPTURE(r.energy_before, r.energy_after, r.relative_gradient, r.iterations);
+  CAPTURE(r.energy_before, r.energy_after, r.relative_energy_gradient, r.iterations);
   CHECK(r.converged);
-  CHECK(r.relative_gradient <= 1e-8);
+  CHECK(r.relative_energy_gradient <= 1e-8);
   CHECK(r.energy_after < r.energy_before);
   CHECK(r.energy_before == s.energy());
   CHECK(r.energy_after == r.spline.energy());
@@ -488,12 +496,12 @@ TEST_CASE("optimise_times converges with its defaults in at most 40 iterations o
                                    std::pair{rcubic::test::slew_keys(), rcubic::SplineEnds{}}}) {
     const CubicSpline s(keys, ends.start, ends.end);
     const auto r = rcubic::optimise_times(s);
-    CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_gradient, r.iterations,
+    CAPTURE(keys.size(), r.energy_before, r.energy_after, r.relative_energy_gradient, r.iterations,
             r.solves);
     CHECK(r.converged);
     CHECK(r.iterations <= 40);
-    CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
-    CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline));
+    CHECK(r.relative_energy_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
+    CHECK(r.relative_energy_gradient == rcubic::relative_energy_gradient(r.spline));
     CHECK(r.energy_after < 0.5 * r.energy_before);
     check_local_minimum(r, ends);
   }
@@ -618,7 +626,14 @@ TEST_CASE("batch and uniform sampling and sign-continuous quaternion streams",
   REQUIRE(hz.size() == 401);
   CHECK(hz.back() == 4.0);
   CHECK(std::abs(hz[123] - 1.23) <= 1e-15);
-  CHECK(rcubic::times_at_rate(s, 0.3).size() == 2);  // 0 and 1/0.3; 2/0.3 > 4
+  // Off the grid, t_n is appended: 0, 1/0.3 and 4 (2/0.3 > 4).
+  CHECK(rcubic::times_at_rate(s, 0.3) == std::vector<double>{0.0, 1 / 0.3, 4.0});
+  // On the grid to within 1e-9 of a period, t_n replaces the last grid time: at 3 + 1e-10 Hz,
+  // 12 / rate = 4 - 1.3e-10 would be a second sample just before t_n.
+  const auto near_grid = rcubic::times_at_rate(s, 3.0 + 1e-10);
+  REQUIRE(near_grid.size() == 13);
+  CHECK(near_grid.back() == 4.0);
+  CHECK(near_grid[11] < 4.0 - 0.3);
   CHECK_THROWS_AS(rcubic::times_at_rate(s, 0.0), rcubic::invalid_argument);
   CHECK_THROWS_AS(rcubic::times_at_rate(s, std::nan("")), rcubic::invalid_argument);
 
@@ -661,12 +676,12 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
     CHECK(std::abs(fd - g[i - 1]) <= 1e-6 * gmax);
   }
   // Retiming and time optimisation without ends given: the results are periodic splines.
-  const rcubic::Limits limits{0.5 * rcubic::max_rate(s).value,
-                              0.5 * rcubic::max_acceleration(s).value};
+  const rcubic::Limits limits{.max_rate = 0.5 * rcubic::max_rate(s).value,
+                              .max_acceleration = 0.5 * rcubic::max_acceleration(s).value};
   const auto r = rcubic::retimed(s, limits);
-  const CubicSpline u = rcubic::retimed_uniform(s, limits);
+  const CubicSpline u = rcubic::retimed_uniform(s, limits).spline;
   const auto o = rcubic::optimise_times(s);
-  CAPTURE(wrap_jump(r.spline), wrap_jump(u), wrap_jump(o.spline), o.relative_gradient);
+  CAPTURE(wrap_jump(r.spline), wrap_jump(u), wrap_jump(o.spline), o.relative_energy_gradient);
   for (const CubicSpline* p : {&r.spline, &u, &o.spline}) {
     CHECK(p->start_condition().is_periodic());
     CHECK(p->end_condition().is_periodic());
@@ -676,15 +691,15 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   CHECK(rcubic::max_acceleration(r.spline).value <= *limits.max_acceleration * (1 + 1e-12));
   CHECK(r.spline.times().back() - r.spline.times()[0] <= r.uniform_duration * (1 + 1e-12));
   CHECK(o.converged);
-  CHECK(o.relative_gradient <= 1e-8);
+  CHECK(o.relative_energy_gradient <= 1e-8);
   CHECK(o.energy_after < o.energy_before);
   // A world-frame clamp stays one, divided by the factor: omega = x V at the retimed ends.
   const auto open = random_keys(4, 0.8, 23);
   const V3 w0{0.3, -0.4, 0.2}, w1{-0.2, 0.1, 0.5};
   const CubicSpline c(open, EndCondition::clamped_world(w0), EndCondition::clamped_world(w1));
-  const rcubic::Limits rate_only{0.5 * rcubic::max_rate(c).value, std::nullopt};
+  const rcubic::Limits rate_only{.max_rate = 0.5 * rcubic::max_rate(c).value};
   const double k = rcubic::uniform_time_scale(c, rate_only);
-  const CubicSpline cu = rcubic::retimed_uniform(c, rate_only);
+  const CubicSpline cu = rcubic::retimed_uniform(c, rate_only).spline;
   CHECK(cu.start_condition().kind == EndCondition::Kind::clamped_world);
   const auto a = cu.evaluate(cu.times().front());
   CHECK(rcubic::norm(a.x * a.V - w0 / k) <= 1e-9 * rcubic::norm(w0));
@@ -693,7 +708,7 @@ TEST_CASE("planning keeps periodic and world-frame clamped ends (the spline's ow
   CHECK(rcubic::norm(b.x * b.V - w1 / cr.factors.back()) <= 1e-9 * rcubic::norm(w1));
   // The same ends given explicitly are accepted (checked against the spline).
   const rcubic::SplineEnds world{EndCondition::clamped_world(w0), EndCondition::clamped_world(w1)};
-  CHECK(rcubic::retimed_uniform(c, rate_only, world).energy() == cu.energy());
+  CHECK(rcubic::retimed_uniform(c, rate_only, world).spline.energy() == cu.energy());
 }
 
 TEST_CASE("planning rejects bad limits and end conditions that do not match the spline",
@@ -701,29 +716,30 @@ TEST_CASE("planning rejects bad limits and end conditions that do not match the 
   const auto keys = random_keys(3, 0.7, 4);
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());
   CHECK_THROWS_AS(rcubic::retimed_uniform(s, rcubic::Limits{}), rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::retimed_uniform(s, rcubic::Limits{-1.0, std::nullopt}),
+  CHECK_THROWS_AS(rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = -1.0}),
                   rcubic::invalid_argument);
-  CHECK_THROWS_AS(rcubic::retimed(s, rcubic::Limits{std::nullopt, std::nan("")}),
+  CHECK_THROWS_AS(rcubic::retimed(s, rcubic::Limits{.max_acceleration = std::nan("")}),
                   rcubic::invalid_argument);
   const rcubic::SplineEnds wrong{EndCondition::clamped(V3{1, 0, 0}), EndCondition::natural()};
-  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{1.0, std::nullopt}, wrong),
+  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = 1.0}, wrong),
                     Catch::Matchers::Contains("start end condition"));
   const CubicSpline c(keys, EndCondition::clamped(V3{0.1, 0.2, 0.3}), EndCondition::natural());
   CHECK_THROWS_AS(rcubic::optimise_times(c, rcubic::SplineEnds{}), rcubic::invalid_argument);
   const auto periodic = EndCondition::periodic();
-  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{1.0, std::nullopt},
+  CHECK_THROWS_WITH(rcubic::retimed_uniform(s, rcubic::Limits{.max_rate = 1.0},
                                             rcubic::SplineEnds{periodic, periodic}),
                     Catch::Matchers::Contains("(periodic) is not the one"));
   const auto loop = loop_keys(4, 8);
   const CubicSpline closed(loop, periodic, periodic);
   CHECK_THROWS_WITH(
-      rcubic::retimed_uniform(closed, rcubic::Limits{1.0, std::nullopt}, rcubic::SplineEnds{}),
+      rcubic::retimed_uniform(closed, rcubic::Limits{.max_rate = 1.0}, rcubic::SplineEnds{}),
       Catch::Matchers::Contains("(natural) is not the one"));
   // A spline at rest has no time scale that attains a limit.
   const std::vector<Keyframe> still{{0.0, SO3<double>::identity()}, {1.0, SO3<double>::identity()}};
   const CubicSpline rest(still, EndCondition::natural(), EndCondition::natural());
-  CHECK_THROWS_WITH(rcubic::retimed_uniform(rest, rcubic::Limits{1.0, 1.0}),
-                    Catch::Matchers::Contains("does not move"));
+  CHECK_THROWS_WITH(
+      rcubic::retimed_uniform(rest, rcubic::Limits{.max_rate = 1.0, .max_acceleration = 1.0}),
+      Catch::Matchers::Contains("does not move"));
 }
 
 namespace {
@@ -753,8 +769,8 @@ TEST_CASE("planning in long double agrees with double: max_rate, retimed, optimi
   // The double spline solved to a scaled residual of 1e-13, which bounds its error in V and V'
   // relative to their scale (tests/test_spline.cpp compares it with long double at 1e-12);
   // the long double spline to 1e-15, far below that.
-  const rcubic::SplineOptions double_options{.tolerance = 1e-13};
-  const rcubic::SplineOptions long_options{.tolerance = 1e-15};
+  const rcubic::SplineOptions double_options{.residual_tolerance = 1e-13};
+  const rcubic::SplineOptions long_options{.residual_tolerance = 1e-15};
   const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural(), double_options);
   const auto nat_l = rcubic::BasicEndCondition<L>::natural();
   const rcubic::CubicSpline<L> sl(keys_l, nat_l, nat_l, long_options);
@@ -845,8 +861,8 @@ TEST_CASE("planning in long double agrees with double: max_rate, retimed, optimi
   const auto o = rcubic::optimise_times(s, std::nullopt, {.spline = double_options});
   const auto ol = rcubic::optimise_times(sl, std::nullopt,
                                          {.gradient_tolerance = 1e-13, .spline = long_options});
-  CAPTURE(o.iterations, ol.iterations, o.relative_gradient,
-          static_cast<double>(ol.relative_gradient));
+  CAPTURE(o.iterations, ol.iterations, o.relative_energy_gradient,
+          static_cast<double>(ol.relative_energy_gradient));
   REQUIRE(o.converged);
   REQUIRE(ol.converged);
   const auto t = o.spline.times();

@@ -362,7 +362,7 @@ TEST_CASE("retimed pose splines respect every limit, from samples and from the e
   for (const L& limits : {L{.max_speed = 0.5 * speed}, L{.max_linear_acceleration = 0.4 * lin},
                           L{.max_rate = 0.7 * rate, .max_speed = 0.6 * speed},
                           L{0.8 * rate, 0.5 * accel, 0.7 * speed, 0.3 * lin}}) {
-    const PoseSpline<double> u = rcubic::retimed_uniform(s, limits);
+    const PoseSpline<double> u = rcubic::retimed_uniform(s, limits).spline;
     const auto r = rcubic::retimed(s, limits);
     const double Tu = u.times().back() - u.times().front();
     const double T = r.spline.times().back() - r.spline.times().front();
@@ -453,8 +453,9 @@ TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central di
   }
   // The pose's J = J_att + J_pos / rho^2: the attitude's gradient plus the position's / rho^2,
   // against central differences of full pose solves.
-  const PoseSpline<double> pose(k.keys, k.positions, PoseEndCondition::natural(),
-                                PoseEndCondition::natural(), rcubic::SplineOptions{1e-13, 50});
+  const PoseSpline<double> pose(
+      k.keys, k.positions, PoseEndCondition::natural(), PoseEndCondition::natural(),
+      rcubic::SplineOptions{.residual_tolerance = 1e-13, .max_iterations = 50});
   const double rho = 1.7;
   const std::vector<double> g = rcubic::energy_gradient(pose, rho);
   for (std::size_t i = 1; i < pose.segments(); i += 2) {
@@ -462,8 +463,9 @@ TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central di
     auto J = [&](double ti) {
       std::vector<Keyframe> keys = k.keys;
       keys[i].t = ti;
-      return PoseSpline<double>(keys, k.positions, PoseEndCondition::natural(),
-                                PoseEndCondition::natural(), rcubic::SplineOptions{1e-13, 50})
+      return PoseSpline<double>(
+                 keys, k.positions, PoseEndCondition::natural(), PoseEndCondition::natural(),
+                 rcubic::SplineOptions{.residual_tolerance = 1e-13, .max_iterations = 50})
           .energy(rho);
     };
     const double fd = (J(t[i] + d) - J(t[i] - d)) / (2 * d);
@@ -473,21 +475,27 @@ TEST_CASE("dJ_pos/dt_i is the jump of 2 p'.p''' - |p''|^2 and matches central di
   CHECK_THROWS_AS(rcubic::energy_gradient(pose, -1.0), rcubic::invalid_argument);
 }
 
-TEST_CASE("sampling a pose spline at a rate reaches t_n with include_end", "[pose][sampling]") {
+TEST_CASE("sampling a pose spline at a rate reaches t_n", "[pose][sampling]") {
   const auto k = random_pose_keys(3, 71);
   const PoseSpline<double> s(k.keys, k.positions, PoseEndCondition::natural(),
                              PoseEndCondition::natural());
   const double rate = 7.3;
-  const auto grid = rcubic::times_at_rate(s, rate);
-  const auto with_end = rcubic::times_at_rate(s, rate, true);
-  REQUIRE(grid.back() < s.times().back());  // these keys' t_n is off the grid
-  CHECK(with_end.size() == grid.size() + 1);
-  CHECK(with_end.back() == s.times().back());
-  CHECK(std::equal(grid.begin(), grid.end(), with_end.begin()));
-  const auto samples = rcubic::sample_at_rate(s, rate, true);
-  REQUIRE(samples.size() == with_end.size());
-  CHECK(samples.back().p == s.evaluate(s.times().back()).p);
-  CHECK(samples.back().t == s.times().back());
+  const double t0 = s.times().front(), tn = s.times().back();
+  const double periods = (tn - t0) * rate;
+  REQUIRE(periods - std::floor(periods) > 1e-3);  // these keys' t_n is off the grid
+  const auto t = rcubic::times_at_rate(s, rate);
+  // The grid t_0 + k / rate below t_n, then t_n.
+  REQUIRE(t.size() == static_cast<std::size_t>(std::floor(periods)) + 2);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i)
+    CHECK(t[i] == t0 + static_cast<double>(i) / rate);
+  CHECK(t.back() == tn);
+  CHECK(t[t.size() - 2] < tn);
+  const auto samples = rcubic::sample_at_rate(s, rate);
+  REQUIRE(samples.size() == t.size());
+  CHECK(samples.back().t == tn);
+  CHECK(samples.back().p == s.evaluate(tn).p);
+  CHECK(rcubic::frobenius_norm(samples.back().x.matrix() - s.keyframe(s.segments()).matrix()) <=
+        1e-12);  // the final attitude
 }
 
 namespace {
@@ -514,7 +522,7 @@ double pose_energy_at(const PoseSpline<double>& r, const std::vector<double>& t,
     p.push_back(r.keyframe_position(i));
   }
   return PoseSpline<double>(keys, p, r.start_condition(), r.end_condition(),
-                            rcubic::SplineOptions{.tolerance = 1e-12})
+                            rcubic::SplineOptions{.residual_tolerance = 1e-12})
       .energy(rho);
 }
 
@@ -579,10 +587,10 @@ TEST_CASE("optimise_times of a pose spline reaches a minimum of J_att + J_pos / 
     const PoseSpline<double> s(c.k->keys, c.k->positions, c.start, c.end);
     const auto r = rcubic::optimise_times(s, c.rho);
     CAPTURE(s.segments(), c.rho, s.attitude_energy(), s.position_energy(), r.energy_before,
-            r.energy_after, r.relative_gradient, r.iterations, r.solves);
+            r.energy_after, r.relative_energy_gradient, r.iterations, r.solves);
     CHECK(r.converged);
-    CHECK(r.relative_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
-    CHECK(r.relative_gradient == rcubic::relative_energy_gradient(r.spline, c.rho));
+    CHECK(r.relative_energy_gradient <= rcubic::TimeOptimisationOptions{}.gradient_tolerance);
+    CHECK(r.relative_energy_gradient == rcubic::relative_energy_gradient(r.spline, c.rho));
     CHECK(r.energy_before == s.energy(c.rho));
     CHECK(r.energy_after == r.spline.energy(c.rho));
     CHECK(r.energy_after < r.energy_before);

@@ -45,7 +45,6 @@
 #include <concepts>
 #include <cstddef>
 #include <span>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -134,10 +133,8 @@ class HermiteSegment {
     constexpr const char* who = "HermiteSegment";
     detail::validate_options(who, options);
     if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) {
-      std::ostringstream os;
-      os.precision(17);
-      os << who << ": need finite t0 < t1, got t0 = " << t0 << ", t1 = " << t1;
-      throw invalid_argument(os.str());
+      throw invalid_argument(std::string(who) + ": need finite t0 < t1, got " +
+                             detail::describe("t0", t0) + ", " + detail::describe("t1", t1));
     }
     detail::require_finite(who, "V0", V0);
     detail::require_finite(who, "V1", V1);
@@ -184,7 +181,7 @@ class HermiteSegment {
   [[nodiscard]] S energy() const noexcept { return energy_; }
   /// Newton iterations taken (0 if the initial guess already met the tolerance).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
-  /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
+  /// The final max-norm of the scaled residual (see SplineOptions::residual_tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
@@ -239,8 +236,8 @@ class CubicSpline {
   /// times) that converges within 10 steps to another critical spline is not detected, so
   /// `previous` should be a spline with the same end conditions at nearby times.
   /// @throws as the other constructor, and rcubic::invalid_argument if `previous` has
-  ///         another number of keyframes or a keyframe farther than 1e-6 (Frobenius norm of the
-  ///         difference) from that of `keys`.
+  ///         another number of keyframes or a keyframe that is not the same rotation as that
+  ///         of `keys` (to 1e-6 rad, q or -q, as for periodic ends).
   CubicSpline(std::span<const BasicKeyframe<S>> keys,
               const BasicEndCondition<std::type_identity_t<S>>& start,
               const BasicEndCondition<std::type_identity_t<S>>& end, const SplineOptions& options,
@@ -253,8 +250,8 @@ class CubicSpline {
   /// the solve split it, so a spline rebuilt from another's knot data has its dense output
   /// and evaluates, integrates J and reports residual() bit for bit like it; iterations() is 0.
   /// The data are checked: the segments must meet the next keyframes, V and V' must be
-  /// continuous and the end conditions hold, all within data.options.tolerance in the
-  /// solver's scaled residual (SplineOptions::tolerance).
+  /// continuous and the end conditions hold, all within data.options.residual_tolerance in the
+  /// solver's scaled residual (SplineOptions::residual_tolerance).
   /// @throws rcubic::invalid_argument for malformed data (sizes that do not match, fewer
   ///         than 2 knot times, non-finite numbers, times not strictly increasing, periodic
   ///         ends at one end only or with a last rotation other than the first) or bad options;
@@ -302,16 +299,10 @@ class CubicSpline {
         throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) + ": " +
                                detail::describe("t", ti) + " is not finite");
       }
-      if (i > 0 && !(ti > t.back())) {
-        std::ostringstream os;
-        os.precision(17);
-        os << who << ": keyframe times must be strictly increasing: t[" << i << "] = " << ti
-           << " <= t[" << i - 1 << "] = " << t.back();
-        throw invalid_argument(os.str());
-      }
       t.push_back(ti);
       R.push_back(keys[i].R);
     }
+    detail::require_strictly_increasing(who, "keyframe times", "t", std::span<const S>(t));
     if (start.is_clamped()) detail::require_finite(who, "clamped start velocity", start.V);
     if (end.is_clamped()) detail::require_finite(who, "clamped end velocity", end.V);
     if (start.is_periodic() || end.is_periodic()) close_loop(who, start, end, R);
@@ -369,7 +360,7 @@ class CubicSpline {
                              std::to_string(pb.t.size()));
     }
     for (std::size_t i = 0; i < pb.R.size(); ++i) {
-      if (!(frobenius_norm(w.keys_[i].matrix() - pb.R[i].matrix()) <= S(1e-6))) {
+      if (!same_rotation(w.keys_[i], pb.R[i])) {
         throw invalid_argument(std::string(who) + ": keyframe " + std::to_string(i) +
                                " is not the previous spline's (a spline is re-solved "
                                "through the same rotations)");
@@ -465,11 +456,19 @@ class CubicSpline {
   /// Newton iterations taken (0 if the initial guess already met the tolerance, or rebuilt
   /// from knot data).
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
-  /// The final max-norm of the scaled residual (see SplineOptions::tolerance).
+  /// The final max-norm of the scaled residual (see SplineOptions::residual_tolerance).
   [[nodiscard]] S residual() const noexcept { return residual_; }
 
  private:
-  /// Periodic ends: both, and R_n = R_0 to 1e-6 rad (then made exact).
+  /// The angle of a^T b (rad; q and -q alike), and the one "same rotation" test of this class:
+  /// within 1e-6 rad (periodic ends' first and last keyframes, a re-solve's keyframes against
+  /// the previous spline's).
+  static S rotation_gap(const SO3<S>& a, const SO3<S>& b) { return norm((a.inverse() * b).log()); }
+  static bool same_rotation(const SO3<S>& a, const SO3<S>& b) {
+    return rotation_gap(a, b) <= S(1e-6);
+  }
+
+  /// Periodic ends: both, and R_n = R_0 (same_rotation; then made exact).
   static void close_loop(const char* who, const BasicEndCondition<S>& start,
                          const BasicEndCondition<S>& end, std::vector<SO3<S>>& R) {
     if (!(start.is_periodic() && end.is_periodic())) {
@@ -477,13 +476,11 @@ class CubicSpline {
                              ": periodic ends must be periodic at both ends, got " + start.name() +
                              " at the start and " + end.name() + " at the end");
     }
-    const S gap = norm((R.front().inverse() * R.back()).log());
-    if (!(gap <= S(1e-6))) {
-      std::ostringstream os;
-      os.precision(17);
-      os << who << ": periodic ends need the first and last keyframes to be the same rotation "
-         << "(to 1e-6 rad, q or -q), but they differ by " << static_cast<double>(gap) << " rad";
-      throw invalid_argument(os.str());
+    if (!same_rotation(R.front(), R.back())) {
+      throw invalid_argument(std::string(who) +
+                             ": periodic ends need the first and last keyframes to be the same "
+                             "rotation (to 1e-6 rad, q or -q), but they differ by " +
+                             detail::describe(rotation_gap(R.front(), R.back())) + " rad");
     }
     R.back() = R.front();
   }

@@ -1,6 +1,7 @@
 """rcubic.RotationSpline: the Riemannian cubic spline behind scipy's RotationSpline call."""
 
 import numbers
+from collections import namedtuple
 from typing import NamedTuple
 
 import numpy as np
@@ -27,8 +28,6 @@ def _end_kinds(bc):
         raise ValueError(
             "bc must be 'natural', 'clamped', 'chord', 'periodic', 'natural-clamped', "
             f"'clamped-natural' or a pair of 'natural' / 'clamped' / 'chord', got {bc!r}")
-    if "periodic" in kinds and kinds != ("periodic", "periodic"):
-        raise ValueError(f"periodic ends must be periodic at both ends, got bc={bc!r}")
     return kinds
 
 
@@ -41,6 +40,8 @@ def _chord_rate(matrices, times, end):
 
 
 def _end_velocity(kind, w, name, which):
+    if kind == "periodic":  # the C++ core rejects a velocity at a periodic end
+        return None if w is None else as_float_array(w, name, (3,))
     if kind == "chord":
         if w is not None:
             raise ValueError(f"{name} is only valid with a clamped {which} (bc gives a chord one)")
@@ -62,18 +63,14 @@ class Extremum(NamedTuple):
     segment: int
 
 
-class TimeOptimisation(NamedTuple):
-    """What RotationSpline.optimise_times did: J before and after, dJ/dt_i (i = 1..n-1) at the
-    result, max |dJ/dt_i| / max |H_k| (scale-free), quasi-Newton iterations, spline solves, and
-    whether that relative gradient reached gradient_tolerance (if not, the spline is the last
-    accepted iterate)."""
-    energy_before: float
-    energy_after: float
-    gradient: np.ndarray
-    relative_gradient: float
-    iterations: int
-    solves: int
-    converged: bool
+# The fields are rcubic::TimeOptimisation's (besides the spline), named by the binding.
+TimeOptimisation = namedtuple("TimeOptimisation", _core.time_optimisation_fields,
+                              module=__name__)
+TimeOptimisation.__doc__ = """What RotationSpline.optimise_times did: J before and after
+(energy_before, energy_after), dJ/dt_i (i = 1..n-1) at the result (gradient, a numpy array),
+max |dJ/dt_i| / max |H_k| (relative_energy_gradient, scale-free), quasi-Newton iterations,
+spline solves, and whether that relative gradient reached gradient_tolerance (converged; if
+not, the spline is the last accepted iterate)."""
 
 
 class Retiming(NamedTuple):
@@ -116,13 +113,12 @@ def _optimise_times(optimise, gradient_tolerance, max_iterations, *leading):
     tol = _limit(gradient_tolerance, "gradient_tolerance")
     if tol is None:
         raise TypeError("gradient_tolerance must be a real number, got None")
-    core, r = optimise(*leading, tol, _count(max_iterations, "max_iterations"))
-    return core, TimeOptimisation(r.energy_before, r.energy_after, np.array(r.gradient),
-                                  r.relative_gradient, r.iterations, r.solves, r.converged)
+    core, values = optimise(*leading, tol, _count(max_iterations, "max_iterations"))
+    return core, TimeOptimisation(*values)
 
 
 def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                   tolerance=1e-10, max_iterations=50, threads=1, globalise=True):
+                   residual_tolerance=1e-10, max_iterations=50, threads=1, globalise=True):
     """RotationSpline's arguments checked and converted into those of rcubic._core.Spline (and
     of each problem of rcubic.fit_splines)."""
     if w_frame not in ("body", "world"):
@@ -139,8 +135,8 @@ def core_arguments(times, rotations, bc="natural", w0=None, w1=None, *, w_frame=
             raise ValueError("chord ends are body angular velocities (w_frame must be 'body')")
         v0 = _chord_rate(matrices, times, 0) if start == "chord" else v0
         v1 = _chord_rate(matrices, times, 1) if end == "chord" else v1
-    return (times, matrices, v0, v1, start == "periodic", w_frame == "world", float(tolerance),
-            int(max_iterations), int(threads), bool(globalise))
+    return (times, matrices, v0, v1, start == "periodic", end == "periodic", w_frame == "world",
+            float(residual_tolerance), int(max_iterations), int(threads), bool(globalise))
 
 
 class RotationSpline:
@@ -168,10 +164,10 @@ class RotationSpline:
     """
 
     def __init__(self, times, rotations, bc="natural", w0=None, w1=None, *, w_frame="body",
-                 tolerance=1e-10, max_iterations=50, threads=1, globalise=True,
+                 residual_tolerance=1e-10, max_iterations=50, threads=1, globalise=True,
                  extrapolate=True):
         self._spline = _core.Spline(*core_arguments(times, rotations, bc, w0, w1, w_frame=w_frame,
-                                                    tolerance=tolerance,
+                                                    residual_tolerance=residual_tolerance,
                                                     max_iterations=max_iterations,
                                                     threads=threads, globalise=globalise))
         self.extrapolate = _flag(extrapolate, "extrapolate")

@@ -24,12 +24,19 @@ namespace rcubic::python {
 
 using Pose = rcubic::PoseSpline<double>;
 
-/// One end of a pose spline from the Python arguments: `periodic`, or natural parts unless a
-/// velocity clamps them (w: angular, body or world frame; v: linear, world frame).
+/// One end of a pose spline from the Python arguments: `periodic` (then no velocity), or
+/// natural parts unless a velocity clamps them (w: angular, body or world frame; v: linear,
+/// world frame). Whether periodic ends are periodic at both ends is PoseSpline's check.
 inline PoseEndCondition pose_end(bool periodic, const std::optional<Array>& w,
                                  const std::optional<Array>& v, bool world_frame,
-                                 const char* w_name, const char* v_name) {
-  if (periodic) return PoseEndCondition::periodic();
+                                 const char* w_name, const char* v_name, const char* which) {
+  if (periodic) {
+    if (w || v) {
+      throw invalid_argument(std::string("a periodic ") + which + " takes no velocity (" + w_name +
+                             " and " + v_name + " must be None)");
+    }
+    return PoseEndCondition::periodic();
+  }
   PoseEndCondition e;
   if (w) {
     const Vec3<double> V = vec3(*w, w_name);
@@ -42,11 +49,13 @@ inline PoseEndCondition pose_end(bool periodic, const std::optional<Array>& w,
 class PoseBinding {
  public:
   /// `times` (n,), `matrices` (n, 3, 3), `positions` (n, 3); w0/w1 clamp the attitude at that
-  /// end, v0/v1 the position (None: natural); `periodic` closes both parts at both ends.
+  /// end, v0/v1 the position (None: natural); `periodic_start` / `periodic_end` close both
+  /// parts at that end.
   PoseBinding(const Array& times_in, const Array& matrices, const Array& positions_in,
               const std::optional<Array>& w0, const std::optional<Array>& w1,
-              const std::optional<Array>& v0, const std::optional<Array>& v1, bool periodic,
-              bool world_frame, double tolerance, int max_iterations, int threads) {
+              const std::optional<Array>& v0, const std::optional<Array>& v1, bool periodic_start,
+              bool periodic_end, bool world_frame, double residual_tolerance, int max_iterations,
+              int threads) {
     const std::vector<double> t = times(times_in, "times");
     require_shape(matrices, {static_cast<py::ssize_t>(t.size()), 3, 3}, "rotations");
     require_shape(positions_in, {static_cast<py::ssize_t>(t.size()), 3}, "positions");
@@ -64,12 +73,12 @@ class PoseBinding {
       const double* q = positions_in.data() + 3 * i;
       p[i] = Vec3<double>{q[0], q[1], q[2]};
     }
-    if (periodic && (w0 || w1 || v0 || v1)) {
-      throw invalid_argument("periodic ends take no end velocities (w0, w1, v0, v1 must be None)");
-    }
-    const PoseEndCondition start = pose_end(periodic, w0, v0, world_frame, "w0", "v0");
-    const PoseEndCondition end = pose_end(periodic, w1, v1, world_frame, "w1", "v1");
-    options_ = SplineOptions{tolerance, max_iterations, threads};
+    const PoseEndCondition start =
+        pose_end(periodic_start, w0, v0, world_frame, "w0", "v0", "start");
+    const PoseEndCondition end = pose_end(periodic_end, w1, v1, world_frame, "w1", "v1", "end");
+    options_ = SplineOptions{.residual_tolerance = residual_tolerance,
+                             .max_iterations = max_iterations,
+                             .threads = threads};
     py::gil_scoped_release release;
     spline_.emplace(keys, p, start, end, options_);
   }
@@ -147,27 +156,32 @@ class PoseBinding {
   [[nodiscard]] PoseBinding retimed(std::optional<double> rate, std::optional<double> accel,
                                     std::optional<double> speed, std::optional<double> linear_accel,
                                     bool uniform) const {
-    const Limits limits{rate, accel, speed, linear_accel};
+    const Limits limits{.max_rate = rate,
+                        .max_acceleration = accel,
+                        .max_speed = speed,
+                        .max_linear_acceleration = linear_accel};
     py::gil_scoped_release release;
-    if (uniform) {
-      return PoseBinding(retimed_uniform(*spline_, limits, std::nullopt, options_), options_);
-    }
-    RetimeOptions options;
-    options.spline = options_;
-    return PoseBinding(rcubic::retimed(*spline_, limits, std::nullopt, options).spline, options_);
+    auto r = uniform ? retimed_uniform(*spline_, limits, std::nullopt, options_)
+                     : rcubic::retimed(*spline_, limits, std::nullopt,
+                                       RetimeOptions{.spline = options_});
+    return PoseBinding(std::move(r.spline), options_);
   }
 
   /// Interior knot times moved to minimise J = J_att + J_pos / rho^2 (pose/knot_times.hpp);
   /// t_0, t_n, the keyframes and both parts' end conditions kept.
-  [[nodiscard]] std::pair<PoseBinding, TimeOptimisationReport> optimise_times(
-      double length_scale, double gradient_tolerance, int max_iterations) const {
-    TimeOptimisationOptions options;
-    options.gradient_tolerance = gradient_tolerance;
-    options.max_iterations = max_iterations;
-    py::gil_scoped_release release;
-    auto r = rcubic::optimise_times(*spline_, length_scale, options);
-    TimeOptimisationReport report = report_of(r);
-    return {PoseBinding(std::move(r.spline), options.spline), std::move(report)};
+  /// The report: time_optimisation_values (spline_binding.hpp).
+  [[nodiscard]] std::pair<PoseBinding, py::tuple> optimise_times(double length_scale,
+                                                                 double gradient_tolerance,
+                                                                 int max_iterations) const {
+    const TimeOptimisationOptions options{.gradient_tolerance = gradient_tolerance,
+                                          .max_iterations = max_iterations};
+    std::optional<TimeOptimisation<Pose>> r;
+    {
+      py::gil_scoped_release release;
+      r.emplace(rcubic::optimise_times(*spline_, length_scale, options));
+    }
+    py::tuple report = time_optimisation_values(*r);
+    return {PoseBinding(std::move(r->spline), options.spline), std::move(report)};
   }
 
   /// dJ/dt_i of J = J_att + J_pos / rho^2 at the interior knots (pose/energy_gradient.hpp).
@@ -192,11 +206,12 @@ inline void bind_pose(py::module_& m) {
                           "(rcubic::PoseSpline); use rcubic.PoseSpline.")
       .def(py::init<const Array&, const Array&, const Array&, const std::optional<Array>&,
                     const std::optional<Array>&, const std::optional<Array>&,
-                    const std::optional<Array>&, bool, bool, double, int, int>(),
+                    const std::optional<Array>&, bool, bool, bool, double, int, int>(),
            py::arg("times"), py::arg("matrices"), py::arg("positions"), py::arg("w0") = py::none(),
            py::arg("w1") = py::none(), py::arg("v0") = py::none(), py::arg("v1") = py::none(),
-           py::arg("periodic") = false, py::arg("world_frame") = false,
-           py::arg("tolerance") = SplineOptions{}.tolerance,
+           py::arg("periodic_start") = false, py::arg("periodic_end") = false,
+           py::arg("world_frame") = false,
+           py::arg("residual_tolerance") = SplineOptions{}.residual_tolerance,
            py::arg("max_iterations") = SplineOptions{}.max_iterations,
            py::arg("threads") = SplineOptions{}.threads)
       .def("evaluate", &PoseBinding::evaluate, py::arg("times"), py::arg("order"),

@@ -57,10 +57,9 @@ RCUBIC_EXTERN template Extremum max_acceleration(const CubicSpline<double>&);
 RCUBIC_EXTERN template Extremum max_acceleration(const CubicSpline<double>&, std::size_t);
 RCUBIC_EXTERN template std::vector<Extremum> segment_max_rates(const CubicSpline<double>&);
 RCUBIC_EXTERN template std::vector<Extremum> segment_max_accelerations(const CubicSpline<double>&);
-RCUBIC_EXTERN template CubicSpline<double> retimed_uniform(const CubicSpline<double>&,
-                                                           const Limits&,
-                                                           const std::optional<SplineEnds>&,
-                                                           const SplineOptions&);
+RCUBIC_EXTERN template Retiming<CubicSpline<double>> retimed_uniform(
+    const CubicSpline<double>&, const Limits&, const std::optional<SplineEnds>&,
+    const SplineOptions&);
 RCUBIC_EXTERN template Retiming<CubicSpline<double>> retimed(const CubicSpline<double>&,
                                                              const Limits&,
                                                              const std::optional<SplineEnds>&,
@@ -72,7 +71,7 @@ RCUBIC_EXTERN template TimeOptimisation<CubicSpline<double>> optimise_times(
 RCUBIC_EXTERN template void sample(const CubicSpline<double>&, std::span<const double>,
                                    std::span<SplineSample>, Extrapolation);
 RCUBIC_EXTERN template std::vector<double> uniform_times(const CubicSpline<double>&, std::size_t);
-RCUBIC_EXTERN template std::vector<double> times_at_rate(const CubicSpline<double>&, double, bool);
+RCUBIC_EXTERN template std::vector<double> times_at_rate(const CubicSpline<double>&, double);
 RCUBIC_EXTERN template std::vector<std::array<double, 4>> quaternion_stream(
     std::span<const SplineSample>);
 }  // namespace rcubic

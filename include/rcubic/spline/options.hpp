@@ -27,10 +27,20 @@ struct BasicEndCondition {
   static BasicEndCondition clamped(const Vec3<S>& velocity) noexcept {
     return BasicEndCondition{Kind::clamped, velocity};
   }
+  /// The same, from an Eigen 3-vector or a std::array of 3 (Vec3Like, rcubic/vec3.hpp).
+  template <Vec3Like<S> V>
+  static BasicEndCondition clamped(const V& velocity) noexcept {
+    return clamped(to_vec3<S>(velocity));
+  }
   /// omega = x V = `omega` there (world angular velocity, rad per time unit): V = R^T omega
   /// with R the keyframe at that end.
   static BasicEndCondition clamped_world(const Vec3<S>& omega) noexcept {
     return BasicEndCondition{Kind::clamped_world, omega};
+  }
+  /// The same, from an Eigen 3-vector or a std::array of 3 (Vec3Like, rcubic/vec3.hpp).
+  template <Vec3Like<S> V>
+  static BasicEndCondition clamped_world(const V& omega) noexcept {
+    return clamped_world(to_vec3<S>(omega));
   }
   /// A closed loop: both ends must be periodic and the first and last keyframes the same
   /// rotation (to 1e-6 rad, q or -q); x, V and V' are then continuous across the wrap
@@ -69,7 +79,7 @@ struct SplineOptions {
   /// ends) times the knot's time scale h, and the acceleration mismatches (continuity,
   /// natural ends) times h^2. h is the adjacent interval, or the mean of the two at an
   /// interior knot.
-  double tolerance = 1e-10;
+  double residual_tolerance = 1e-10;
   /// Newton steps (>= 1) after which the direct solve (from the rotation-vector spline, or the
   /// flat spline beyond 1.25 rad per interval and for periodic ends) stops unless it is still
   /// converging: past this count it goes on while its residual fell by a factor of 10 over the
@@ -81,8 +91,10 @@ struct SplineOptions {
   /// Threads (>= 1) over which each integration pass of the shooting solve splits the
   /// segments, in contiguous ranges of at least 64 segments (so a spline of fewer than 128
   /// segments is built on the calling thread; the speed-up measured per size is in
-  /// docs/benchmarks.md). 1, the default, uses
-  /// only the calling thread: the library starts no thread of its own unless asked here. The
+  /// docs/benchmarks.md). An int down to the threading code, so that a negative count is
+  /// rejected with invalid_argument instead of wrapping to a huge unsigned one. 1, the
+  /// default, uses only the calling thread: the library starts no thread of its own unless
+  /// asked here. The
   /// solution is the same to the tolerance, but not bitwise: each range chooses its own first
   /// step length, so the rounding depends on the number of ranges (it is deterministic for a
   /// given number). The energy descent's own iteration (spline/detail/energy_descent.hpp),
