@@ -3,7 +3,7 @@ if(NOT benchmark_FOUND OR NOT RCUBIC_WITH_CVODE)
   message(STATUS "rcubic: Google Benchmark or CVODE missing, rcubic-bench is not built")
   return()
 endif()
-add_executable(rcubic-bench bench_main.cpp bench_approx.cpp bench_floor.cpp bench_cvode.cpp bench_geometric.cpp)
+add_executable(rcubic-bench bench_main.cpp bench_memory.cpp bench_approx.cpp bench_floor.cpp bench_cvode.cpp bench_geometric.cpp)
 target_link_libraries(rcubic-bench PRIVATE rcubic::cvode benchmark::benchmark rcubic_warnings)
 rcubic_use_precompiled(rcubic-bench)
 target_include_directories(rcubic-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
@@ -23,9 +23,12 @@ target_include_directories(rcubic-bench-batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_options(rcubic-bench-batch PRIVATE -O3 -march=native -fno-math-errno)
 
 if(RCUBIC_BUILD_TESTS)
-  # Smoke test: every benchmark runs once, briefly (not a timing test).
+  # Smoke test: every benchmark runs once, briefly (not a timing test), but the spline builds
+  # of 10^4 keyframes and more (bench_spline.cpp's long_spline_args; seconds each), which the
+  # rows of 10 to 1000 keyframes exercise.
   add_test(NAME rcubic_bench_smoke
-    COMMAND rcubic-bench --benchmark_min_time=0.001 --benchmark_filter=.
+    COMMAND rcubic-bench --benchmark_min_time=0.001
+            "--benchmark_filter=-^BM_(spline_build|spline_build_threads|rotvec_baseline_build)/[0-9]{5,}/"
             --benchmark_format=console)
   add_test(NAME rcubic_bench_batch_smoke COMMAND rcubic-bench-batch --benchmark_min_time=0.001)
   set_tests_properties(rcubic_bench_smoke rcubic_bench_batch_smoke PROPERTIES LABELS bench TIMEOUT 600)

@@ -1,6 +1,8 @@
 // Riemannian cubic splines (issue 5): build time for n = 10, 100, 1000 keyframes on random
-// walks with 0.1, 0.5 and 1 rad steps (natural ends, unit time steps), cost per evaluation,
-// and, as counters, the Newton iterations, final residual, J, and the ratios of J and of the
+// walks with 0.1, 0.5 and 1 rad steps (natural ends, unit time steps), and for n = 10^4,
+// 3 10^4 and 10^5 with 0.1 and 0.5 rad steps (issue 26: the cost per keyframe of long
+// trajectories), cost per evaluation, and, as counters, the Newton iterations, final residual,
+// J, the heap the build holds per keyframe (bench_memory.hpp), and the ratios of J and of the
 // peak |V'| of the C^2 rotation-vector baseline (support/rotvec_spline_baseline.hpp, scipy's
 // RotationSpline construction with natural ends) to those of the true spline. Closed loops
 // (issue 11): the build with periodic ends against natural ends on the same keyframes.
@@ -22,6 +24,7 @@
 #include "support/irregular_keyframes.hpp"
 
 #include "bench_evaluate.hpp"
+#include "bench_memory.hpp"
 #include "bench_random_walk.hpp"
 
 namespace {
@@ -52,6 +55,18 @@ double peak_acceleration(const Spline& s, const std::vector<rcubic::Keyframe>& k
   return std::max(peak, rcubic::norm(s.evaluate(keys.back().t).dV));
 }
 
+/// The heap of one more build, as counters per keyframe (n segments): `peak_B_per_key` the
+/// most the build held at once (the solver's passes, the Newton system and the result),
+/// `held_B_per_key` what the finished spline keeps (its dense output, knot data, keyframes).
+/// Bytes requested through operator new, as malloc_usable_size counts them (reserved but
+/// untouched capacity included; bench_memory.hpp).
+template <class Build>
+void count_heap(benchmark::State& state, std::size_t n, Build build) {
+  const rcubic::bench::HeapUse use = rcubic::bench::heap_use(build);
+  state.counters["peak_B_per_key"] = static_cast<double>(use.peak) / static_cast<double>(n);
+  state.counters["held_B_per_key"] = static_cast<double>(use.held) / static_cast<double>(n);
+}
+
 /// args: n (segments), step index (0.1, 0.5, 1 rad)
 void BM_spline_build(benchmark::State& state) {
   const auto keys = keys_for(state);
@@ -60,6 +75,7 @@ void BM_spline_build(benchmark::State& state) {
     const rcubic::CubicSpline s(keys, nat, nat);
     benchmark::DoNotOptimize(s.energy());
   }
+  count_heap(state, keys.size() - 1, [&] { return rcubic::CubicSpline(keys, nat, nat); });
   const rcubic::CubicSpline s(keys, nat, nat);
   const rcubic::bench::RotvecSpline base(keys, rcubic::bench::RotvecSpline::Ends::natural);
   state.counters["newton_iterations"] = s.iterations();  // "iterations" is Benchmark's own
@@ -83,6 +99,7 @@ void BM_spline_build_threads(benchmark::State& state) {
     const rcubic::CubicSpline s(keys, nat, nat, options);
     benchmark::DoNotOptimize(s.energy());
   }
+  count_heap(state, keys.size() - 1, [&] { return rcubic::CubicSpline(keys, nat, nat, options); });
   const rcubic::CubicSpline s(keys, nat, nat, options);
   state.counters["newton_iterations"] = s.iterations();
   state.counters["residual"] = s.residual();
@@ -300,17 +317,32 @@ void spline_args(benchmark::internal::Benchmark* b) {
   }
 }
 
+/// Long trajectories (issue 26), 0.1 and 0.5 rad steps: seconds per build at n = 10^5, so the
+/// bench smoke test (bench/CMakeLists.txt) leaves these rows out, by their n of 5 digits or more.
+void long_spline_args(benchmark::internal::Benchmark* b) {
+  for (int n : {10000, 30000, 100000}) {
+    for (int step = 0; step < 2; ++step)
+      b->Args({n, step});
+  }
+}
+
 }  // namespace
 
-BENCHMARK(BM_spline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_rotvec_baseline_build)->Apply(spline_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_spline_build)
+    ->Apply(spline_args)
+    ->Apply(long_spline_args)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_rotvec_baseline_build)
+    ->Apply(spline_args)
+    ->Apply(long_spline_args)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_build_vs_baseline)->ArgsProduct({{100}, {1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_spline_exact_residual)
     ->DenseRange(0, 10)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_spline_build_threads)
-    ->ArgsProduct({{100, 200, 400, 1000}, {1}, {1, 2}})
+    ->ArgsProduct({{100, 200, 400, 1000, 10000, 100000}, {1}, {1, 2}})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_spline_evaluate)->Apply(spline_args);
