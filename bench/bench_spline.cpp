@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <rcubic/spline.hpp>
 
 #include "../support/rotvec_spline_baseline.hpp"
@@ -55,16 +57,23 @@ double peak_acceleration(const Spline& s, const std::vector<rcubic::Keyframe>& k
   return std::max(peak, rcubic::norm(s.evaluate(keys.back().t).dV));
 }
 
-/// The heap of one more build, as counters per keyframe (n segments): `peak_B_per_key` the
-/// most the build held at once (the solver's passes, the Newton system and the result),
-/// `held_B_per_key` what the finished spline keeps (its dense output, knot data, keyframes).
-/// Bytes requested through operator new, as malloc_usable_size counts them (reserved but
-/// untouched capacity included; bench_memory.hpp).
+/// The memory of one more build, as counters per keyframe (n segments): `peak_B_per_key` the
+/// most heap the build held at once (the solver's passes, the Newton system and the result),
+/// `held_B_per_key` what the finished spline keeps (its dense output, knot data, keyframes),
+/// both the bytes requested through operator new as malloc_usable_size counts them (reserved
+/// but untouched capacity included; bench_memory.hpp); `page_faults_per_key` the minor page
+/// faults of the process during the build and the spline's destruction (getrusage), the first
+/// touches of memory the kernel had to map.
 template <class Build>
 void count_heap(benchmark::State& state, std::size_t n, Build build) {
+  rusage before{}, after{};
+  getrusage(RUSAGE_SELF, &before);
   const rcubic::bench::HeapUse use = rcubic::bench::heap_use(build);
-  state.counters["peak_B_per_key"] = static_cast<double>(use.peak) / static_cast<double>(n);
-  state.counters["held_B_per_key"] = static_cast<double>(use.held) / static_cast<double>(n);
+  getrusage(RUSAGE_SELF, &after);
+  const auto per_key = [n](auto v) { return static_cast<double>(v) / static_cast<double>(n); };
+  state.counters["peak_B_per_key"] = per_key(use.peak);
+  state.counters["held_B_per_key"] = per_key(use.held);
+  state.counters["page_faults_per_key"] = per_key(after.ru_minflt - before.ru_minflt);
 }
 
 /// args: n (segments), step index (0.1, 0.5, 1 rad)
