@@ -73,7 +73,7 @@ endif()
 # `cmake --build --preset bench --target rcubic-spline-passes`: the cost of one pass over all
 # segments at each accuracy and the chord iteration's contraction (docs/benchmarks.md, "Where a
 # build's time goes"). Usage: rcubic-spline-passes [n].
-add_executable(rcubic-spline-passes spline_passes.cpp)
+add_executable(rcubic-spline-passes spline_passes.cpp bench_memory.cpp)
 target_link_libraries(rcubic-spline-passes PRIVATE rcubic::rcubic rcubic_warnings)
 rcubic_use_precompiled(rcubic-spline-passes)
 

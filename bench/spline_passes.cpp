@@ -5,20 +5,26 @@
 // of 30 each); then the chord iteration from that start with every residual integrated at
 // the full accuracy (flow tolerance 1e-14) and the variational equation at 1e-3 and 1e-7,
 // from that start and from the refined one (refine_initial_guess): the contraction the Jacobian
-// strategy gets when no truncation error enters the residuals.
+// strategy gets when no truncation error enters the residuals. First, what each structure of a
+// build holds on the heap per keyframe (bench_memory.hpp: bytes requested through operator new,
+// reserved capacity included) and which pass holds it, and the minor page faults of a whole build.
 // Not a benchmark (no repetitions or statistics): a breakdown.
 //
-// Usage: rcubic-spline-passes [n, default 100]
+// Usage: rcubic-spline-passes [n, default 100] [memory: the heap table alone]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <rcubic/spline.hpp>
 
+#include <sys/resource.h>
+
+#include "bench_memory.hpp"
 #include "bench_random_walk.hpp"
 
 namespace {
@@ -39,6 +45,62 @@ double best_ms(F f) {
     best = std::min(best, 1e3 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC);
   }
   return best;
+}
+
+/// What each structure of a build holds per keyframe, and the build's page faults.
+void print_memory(int n, const std::vector<rcubic::Keyframe>& keys,
+                  const d::ShootingProblem<double>& pb) {
+  using rcubic::bench::heap_use;
+  const auto nat = rcubic::EndCondition::natural();
+  d::NewtonSystem<double>* none = nullptr;
+  const auto start = d::rotvec_initial_guess(pb);
+  const std::span<const d::KnotData<double>> zs(start);
+  auto line = [n](const char* what, const char* held_by, std::size_t bytes) {
+    std::printf("%-44s %-28s %8.0f\n", what, held_by,
+                static_cast<double>(bytes) / static_cast<double>(n));
+  };
+  std::printf("n = %d, 0.5 rad walk: heap bytes per keyframe\n", n);
+  std::printf("%-44s %-28s %8s\n", "structure", "held by", "B/key");
+  line("problem (times, keyframes, chords, scales)", "the whole build",
+       heap_use([&] { return d::ShootingProblem<double>(pb.t, pb.R, nat, nat); }).held);
+  line("knot data z (one copy: z, trial, step)", "Newton, 3 copies",
+       heap_use([&] { return d::rotvec_initial_guess(pb); }).held);
+  line("one pass's shot (segment ends, residuals)", "Newton, 2 (current, trial)",
+       heap_use([&] {
+         d::Shot<double> shot;
+         d::shoot(pb, zs, shot, none);
+         return shot;
+       }).held);
+  line("Newton system (condensed blocks, block LU)", "Newton, every iteration",
+       heap_use([&] {
+         d::NewtonSystem<double> system;
+         d::Shot<double> shot;
+         std::vector<d::KnotData<double>> dz;
+         d::FlowAccuracy<double> lin;
+         lin.jacobian = d::kNewtonJacobianTolerance<double>;
+         d::shoot(pb, zs, shot, &system, nullptr, lin);
+         (void)system.direction(pb, zs, shot, dz);
+         return system;
+       }).held);
+  d::StepStore<double> dense;
+  d::Shot<double> shot;
+  d::shoot(pb, zs, shot, none, &dense);
+  std::printf("%-44s %-28s %8.0f (%.2f steps, %.1f coefficients each)\n",
+              "dense output in use (steps, coefficients)", "the exact pass, the spline",
+              static_cast<double>(dense.steps.size() * sizeof(d::StepRecord<double>) +
+                                  dense.coefs.size() * sizeof(d::Coef<double>)) /
+                  n,
+              static_cast<double>(dense.steps.size()) / n,
+              static_cast<double>(dense.coefs.size()) / static_cast<double>(dense.steps.size()));
+  rusage before{}, after{};
+  const rcubic::CubicSpline warm(keys, nat, nat);  // malloc's state as in a loop of builds
+  getrusage(RUSAGE_SELF, &before);
+  const auto build = heap_use([&] { return rcubic::CubicSpline(keys, nat, nat); });
+  getrusage(RUSAGE_SELF, &after);
+  line("whole build, at its peak", "", build.peak);
+  line("the finished spline (reserved capacity incl.)", "the spline", build.held);
+  std::printf("minor page faults per keyframe of one build: %.2f\n\n",
+              static_cast<double>(after.ru_minflt - before.ru_minflt) / n);
 }
 
 }  // namespace
@@ -65,6 +127,8 @@ int main(int argc, char** argv) {
   d::Shot<double> shot;
   d::StepStore<double> dense;
 
+  print_memory(n, keys, pb);
+  if (argc > 2 && std::string_view(argv[2]) == "memory") return 0;
   std::printf("n = %d, 0.5 rad walk, from the rotation-vector start (best of 30, CPU ms)\n", n);
   std::vector<d::KnotData<double>> start;
   std::printf("%-52s %8.3f\n", "warm start (rotvec_initial_guess)",
