@@ -13,6 +13,7 @@
 #include "../../linalg/detail/cyclic_blocks.hpp"
 #include "../../so3_jacobians.hpp"
 #include "eigen_glue.hpp"
+#include "huge_page_allocator.hpp"
 #include "problem.hpp"
 #include "scaled_segment_block.hpp"
 #include "shot.hpp"
@@ -224,8 +225,9 @@ class NewtonSystem {
     return true;
   }
 
-  std::vector<Seg> seg_;
-  std::vector<Row> rows_;
+  // About 1.5 kB per segment, written once per linearisation: huge pages once large.
+  std::vector<Seg, HugePageAllocator<Seg>> seg_;
+  std::vector<Row, HugePageAllocator<Row>> rows_;
   std::vector<Vec3e<S>> dV_;
   CyclicBlockTridiagonal<S> cyclic_;  ///< periodic ends
   std::vector<Vec3e<S>> periodic_rhs_;

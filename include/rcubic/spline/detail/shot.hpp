@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../../parallel/detail/segment_ranges.hpp"
+#include "huge_page_allocator.hpp"
 #include "problem.hpp"
 #include "segment_flow.hpp"
 #include "tuning.hpp"
@@ -22,9 +23,10 @@ namespace rcubic::detail {
 /// One integration of every segment from given knot data, with the scaled residual.
 template <class S>
 struct Shot {
-  std::vector<SegmentEnd<S>> ends;
-  std::vector<Vec3<S>> rho;  ///< rotation residuals log(R_{k+1}^T x_k(t_{k+1}))
-  bool linearised = false;   ///< the system received every segment's Jacobian here
+  std::vector<SegmentEnd<S>, HugePageAllocator<SegmentEnd<S>>> ends;
+  /// rotation residuals log(R_{k+1}^T x_k(t_{k+1}))
+  std::vector<Vec3<S>, HugePageAllocator<Vec3<S>>> rho;
+  bool linearised = false;  ///< the system received every segment's Jacobian here
   S max_residual = std::numeric_limits<S>::infinity();
   S merit = std::numeric_limits<S>::infinity();  ///< sum of squares
   bool ok = false;

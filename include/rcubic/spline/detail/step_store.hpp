@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "huge_page_allocator.hpp"
 #include "taylor_series.hpp"
 
 namespace rcubic::detail {
@@ -28,11 +29,11 @@ struct Coef {
 };
 
 /// The steps of one integration of a whole spline, with only the coefficients each step
-/// uses, contiguously (about 1 kB per step).
+/// uses, contiguously (about 1 kB per step; in huge pages once large, huge_page_allocator.hpp).
 template <class S>
 struct StepStore {
   std::vector<StepRecord<S>> steps;
-  std::vector<Coef<S>> coefs;
+  std::vector<Coef<S>, HugePageAllocator<Coef<S>>> coefs;
 
   void clear() noexcept {
     steps.clear();

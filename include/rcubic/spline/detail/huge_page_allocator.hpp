@@ -1,0 +1,62 @@
+#pragma once
+/// @file spline/detail/huge_page_allocator.hpp
+/// The allocator of the solver's buffers that grow with the keyframes (the dense output's
+/// coefficients, the Newton system's blocks): a buffer of kHugePage bytes or more is aligned to
+/// kHugePage and, on Linux, marked for transparent huge pages (madvise MADV_HUGEPAGE), so that
+/// the kernel maps it in pieces of that size. Why: a build writes each of these buffers into
+/// fresh memory (the dense output is the spline's own; the rest is freed with the build), and
+/// once they outgrow what malloc keeps between allocations (10^4 keyframes and more) every
+/// 4 KiB page is a page fault at its first touch, which costs more than the integration that
+/// fills it (docs/benchmarks.md, "Spline build", the page_faults_per_key counter). Where the
+/// kernel does not give huge pages the advice is ignored and the buffer is ordinary memory.
+/// Smaller buffers are plain operator new. Stateless: every instance is interchangeable.
+
+#include <cstddef>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace rcubic::detail {
+
+/// A transparent huge page on x86-64 and arm64 (4 KiB base pages).
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+
+  HugePageAllocator() = default;
+  template <class U>
+  explicit(false) HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+
+  [[nodiscard]] T* allocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
+    void* p = ::operator new (rounded(bytes), std::align_val_t{kHugePage});
+#if defined(__linux__)
+    (void)madvise(p, rounded(bytes), MADV_HUGEPAGE);  // advice: without it the pages are small
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kHugePage) {
+      ::operator delete(p);
+    } else {
+      ::operator delete (p, std::align_val_t{kHugePage});
+    }
+  }
+  friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) noexcept {
+    return true;
+  }
+
+ private:
+  /// bytes rounded up to whole huge pages (madvise acts on whole pages).
+  static std::size_t rounded(std::size_t bytes) noexcept {
+    return (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  }
+};
+
+}  // namespace rcubic::detail
