@@ -3,8 +3,11 @@
 
 100 keyframes of a random walk with 0.5 rad steps at unit time steps; times: the build, and 10^4
 sorted evaluation times for the attitude (order 0, a scipy Rotation) and the body rate
-(order 1). Each measurement is the median of --repeats runs, the two libraries alternating so
-that they see the same machine load. Prints a Markdown table (docs/benchmarks.md, "Python").
+(order 1). Then the build alone for --build-keys keyframes (default 100 to 10^5) and each of
+--build-steps (issue 26: the cost of long trajectories). Each measurement is the median of
+--repeats runs (of fewer for the long builds: about 2 10^5 keyframes' worth, at least 3), the
+two libraries alternating so that they see the same machine load. Prints Markdown tables
+(docs/benchmarks.md, "Python").
 
     PYTHONPATH=build/default/python /usr/bin/python3 bench/python_spline_bench.py
 """
@@ -49,6 +52,8 @@ def main():
     parser.add_argument("--step", type=float, default=0.5)
     parser.add_argument("--evaluations", type=int, default=10_000)
     parser.add_argument("--repeats", type=int, default=31)
+    parser.add_argument("--build-keys", type=int, nargs="*", default=[100, 1000, 10_000, 100_000])
+    parser.add_argument("--build-steps", type=float, nargs="*", default=[0.1, 0.5])
     args = parser.parse_args()
 
     t, keys = keyframes(args.keys, args.step, 12)
@@ -77,6 +82,25 @@ def main():
                     ("evaluate rate, order 1", rate), ("attitude and rate", both)):
         print(f"| {name} | {1e3 * m['rcubic']:.3f} | {1e3 * m['scipy']:.3f} | "
               f"{m['rcubic'] / m['scipy']:.2f} |")
+    if not args.build_keys:
+        return
+    print()
+    print("The build alone, random walks with each step (the same generator, unit time steps):")
+    print()
+    print("| step (rad) | keyframes | runs | rcubic (ms) | scipy (ms) | rcubic / scipy | "
+          "rcubic µs per keyframe | scipy µs per keyframe | Newton iterations |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for step in args.build_steps:
+        for n in args.build_keys:
+            t, keys = keyframes(n, step, 12)
+            repeats = max(3, min(args.repeats, 200_000 // n))
+            spline = rcubic.RotationSpline(t, keys)  # warm-up, and its iteration count
+            m = median_seconds({"rcubic": lambda: rcubic.RotationSpline(t, keys),
+                                "scipy": lambda: ScipySpline(t, keys)}, repeats)
+            print(f"| {step} | {n} | {repeats} | {1e3 * m['rcubic']:.2f} | "
+                  f"{1e3 * m['scipy']:.2f} | {m['rcubic'] / m['scipy']:.2f} | "
+                  f"{1e6 * m['rcubic'] / n:.2f} | {1e6 * m['scipy'] / n:.2f} | "
+                  f"{spline.iterations} |")
 
 
 if __name__ == "__main__":
