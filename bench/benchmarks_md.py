@@ -20,6 +20,13 @@ build/default/python). The hybrid table is bench/hybrid_vs_integrator.py on the 
 
 --out (default docs/benchmarks.md) is written; a benchmark that the JSON lacks leaves its
 section out, and the file says which sections are missing. Standard library only.
+
+--sections REGEX regenerates only the sections whose titles match (with --run, only their
+benchmarks are run) and puts them into the existing --out in place of the old ones (a new
+section goes before "Ratios in one run"); each such section says when and how it was made, and
+carries its own ratios, so that it does not pass for part of the file's full run:
+
+  /usr/bin/python3 bench/benchmarks_md.py --run --sections '^(Spline build|Threads)$'
 """
 import argparse
 import datetime
@@ -61,15 +68,20 @@ SECTIONS = [
      "measures the cost ratios of the cost rule."),
     ("Spline build", "rcubic-bench", r"^BM_(spline_build|rotvec_baseline_build)/",
      "n keyframes on a random walk with 0.1, 0.5 or 1 rad steps (second arg 0, 1, 2), natural "
-     "ends, unit time steps; `BM_rotvec_baseline_build` is the C² rotation-vector spline (the "
-     "construction of scipy's RotationSpline) on the same keyframes. Counters: Newton "
-     "iterations, residual, J, and the baseline's J and peak |V'| over the spline's."),
+     "ends, unit time steps (n = 10⁴, 3·10⁴ and 10⁵: 0.1 and 0.5 rad only); "
+     "`BM_rotvec_baseline_build` is the C² rotation-vector spline (the construction of scipy's "
+     "RotationSpline) on the same keyframes. Counters: Newton iterations, residual, J, the "
+     "baseline's J and peak |V'| over the spline's, and of one more build the heap it held at "
+     "its peak and the heap the spline keeps, per keyframe (bytes requested through operator "
+     "new, reserved capacity included: `bench/bench_memory.hpp`), and the minor page faults per "
+     "keyframe (getrusage)."),
     ("Spline build against the rotation-vector spline, paired", "rcubic-bench",
      r"^BM_spline_build_vs_baseline/",
      "Blocks of 8 builds of each, alternating, so that the machine's drift cancels: `ratio` "
      "is the median of the paired ratios."),
     ("Threads", "rcubic-bench", r"^BM_spline_build_threads/",
-     "The build with `SplineOptions::threads` = 1 or 2 (last arg), wall-clock time."),
+     "The build with `SplineOptions::threads` = 1 or 2 (last arg), wall-clock time; counters "
+     "as in \"Spline build\"."),
     ("Periodic ends", "rcubic-bench", r"^BM_spline_build_loop/",
      "n keyframes around a closed curve, natural (0) or periodic (1) ends."),
     ("Spline evaluation", "rcubic-bench", r"^BM_spline_evaluate/",
@@ -186,13 +198,14 @@ def seconds(row):
     return row["real"] * scale, row["cpu"] * scale
 
 
-def ratio_lines(all_rows):
+def ratio_lines(all_rows, only=None):
+    """The ratio tables of RATIOS among all_rows; with `only`, of the numerators in it."""
     lines = []
     for title, num, den in RATIOS:
         pairs = []
         for n, r in all_rows.items():
             m = re.match(num, n)
-            if not m:
+            if not m or (only is not None and n not in only):
                 continue
             for d, q in all_rows.items():
                 k = re.match(den, d)
@@ -225,6 +238,45 @@ def git(*args):
         return "unknown"
 
 
+def split_sections(lines):
+    """(preamble, [(title, lines)]) of a Markdown file's "## " sections."""
+    pre, sections = [], []
+    for line in lines:
+        if line.startswith("## "):
+            sections.append((line[3:].strip(), [line]))
+        elif sections:
+            sections[-1][1].append(line)
+        else:
+            pre.append(line)
+    return pre, sections
+
+
+def splice_sections(out, md, wanted, today, load_avg, how):
+    """Puts the sections of md whose titles are wanted into the file `out` in place of its own
+    (a new one before "Ratios in one run"), each saying when and how it was made."""
+    _, new = split_sections(md)
+    new = [(t, ls) for t, ls in new if wanted(t)]
+    if not new:
+        raise SystemExit("--sections: no section of this run matches")
+    pre, old = split_sections(out.read_text().split("\n"))
+    note = (f"*This section alone was regenerated on {today} at commit "
+            f"`{git('rev-parse', '--short', 'HEAD')}` (load average {load_avg}) by `{how}`; "
+            f"the file's other sections are from the run its header names, so compare rows "
+            f"within this section only.*")
+    titles = [t for t, _ in old]
+    for title, lines in new:
+        lines = [lines[0], "", note] + lines[1:]
+        if title in titles:
+            old[titles.index(title)] = (title, lines)
+        else:
+            at = titles.index("Ratios in one run") if "Ratios in one run" in titles else len(old)
+            old.insert(at, (title, lines))
+            titles.insert(at, title)
+    text = "\n".join(pre + [line for _, ls in old for line in ls]).rstrip() + "\n"
+    out.write_text(text)
+    print(f"updated {', '.join(t for t, _ in new)} in {out}", file=sys.stderr)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--run", action="store_true", help="run the bench binaries of --build")
@@ -241,23 +293,34 @@ def main():
                     help="--trajectories of bench/python_fit_bench.py (its default is 10000)")
     ap.add_argument("--studies", action="store_true",
                     help="also run rcubic-spline-passes and rcubic-knot-times of --build")
+    ap.add_argument("--passes-memory-keys", type=int, nargs="*", default=[10_000, 100_000],
+                    help="with --studies: rcubic-spline-passes N memory for each N")
     ap.add_argument("--out", default=str(ROOT / "docs" / "benchmarks.md"))
+    ap.add_argument("--sections", metavar="REGEX",
+                    help="regenerate only the sections whose titles match, in place in --out")
     args = ap.parse_args()
+    wanted = (lambda title: re.search(args.sections, title) is not None) if args.sections \
+        else (lambda title: True)
 
     paths = list(args.json)
     if args.run:
         build = (ROOT / args.build).resolve()
         (build / "json").mkdir(exist_ok=True)
         for exe in ("rcubic-bench", "rcubic-bench-batch"):
+            filters = [f for t, b, f, _ in SECTIONS if b == exe and wanted(t)]
+            if not filters:
+                continue
             out = build / "json" / f"{exe}.json"
             run([str(build / "bench" / exe), *AGG.format(r=args.repetitions).split(),
+                 *([f"--benchmark_filter={'|'.join(f'(?:{f})' for f in filters)}"]
+                   if args.sections else []),
                  f"--benchmark_out={out}", "--benchmark_out_format=json"])
             paths.append(out)
-    if not paths:
+    if not paths and not (args.run and args.sections):
         ap.error("give --run or --json FILE...")
     data = load(paths)
     reps = args.repetitions
-    ctx = next(iter(data.values()))["context"]
+    ctx = next(iter(data.values()), {"context": {}})["context"]
     all_rows = {}
     for d in data.values():
         all_rows.update(d["rows"])
@@ -271,6 +334,8 @@ def main():
         regenerate.append("--studies")
     if args.python:
         regenerate.append(f"--python {args.python}")
+    if args.sections:
+        regenerate.append(f"--sections '{args.sections}'")
     today = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     load_avg = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     md = [
@@ -316,6 +381,8 @@ def main():
             continue
         md += [f"## {title}", "", what, "", "```sh", command(binary, filt, reps), "```", ""]
         md += table(data[binary]["rows"], names) + [""]
+        if args.sections:  # the ratios of these rows, from this run
+            md += ratio_lines(all_rows, only=set(names))
 
     rl = ratio_lines(all_rows)
     if rl:
@@ -371,10 +438,25 @@ def main():
                  "`optimise_times` and `retimed` with their defaults on the mild walks and the "
                  "slew (`bench/knot_times_study.cpp`)."),
         ):
+            if not wanted(title):
+                continue
             out = run([str(build / "bench" / exe)])
             md += [f"## {title}", "", what, "", "```sh",
                    f"cmake --build build/bench --target {exe} && build/bench/bench/{exe}", "```",
                    "", "```", out.rstrip(), "```", ""]
+        if args.passes_memory_keys and wanted("What a build holds in memory"):
+            exe = "rcubic-spline-passes"
+            md += ["## What a build holds in memory", "",
+                   "The heap each structure of a build holds per keyframe (bytes requested "
+                   "through operator new, reserved capacity included: `bench/bench_memory.hpp`), "
+                   "which part of the solve holds it, and the minor page faults of one build "
+                   "(`bench/spline_passes.cpp`), on the 0.5 rad walks of `BM_spline_build/<n>/1`.",
+                   ""]
+            for n in args.passes_memory_keys:
+                out = run([str(build / "bench" / exe), str(n), "memory"])
+                md += ["```sh", f"cmake --build build/bench --target {exe} && "
+                       f"build/bench/bench/{exe} {n} memory", "```", "", "```", out.rstrip(),
+                       "```", ""]
     else:
         missing += ["Where a build's time goes (`rcubic-spline-passes`)",
                     "Knot times: the defaults on the families (`rcubic-knot-times`)"]
@@ -385,6 +467,8 @@ def main():
                 ("python_spline_bench.py", "Python", []),
                 ("python_fit_bench.py", "Scale-out",
                  ["--trajectories", str(args.fit_trajectories)])):
+            if not wanted(title):
+                continue
             out = run(["/usr/bin/python3", str(ROOT / "bench" / script), *extra], env=env)
             md += [f"## {title}", "", "```sh",
                    f"PYTHONPATH={args.python} /usr/bin/python3 bench/{script} "
@@ -393,6 +477,12 @@ def main():
         missing += ["Python (`bench/python_spline_bench.py`)",
                     "Scale-out (`bench/python_fit_bench.py`)"]
 
+    if args.sections:
+        splice_sections(pathlib.Path(args.out), md, wanted, today, load_avg,
+                        "/usr/bin/python3 bench/benchmarks_md.py " + ("--run " if args.run else
+                                                                     "--json ... ")
+                        + " ".join(regenerate))
+        return
     if missing:
         md += ["## Not in this run", "",
                "These sections need a measurement this run did not make; the commands above "
