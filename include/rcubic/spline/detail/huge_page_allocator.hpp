@@ -14,8 +14,12 @@
 #include <cstddef>
 #include <new>
 
+#include <cstdint>
+#include <vector>
+
 #if defined(__linux__)
 #include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 namespace rcubic::detail {
@@ -58,5 +62,25 @@ struct HugePageAllocator {
     return (bytes + kHugePage - 1) / kHugePage * kHugePage;
   }
 };
+
+/// Gives the memory of `v`'s capacity past its size back to the kernel (madvise
+/// MADV_DONTNEED on the whole pages there; Linux, buffers of kHugePage bytes or more), for a
+/// buffer that is complete and kept: its last huge page would otherwise stay resident whole,
+/// up to kHugePage bytes past the last element. The capacity stays valid (a page touched
+/// again is a fresh zero page); nothing changes where the advice is not available.
+template <class T>
+void release_unused_capacity(std::vector<T, HugePageAllocator<T>>& v) noexcept {
+#if defined(__linux__)
+  if (v.capacity() * sizeof(T) < kHugePage) return;
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  if (page == 0 || page == static_cast<std::uintptr_t>(-1)) return;
+  const auto used = reinterpret_cast<std::uintptr_t>(v.data() + v.size());
+  const auto end = reinterpret_cast<std::uintptr_t>(v.data() + v.capacity());
+  const std::uintptr_t first = (used + page - 1) / page * page, last = end / page * page;
+  if (first < last) (void)madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+#else
+  (void)v;
+#endif
+}
 
 }  // namespace rcubic::detail

@@ -53,7 +53,9 @@ class PiecewiseCubic {
         t_end_(t_end),
         slack_(4 * std::numeric_limits<S>::epsilon() *
                std::max(std::abs(t_begin), std::abs(t_end))) {
-    // The store was reserved with a little headroom; copying it to drop that is not worth it.
+    // The store was reserved with a little headroom; copying it to drop that is not worth it,
+    // but its untouched pages go back (the last huge page would stay resident whole).
+    release_unused_capacity(store_.coefs);
     starts_.reserve(store_.steps.size());
     for (const StepRecord<S>& s : store_.steps)
       starts_.push_back(s.t0);
