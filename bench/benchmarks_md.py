@@ -312,7 +312,7 @@ def main():
                 continue
             out = build / "json" / f"{exe}.json"
             run([str(build / "bench" / exe), *AGG.format(r=args.repetitions).split(),
-                 *([f"--benchmark_filter={'|'.join(f'(?:{f})' for f in filters)}"]
+                 *([f"--benchmark_filter={'|'.join(f'({f})' for f in filters)}"]
                    if args.sections else []),
                  f"--benchmark_out={out}", "--benchmark_out_format=json"])
             paths.append(out)
