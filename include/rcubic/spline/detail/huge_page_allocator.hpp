@@ -74,10 +74,14 @@ void release_unused_capacity(std::vector<T, HugePageAllocator<T>>& v) noexcept {
   if (v.capacity() * sizeof(T) < kHugePage) return;
   const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
   if (page == 0 || page == static_cast<std::uintptr_t>(-1)) return;
-  const auto used = reinterpret_cast<std::uintptr_t>(v.data() + v.size());
-  const auto end = reinterpret_cast<std::uintptr_t>(v.data() + v.capacity());
+  // Page boundaries from the addresses, the pointer from the buffer's own (no integer is
+  // turned back into a pointer).
+  auto* const base = reinterpret_cast<unsigned char*>(v.data());
+  const auto origin = reinterpret_cast<std::uintptr_t>(base);
+  const std::uintptr_t used = origin + v.size() * sizeof(T);
+  const std::uintptr_t end = origin + v.capacity() * sizeof(T);
   const std::uintptr_t first = (used + page - 1) / page * page, last = end / page * page;
-  if (first < last) (void)madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+  if (first < last) (void)madvise(base + (first - origin), last - first, MADV_DONTNEED);
 #else
   (void)v;
 #endif
