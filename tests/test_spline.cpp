@@ -691,7 +691,15 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
   const CubicSpline s(keys, nat, nat);
   CHECK_THROWS_AS(s.evaluate(-1e-9), rcubic::invalid_argument);
   CHECK_THROWS_AS(s.evaluate(5.0 + 1e-9), rcubic::invalid_argument);
-  CHECK_THAT(message([&] { (void)s.evaluate(std::nan("")); }), Catch::Contains("outside"));
+  CHECK_THAT(message([&] { (void)s.evaluate(std::nan("")); }),
+             Catch::Contains("t = nan is not a finite time"));
+  // Extrapolation takes no time that is not finite either, and says so, not "no extrapolation".
+  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    const std::string m =
+        message([&] { (void)s.evaluate(bad, rcubic::Extrapolation::continue_cubic); });
+    CHECK_THAT(m, Catch::Contains("is not a finite time"));
+    CHECK_THAT(m, !Catch::Contains("no extrapolation"));
+  }
   CHECK_NOTHROW(s.evaluate(0.0));
   CHECK_NOTHROW(s.evaluate(5.0));
 }

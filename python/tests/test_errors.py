@@ -29,8 +29,8 @@ def test_invalid_arguments_are_value_errors_with_the_cpp_message():
         rcubic.RotationSpline(t, m)
     with pytest.raises(ValueError, match="keyframe 0: SO3::from_matrix: determinant"):
         rcubic.RotationSpline(t, -keys.as_matrix())
-    with pytest.raises(ValueError, match=r"t = nan is outside \[0, 3\]"):
-        s(np.nan)
+    with pytest.raises(ValueError, match=r"t = nan is not a finite time"):
+        s(np.nan)  # extrapolated by default, but no extrapolation takes a NaN
     with pytest.raises(ValueError, match="not strictly increasing"):
         rcubic.solve(*EX10, [1.0, 0.5], method="geometric")
     with pytest.raises(ValueError, match="is before"):

@@ -108,7 +108,12 @@ class PiecewiseCubic {
   }
 
  private:
+  // Reached only without extrapolation, or for a time that is not finite (which no
+  // extrapolation takes): the message says which.
   [[noreturn]] void throw_outside(S t, const char* who) const {
+    if (!std::isfinite(t)) {
+      throw invalid_argument(std::string(who) + ": " + describe("t", t) + " is not a finite time");
+    }
     throw invalid_argument(std::string(who) + ": " + describe("t", t) + " is outside [" +
                            describe(t_begin_) + ", " + describe(t_end_) + "] (no extrapolation)");
   }
