@@ -694,9 +694,9 @@ TEST_CASE("bad input and non-convergence throw rcubic::error subtypes with clear
   CHECK_THAT(message([&] { (void)s.evaluate(std::nan("")); }),
              Catch::Contains("t = nan is not a finite time"));
   // Extrapolation takes no time that is not finite either, and says so, not "no extrapolation".
-  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+  for (const double t_bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     const std::string m =
-        message([&] { (void)s.evaluate(bad, rcubic::Extrapolation::continue_cubic); });
+        message([&] { (void)s.evaluate(t_bad, rcubic::Extrapolation::continue_cubic); });
     CHECK_THAT(m, Catch::Contains("is not a finite time"));
     CHECK_THAT(m, !Catch::Contains("no extrapolation"));
   }
