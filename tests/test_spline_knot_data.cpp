@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -107,6 +108,38 @@ TEST_CASE("a spline rebuilt from its knot data is the solved one bit for bit", "
     check_round_trip(
         CubicSpline(later, EndCondition::natural(), EndCondition::natural(), SplineOptions{}, s));
   }
+}
+
+TEST_CASE("the knot correction folded on two threads is the serial one bit for bit",
+          "[spline][knots]") {
+  // correct_knots (spline/detail/spline_evaluation.hpp) on one dense output, serially and in
+  // 2 ranges of 70 segments: every coefficient and both continued ends the same.
+  const CubicSpline s(random_walk(140, 0.6, 5), EndCondition::natural(), EndCondition::natural());
+  rcubic::detail::RebuiltSpline<double> r =
+      rcubic::detail::rebuild_from_knot_data("test", s.knot_data());
+  rcubic::detail::StepStore<double> serial = r.dense, threaded = r.dense;
+  const V3 zero{};
+  auto fold = [&](rcubic::detail::StepStore<double>& dense, int threads) {
+    return rcubic::detail::correct_knots(
+        dense, std::span<const double>(r.problem.t), std::span<const SO3<double>>(r.problem.R),
+        std::span<const rcubic::detail::KnotData<double>>(r.knots), nullptr, &zero, threads);
+  };
+  const auto a = fold(serial, 1), b = fold(threaded, 2);
+  REQUIRE(serial.coefs.size() == threaded.coefs.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < serial.coefs.size(); ++k) {
+    const auto &x = serial.coefs[k], &y = threaded.coefs[k];
+    differ += !(x.v == y.v && x.q.w == y.q.w && x.q.x == y.q.x && x.q.y == y.q.y && x.q.z == y.q.z);
+  }
+  CHECK(differ == 0);
+  CHECK(a.last.q.w == b.last.q.w);
+  CHECK(a.last.V == b.last.V);
+  CHECK(a.last.dV == b.last.dV);
+  // And the fold did something: the corrected coefficients are not the rebuilt ones.
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < std::min(serial.coefs.size(), r.dense.coefs.size()); ++k)
+    moved += !(serial.coefs[k].v == r.dense.coefs[k].v);
+  CHECK(moved > 0);
 }
 
 TEST_CASE("a long double spline rebuilt from its knot data is the solved one bit for bit",

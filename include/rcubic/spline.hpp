@@ -265,7 +265,7 @@ class CubicSpline {
     times_ = data.times;
     scale_ = r.scale;
     knots_ = std::move(r.knots);
-    ends_ = corrected_knots(r.problem, r.dense);
+    ends_ = corrected_knots(r.problem, r.dense, data.options.threads);
     keys_ = std::move(r.problem.R);
     cubic_ = detail::PiecewiseCubic<S>(std::move(r.dense), times_.front(), times_.back());
     energy_ = scale_.to_physical(cubic_.energy(), 3);
@@ -322,7 +322,7 @@ class CubicSpline {
     times_ = std::move(t);
     keys_ = pb.R;
     knots_ = std::move(z);
-    ends_ = corrected_knots(pb, dense);
+    ends_ = corrected_knots(pb, dense, options.threads);
     cubic_ = detail::PiecewiseCubic<S>(std::move(dense), times_.front(), times_.back());
     energy_ = scale_.to_physical(cubic_.energy(), 3);
     detail::require_representable(who, energy_, scale_,
@@ -335,9 +335,9 @@ class CubicSpline {
   /// Folds the knot correction into `dense` (spline/detail/spline_evaluation.hpp), in the
   /// solver's time as `dense` and knots_ are: the last segment's end goes to the end
   /// condition (V' = 0, the clamped V, or across the wrap V_0, V'_0).
-  /// @return the states the ends are continued from.
+  /// On `threads` threads as the solve's passes. @return the states the ends are continued from.
   detail::ContinuedEnds<S> corrected_knots(const detail::ShootingProblem<S>& pb,
-                                           detail::StepStore<S>& dense) const {
+                                           detail::StepStore<S>& dense, int threads) const {
     const Vec3<S> zero{};
     const bool periodic = pb.end.is_periodic(), clamped = pb.end.is_clamped();
     return detail::correct_knots(dense, std::span<const S>(pb.t), std::span<const SO3<S>>(pb.R),
@@ -347,7 +347,8 @@ class CubicSpline {
                                            : nullptr,
                                  periodic  ? &knots_[0].dV
                                  : clamped ? nullptr
-                                           : &zero);
+                                           : &zero,
+                                 threads);
   }
 
   /// previous's knot data rescaled to pb's intervals (the re-solving constructor's comment).
