@@ -5,7 +5,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _core, _pickle
 from ._arrays import as_float_array, as_matrices, as_times
-from ._spline import Extremum, RotationSpline, _end_kinds, _limit, _optimise_times
+from ._spline import Extremum, Retiming, RotationSpline, _end_kinds, _limit, _optimise_times
 
 
 def _end_velocities(kind, w, v, w_name, v_name, which):
@@ -52,22 +52,27 @@ class PoseSpline:
                                         float(residual_tolerance), int(max_iterations),
                                         int(threads))
         self.optimisation = None
+        self.retiming = None
 
     def __getstate__(self):
         """The pickled state (protocol 2 and up, copy.deepcopy): the rcubic version, the
         attitude's knot data and the position's points, moments and end conditions; unpickling
         rebuilds the spline from them without a solve, bit for bit this one (rcubic._pickle)."""
-        return _pickle.pose_state(self._spline, self.optimisation)
+        state = _pickle.pose_state(self._spline, self.optimisation)
+        state["retiming"] = self.retiming
+        return state
 
     def __setstate__(self, state):
         self._spline = _pickle.pose_from_state(state, "PoseSpline")
         self.optimisation = state.get("optimisation")
+        self.retiming = state.get("retiming")
 
     @classmethod
-    def _wrap(cls, core, optimisation=None):
+    def _wrap(cls, core, optimisation=None, retiming=None):
         self = cls.__new__(cls)
         self._spline = core
         self.optimisation = optimisation
+        self.retiming = retiming
         return self
 
     def __call__(self, times, order=0, frame="body"):
@@ -133,7 +138,8 @@ class PoseSpline:
                 max_linear_acceleration=None, method="segments"):
         """A new PoseSpline through the same keyframes, t_0 kept, with one time law for both
         parts and every given limit respected everywhere (any subset, not none). method as
-        RotationSpline.retimed ('uniform' or 'segments')."""
+        RotationSpline.retimed ('uniform' or 'segments'). Its `retiming` attribute is a
+        rcubic.Retiming (factors, uniform_duration, iterations, converged)."""
         if method not in ("segments", "uniform"):
             raise ValueError(f"method must be 'segments' or 'uniform', got {method!r}")
         limits = [_limit(max_rate, "max_rate"), _limit(max_acceleration, "max_acceleration"),
@@ -142,7 +148,9 @@ class PoseSpline:
         if all(v is None for v in limits):
             raise ValueError("retimed needs at least one of max_rate, max_acceleration, max_speed "
                              "and max_linear_acceleration")
-        return PoseSpline._wrap(self._spline.retimed(*limits, method == "uniform"))
+        core, r = self._spline.retimed(*limits, method == "uniform")
+        report = Retiming(np.array(r.factors), r.uniform_duration, r.iterations, r.converged)
+        return PoseSpline._wrap(core, retiming=report)
 
     def optimise_times(self, length_scale=1.0, gradient_tolerance=1e-9, max_iterations=100):
         """A new PoseSpline with t_0, t_n, the keyframes and both parts' end conditions kept and

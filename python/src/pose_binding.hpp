@@ -152,10 +152,13 @@ class PoseBinding {
     return as_tuple(rcubic::max_linear_acceleration(*spline_));
   }
 
-  /// Retimed to the limits with one time law for both parts, uniformly or per interval.
-  [[nodiscard]] PoseBinding retimed(std::optional<double> rate, std::optional<double> accel,
-                                    std::optional<double> speed, std::optional<double> linear_accel,
-                                    bool uniform) const {
+  /// Retimed to the limits with one time law for both parts, uniformly or per interval, with
+  /// the report (RetimingReport, spline_binding.hpp).
+  [[nodiscard]] std::pair<PoseBinding, RetimingReport> retimed(std::optional<double> rate,
+                                                               std::optional<double> accel,
+                                                               std::optional<double> speed,
+                                                               std::optional<double> linear_accel,
+                                                               bool uniform) const {
     const Limits limits{.max_rate = rate,
                         .max_acceleration = accel,
                         .max_speed = speed,
@@ -164,7 +167,8 @@ class PoseBinding {
     auto r = uniform ? retimed_uniform(*spline_, limits, std::nullopt, options_)
                      : rcubic::retimed(*spline_, limits, std::nullopt,
                                        RetimeOptions{.spline = options_});
-    return PoseBinding(std::move(r.spline), options_);
+    RetimingReport report{std::move(r.factors), r.uniform_duration, r.iterations, r.converged};
+    return {PoseBinding(std::move(r.spline), options_), std::move(report)};
   }
 
   /// Interior knot times moved to minimise J = J_att + J_pos / rho^2 (pose/knot_times.hpp);

@@ -120,6 +120,15 @@ def test_retimed_pose_respects_every_limit(method):
     if method == "uniform":
         assert max(e / limits[n] if "acc" not in n else np.sqrt(e / limits[n])
                    for n, e in zip(names, exact)) == pytest.approx(1.0, abs=1e-9)
+    # the report: the factors are the new intervals over the old ones; uniform is exact
+    assert isinstance(r.retiming, rcubic.Retiming) and r.retiming.converged
+    np.testing.assert_allclose(r.retiming.factors, np.diff(r.times) / np.diff(t), rtol=1e-12)
+    if method == "uniform":
+        assert r.retiming.iterations == 0
+        assert r.retiming.uniform_duration == pytest.approx(r.times[-1] - t[0], rel=1e-12)
+    else:
+        assert r.retiming.iterations >= 1
+        assert r.times[-1] - t[0] <= r.retiming.uniform_duration * (1 + 1e-12)
     # the keyframes are kept: the retimed spline passes through them at its own knots
     rr, pp = r(r.times)
     assert np.abs(pp - p).max() <= 1e-12 * np.abs(p).max()

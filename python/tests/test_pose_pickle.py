@@ -93,6 +93,12 @@ def test_planning_on_an_unpickled_pose_spline_gives_the_same_results(kind):
     assert_same_bits(a, c)
     assert c.optimisation.iterations == a.optimisation.iterations
     assert np.array_equal(c.optimisation.gradient, a.optimisation.gradient)
+    # And a retimed one with its retiming report.
+    d = s.retimed(max_rate=rate, max_speed=speed)
+    e = pickle.loads(pickle.dumps(d))
+    assert_same_bits(d, e)
+    assert e.retiming.iterations == d.retiming.iterations and e.retiming.converged
+    assert np.array_equal(e.retiming.factors, d.retiming.factors)
     assert pickle.loads(pickle.dumps(s)).optimisation is None
 
 
