@@ -117,6 +117,11 @@ if(RCUBIC_BUILD_TOOLS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_pose.sh
             $<TARGET_FILE:rcubic-spline>)
   set_tests_properties(rcubic_spline_pose_cli PROPERTIES LABELS cli)
+  # The argument checks of the solver's diagnosis program.
+  add_test(NAME rcubic_fold_diagnosis_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fold_diagnosis.sh
+            $<TARGET_FILE:rcubic-fold-diagnosis>)
+  set_tests_properties(rcubic_fold_diagnosis_cli PROPERTIES LABELS cli)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with

@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 #include <rcubic/spline.hpp>
 
+#include "cli_args.hpp"
 #include "support/irregular_keyframes.hpp"
 #include "support/shooting_jacobian.hpp"
 
@@ -62,9 +63,28 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps]\n");
     return 2;
   }
-  const double amax = std::atof(argv[1]), ratio = std::atof(argv[2]);
-  const unsigned seed = static_cast<unsigned>(std::atoi(argv[3]));
-  const int arc_steps = argc > 4 ? std::atoi(argv[4]) : 30;
+  double amax = 0, ratio = 0;
+  unsigned seed = 0;
+  int arc_steps = 30;
+  try {
+    amax = rcubic::cli::parse_number(argv[1], "amax");
+    ratio = rcubic::cli::parse_number(argv[2], "ratio");
+    const double seed_value = rcubic::cli::parse_number(argv[3], "seed");
+    const double steps_value =
+        argc > 4 ? rcubic::cli::parse_number(argv[4], "arclength steps") : 30;
+    // The walk's angles are drawn from [0.2, amax] and its speeds from [1 / ratio, ratio].
+    if (!(amax > 0 && amax <= 3)) throw rcubic::cli::usage_error("amax must be in (0, 3] rad");
+    if (!(ratio >= 1 && ratio <= 1e6)) throw rcubic::cli::usage_error("ratio must be in [1, 1e6]");
+    if (!(seed_value >= 0 && seed_value <= 4294967295.0 && std::floor(seed_value) == seed_value))
+      throw rcubic::cli::usage_error("seed must be an integer in [0, 2^32)");
+    if (!(steps_value >= 1 && steps_value <= 1e6 && std::floor(steps_value) == steps_value))
+      throw rcubic::cli::usage_error("arclength steps must be an integer in [1, 1e6]");
+    seed = static_cast<unsigned>(seed_value);
+    arc_steps = static_cast<int>(steps_value);
+  } catch (const rcubic::cli::usage_error& e) {
+    std::fprintf(stderr, "rcubic-fold-diagnosis: %s\n", e.what());
+    return 2;
+  }
   const auto keys = rcubic::test::irregular_walk(amax, ratio, seed);
   auto problem = [&](double s) {
     return rcubic::test::natural_problem(rcubic::test::deformed_keyframes(keys, s));
