@@ -91,15 +91,22 @@ struct TaylorStep {
 /// rounding floor (BM_spline_exact_residual, docs/benchmarks.md). The looser passes keep
 /// H = s: they only steer Newton, whose stopping test is the exact pass, and H there costs
 /// build time without changing the iteration (docs/benchmarks.md).
+///
+/// `weight` is H^2 / s (exactly s without a scale; term_weight), the same for every k of a step.
 template <class S>
-S term_error_sq(const TaylorStep<S>& st, int k, S s, S s_to_k) noexcept {
+S term_error_sq(const TaylorStep<S>& st, int k, S weight, S s_to_k) noexcept {
   const auto uk = static_cast<std::size_t>(k);
   const Quat<S>& q = st.q[uk];
-  // k H^2 / s, with H = s (exactly k s) without a scale.
-  const S ks = static_cast<S>(k) * (st.scale > 0 ? st.scale * (st.scale / s) : s);
+  const S ks = static_cast<S>(k) * weight;  // k H^2 / s
   const S ev = ks * ks * squared_norm(st.v[uk]);
   const S eq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
   return s_to_k * s_to_k * std::max(ev, eq);
+}
+
+/// term_error_sq's H^2 / s for steps of length s.
+template <class S>
+S term_weight(const TaylorStep<S>& st, S s) noexcept {
+  return st.scale > 0 ? st.scale * (st.scale / s) : s;
 }
 
 /// The lowest order >= kTaylorMinOrder, and <= st.order, whose last two terms are below tol
@@ -110,10 +117,11 @@ int order_for(const TaylorStep<S>& st, S tol) noexcept {
   S sk = 1;  // s^(k-1)
   for (int k = 1; k < kTaylorMinOrder; ++k)
     sk *= s;
-  S prev = term_error_sq(st, kTaylorMinOrder - 1, s, sk);
+  const S weight = term_weight(st, s);
+  S prev = term_error_sq(st, kTaylorMinOrder - 1, weight, sk);
   for (int k = kTaylorMinOrder; k <= st.order; ++k) {
     sk *= s;
-    const S err = term_error_sq(st, k, s, sk);
+    const S err = term_error_sq(st, k, weight, sk);
     if (prev <= tol2 && err <= tol2) return k;
     prev = err;
   }
@@ -155,6 +163,7 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
   reverse_v(2);
   out.length = max_length;
   S prev_err = 0;
+  const S weight = term_weight(out, max_length);
   S Lk = 1;  // max_length^k
   for (int k = 1; k <= kTaylorMaxOrder; ++k) {
     const auto uk = static_cast<std::size_t>(k);
@@ -202,7 +211,7 @@ bool taylor_coefficients(const Vec3<S>& V, const Vec3<S>& dV, const Vec3<S>& ddV
     if (!isfinite(v[uk]) || !std::isfinite(q[uk].w + q[uk].x + q[uk].y + q[uk].z)) return false;
     out.order = k;
     Lk *= max_length;
-    const S err = term_error_sq(out, k, max_length, Lk);
+    const S err = term_error_sq(out, k, weight, Lk);
     if (k >= kTaylorMinOrder && err <= tol * tol && prev_err <= tol * tol) return true;
     prev_err = err;
   }
