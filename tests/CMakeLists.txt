@@ -117,6 +117,11 @@ if(RCUBIC_BUILD_TOOLS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rcubic_spline_pose.sh
             $<TARGET_FILE:rcubic-spline>)
   set_tests_properties(rcubic_spline_pose_cli PROPERTIES LABELS cli)
+  # The argument checks of the solver's diagnosis program.
+  add_test(NAME rcubic_fold_diagnosis_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fold_diagnosis.sh
+            $<TARGET_FILE:rcubic-fold-diagnosis>)
+  set_tests_properties(rcubic_fold_diagnosis_cli PROPERTIES LABELS cli)
 endif()
 
 # Install the package into the build tree and build a tiny consumer against it with
@@ -212,6 +217,14 @@ endif()
 # the g++ and clang stages compile these units, and rcubic_all_headers still parses every header
 # in that stage's Debug configuration.
 option(RCUBIC_CHECK_HEADERS "Compile every header of include/ alone (the self-containment check)" ON)
+# Writes <dir>/<header as an identifier>.cpp, a unit that includes only <header>, into this
+# build directory and appends it to the list named by <sources>.
+function(rcubic_add_header_unit header dir sources)
+  string(MAKE_C_IDENTIFIER "${header}" _id)
+  set(_source ${CMAKE_CURRENT_BINARY_DIR}/${dir}/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${header}>\n")
+  set(${sources} ${${sources}} ${_source} PARENT_SCOPE)
+endfunction()
 if(RCUBIC_CHECK_HEADERS)
   file(GLOB_RECURSE _rcubic_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
        ${PROJECT_SOURCE_DIR}/include/rcubic/*.hpp)
@@ -227,10 +240,7 @@ if(RCUBIC_CHECK_HEADERS)
     if(NOT RCUBIC_WITH_CVODE AND _header MATCHES "cvode\\.hpp$|sundials_handles\\.hpp$")
       continue()
     endif()
-    string(MAKE_C_IDENTIFIER "${_header}" _id)
-    set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained/${_id}.cpp)
-    file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
-    list(APPEND _self_contained_sources ${_source})
+    rcubic_add_header_unit(${_header} self_contained _self_contained_sources)
   endforeach()
   add_library(rcubic_header_self_containment OBJECT ${_self_contained_sources})
   target_link_libraries(rcubic_header_self_containment PRIVATE rcubic::rcubic rcubic_warnings)
@@ -246,10 +256,7 @@ if(RCUBIC_CHECK_HEADERS)
       if(NOT _reads)
         continue()
       endif()
-      string(MAKE_C_IDENTIFIER "${_header}" _id)
-      set(_source ${CMAKE_CURRENT_BINARY_DIR}/self_contained_precompiled/${_id}.cpp)
-      file(CONFIGURE OUTPUT ${_source} CONTENT "#include <${_header}>\n")
-      list(APPEND _precompiled_sources ${_source})
+      rcubic_add_header_unit(${_header} self_contained_precompiled _precompiled_sources)
     endforeach()
     add_library(rcubic_header_self_containment_precompiled OBJECT ${_precompiled_sources})
     target_link_libraries(rcubic_header_self_containment_precompiled PRIVATE rcubic::precompiled
