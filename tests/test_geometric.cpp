@@ -346,28 +346,36 @@ TEMPLATE_TEST_CASE("the adaptive driver meets its default tolerance on Corollary
 
 TEST_CASE("the adaptive driver honours a ladder of tolerances", "[geometric][adaptive]") {
   // Global error over [0, 10] against the exact solution, rtol = tol, atol = tol / 1000.
-  // Measured: the error is 0.1 to 1 times tol; steps grow like tol^(-1/4) (order 4).
+  // Measured: the error is 0.1 to 1 times tol; steps grow like tol^(-1/4) (order 4). With 1000
+  // outputs the steps cut short to land on them are taken without the estimate wherever the
+  // proposal spans two output gaps or more (GeometricAdaptiveOptions): the same bound holds.
   const Corollary1<double> c;
-  const auto times = grid(0.0, 10.0, 50);
-  double previous_err = 0;
-  long previous_steps = 0;
-  for (double tol : {1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
-    const auto sol =
-        rcubic::solve_geometric_adaptive(c.lq, c.x0, times, tolerance(tol, tol / 1000));
-    const auto [ex, ev] = c.errors(sol);
-    const double err = static_cast<double>(std::max(ex, ev));
-    INFO("tol " << tol << ": " << sol.stats.steps << " steps, " << sol.stats.rejected_steps
-                << " rejected, max error " << err << " = " << err / tol << " tol");
-    CHECK(err <= 10 * tol);
-    if (previous_steps != 0) {
-      CHECK(err <= previous_err / 10);  // tolerance 100x tighter: error at least 10x smaller
-      const double growth =
-          static_cast<double>(sol.stats.steps) / static_cast<double>(previous_steps);
-      CHECK(growth >= 2.0);  // 100^(1/4) = 3.16 for order 4
-      CHECK(growth <= 5.0);
+  for (const int outputs : {50, 1000}) {
+    const auto times = grid(0.0, 10.0, outputs);
+    double previous_err = 0;
+    long previous_steps = 0;
+    for (double tol : {1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
+      const auto sol =
+          rcubic::solve_geometric_adaptive(c.lq, c.x0, times, tolerance(tol, tol / 1000));
+      const auto [ex, ev] = c.errors(sol);
+      const double err = static_cast<double>(std::max(ex, ev));
+      INFO(outputs << " outputs, tol " << tol << ": " << sol.stats.steps << " steps, "
+                   << sol.stats.rejected_steps << " rejected, max error " << err << " = "
+                   << err / tol << " tol");
+      REQUIRE(sol.samples.size() == times.size());
+      CHECK(err <= 10 * tol);
+      // One evaluation of eq. (3) at t0, one for the first trial step, four per attempt.
+      CHECK(sol.stats.rhs_evals == 2 + 4 * (sol.stats.steps + sol.stats.rejected_steps));
+      if (outputs == 50 && previous_steps != 0) {
+        CHECK(err <= previous_err / 10);  // tolerance 100x tighter: error at least 10x smaller
+        const double growth =
+            static_cast<double>(sol.stats.steps) / static_cast<double>(previous_steps);
+        CHECK(growth >= 2.0);  // 100^(1/4) = 3.16 for order 4
+        CHECK(growth <= 5.0);
+      }
+      previous_err = err;
+      previous_steps = sol.stats.steps;
     }
-    previous_err = err;
-    previous_steps = sol.stats.steps;
   }
 }
 

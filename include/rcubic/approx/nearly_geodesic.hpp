@@ -327,6 +327,13 @@ class NearlyGeodesic {
   /// @throws as x(t).
   [[nodiscard]] S trusted_horizon(S tol, S max_span) const;
 
+  /// The velocity indicator of error_estimate and trusted_horizon alone, |Y2(t)| / 2: one
+  /// evaluation of Y2 and no quadrature. Above `tol` at t0 + tau, trusted_horizon(tol, tau)
+  /// ends short of tau (its last panel ends at tau). inf where the norm overflows although Y2's
+  /// components do not.
+  /// @throws as Y2_jet(t).
+  [[nodiscard]] S velocity_indicator(S t) const;
+
   /// The length of trusted_horizon's quadrature panels, 1/16 radian of rotation: over a span
   /// it integrates ceil(span / horizon_panel()) of them if it trusts the whole span (fewer, plus
   /// kHorizonBisections shorter ones, if it stops sooner). solve_hybrid weighs that cost

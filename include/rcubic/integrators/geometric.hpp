@@ -71,12 +71,19 @@ struct GeometricFixedOptions {
 };
 
 /// Options of `solve_geometric_adaptive`. The tolerances bound the estimated LOCAL error of
-/// every step (as in CVODE): a step is accepted when
+/// the steps (as in CVODE): a step is accepted when
 ///   |e_i| <= atol + rtol * max(|y_i(t)|, |y_i(t + h)|)  for each of the 9 components of
 ///            (V, V', V''), and
 ///   |e_Omega| <= atol + rtol                            for the rotation, where |e_Omega| is
 ///            the estimated error of the step's rotation angle in rad (x has entries of size
 ///            1, so rtol acts as a relative tolerance on it).
+/// One kind of step is taken without the estimate: a step cut short to end at an output time,
+/// at most half the controller's proposal h, and ending within h of the last step whose
+/// estimate was accepted. The proposal is sized for an estimate of 0.9^4 of the tolerance
+/// (0.9: the controller's safety factor); the local error is O(h^5), so the short step's is
+/// predicted at most 2^-5 of that. Skipping it leaves h as proposed (its estimate could only
+/// have lengthened h), and dense outputs, several per proposal, are not paid for with an
+/// estimate each.
 /// The global error is typically a small multiple of the tolerance over intervals of order 1
 /// to 10 (tests/test_geometric.cpp measures it); tolerances near the rounding level of S
 /// cannot be met globally.
@@ -133,21 +140,25 @@ long fixed_step_count(S a, S b, S per_unit, long max_steps) {
   return n < S(1) ? 1L : static_cast<long>(n);
 }
 
-/// The scaled max-norm of the embedded error estimate (see GeometricAdaptiveOptions).
+/// The scaled max-norm of the embedded error estimate (see GeometricAdaptiveOptions); NaN if
+/// any part of the estimate is NaN.
 template <class S>
 S scaled_error(const Jet<S>& y0, const Rkmk4Step<S>& st, S rtol, S atol) noexcept {
   S err = norm(st.omega_err) / (atol + rtol);
-  const Vec3<S>* from[3] = {&y0.V, &y0.dV, &y0.ddV};
-  const Vec3<S>* to[3] = {&st.y.V, &st.y.dV, &st.y.ddV};
-  const Vec3<S>* e[3] = {&st.y_error.V, &st.y_error.dV, &st.y_error.ddV};
-  for (std::size_t k = 0; k < 3; ++k) {
+  bool nan = err != err;
+  // Branch-free maxima, the NaN test once at the end: this runs once per step.
+  const auto worst = [&](const Vec3<S>& from, const Vec3<S>& to, const Vec3<S>& e) {
     for (std::size_t i = 0; i < 3; ++i) {
-      const S a = detail::abs((*from[k])[i]), b = detail::abs((*to[k])[i]);
-      const S ei = detail::abs((*e[k])[i]) / (atol + rtol * (a > b ? a : b));
-      if (ei > err || ei != ei) err = ei;  // keeps a NaN once seen
+      const S a = detail::abs(from[i]), b = detail::abs(to[i]);
+      const S ei = detail::abs(e[i]) / (atol + rtol * (a > b ? a : b));
+      nan |= ei != ei;
+      err = ei > err ? ei : err;
     }
-  }
-  return err;
+  };
+  worst(y0.V, st.y.V, st.y_error.V);
+  worst(y0.dV, st.y.dV, st.y_error.dV);
+  worst(y0.ddV, st.y.ddV, st.y_error.ddV);
+  return nan ? std::numeric_limits<S>::quiet_NaN() : err;
 }
 
 /// A first trial step from the data (Hairer, Norsett, Wanner I, sec. II.4), with max-norms so
@@ -193,7 +204,8 @@ S step_factor(S err, S limit) noexcept {
   // step shortened to land on a close output time.
   const S q = (limit / kStepSafety<S>)*(limit / kStepSafety<S>);
   if (!(err > S(0)) || err * q * q <= S(1)) return limit;
-  return std::min(limit, std::max(shrink_limit, kStepSafety<S> * std::pow(err, S(-1) / S(4))));
+  // err^(-1/4) by two square roots rather than pow: this runs once per step.
+  return std::min(limit, std::max(shrink_limit, kStepSafety<S> / std::sqrt(std::sqrt(err))));
 }
 
 /// The step the controller of `solve_geometric_adaptive` would settle on at y: initial_step's
@@ -275,8 +287,9 @@ GeometricSolution<S> solve_geometric_fixed(
 
 /// Integrates like `solve_geometric_fixed`, but chooses each step from the embedded error
 /// estimate so that the local error meets `options.rtol` and `options.atol` (see
-/// GeometricAdaptiveOptions for their exact meaning). Steps are shortened to end exactly at every
-/// output time. Four evaluations of eq. (3) per attempted step (the last stage is reused).
+/// GeometricAdaptiveOptions for their exact meaning, and for the short steps that skip the
+/// estimate). Steps are shortened to end exactly at every output time. Four evaluations of
+/// eq. (3) per attempted step (the last stage is reused).
 /// @throws rcubic::invalid_argument for bad `times` or options (the message names them).
 /// @throws rcubic::integration_error with `too_many_steps` (more than
 ///         `options.max_attempts_between_outputs` attempts between two output times),
@@ -319,6 +332,8 @@ GeometricSolution<S> solve_geometric_adaptive(
   };
   S h = options.initial_step;
   bool first = true, rejected_last = false;
+  bool estimated = false;  // an accepted step with its error estimate, ending at t_estimated
+  S t_estimated = t;
 
   for (const S tout : times) {
     long attempts = 0;
@@ -345,6 +360,22 @@ GeometricSolution<S> solve_geometric_adaptive(
       const S t_new = lands ? tout : t + (S(2) * h > remaining ? remaining / S(2) : h);
       const S hs = t_new - t;
 
+      if (lands && estimated && S(2) * hs <= h && t_new - t_estimated <= h) {
+        // Cut short by tout to at most half the proposal, within one proposal of the last
+        // accepted estimate: taken without the estimate (see GeometricAdaptiveOptions).
+        const auto st = detail::rkmk4_step<false>(y, k1, hs);
+        const detail::Jet<S> f_end = detail::cubic_rhs(st.y);
+        out.stats.rhs_evals += 4;
+        if (!detail::isfinite(st.y) || !isfinite(st.omega) || !detail::isfinite(f_end)) {
+          detail::throw_non_finite_state(static_cast<double>(t));
+        }
+        y = st.y;
+        k1 = f_end;
+        detail::rotate_right(x, st.omega);
+        t = t_new;
+        ++out.stats.steps;
+        continue;
+      }
       const auto st = detail::rkmk4_step<true>(y, k1, hs);
       out.stats.rhs_evals += 4;
       const S err = detail::scaled_error(y, st, options.rtol, options.atol);
@@ -357,6 +388,8 @@ GeometricSolution<S> solve_geometric_adaptive(
         k1 = st.f_end;
         detail::rotate_right(x, st.omega);
         t = t_new;
+        t_estimated = t;
+        estimated = true;
         ++out.stats.steps;
         // A step shortened for an output time says nothing against the longer proposal.
         h = std::max(hs * factor(err, rejected_last ? S(1) : grow_limit), hs < h ? h : S(0));

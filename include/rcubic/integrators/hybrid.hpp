@@ -18,6 +18,8 @@
 /// construction, a unit per horizon panel (NearlyGeodesic::horizon_panel) and one per answer,
 /// against the steps that the adaptive integrator's current step takes over each output gap.
 /// Where no run of outputs pays, the integrator takes the next max_window of them in one call.
+/// A planned closed form whose velocity indicator (NearlyGeodesic::velocity_indicator) exceeds
+/// accuracy / 2 at the first output is not scanned: V^2 is not trusted there.
 /// When a scanned horizon ends short of its plan, later plans reach no further than it did,
 /// doubling again after each anchor that plans nothing. Every answer is within `accuracy` of
 /// the cubic as far as the indicators and the integrator's error estimate are right (estimates,
@@ -183,12 +185,17 @@ HybridSolution<S> solve_hybrid(const LieQuadratic<S>& lq, const SO3<S>& x0,
     if (plan.outputs == 0) {
       reach = std::min(options.max_window, S(2) * reach);
     } else {
-      ++out.stats.anchors;
       std::optional<NearlyGeodesic<S>> closed;
       S window = S(0);
       try {
         closed.emplace(anchor, x_anchor, anchor.V0());
-        window = closed->trusted_horizon(accuracy / S(2), plan.span);
+        // A scan answers nothing if its horizon ends before the first output, as it does where
+        // the velocity indicator exceeds accuracy / 2 there: one evaluation of Y2 says so
+        // before the panels are paid.
+        if (closed->velocity_indicator(times[i]) <= accuracy / S(2)) {
+          ++out.stats.anchors;
+          window = closed->trusted_horizon(accuracy / S(2), plan.span);
+        }
       } catch (const rcubic::error&) {  // degenerate here: the integrator takes this stretch
         window = S(0);
       }

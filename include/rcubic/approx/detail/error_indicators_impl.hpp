@@ -8,9 +8,14 @@
 namespace rcubic {
 
 template <class S>
+S NearlyGeodesic<S>::velocity_indicator(S t) const {
+  return norm(Y2_jet(t)[0]) / S(2);
+}
+
+template <class S>
 ApproximationError<S> NearlyGeodesic<S>::error_estimate(S t) const {
   ApproximationError<S> e;
-  e.velocity = norm(Y2_jet(t)[0]) / S(2);
+  e.velocity = velocity_indicator(t);
   // Y2's components are checked, but its norm can still overflow (|Y2| ~ 1e154 in double,
   // fuzz finding).
   if (!detail::isfinite(e.velocity)) throw_overflow(t);
@@ -58,7 +63,7 @@ S NearlyGeodesic<S>::trusted_horizon(S tol, S max_span) const {
   // x^ error (3x at an anchor near t = 0.6 of solve_hybrid on the README data at tol 1e-6),
   // the hybrid missed its tolerance (docs/approximants.md).
   const auto within = [&](const Indicators& ind, S tau_end) {
-    return norm(Y2_jet(t0_ + tau_end)[0]) / S(2) <= tol && (geodesic_ || attitude(ind) <= tol);
+    return velocity_indicator(t0_ + tau_end) <= tol && (geodesic_ || attitude(ind) <= tol);
   };
   Indicators ind;
   S tau = S(0);
