@@ -1,11 +1,13 @@
 // The hybrid evaluator honours its stated accuracy (against CVODE at rtol 1e-12 or 1e-13), on
 // Example 9 over [0, 25], on the Example 10 delta ladder and on nearly geodesic data, and its
-// cost rule uses the closed forms where they save integrator steps (nearly geodesic data at
-// strict accuracies) and not where they would cost more (dense outputs at delta = 0.05).
+// cost rule weighs the closed forms against the integrator's own steps: it integrates where a
+// horizon's scan costs more (nearly geodesic data at strict accuracies, dense outputs at
+// delta = 0.05), and with the closed forms free it answers from them within the accuracy.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <rcubic/integrators/cvode.hpp>
 #include <rcubic/integrators/hybrid.hpp>
 #include <vector>
@@ -47,6 +49,16 @@ LieQuadratic<double> nearly_geodesic(double delta) {
                               V3{delta / 4, delta / 4, delta / 4});
 }
 
+/// Options whose cost rule takes the closed forms wherever they are trusted (building and
+/// answering from them free), so that their answers are tested on any data.
+rcubic::HybridOptions<double> closed_forms_free(double accuracy) {
+  rcubic::HybridOptions<double> o;
+  o.accuracy = accuracy;
+  o.costs = rcubic::HybridCosts{
+      .construction = 0, .horizon_panel = 0, .closed_form_answer = 0, .integrator_output = 0};
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated accuracy", "[hybrid]") {
@@ -67,11 +79,14 @@ TEST_CASE("hybrid: Example 9 over 0 to 25 within the stated accuracy", "[hybrid]
   }
 }
 
-TEST_CASE("hybrid: the cost rule answers from the closed forms where they save steps",
+TEST_CASE("hybrid: the cost rule weighs the closed forms against the integrator's own steps",
           "[hybrid][cost]") {
   // Nearly geodesic data at strict accuracies: the horizon covers [0, 2] (delta 1e-6) or part
-  // of it (delta 1e-5), where the integrator at accuracy / 100 needs hundreds of steps. The
-  // reference is CVODE at rtol 1e-13 (its own error is about 3e-13 here).
+  // of it (delta 1e-5), but its scan costs 6 steps per sixteenth of a radian, and the
+  // integrator alone crosses [0.1, 2] in 60 to 190 steps: the rule integrates, with the
+  // integrator's own steps (give or take the restarts). With the closed forms free the same
+  // outputs come from them (all of them at delta 1e-6). The reference is CVODE at rtol 1e-13
+  // (its own error is about 3e-13 here).
   const SO3<double> x0 = SO3<double>::exp(V3{0.3, -0.2, 0.5});
   const auto times = grid(0.1, 2, 19);
   for (const double delta : {1e-5, 1e-6}) {
@@ -79,15 +94,30 @@ TEST_CASE("hybrid: the cost rule answers from the closed forms where they save s
       rcubic::HybridOptions<double> opt;
       opt.accuracy = tol;
       const auto sol = rcubic::solve_hybrid(nearly_geodesic(delta), x0, times, opt);
+      rcubic::GeometricAdaptiveOptions<double> alone_options;
+      alone_options.rtol = tol / 100;  // the hybrid's integrator
+      alone_options.atol = tol / 1e4;
+      const auto alone =
+          rcubic::solve_geometric_adaptive(nearly_geodesic(delta), x0, times, alone_options);
+      const auto free_run =
+          rcubic::solve_hybrid(nearly_geodesic(delta), x0, times, closed_forms_free(tol));
       const Worst w = compare(nearly_geodesic(delta), x0, times, sol, 1e-13);
+      const Worst wf = compare(nearly_geodesic(delta), x0, times, free_run, 1e-13);
       INFO("delta " << delta << " tol " << tol << ": max attitude error " << w.x << ", velocity "
                     << w.V << "; closed-form answers " << sol.stats.closed_form_answers
-                    << ", integrator steps " << sol.stats.integrator_steps);
+                    << ", integrator steps " << sol.stats.integrator_steps << " (alone "
+                    << alone.stats.steps << "); closed forms free: errors " << wf.x << ", " << wf.V
+                    << ", answers " << free_run.stats.closed_form_answers << ", steps "
+                    << free_run.stats.integrator_steps);
       CHECK(w.x <= tol);
       CHECK(w.V <= tol);
-      CHECK(sol.stats.closed_form_answers > 0);
-      // The integrator alone takes hundreds of steps here (tests/test_geometric.cpp's rate).
-      if (delta == 1e-6) CHECK(sol.stats.integrator_steps == 0);
+      CHECK(sol.stats.closed_form_answers == 0);
+      CHECK(static_cast<double>(sol.stats.integrator_steps) <=
+            1.05 * static_cast<double>(alone.stats.steps) + 2);
+      CHECK(wf.x <= tol);
+      CHECK(wf.V <= tol);
+      CHECK(free_run.stats.closed_form_answers > 0);
+      if (delta == 1e-6) CHECK(free_run.stats.integrator_steps == 0);
     }
   }
   // Dense outputs at delta = 0.05: each closed-form answer costs about an integrator step, and
@@ -143,6 +173,13 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
   bad = {};
   bad.max_window = -1;
   CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
+  bad = {};
+  bad.costs.horizon_panel = -1;
+  CHECK_THROWS_WITH(rcubic::solve_hybrid(lq, SO3<double>(), t, bad),
+                    Catch::Contains("HybridOptions::costs.horizon_panel"));
+  bad = {};
+  bad.costs.construction = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), t, bad), rcubic::invalid_argument);
   CHECK_THROWS_AS(rcubic::solve_hybrid(lq, SO3<double>(), std::vector<double>{1.0, 0.5}),
                   rcubic::invalid_argument);
   // beta = 0 (degenerate closed form): the integrator answers everything, still accurately.
@@ -155,10 +192,8 @@ TEST_CASE("hybrid: bad options and times are rejected", "[hybrid][errors]") {
 
 TEST_CASE("hybrid: closed_form says which samples came from the closed forms", "[hybrid]") {
   // delta 1e-5 at tol 1e-11: the first horizon (about 0.6) covers part of [0, 2].
-  rcubic::HybridOptions<double> opt;
-  opt.accuracy = 1e-11;
-  const auto sol =
-      rcubic::solve_hybrid(nearly_geodesic(1e-5), SO3<double>(), grid(0.1, 2, 19), opt);
+  const auto sol = rcubic::solve_hybrid(nearly_geodesic(1e-5), SO3<double>(), grid(0.1, 2, 19),
+                                        closed_forms_free(1e-11));
   REQUIRE(sol.closed_form.size() == sol.samples.size());
   const auto closed = std::count(sol.closed_form.begin(), sol.closed_form.end(), true);
   CHECK(closed == sol.stats.closed_form_answers);
@@ -189,11 +224,11 @@ TEST_CASE("every solver's samples keep the invariants of eqs. 2 and 3 on Example
   rcubic::HybridOptions<double> hybrid_options;
   hybrid_options.accuracy = 1e-6;
   const auto hybrid = rcubic::solve_hybrid(ex9, SO3<double>(), times, hybrid_options);
-  // The closed-form answers' invariants: on nearly geodesic data, where the cost rule uses them.
+  // The closed-form answers' invariants: on nearly geodesic data, where they are trusted (and
+  // free, so that the cost rule takes them).
   const auto near = nearly_geodesic(1e-5);
   const auto near_times = grid(0.1, 2, 19);
-  rcubic::HybridOptions<double> near_options;
-  near_options.accuracy = 1e-10;
+  const rcubic::HybridOptions<double> near_options = closed_forms_free(1e-10);
   const auto near_hybrid = rcubic::solve_hybrid(near, SO3<double>(), near_times, near_options);
   rcubic::CvodeOptions tighter = tight;
   tighter.rtol = 1e-13;

@@ -209,13 +209,23 @@ S step_factor(S err, S limit) noexcept {
 }
 
 /// The step the controller of `solve_geometric_adaptive` would settle on at y: initial_step's
-/// guess, corrected by one trial step's error estimate (two RKMK4 steps of work).
+/// guess, corrected by a trial step's error estimate (two RKMK4 steps of work) and again for as
+/// long as the correction is the controller's whole growth limit, up to kEstimateTrials trials:
+/// one trial can leave the guess short by that limit, and the hybrid's cost rule prices
+/// integration with this step.
 template <class S>
 S estimated_step(const Jet<S>& y, S rtol, S atol) noexcept {
+  constexpr int kEstimateTrials = 4;
   const Jet<S> k1 = cubic_rhs(y);
-  const S h0 = initial_step(y, k1, rtol, atol);
-  const S err = scaled_error(y, rkmk4_step<true>(y, k1, h0), rtol, atol);
-  return isfinite(err) ? h0 * step_factor(err, kStepGrowLimit<S>) : h0;
+  S h = initial_step(y, k1, rtol, atol);
+  for (int trial = 0; trial < kEstimateTrials; ++trial) {
+    const S err = scaled_error(y, rkmk4_step<true>(y, k1, h), rtol, atol);
+    if (!isfinite(err)) break;
+    const S factor = step_factor(err, kStepGrowLimit<S>);
+    h *= factor;
+    if (factor < kStepGrowLimit<S>) break;
+  }
+  return h;
 }
 
 [[noreturn]] inline void throw_non_finite_state(double t) {
