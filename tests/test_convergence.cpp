@@ -211,9 +211,9 @@ TEST_CASE(
     "[spline][hard][cvode][convergence_error]") {
   // Issue 10's rows (50 keyframes, natural ends, 0.2 to A rad per interval, adjacent speed
   // ratios up to R, 8 seeds each): every set converges (directly, by the continuation or by
-  // the energy descent: docs/architecture.md, "Globalisation"), and each result is checked by
-  // CVODE from its knot data. Beyond them (2.5 rad with ratios up to 30) sets may have no
-  // reachable spline: each failure must name a segment and the remedies, and cost at most 10
+  // the energy descent: include/rcubic/spline/README.md, "Globalisation"), and each result is
+  // checked by CVODE from its knot data. Beyond them (2.5 rad with ratios up to 30) sets may have
+  // no reachable spline: each failure must name a segment and the remedies, and cost at most 10
   // times the median Newton steps of the converged solves of the same size (the time bound,
   // counted instead of timed; wall times: docs/benchmarks.md).
   std::vector<int> converged_steps, failed_steps;
@@ -241,7 +241,7 @@ TEST_CASE(
         CHECK(what.find("CubicSpline: no spline found on the branch continued from the flat "
                         "spline") == 0);
         // A segment is blamed only at a fold; otherwise the message says no one segment
-        // blocks the branch (docs/architecture.md, "Budgets"). Either way it names one.
+        // blocks the branch (include/rcubic/spline/README.md, "Budgets"). Either way it names one.
         const bool fold = what.find("] blocks it: insert a keyframe") != std::string::npos;
         const bool no_fold = what.find("no fold, so no one segment blocks it") != std::string::npos;
         CHECK(fold != no_fold);

@@ -914,7 +914,7 @@ TEST_CASE("an unsolvable keyframe set throws convergence_error naming the blocki
   // nor the energy descent reaches a spline (docs/architecture.md, "where the solver still
   // fails"). The continuation's step collapses without a fold there (its solutions change at
   // about the rate they did at the start), so the message names where they change fastest
-  // without calling that segment the cause (docs/architecture.md, "Budgets").
+  // without calling that segment the cause (include/rcubic/spline/README.md, "Budgets").
   const auto keys = rcubic::test::irregular_walk(2.5, 30, 8);
   try {
     const CubicSpline s(keys, EndCondition::natural(), EndCondition::natural());

@@ -17,8 +17,9 @@ else()
 endif()
 
 # Not installed: `cmake --build build/default --target rcubic-fold-diagnosis`: is there a fold
-# where the spline continuation stops? (dense finite-difference Jacobians; docs/architecture.md,
-# "Globalisation"). Usage: rcubic-fold-diagnosis <amax> <ratio> <seed> [arclength steps].
+# where the spline continuation stops? (dense finite-difference Jacobians;
+# include/rcubic/spline/README.md, "Globalisation"). Usage: rcubic-fold-diagnosis <amax> <ratio>
+# <seed> [arclength steps].
 add_executable(rcubic-fold-diagnosis fold_diagnosis.cpp)
 target_link_libraries(rcubic-fold-diagnosis PRIVATE rcubic::rcubic rcubic_warnings)
 rcubic_use_precompiled(rcubic-fold-diagnosis)

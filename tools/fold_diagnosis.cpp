@@ -1,4 +1,4 @@
-// Where the spline solver's continuation stops, is there a fold? (docs/architecture.md,
+// Where the spline solver's continuation stops, is there a fold? (include/rcubic/spline/README.md,
 // "Globalisation"). For one of the hard keyframe sets (tests/support/irregular_keyframes.hpp),
 // follows the branch of solutions z(s) of the deformed keyframes (s = 0 flat, s = 1 the data)
 // with small steps in s (secant predictor, Newton to 1e-8), printing the smallest singular

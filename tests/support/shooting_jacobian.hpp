@@ -120,7 +120,8 @@ inline Eigen::MatrixXd shooting_jacobian(const ShootingProblemD& pb,
 }
 
 /// The keyframes deformed toward the flat limit as the continuation does
-/// (docs/architecture.md, "Globalisation"): R_0(s) = R_0, R_{k+1}(s) = R_k(s) exp(s theta_k).
+/// (include/rcubic/spline/README.md, "Globalisation"): R_0(s) = R_0, R_{k+1}(s) = R_k(s) exp(s
+/// theta_k).
 inline std::vector<rcubic::Keyframe> deformed_keyframes(const std::vector<rcubic::Keyframe>& keys,
                                                         double s) {
   std::vector<rcubic::Keyframe> out{keys[0]};

@@ -103,8 +103,8 @@ struct SplineOptions {
   int threads = 1;
   /// Where the direct solve stops far from the solution (its residual above 1e-6), the
   /// globalisers take over: the continuation in the keyframe angles from the flat spline, then
-  /// Newton from minimisers of a discretised J (docs/architecture.md, "Globalisation"). false
-  /// reports the direct solve's failure as it is: bounded work (the globalisers can take
+  /// Newton from minimisers of a discretised J (include/rcubic/spline/README.md, "Globalisation").
+  /// false reports the direct solve's failure as it is: bounded work (the globalisers can take
   /// hundreds of Newton steps on the hardest sets), as a fuzzer or a real-time caller needs.
   bool globalise = true;
 };

@@ -23,7 +23,7 @@
 /// documents. Where that curve turns back (a fold in s: the Jacobian is singular there, so
 /// the tangent grows without bound and the step collapses), the data have no spline on the
 /// branch: continue_in_angles's error says so, and solve_spline then tries the energy descent
-/// (energy_descent.hpp; docs/architecture.md, "Globalisation").
+/// (energy_descent.hpp; include/rcubic/spline/README.md, "Globalisation").
 ///
 /// Periodic ends: a deformed loop does not close (R_n(s) != R_0 for s < 1), so each stage keeps
 /// its own R_n(s) and the wrap conditions (V, V' at t_n equal V_0, V'_0, in body coordinates)

@@ -1,7 +1,7 @@
 #pragma once
 /// @file spline/detail/energy_descent.hpp
 /// The spline solver's last globaliser: a direct minimisation of a discretised J, polished by
-/// Newton (docs/architecture.md, "Globalisation").
+/// Newton (include/rcubic/spline/README.md, "Globalisation").
 ///
 /// Where the continuation in the keyframe angles folds (continuation.hpp), the branch
 /// continued from the flat spline does not reach the data, but J still has critical points
